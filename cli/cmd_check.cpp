@@ -1,0 +1,65 @@
+// voxshell check MESH [--json]: is this mesh fit to voxelize? (voxelizer/mesh_check.h)
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+
+#include "cli/common.h"
+#include "formats/mesh.h"
+#include "voxelizer/mesh_check.h"
+
+namespace voxshell::cli {
+namespace {
+
+int run_check(const std::string& path, bool json) {
+  auto mesh = load_mesh(path);
+  if (!mesh.ok()) return fail(mesh.status());
+  const MeshCheck c = check_mesh(mesh.value());
+  nlohmann::json j;
+  j["kind"] = "mesh";
+  j["file"] = path;
+  j["triangles"] = c.triangles;
+  j["vertices"] = c.vertices;
+  j["polygons_triangulated"] = mesh->polygons_triangulated;
+  j["bbox"] = {{"min", {c.bbox_min.x, c.bbox_min.y, c.bbox_min.z}}, {"max", {c.bbox_max.x, c.bbox_max.y, c.bbox_max.z}}};
+  j["components"] = c.components;
+  j["watertight"] = c.watertight;
+  j["boundary_edges"] = c.boundary_edges;
+  j["non_manifold_edges"] = c.non_manifold_edges;
+  j["inconsistent_orientation_edges"] = c.inconsistent_edges;
+  j["degenerate_triangles"] = c.degenerate_triangles;
+  j["duplicate_triangles"] = c.duplicate_triangles;
+  j["self_intersecting_pairs"] = c.self_intersecting_pairs;
+  j["self_intersecting_triangles"] = c.self_intersecting_triangles;
+  j["volume"] = c.watertight ? nlohmann::json(c.volume) : nlohmann::json(nullptr);
+  if (json) {
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("%s: %llu triangles, %llu vertices, %llu components\n", path.c_str(), (unsigned long long)c.triangles,
+              (unsigned long long)c.vertices, (unsigned long long)c.components);
+  std::printf("  bbox          (%.9g, %.9g, %.9g) .. (%.9g, %.9g, %.9g)\n", c.bbox_min.x, c.bbox_min.y, c.bbox_min.z,
+              c.bbox_max.x, c.bbox_max.y, c.bbox_max.z);
+  std::printf("  watertight    %s (%llu boundary, %llu non-manifold edges)\n", c.watertight ? "yes" : "no",
+              (unsigned long long)c.boundary_edges, (unsigned long long)c.non_manifold_edges);
+  std::printf("  orientation   %llu edges traversed the same way by both faces\n",
+              (unsigned long long)c.inconsistent_edges);
+  std::printf("  degenerate    %llu zero-area, %llu duplicate triangles\n", (unsigned long long)c.degenerate_triangles,
+              (unsigned long long)c.duplicate_triangles);
+  std::printf("  self-intersections  %llu pairs, %llu triangles\n", (unsigned long long)c.self_intersecting_pairs,
+              (unsigned long long)c.self_intersecting_triangles);
+  if (c.watertight) std::printf("  volume        %.9g\n", c.volume);
+  return 0;
+}
+
+}  // namespace
+
+void add_check(CLI::App& app, Runner& run) {
+  auto path = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  CLI::App* c = app.add_subcommand("check", "Report a mesh's size, topology, defects and volume");
+  c->add_option("mesh", *path, "Input mesh (.obj .stl .ply .off .gltf .glb)")->required();
+  c->add_flag("--json", *json, "Machine-readable output");
+  c->callback([=, &run] { run = [=] { return run_check(*path, *json); }; });
+}
+
+}  // namespace voxshell::cli

@@ -1,0 +1,75 @@
+// voxshell inspect FILE [--json]: what a voxshell file holds.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstring>
+
+#include "cli/common.h"
+#include "formats/atomic_file.h"
+#include "voxelizer/voxelize.h"
+#include "voxshell/voxmap.h"
+
+namespace voxshell::cli {
+namespace {
+
+int run_inspect(const std::string& path, bool json) {
+  auto bytes = read_file_bytes(path);
+  if (!bytes.ok()) return fail(bytes.status());
+  vs_voxmap m;
+  const vs_status st = vs_voxmap_open(bytes->data(), bytes->size(), VS_VERIFY_PAYLOAD, &m);
+  if (st == VS_ERR_BAD_MAGIC) return fail(path + ": not a voxshell file (unknown magic bytes); expected a .vxm voxmap");
+  if (st != VS_OK) return fail(path + ": " + vs_status_message(st));
+  nlohmann::json j;
+  j["kind"] = "voxmap";
+  j["version"] = m.version;
+  j["dims"] = {m.dims[0], m.dims[1], m.dims[2]};
+  j["origin"] = {m.origin[0], m.origin[1], m.origin[2]};
+  j["voxel_size"] = m.voxel_size;
+  j["method"] = method_name(vs_method(m.method));
+  j["sign"] = m.sign_mode == VS_SIGN_FLOOD ? "flood" : "winding";
+  j["encoding"] = m.encoding == VS_ENCODING_F32 ? "f32" : "i16";
+  if (m.encoding == VS_ENCODING_I16) j["value_scale"] = m.value_scale;
+  j["band_in"] = m.band_in < 0 ? nlohmann::json(nullptr) : nlohmann::json(m.band_in);
+  j["band_out"] = m.band_out;
+  j["value_range"] = {m.value_min, m.value_max};
+  j["counts"] = {{"exterior", m.counts[0]}, {"surface", m.counts[1]}, {"interior", m.counts[2]}};
+  char hash[24];
+  std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)m.source_hash);
+  j["source_hash"] = hash;
+  j["file_bytes"] = bytes->size();
+  try {
+    j["build_params"] = nlohmann::json::parse(std::string(m.build_params, m.build_params_size));
+  } catch (const std::exception&) {
+    j["build_params"] = std::string(m.build_params, m.build_params_size);
+  }
+  if (json) {
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("%s: voxmap v%u, %ux%ux%u voxels of %.9g (%s, %s)\n", path.c_str(), m.version, m.dims[0], m.dims[1],
+              m.dims[2], m.voxel_size, method_name(vs_method(m.method)), m.encoding == VS_ENCODING_F32 ? "f32" : "i16");
+  std::printf("  origin        %.9g %.9g %.9g (minimum corner of voxel 0,0,0)\n", m.origin[0], m.origin[1], m.origin[2]);
+  std::printf("  sign          %s; positive inside, negative outside\n", m.sign_mode == VS_SIGN_FLOOD ? "flood fill" : "winding number");
+  if (m.band_in < 0)
+    std::printf("  bands         whole interior; %.9g voxels outside\n", m.band_out);
+  else
+    std::printf("  bands         %.9g voxels inside, %.9g outside\n", m.band_in, m.band_out);
+  std::printf("  values        %.9g .. %.9g\n", m.value_min, m.value_max);
+  std::printf("  voxels        exterior %llu, surface %llu, interior %llu\n", (unsigned long long)m.counts[0],
+              (unsigned long long)m.counts[1], (unsigned long long)m.counts[2]);
+  std::printf("  source hash   %s\n  built with    %.*s\n", hash, int(m.build_params_size), m.build_params);
+  return 0;
+}
+
+}  // namespace
+
+void add_inspect(CLI::App& app, Runner& run) {
+  auto path = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  CLI::App* c = app.add_subcommand("inspect", "Describe a voxshell file (.vxm)");
+  c->add_option("file", *path, "A .vxm voxmap")->required();
+  c->add_flag("--json", *json, "Machine-readable output");
+  c->callback([=, &run] { run = [=] { return run_inspect(*path, *json); }; });
+}
+
+}  // namespace voxshell::cli

@@ -1,0 +1,29 @@
+// Shared glue for the subcommands: one-line errors, progress on a terminal.
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <string>
+
+#include "formats/status.h"
+#include "voxelizer/progress.h"
+
+namespace voxshell::cli {
+
+// Prints "voxshell: error: MESSAGE" on one line to stderr and returns the exit code for it.
+int fail(const std::string& message, int code = 1);
+int fail(const Status& s);
+
+// A progress callback that draws on stderr when it is a terminal, and stays silent otherwise.
+ProgressFn terminal_progress();
+
+// Each subcommand registers itself and sets the function that runs it.
+using Runner = std::function<int()>;
+void add_check(CLI::App& app, Runner& run);
+void add_voxelize(CLI::App& app, Runner& run);
+void add_inspect(CLI::App& app, Runner& run);
+void add_query(CLI::App& app, Runner& run);
+void add_slice(CLI::App& app, Runner& run);
+void add_export(CLI::App& app, Runner& run);
+
+}  // namespace voxshell::cli

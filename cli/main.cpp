@@ -1,0 +1,56 @@
+// voxshell: offline tools for Voxmap-PointShell haptic rendering. One file per subcommand in this folder.
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "cli/common.h"
+
+namespace voxshell::cli {
+
+int fail(const std::string& message, int code) {
+  std::string one_line = message;
+  for (char& c : one_line)
+    if (c == '\n') c = ' ';
+  std::fprintf(stderr, "voxshell: error: %s\n", one_line.c_str());
+  return code;
+}
+
+int fail(const Status& s) { return fail(s.message(), s.code() == Code::kCancelled ? 130 : 1); }
+
+ProgressFn terminal_progress() {
+  if (!::isatty(2)) return nullptr;
+  return [](const std::string& stage, double f) {
+    std::fprintf(stderr, "\r\033[K%-24s %5.1f%%", stage.c_str(), 100.0 * f);
+    if (f >= 1.0) std::fprintf(stderr, "\r\033[K");
+    std::fflush(stderr);
+    return true;
+  };
+}
+
+}  // namespace voxshell::cli
+
+int main(int argc, char** argv) {
+  using namespace voxshell::cli;
+  CLI::App app{"voxshell: voxmaps and point shells for Voxmap-PointShell haptic rendering"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "voxshell 0.1.0");
+  Runner run;
+  add_check(app, run);
+  add_voxelize(app, run);
+  add_inspect(app, run);
+  add_query(app, run);
+  add_slice(app, run);
+  add_export(app, run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return fail(std::string(e.what()) + " (see voxshell --help)", 2);
+  }
+  return run ? run() : 2;
+}

@@ -1,0 +1,17 @@
+# Readers and writers. Heavy third-party headers stay in one translation unit each.
+add_library(voxshell_formats STATIC
+  atomic_file.cpp
+  mesh.cpp
+  mesh_openmesh.cpp
+  mesh_gltf.cpp
+  voxmap_file.cpp
+  vdb_file.cpp
+  png_image.cpp
+)
+target_include_directories(voxshell_formats PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(voxshell_formats PUBLIC voxshell::runtime PRIVATE OpenMeshCore TinyGLTF::TinyGLTF draco::draco
+  OpenVDB::openvdb)
+target_include_directories(voxshell_formats PRIVATE /usr/include/stb /usr/include/draco)
+voxshell_warnings(voxshell_formats)
+# tinygltf and Draco are third-party code compiled in mesh_gltf.cpp; their warnings are not ours.
+set_source_files_properties(mesh_gltf.cpp png_image.cpp PROPERTIES COMPILE_OPTIONS "-w")

@@ -1,0 +1,43 @@
+// The indexed triangle mesh every offline stage consumes, and the mesh readers.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "formats/status.h"
+#include "formats/vec3.h"
+
+namespace voxshell {
+
+struct TriangleMesh {
+  std::vector<Vec3> vertices;                      // mesh units, double
+  std::vector<std::array<uint32_t, 3>> triangles;  // counter-clockwise seen from outside, where the file says so
+  uint64_t source_hash = 0;                        // XXH64 of the source file's bytes (0 when built in memory)
+  uint32_t polygons_triangulated = 0;              // faces with more than 3 corners that were fanned
+
+  Vec3 bbox_min() const;
+  Vec3 bbox_max() const;
+};
+
+// Reads OBJ, STL (ASCII or binary), PLY (ASCII or binary), OFF (through OpenMesh), glTF 2.0 and GLB (through
+// tinygltf, with Draco-compressed primitives and node transforms applied). The format is chosen by the file's
+// extension. Vertices with bit-identical positions are merged (UV and normal seams split them in OBJ and glTF)
+// and unreferenced vertices dropped; faces are kept as they are, degenerate or not.
+StatusOr<TriangleMesh> load_mesh(const std::string& path);
+
+// Merges bit-identical vertices and drops unused ones, in place. Used by the readers; exposed for tests.
+void weld_identical_vertices(TriangleMesh& mesh);
+
+// Readers by format, used by load_mesh.
+StatusOr<TriangleMesh> load_mesh_openmesh(const std::string& path);
+StatusOr<TriangleMesh> load_mesh_gltf(const std::string& path);
+
+// Writers for tests and tools: full double precision for OBJ and OFF.
+Status write_mesh_obj(const TriangleMesh& mesh, const std::string& path);
+Status write_mesh_off(const TriangleMesh& mesh, const std::string& path);
+
+// XXH64 of a file's bytes; 0 if it cannot be read.
+uint64_t hash_file(const std::string& path);
+
+}  // namespace voxshell

@@ -1,0 +1,197 @@
+// Reader for the compact voxmap file (formats/VXM_SPEC.md). Validates every header field before exposing a view,
+// so that a truncated or corrupt file yields a status and never an out-of-bounds read.
+#include <cmath>
+#include <cstring>
+
+#include "voxshell/voxmap.h"
+#include "voxshell/vxm_layout.h"
+
+namespace {
+
+uint32_t rd_u32(const unsigned char* p) {
+  return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
+}
+uint64_t rd_u64(const unsigned char* p) {
+  uint64_t v = 0;
+  for (int i = 7; i >= 0; --i) v = (v << 8) | p[i];
+  return v;
+}
+double rd_f64(const unsigned char* p) {
+  uint64_t bits = rd_u64(p);
+  double d;
+  std::memcpy(&d, &bits, sizeof d);
+  return d;
+}
+
+// Header hash: XXH64 of [0, header-hash field) seeded with XXH64 of what follows the field, so the reader needs
+// no scratch copy of the header.
+uint64_t header_hash(const unsigned char* b, uint32_t header_size) {
+  const uint32_t after = VS_VXM_OFF_HEADER_HASH + 8;
+  uint64_t tail = vs_xxh64(b + after, header_size - after, 0);
+  return vs_xxh64(b, VS_VXM_OFF_HEADER_HASH, tail);
+}
+
+vs_status fail(vs_voxmap* out, vs_status s) {
+  std::memset(out, 0, sizeof *out);
+  return s;
+}
+
+bool is_finite(double v) { return std::isfinite(v); }
+
+}  // namespace
+
+extern "C" {
+
+const char* vs_status_message(vs_status status) {
+  switch (status) {
+    case VS_OK: return "ok";
+    case VS_ERR_TRUNCATED: return "the file is truncated (shorter than its header says)";
+    case VS_ERR_BAD_MAGIC: return "not a voxshell voxmap (bad magic bytes)";
+    case VS_ERR_UNSUPPORTED_VERSION: return "the voxmap was written by an unsupported format version";
+    case VS_ERR_BAD_HEADER: return "the voxmap header is inconsistent or out of range";
+    case VS_ERR_HEADER_CHECKSUM: return "the voxmap header is corrupt (checksum mismatch)";
+    case VS_ERR_PAYLOAD_CHECKSUM: return "the voxmap values are corrupt (checksum mismatch)";
+    case VS_ERR_INVALID_ARGUMENT: return "invalid argument (null pointer)";
+  }
+  return "unknown status";
+}
+
+uint64_t vs_vxm_header_hash(const unsigned char* header, uint32_t header_size) { return header_hash(header, header_size); }
+
+vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxmap* out) {
+  if (!out) return VS_ERR_INVALID_ARGUMENT;
+  if (!data) return fail(out, VS_ERR_INVALID_ARGUMENT);
+  const unsigned char* b = static_cast<const unsigned char*>(data);
+  if (size < 8 || std::memcmp(b, VS_VXM_MAGIC, 8) != 0) return fail(out, size < 8 ? VS_ERR_TRUNCATED : VS_ERR_BAD_MAGIC);
+  if (size < VS_VXM_FIXED_HEADER) return fail(out, VS_ERR_TRUNCATED);
+  const uint32_t version = rd_u32(b + VS_VXM_OFF_VERSION);
+  if (version == 0) return fail(out, VS_ERR_BAD_HEADER);
+  if (version > VS_VXM_VERSION) return fail(out, VS_ERR_UNSUPPORTED_VERSION);
+  const uint32_t header_size = rd_u32(b + VS_VXM_OFF_HEADER_SIZE);
+  if (header_size < VS_VXM_FIXED_HEADER || header_size % VS_VXM_ALIGN) return fail(out, VS_ERR_BAD_HEADER);
+  if (header_size > size) return fail(out, VS_ERR_TRUNCATED);
+  if (header_hash(b, header_size) != rd_u64(b + VS_VXM_OFF_HEADER_HASH)) return fail(out, VS_ERR_HEADER_CHECKSUM);
+
+  vs_voxmap m;
+  std::memset(&m, 0, sizeof m);
+  m.version = version;
+  uint64_t count = 1;
+  for (int a = 0; a < 3; ++a) {
+    m.dims[a] = rd_u32(b + VS_VXM_OFF_DIMS + 4 * a);
+    if (m.dims[a] == 0 || m.dims[a] > (1u << 20)) return fail(out, VS_ERR_BAD_HEADER);
+    count *= m.dims[a];
+    m.origin[a] = rd_f64(b + VS_VXM_OFF_ORIGIN + 8 * a);
+    if (!is_finite(m.origin[a])) return fail(out, VS_ERR_BAD_HEADER);
+  }
+  if (count > (uint64_t(1) << 40)) return fail(out, VS_ERR_BAD_HEADER);
+  m.voxel_count = count;
+  m.encoding = rd_u32(b + VS_VXM_OFF_ENCODING);
+  m.method = rd_u32(b + VS_VXM_OFF_METHOD);
+  m.sign_mode = rd_u32(b + VS_VXM_OFF_SIGN_MODE);
+  if (m.encoding > VS_ENCODING_I16 || m.method > VS_METHOD_EDT || m.sign_mode > VS_SIGN_WINDING)
+    return fail(out, VS_ERR_BAD_HEADER);
+  m.voxel_size = rd_f64(b + VS_VXM_OFF_VOXEL_SIZE);
+  m.band_in = rd_f64(b + VS_VXM_OFF_BAND_IN);
+  m.band_out = rd_f64(b + VS_VXM_OFF_BAND_OUT);
+  m.value_scale = rd_f64(b + VS_VXM_OFF_VALUE_SCALE);
+  m.value_min = rd_f64(b + VS_VXM_OFF_VALUE_MIN);
+  m.value_max = rd_f64(b + VS_VXM_OFF_VALUE_MAX);
+  if (!is_finite(m.voxel_size) || !(m.voxel_size > 0) || !is_finite(m.band_in) || !is_finite(m.band_out) ||
+      m.band_out < 0 || !is_finite(m.value_scale) || !(m.value_scale > 0) || !is_finite(m.value_min) ||
+      !is_finite(m.value_max) || m.value_min > m.value_max)
+    return fail(out, VS_ERR_BAD_HEADER);
+  m.source_hash = rd_u64(b + VS_VXM_OFF_SOURCE_HASH);
+  uint64_t total = 0;
+  for (int c = 0; c < 3; ++c) {
+    m.counts[c] = rd_u64(b + VS_VXM_OFF_COUNTS + 8 * c);
+    if (m.counts[c] > count) return fail(out, VS_ERR_BAD_HEADER);
+    total += m.counts[c];
+  }
+  if (total != count) return fail(out, VS_ERR_BAD_HEADER);
+
+  const uint64_t values_offset = rd_u64(b + VS_VXM_OFF_VALUES_OFFSET);
+  const uint64_t values_size = rd_u64(b + VS_VXM_OFF_VALUES_SIZE);
+  const uint64_t classes_offset = rd_u64(b + VS_VXM_OFF_CLASSES_OFFSET);
+  const uint64_t classes_size = rd_u64(b + VS_VXM_OFF_CLASSES_SIZE);
+  const uint64_t value_bytes = m.encoding == VS_ENCODING_F32 ? 4 : 2;
+  if (values_offset < header_size || values_offset % VS_VXM_ALIGN || values_size != count * value_bytes ||
+      classes_offset % VS_VXM_ALIGN || classes_offset < values_offset + values_size ||
+      classes_size != (count + 3) / 4)
+    return fail(out, VS_ERR_BAD_HEADER);
+  if (classes_offset > size || classes_size > size - classes_offset) return fail(out, VS_ERR_TRUNCATED);
+  m.build_params_size = rd_u32(b + VS_VXM_OFF_PARAMS_SIZE);
+  if (m.build_params_size > header_size - VS_VXM_FIXED_HEADER) return fail(out, VS_ERR_BAD_HEADER);
+  m.build_params = reinterpret_cast<const char*>(b + VS_VXM_FIXED_HEADER);
+  m.values = b + values_offset;
+  m.classes = b + classes_offset;
+  if (flags & VS_VERIFY_PAYLOAD) {
+    const uint64_t payload_end = classes_offset + classes_size;
+    if (vs_xxh64(b + values_offset, size_t(payload_end - values_offset), 0) != rd_u64(b + VS_VXM_OFF_PAYLOAD_HASH))
+      return fail(out, VS_ERR_PAYLOAD_CHECKSUM);
+  }
+  *out = m;
+  return VS_OK;
+}
+
+static inline float value_at(const vs_voxmap* m, uint64_t v) {
+  if (m->encoding == VS_ENCODING_F32) {
+    const unsigned char* p = m->values + 4 * v;
+    uint32_t bits = rd_u32(p);
+    float f;
+    std::memcpy(&f, &bits, sizeof f);
+    return f;
+  }
+  const unsigned char* p = m->values + 2 * v;
+  int16_t q = int16_t(uint16_t(p[0]) | uint16_t(p[1]) << 8);
+  return float(double(q) * m->value_scale);
+}
+
+float vs_voxmap_value(const vs_voxmap* m, uint32_t i, uint32_t j, uint32_t k) {
+  return value_at(m, i + uint64_t(m->dims[0]) * (j + uint64_t(m->dims[1]) * k));
+}
+
+vs_voxel_class vs_voxmap_class(const vs_voxmap* m, uint32_t i, uint32_t j, uint32_t k) {
+  uint64_t v = i + uint64_t(m->dims[0]) * (j + uint64_t(m->dims[1]) * k);
+  unsigned c = (m->classes[v >> 2] >> (2 * (v & 3))) & 3u;
+  return c > VS_VOXEL_INTERIOR ? VS_VOXEL_INTERIOR : vs_voxel_class(c);
+}
+
+float vs_voxmap_sample_nearest(const vs_voxmap* m, const double p[3]) {
+  uint32_t idx[3];
+  for (int a = 0; a < 3; ++a) {
+    double u = (p[a] - m->origin[a]) / m->voxel_size;
+    // Written so that NaN fails the test too.
+    if (!(u >= 0.0 && u < double(m->dims[a]))) return float(m->value_min);
+    idx[a] = uint32_t(u);
+    if (idx[a] >= m->dims[a]) idx[a] = m->dims[a] - 1;
+  }
+  return vs_voxmap_value(m, idx[0], idx[1], idx[2]);
+}
+
+float vs_voxmap_sample_trilinear(const vs_voxmap* m, const double p[3]) {
+  uint32_t i0[3], i1[3];
+  double t[3];
+  for (int a = 0; a < 3; ++a) {
+    double u = (p[a] - m->origin[a]) / m->voxel_size;
+    if (!(u >= 0.0 && u <= double(m->dims[a]))) return float(m->value_min);
+    double c = u - 0.5;  // centre coordinates
+    double hi = double(m->dims[a] - 1);
+    if (c < 0) c = 0;
+    if (c > hi) c = hi;
+    uint32_t f = uint32_t(c);
+    if (f >= m->dims[a] - 1) f = m->dims[a] > 1 ? m->dims[a] - 2 : 0;
+    i0[a] = f;
+    i1[a] = m->dims[a] > 1 ? f + 1 : f;
+    t[a] = c - double(f);
+  }
+  double acc = 0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const int bx = corner & 1, by = (corner >> 1) & 1, bz = corner >> 2;
+    double w = (bx ? t[0] : 1 - t[0]) * (by ? t[1] : 1 - t[1]) * (bz ? t[2] : 1 - t[2]);
+    if (w == 0) continue;
+    acc += w * double(vs_voxmap_value(m, bx ? i1[0] : i0[0], by ? i1[1] : i0[1], bz ? i1[2] : i0[2]));
+  }
+  return float(acc);
+}
+
+}  // extern "C"

@@ -1,0 +1,19 @@
+# Offline voxmap stage: one algorithm per file.
+add_library(voxshell_voxelizer STATIC
+  grid.cpp
+  triangle_box_overlap.cpp
+  closest_triangle_bvh.cpp
+  fast_winding_number.cpp
+  pseudonormal_sign.cpp
+  scan_convert.cpp
+  flood_fill.cpp
+  chamfer_distance.cpp
+  euclidean_distance_transform.cpp
+  union_boundary.cpp
+  voxelize.cpp
+  mesh_check.cpp
+  self_intersections.cpp
+)
+target_include_directories(voxshell_voxelizer PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(voxshell_voxelizer PUBLIC voxshell_formats TBB::tbb PRIVATE CGAL::CGAL)
+voxshell_warnings(voxshell_voxelizer)

@@ -1,0 +1,94 @@
+#include "voxelizer/chamfer_distance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+
+namespace voxshell {
+namespace {
+
+struct Offset {
+  int di, dj, dk;
+  float w;
+};
+
+// Causal half of the mask: neighbours that come earlier in x-fastest raster order.
+std::vector<Offset> forward_offsets(ChamferMask mask) {
+  std::vector<Offset> out;
+  const int r = mask == ChamferMask::kChamfer345 ? 1 : 2;
+  for (int dk = -r; dk <= 0; ++dk)
+    for (int dj = -r; dj <= r; ++dj)
+      for (int di = -r; di <= r; ++di) {
+        if (dk == 0 && (dj > 0 || (dj == 0 && di >= 0))) continue;
+        const int a = std::abs(di), b = std::abs(dj), c = std::abs(dk);
+        if (mask == ChamferMask::kChamfer345) {
+          const int n = a + b + c;
+          out.push_back({di, dj, dk, n == 1 ? 1.0f : (n == 2 ? 4.0f / 3.0f : 5.0f / 3.0f)});
+        } else {
+          // Offsets that are multiples of a shorter one add nothing; keep the primitive ones.
+          if (std::gcd(std::gcd(a, b), c) != 1) continue;
+          out.push_back({di, dj, dk, float(std::sqrt(double(a * a + b * b + c * c)))});
+        }
+      }
+  return out;
+}
+
+void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool forward) {
+  const int nx = int(g.nx), ny = int(g.ny), nz = int(g.nz);
+  const int64_t sy = nx, sz = int64_t(nx) * ny;
+  int r = 0;
+  for (const auto& o : offs) r = std::max(r, std::abs(o.di));
+  struct Rel {
+    int64_t delta;
+    int di;
+    float w;
+  };
+  std::vector<Rel> valid;
+  valid.reserve(offs.size());
+  for (int kk = 0; kk < nz; ++kk) {
+    const int k = forward ? kk : nz - 1 - kk;
+    for (int jj = 0; jj < ny; ++jj) {
+      const int j = forward ? jj : ny - 1 - jj;
+      valid.clear();
+      for (const auto& o : offs) {
+        const int di = forward ? o.di : -o.di, dj = forward ? o.dj : -o.dj, dk = forward ? o.dk : -o.dk;
+        if (j + dj < 0 || j + dj >= ny || k + dk < 0 || k + dk >= nz) continue;
+        valid.push_back({di + dj * sy + dk * sz, di, o.w});
+      }
+      float* row = d + j * sy + k * sz;
+      auto relax_checked = [&](int i) {
+        float best = row[i];
+        for (const Rel& v : valid) {
+          if (i + v.di < 0 || i + v.di >= nx) continue;
+          best = std::min(best, row[i + v.delta] + v.w);
+        }
+        row[i] = best;
+      };
+      auto relax = [&](int i) {
+        float best = row[i];
+        for (const Rel& v : valid) best = std::min(best, row[i + v.delta] + v.w);
+        row[i] = best;
+      };
+      if (forward) {
+        for (int i = 0; i < std::min(r, nx); ++i) relax_checked(i);
+        for (int i = r; i < nx - r; ++i) relax(i);
+        for (int i = std::max(r, nx - r); i < nx; ++i) relax_checked(i);
+      } else {
+        for (int i = nx - 1; i >= std::max(nx - r, r); --i) relax_checked(i);
+        for (int i = nx - r - 1; i >= r; --i) relax(i);
+        for (int i = std::min(r, nx) - 1; i >= 0; --i) relax_checked(i);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void chamfer_propagate(const GridSpec& grid, std::vector<float>& dist, ChamferMask mask) {
+  const auto offs = forward_offsets(mask);
+  pass(grid, dist.data(), offs, true);
+  pass(grid, dist.data(), offs, false);
+}
+
+}  // namespace voxshell

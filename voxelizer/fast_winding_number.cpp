@@ -1,0 +1,124 @@
+#include "voxelizer/fast_winding_number.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace voxshell {
+
+double triangle_winding(Vec3 q, Vec3 a, Vec3 b, Vec3 c) {
+  const Vec3 x = a - q, y = b - q, z = c - q;
+  const double lx = norm(x), ly = norm(y), lz = norm(z);
+  const double det = dot(x, cross(y, z));
+  const double den = lx * ly * lz + dot(x, y) * lz + dot(y, z) * lx + dot(z, x) * ly;
+  return std::atan2(det, den) / (2.0 * M_PI);
+}
+
+FastWindingNumber::FastWindingNumber(const std::vector<Vec3>& vertices,
+                                     const std::vector<std::array<uint32_t, 3>>& triangles, double beta)
+    : beta2_(beta * beta) {
+  a_.reserve(triangles.size());
+  b_.reserve(triangles.size());
+  c_.reserve(triangles.size());
+  std::vector<Vec3> centroids;
+  centroids.reserve(triangles.size());
+  for (const auto& t : triangles) {
+    const Vec3 a = vertices[t[0]], b = vertices[t[1]], c = vertices[t[2]];
+    if (norm2(cross(b - a, c - a)) == 0) continue;  // zero area: no solid angle
+    a_.push_back(a);
+    b_.push_back(b);
+    c_.push_back(c);
+    centroids.push_back((a + b + c) / 3.0);
+  }
+  if (!a_.empty()) build(0, uint32_t(a_.size()), centroids);
+}
+
+uint32_t FastWindingNumber::build(uint32_t begin, uint32_t end, std::vector<Vec3>& centroids) {
+  const uint32_t index = uint32_t(nodes_.size());
+  nodes_.push_back({});
+  Node nd{};
+  nd.lo = {HUGE_VAL, HUGE_VAL, HUGE_VAL};
+  nd.hi = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  Vec3 clo = nd.lo, chi = nd.hi, weighted{0, 0, 0};
+  double area_sum = 0;
+  for (uint32_t i = begin; i < end; ++i) {
+    nd.lo = vmin(nd.lo, vmin(a_[i], vmin(b_[i], c_[i])));
+    nd.hi = vmax(nd.hi, vmax(a_[i], vmax(b_[i], c_[i])));
+    clo = vmin(clo, centroids[i]);
+    chi = vmax(chi, centroids[i]);
+    const Vec3 an = cross(b_[i] - a_[i], c_[i] - a_[i]) * 0.5;
+    const double area = norm(an);
+    nd.area_normal += an;
+    weighted += centroids[i] * area;
+    area_sum += area;
+  }
+  nd.centre = area_sum > 0 ? weighted / area_sum : (nd.lo + nd.hi) * 0.5;
+  double r2 = 0;
+  for (uint32_t i = begin; i < end; ++i)
+    r2 = std::max({r2, norm2(a_[i] - nd.centre), norm2(b_[i] - nd.centre), norm2(c_[i] - nd.centre)});
+  nd.radius2 = r2;
+  const uint32_t n = end - begin;
+  if (n <= 8) {
+    nd.first_or_right = begin;
+    nd.count = n;
+    nodes_[index] = nd;
+    return index;
+  }
+  const Vec3 ext = chi - clo;
+  const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+  const uint32_t mid = begin + n / 2;
+  std::vector<uint32_t> order(n);
+  std::iota(order.begin(), order.end(), begin);
+  std::nth_element(order.begin(), order.begin() + (mid - begin), order.end(),
+                   [&](uint32_t x, uint32_t y) { return centroids[x][axis] < centroids[y][axis]; });
+  std::vector<Vec3> ta(n), tb(n), tc(n), tcen(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    ta[i] = a_[order[i]];
+    tb[i] = b_[order[i]];
+    tc[i] = c_[order[i]];
+    tcen[i] = centroids[order[i]];
+  }
+  std::copy(ta.begin(), ta.end(), a_.begin() + begin);
+  std::copy(tb.begin(), tb.end(), b_.begin() + begin);
+  std::copy(tc.begin(), tc.end(), c_.begin() + begin);
+  std::copy(tcen.begin(), tcen.end(), centroids.begin() + begin);
+  build(begin, mid, centroids);
+  nd.first_or_right = build(mid, end, centroids);
+  nd.count = 0;
+  nodes_[index] = nd;
+  return index;
+}
+
+double FastWindingNumber::operator()(Vec3 q) const {
+  if (nodes_.empty()) return 0;
+  double w = 0;
+  uint32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& nd = nodes_[stack[--top]];
+    const Vec3 d = nd.centre - q;
+    const double d2 = norm2(d);
+    if (d2 > beta2_ * nd.radius2) {
+      w += dot(d, nd.area_normal) / (4.0 * M_PI * d2 * std::sqrt(d2));
+      continue;
+    }
+    if (nd.count) {
+      for (uint32_t i = nd.first_or_right; i < nd.first_or_right + nd.count; ++i)
+        w += triangle_winding(q, a_[i], b_[i], c_[i]);
+      continue;
+    }
+    const uint32_t self = uint32_t(&nd - nodes_.data());
+    stack[top++] = self + 1;
+    stack[top++] = nd.first_or_right;
+  }
+  return w;
+}
+
+double FastWindingNumber::exact(Vec3 q) const {
+  double w = 0;
+  for (size_t i = 0; i < a_.size(); ++i) w += triangle_winding(q, a_[i], b_[i], c_[i]);
+  return w;
+}
+
+}  // namespace voxshell

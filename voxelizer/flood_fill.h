@@ -1,0 +1,15 @@
+// Exterior flood fill: breadth-first search from every non-surface voxel on the grid border ("universe"),
+// 6-connected, through non-surface voxels (McNeely et al. 1999; lecture "The Voxmap-Pointshell Approach").
+// Every voxel it reaches becomes kExterior; what stays kOpen is interior.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "voxelizer/grid.h"
+
+namespace voxshell {
+
+// Returns the number of exterior voxels.
+uint64_t flood_fill_exterior(const GridSpec& grid, std::vector<uint8_t>& state);
+
+}  // namespace voxshell

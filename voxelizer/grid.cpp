@@ -1,0 +1,35 @@
+#include "voxelizer/grid.h"
+
+#include <cmath>
+#include <string>
+
+namespace voxshell {
+
+StatusOr<GridSpec> make_grid(Vec3 lo, Vec3 hi, double voxel_size, int resolution, int margin) {
+  if (!all_finite(lo) || !all_finite(hi)) return Status{Code::kInvalidInput, "the mesh bounding box is not finite"};
+  const Vec3 ext = hi - lo;
+  const double longest = std::fmax(ext.x, std::fmax(ext.y, ext.z));
+  double h = voxel_size;
+  if (h <= 0) {
+    if (resolution < 1) return Status{Code::kInvalidInput, "give --voxel-size S > 0 or --resolution N >= 1"};
+    if (!(longest > 0)) return Status{Code::kInvalidInput, "the mesh has zero extent; use --voxel-size"};
+    h = longest / resolution;
+  }
+  if (!std::isfinite(h) || !(h > 0)) return Status{Code::kInvalidInput, "the voxel size must be finite and > 0"};
+  GridSpec g;
+  g.voxel_size = h;
+  uint32_t* dims[3] = {&g.nx, &g.ny, &g.nz};
+  for (int a = 0; a < 3; ++a) {
+    // The small tolerance keeps an exact multiple (the longest side at --resolution) from gaining a voxel.
+    const double cells = std::ceil(ext[a] / h * (1 - 1e-12));
+    const double n = std::fmax(cells, 1.0) + 2.0 * margin;
+    if (n > double(1u << 20))
+      return Status{Code::kTooLarge, "the grid would have " + std::to_string(uint64_t(n)) +
+                                         " voxels along one axis (limit 1048576); use a larger --voxel-size"};
+    *dims[a] = uint32_t(n);
+    g.origin[a] = lo[a] + ext[a] * 0.5 - n * h * 0.5;
+  }
+  return g;
+}
+
+}  // namespace voxshell

@@ -1,0 +1,139 @@
+#include "voxelizer/union_boundary.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <numeric>
+
+namespace voxshell {
+namespace {
+
+// Clips a convex polygon to the half-space x[axis] >= bound (keep_above) or <= bound.
+int clip(const Vec3* in, int n, Vec3* out, int axis, double bound, bool keep_above) {
+  int m = 0;
+  for (int i = 0; i < n; ++i) {
+    const Vec3& a = in[i];
+    const Vec3& b = in[(i + 1) % n];
+    const double da = keep_above ? a[axis] - bound : bound - a[axis];
+    const double db = keep_above ? b[axis] - bound : bound - b[axis];
+    if (da >= 0) out[m++] = a;
+    if ((da >= 0) != (db >= 0)) {
+      const double t = da / (da - db);
+      Vec3 p = a + (b - a) * t;
+      p[axis] = bound;  // exactly on the plane
+      out[m++] = p;
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Triangle>& tris,
+                                       const std::vector<SurfaceHit>& hits, const FastWindingNumber& fwn,
+                                       Progress& progress) {
+  struct Local {
+    std::vector<Triangle> prims;
+    std::vector<uint64_t> voxels;
+    uint64_t fragments = 0, buried = 0;
+  };
+  tbb::enumerable_thread_specific<Local> locals;
+  progress.stage("union boundary", hits.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, hits.size(), 512), [&](const tbb::blocked_range<size_t>& r) {
+    Local& L = locals.local();
+    for (size_t h = r.begin(); h != r.end(); ++h) {
+      const Triangle& t = tris[hits[h].triangle];
+      if (t.degenerate) continue;
+      const uint64_t v = hits[h].voxel;
+      const double lo[3] = {double(v % g.nx), double((v / g.nx) % g.ny), double(v / (uint64_t(g.nx) * g.ny))};
+      Vec3 a[12], b[12];
+      a[0] = t.a;
+      a[1] = t.b;
+      a[2] = t.c;
+      int n = 3;
+      for (int axis = 0; axis < 3 && n >= 3; ++axis) {
+        n = clip(a, n, b, axis, lo[axis], true);
+        if (n < 3) break;
+        n = clip(b, n, a, axis, lo[axis] + 1.0, false);
+      }
+      if (n < 3) continue;
+      const Vec3 normal = cross(t.b - t.a, t.c - t.a);
+      Vec3 centroid{0, 0, 0};
+      double area2 = 0;
+      for (int i = 1; i + 1 < n; ++i) area2 += norm(cross(a[i] - a[0], a[i + 1] - a[0]));
+      if (!(area2 > 1e-18)) continue;  // the triangle only touches this voxel's box
+      for (int i = 0; i < n; ++i) centroid += a[i];
+      centroid = centroid / double(n);
+      ++L.fragments;
+      const Vec3 probe = centroid + normal * (1e-3 / norm(normal));
+      if (fwn(probe) >= 0.5) {
+        ++L.buried;
+        continue;
+      }
+      for (int i = 1; i + 1 < n; ++i) {
+        Triangle f{a[0], a[i], a[i + 1], t.source, false};
+        f.degenerate = is_degenerate(f.a, f.b, f.c);
+        L.prims.push_back(f);
+      }
+      L.voxels.push_back(v);
+    }
+    progress.advance(r.size());
+  });
+  if (progress.cancelled()) return Status{Code::kCancelled, "cancelled while classifying buried faces"};
+  UnionBoundary out;
+  for (auto& L : locals) {
+    out.primitives.insert(out.primitives.end(), L.prims.begin(), L.prims.end());
+    out.boundary_voxels.insert(out.boundary_voxels.end(), L.voxels.begin(), L.voxels.end());
+    out.fragments += L.fragments;
+    out.buried_fragments += L.buried;
+  }
+  std::sort(out.boundary_voxels.begin(), out.boundary_voxels.end());
+  out.boundary_voxels.erase(std::unique(out.boundary_voxels.begin(), out.boundary_voxels.end()),
+                            out.boundary_voxels.end());
+  return out;
+}
+
+bool has_overlapping_components(const std::vector<Vec3>& vertices,
+                                const std::vector<std::array<uint32_t, 3>>& triangles) {
+  std::vector<uint32_t> parent(vertices.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto find = [&](uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const auto& t : triangles) {
+    const uint32_t r0 = find(t[0]);
+    for (int c = 1; c < 3; ++c) {
+      const uint32_t r = find(t[c]);
+      if (r != r0) parent[r] = r0;
+    }
+  }
+  struct Box {
+    Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  };
+  std::vector<int> comp_of(vertices.size(), -1);
+  std::vector<Box> boxes;
+  for (const auto& t : triangles)
+    for (uint32_t v : t) {
+      const uint32_t r = find(v);
+      if (comp_of[r] < 0) {
+        comp_of[r] = int(boxes.size());
+        boxes.push_back({});
+      }
+      Box& b = boxes[comp_of[r]];
+      b.lo = vmin(b.lo, vertices[v]);
+      b.hi = vmax(b.hi, vertices[v]);
+    }
+  if (boxes.size() < 2) return false;
+  std::sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.lo.x < b.lo.x; });
+  // Sweep along x; boxes that merely touch do not count as overlapping.
+  for (size_t i = 0; i < boxes.size(); ++i)
+    for (size_t j = i + 1; j < boxes.size() && boxes[j].lo.x < boxes[i].hi.x; ++j)
+      if (boxes[j].lo.y < boxes[i].hi.y && boxes[i].lo.y < boxes[j].hi.y && boxes[j].lo.z < boxes[i].hi.z &&
+          boxes[i].lo.z < boxes[j].hi.z)
+        return true;
+  return false;
+}
+
+}  // namespace voxshell

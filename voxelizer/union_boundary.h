@@ -1,0 +1,43 @@
+// The boundary of the union of overlapping closed parts (CAD assemblies: gears in a housing, bolts in a plate).
+//
+// Method: every triangle is clipped to each surface voxel it touches (Sutherland-Hodgman against the six box
+// planes). A fragment is buried when a point just outside its own part, its centroid moved 1e-3 voxel along the
+// face normal, has generalized winding number >= 1/2, i.e. lies inside another part (fast_winding_number.h).
+// Kept fragments, fanned into triangles, are the distance primitives; a surface voxel with no kept fragment is
+// buried and counts as interior.
+//
+// Exactness: the classification is exact for every fragment that no other part's surface crosses. A fragment
+// that another surface crosses inside its voxel is kept or dropped whole, so the distance to the union boundary
+// can be off by at most the fragment's diameter, sqrt(3) voxels, and only near such crossings.
+// Faces shared by two parts that touch from opposite sides are buried; coplanar faces of parts on the same side
+// are kept. Parts must be consistently oriented (outward normals).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "formats/status.h"
+#include "voxelizer/closest_triangle_bvh.h"
+#include "voxelizer/fast_winding_number.h"
+#include "voxelizer/grid.h"
+#include "voxelizer/progress.h"
+#include "voxelizer/scan_convert.h"
+
+namespace voxshell {
+
+struct UnionBoundary {
+  std::vector<Triangle> primitives;      // kept fragments, grid-local coordinates
+  std::vector<uint64_t> boundary_voxels;  // surface voxels that hold a kept fragment, sorted
+  uint64_t fragments = 0, buried_fragments = 0;
+};
+
+// tris and fwn in grid-local coordinates; hits from scan_convert.
+StatusOr<UnionBoundary> union_boundary(const GridSpec& grid, const std::vector<Triangle>& tris,
+                                       const std::vector<SurfaceHit>& hits, const FastWindingNumber& fwn,
+                                       Progress& progress);
+
+// True if the mesh has two or more connected components whose bounding boxes overlap: then the flood fill alone
+// would measure depth to buried faces, and union_boundary is needed.
+bool has_overlapping_components(const std::vector<Vec3>& vertices,
+                                const std::vector<std::array<uint32_t, 3>>& triangles);
+
+}  // namespace voxshell

@@ -1,0 +1,55 @@
+// The voxmap pipeline (McNeely, Puterbaugh & Troy, "Six Degree-of-Freedom Haptic Rendering Using Voxel
+// Sampling", SIGGRAPH 1999; lecture "The Voxmap-Pointshell Approach"): scan-convert the surface, flood-fill the
+// exterior from the grid border, mark the rest interior, and store at every voxel centre its signed distance to
+// the surface: positive inside (penetration depth), negative outside, in the mesh's units.
+//
+// Methods: exact (nearest triangle per voxel through a BVH, double precision), chamfer and chamfer5 (two-pass
+// propagation from exactly seeded surface voxels), edt (exact Euclidean transform to the surface voxels, then the
+// distance to the nearest surface voxel's exact closest point: 0 <= error <= sqrt(3) voxels, usually ~0).
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "formats/mesh.h"
+#include "formats/status.h"
+#include "formats/voxmap_file.h"
+#include "voxelizer/progress.h"
+
+namespace voxshell {
+
+enum class SignMode { kFlood, kWinding };
+enum class UnionMode { kAuto, kOn, kOff };
+
+struct VoxelizeOptions {
+  double voxel_size = 0;  // mesh units; or
+  int resolution = 0;     // voxels along the longest side of the bounding box
+  vs_method method = VS_METHOD_EXACT;
+  double band_in = -1;   // voxels; negative: the whole interior
+  double band_out = 3;   // voxels of negative (exterior) distances kept around the surface
+  SignMode sign = SignMode::kFlood;
+  UnionMode union_mode = UnionMode::kAuto;
+  uint64_t max_memory = 0;  // bytes; 0: what the machine has available
+  ProgressFn progress;
+};
+
+struct VoxelizeReport {
+  std::vector<std::string> warnings;
+  uint64_t counts[3] = {0, 0, 0};  // exterior, surface, interior
+  bool union_used = false;
+  uint64_t buried_surface_voxels = 0;
+  uint64_t leak_samples = 0, leak_mismatches = 0;  // flood fill against the winding number
+  uint64_t memory_estimate = 0;
+  std::vector<std::pair<std::string, double>> stage_seconds;
+};
+
+// Bytes the pipeline needs for a grid of `voxels` and a mesh of `triangles`.
+uint64_t estimate_memory(uint64_t voxels, uint64_t triangles, vs_method method, bool union_mode);
+
+StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& options,
+                              VoxelizeReport* report = nullptr);
+
+const char* method_name(vs_method m);
+bool parse_method(const std::string& s, vs_method* m);
+
+}  // namespace voxshell
