@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <iterator>
 #include <numeric>
 
 namespace voxshell {
@@ -35,7 +36,7 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
                                        Progress& progress) {
   struct Local {
     std::vector<Triangle> prims;
-    std::vector<uint64_t> voxels;
+    std::vector<uint64_t> kept_voxels, buried_voxels;
     uint64_t fragments = 0, buried = 0;
   };
   tbb::enumerable_thread_specific<Local> locals;
@@ -69,6 +70,7 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
       const Vec3 probe = centroid + normal * (1e-3 / norm(normal));
       if (fwn(probe) >= 0.5) {
         ++L.buried;
+        L.buried_voxels.push_back(v);
         continue;
       }
       for (int i = 1; i + 1 < n; ++i) {
@@ -76,21 +78,25 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
         f.degenerate = is_degenerate(f.a, f.b, f.c);
         L.prims.push_back(f);
       }
-      L.voxels.push_back(v);
+      L.kept_voxels.push_back(v);
     }
     progress.advance(r.size());
   });
   if (progress.cancelled()) return Status{Code::kCancelled, "cancelled while classifying buried faces"};
   UnionBoundary out;
+  std::vector<uint64_t> kept, buried;
   for (auto& L : locals) {
     out.primitives.insert(out.primitives.end(), L.prims.begin(), L.prims.end());
-    out.boundary_voxels.insert(out.boundary_voxels.end(), L.voxels.begin(), L.voxels.end());
+    kept.insert(kept.end(), L.kept_voxels.begin(), L.kept_voxels.end());
+    buried.insert(buried.end(), L.buried_voxels.begin(), L.buried_voxels.end());
     out.fragments += L.fragments;
     out.buried_fragments += L.buried;
   }
-  std::sort(out.boundary_voxels.begin(), out.boundary_voxels.end());
-  out.boundary_voxels.erase(std::unique(out.boundary_voxels.begin(), out.boundary_voxels.end()),
-                            out.boundary_voxels.end());
+  for (auto* list : {&kept, &buried}) {
+    std::sort(list->begin(), list->end());
+    list->erase(std::unique(list->begin(), list->end()), list->end());
+  }
+  std::set_difference(buried.begin(), buried.end(), kept.begin(), kept.end(), std::back_inserter(out.buried_voxels));
   return out;
 }
 

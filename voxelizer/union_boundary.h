@@ -3,8 +3,8 @@
 // Method: every triangle is clipped to each surface voxel it touches (Sutherland-Hodgman against the six box
 // planes). A fragment is buried when a point just outside its own part, its centroid moved 1e-3 voxel along the
 // face normal, has generalized winding number >= 1/2, i.e. lies inside another part (fast_winding_number.h).
-// Kept fragments, fanned into triangles, are the distance primitives; a surface voxel with no kept fragment is
-// buried and counts as interior.
+// Kept fragments, fanned into triangles, are the distance primitives; a surface voxel that holds buried fragments
+// and no kept one is buried and counts as interior (a voxel that faces only touch along its edges stays surface).
 //
 // Exactness: the classification is exact for every fragment that no other part's surface crosses. A fragment
 // that another surface crosses inside its voxel is kept or dropped whole, so the distance to the union boundary
@@ -26,7 +26,7 @@ namespace voxshell {
 
 struct UnionBoundary {
   std::vector<Triangle> primitives;      // kept fragments, grid-local coordinates
-  std::vector<uint64_t> boundary_voxels;  // surface voxels that hold a kept fragment, sorted
+  std::vector<uint64_t> buried_voxels;  // surface voxels with buried fragments only, sorted
   uint64_t fragments = 0, buried_fragments = 0;
 };
 

@@ -184,13 +184,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     hits.clear();
     hits.shrink_to_fit();
     prims = std::move(ub->primitives);
-    std::vector<uint8_t> keep(n, 0);
-    for (uint64_t v : ub->boundary_voxels) keep[v] = 1;
-    for (size_t v = 0; v < n; ++v)
-      if (state[v] == kSurface && !keep[v]) {
-        state[v] = kOpen;  // buried: interior of the union
-        ++rep.buried_surface_voxels;
-      }
+    for (uint64_t v : ub->buried_voxels) state[v] = kOpen;  // buried: interior of the union
+    rep.buried_surface_voxels = ub->buried_voxels.size();
     clock.lap("union boundary");
     if (prims.empty()) return Status{Code::kInvalidInput, "every face of the mesh is buried inside another part"};
   } else {
@@ -312,7 +307,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     std::vector<uint64_t> seeds;
     for (size_t v = 0; v < n; ++v)
       if (state[v] == kSurface) seeds.push_back(v);
-    std::vector<Vec3> seed_cp(seeds.size());
+    std::vector<uint32_t> seed_tri(seeds.size());
     std::vector<uint8_t> seed_inside(seeds.size());
     std::vector<float> seed_d(seeds.size());
     progress.stage("surface distance", seeds.size());
@@ -323,7 +318,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         const Vec3 p{double(v % g.nx) + 0.5, double((v / g.nx) % g.ny) + 0.5, double(v / (size_t(g.nx) * g.ny)) + 0.5};
         const TriangleBvh::Hit hit = bvh.nearest(p, kInf, hint);
         hint = hit.triangle;
-        seed_cp[s] = hit.point;
+        seed_tri[s] = hit.triangle;
         seed_d[s] = float(std::sqrt(hit.dist2));
         seed_inside[s] = surface_inside(p, hit);
       }
@@ -343,7 +338,14 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
           for (uint32_t i = 0; i < g.nx; ++i) {
             const size_t v = g.index(i, j, k);
             const uint32_t s = seed_of[v];
-            dist[v] = s == kNoSeed ? float(kInf) : float(norm(Vec3{i + 0.5, j + 0.5, k + 0.5} - seed_cp[s]));
+            if (s == kNoSeed) {
+              dist[v] = float(kInf);
+              continue;
+            }
+            // Distance to the nearest seed's closest triangle: a true distance to the surface, so never below
+            // exact, and exact wherever the voxel shares that triangle with its nearest surface voxel.
+            const Triangle& t = bvh.triangles()[seed_tri[s]];
+            dist[v] = float(std::sqrt(closest_on_triangle(Vec3{i + 0.5, j + 0.5, k + 0.5}, t.a, t.b, t.c, t.degenerate).dist2));
           }
         }
       });

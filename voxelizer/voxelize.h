@@ -5,7 +5,7 @@
 //
 // Methods: exact (nearest triangle per voxel through a BVH, double precision), chamfer and chamfer5 (two-pass
 // propagation from exactly seeded surface voxels), edt (exact Euclidean transform to the surface voxels, then the
-// distance to the nearest surface voxel's exact closest point: 0 <= error <= sqrt(3) voxels, usually ~0).
+// distance to the nearest surface voxel's closest triangle: 0 <= error <= sqrt(3) voxels).
 #pragma once
 #include <cstdint>
 #include <string>

@@ -1,0 +1,146 @@
+// Geometric kernels against brute force and known answers.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "test_util.h"
+#include "voxelizer/closest_triangle_bvh.h"
+#include "voxelizer/fast_winding_number.h"
+#include "voxelizer/point_triangle_distance.h"
+#include "voxelizer/triangle_box_overlap.h"
+
+namespace voxshell {
+namespace {
+
+TEST(TriangleBoxOverlap, KnownCases) {
+  const Vec3 c{0.5, 0.5, 0.5}, h{0.5, 0.5, 0.5};
+  EXPECT_TRUE(triangle_box_overlap(c, h, {0.2, 0.2, 0.5}, {0.8, 0.2, 0.5}, {0.5, 0.8, 0.5}));  // inside
+  EXPECT_TRUE(triangle_box_overlap(c, h, {-5, -5, 0.5}, {5, -5, 0.5}, {0, 5, 0.5}));         // box inside triangle
+  EXPECT_FALSE(triangle_box_overlap(c, h, {2, 2, 2}, {3, 2, 2}, {2, 3, 2}));
+  EXPECT_TRUE(triangle_box_overlap(c, h, {1, 0, 0}, {2, 0, 0}, {1, 1, 0}));  // touches a face: closed sets
+  // Near miss across the box's diagonal: only an edge cross-product axis separates it.
+  EXPECT_FALSE(triangle_box_overlap(c, h, {2.05, 0, 0.5}, {0, 2.05, 0.5}, {2.05, 2.05, 0.5}));
+  EXPECT_TRUE(triangle_box_overlap(c, h, {1.95, 0, 0.5}, {0, 1.95, 0.5}, {2.05, 2.05, 0.5}));
+  // Degenerate: a segment through the box, a point inside, a point outside.
+  EXPECT_TRUE(triangle_box_overlap(c, h, {-1, 0.5, 0.5}, {2, 0.5, 0.5}, {0.5, 0.5, 0.5}));
+  EXPECT_TRUE(triangle_box_overlap(c, h, {0.3, 0.3, 0.3}, {0.3, 0.3, 0.3}, {0.3, 0.3, 0.3}));
+  EXPECT_FALSE(triangle_box_overlap(c, h, {1.3, 0.3, 0.3}, {1.3, 0.3, 0.3}, {1.3, 0.3, 0.3}));
+  EXPECT_FALSE(triangle_box_overlap(c, h, {-1, 1.6, 0.5}, {2, 1.6, 0.5}, {0.5, 1.6, 0.5}));
+}
+
+// Overlap is equivalent to distance(box centre region) == 0; check against the closest-point distance from
+// dense samples of the box: if a sample lies on the triangle's plane within the triangle we must see overlap.
+TEST(TriangleBoxOverlap, AgreesWithDistanceToBox) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.5, 2.5);
+  int overlaps = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const Vec3 a{u(rng), u(rng), u(rng)}, b{u(rng), u(rng), u(rng)}, c{u(rng), u(rng), u(rng)};
+    const bool o = triangle_box_overlap({0.5, 0.5, 0.5}, {0.5, 0.5, 0.5}, a, b, c);
+    // Sample the triangle densely: any sample strictly inside the box proves overlap.
+    bool sample_inside = false;
+    for (int s = 0; s <= 40 && !sample_inside; ++s)
+      for (int t = 0; s + t <= 40; ++t) {
+        const Vec3 p = a + (b - a) * (s / 40.0) + (c - a) * (t / 40.0);
+        if (p.x > 0 && p.x < 1 && p.y > 0 && p.y < 1 && p.z > 0 && p.z < 1) {
+          sample_inside = true;
+          break;
+        }
+      }
+    if (sample_inside) {
+      EXPECT_TRUE(o) << trial;
+    }
+    // And overlap means the box centre region is within the triangle's reach: distance from the box to the
+    // triangle is zero, so some box point has distance 0; check via distance from the closest point to the box.
+    if (o) {
+      ++overlaps;
+      // The closest point on the triangle to the box centre is within the box's half-diagonal.
+      const ClosestPoint cp = closest_on_triangle({0.5, 0.5, 0.5}, a, b, c, is_degenerate(a, b, c));
+      EXPECT_LE(cp.dist2, 0.75 + 1e-12);
+    }
+  }
+  EXPECT_GT(overlaps, 100);
+}
+
+TEST(PointTriangleDistance, MatchesDenseSampling) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2, 2);
+  for (int trial = 0; trial < 500; ++trial) {
+    const Vec3 a{u(rng), u(rng), u(rng)}, b{u(rng), u(rng), u(rng)}, c{u(rng), u(rng), u(rng)};
+    const Vec3 p{u(rng), u(rng), u(rng)};
+    const ClosestPoint cp = closest_on_triangle(p, a, b, c, is_degenerate(a, b, c));
+    double best = HUGE_VAL;
+    const int n = 200;
+    for (int s = 0; s <= n; ++s)
+      for (int t = 0; s + t <= n; ++t) best = std::min(best, norm2(p - (a + (b - a) * (double(s) / n) + (c - a) * (double(t) / n))));
+    EXPECT_LE(cp.dist2, best + 1e-12);
+    // The closest point is on the triangle and at the stated distance.
+    EXPECT_NEAR(norm2(p - cp.point), cp.dist2, 1e-9);
+    EXPECT_GT(std::sqrt(cp.dist2), std::sqrt(best) - 0.05);
+  }
+}
+
+TEST(PointTriangleDistance, DegenerateTrianglesGiveFiniteDistances) {
+  const Vec3 p{0.3, 2, -1};
+  const Vec3 a{0, 0, 0}, b{1, 0, 0}, c{2, 0, 0};  // collinear
+  for (bool flag : {false, true}) {
+    const ClosestPoint s = closest_on_triangle(p, a, b, c, flag);
+    EXPECT_TRUE(std::isfinite(s.dist2));
+    EXPECT_NEAR(s.dist2, 5.0, 1e-12);  // distance to the x axis: sqrt(2^2 + 1^2)
+    const ClosestPoint q = closest_on_triangle(p, a, a, a, flag);
+    EXPECT_NEAR(q.dist2, norm2(p), 1e-12);
+  }
+  EXPECT_TRUE(is_degenerate(a, b, c));
+  EXPECT_FALSE(is_degenerate(a, b, {0, 1, 0}));
+}
+
+TEST(TriangleBvh, NearestEqualsBruteForce) {
+  const TriangleMesh m = test::make_icosphere({0.1, -0.2, 0.3}, 3.0, 3);
+  std::vector<Triangle> tris;
+  for (auto& t : m.triangles)
+    tris.push_back({m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], uint32_t(tris.size()), false});
+  const std::vector<Triangle> copy = tris;
+  const TriangleBvh bvh(std::move(tris));
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-5, 5);
+  for (int q = 0; q < 2000; ++q) {
+    const Vec3 p{u(rng), u(rng), u(rng)};
+    double best = HUGE_VAL;
+    for (const auto& t : copy) best = std::min(best, closest_on_triangle(p, t.a, t.b, t.c, false).dist2);
+    const auto hit = bvh.nearest(p, HUGE_VAL, q % 7 == 0 ? 3u : TriangleBvh::kNone);
+    ASSERT_NE(hit.triangle, TriangleBvh::kNone);
+    EXPECT_EQ(hit.dist2, best);
+    // With a limit below the answer nothing is found.
+    EXPECT_EQ(bvh.nearest(p, best * 0.99).triangle, TriangleBvh::kNone);
+  }
+}
+
+TEST(FastWindingNumber, InsideOneOutsideZeroAndCloseToExact) {
+  const TriangleMesh m = test::make_icosphere({0, 0, 0}, 1.0, 4);
+  const FastWindingNumber w(m.vertices, m.triangles);
+  // The far field is approximate (a few percent at beta = 2), the near field exact.
+  EXPECT_NEAR(w.exact({0, 0, 0}), 1.0, 1e-12);
+  EXPECT_NEAR(w({0, 0, 0}), 1.0, 0.05);
+  EXPECT_NEAR(w({3, 0, 0}), 0.0, 0.01);
+  EXPECT_NEAR(w({0.99, 0, 0}), 1.0, 0.05);
+  EXPECT_NEAR(w({1.02, 0, 0}), 0.0, 0.05);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-2, 2);
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 p{u(rng), u(rng), u(rng)};
+    const double e = w.exact(p);
+    EXPECT_NEAR(w(p), e, 0.05);
+    if (std::fabs(norm(p) - 1.0) > 0.01) EXPECT_EQ(w(p) >= 0.5, e >= 0.5);
+  }
+  // A larger beta is more exact.
+  const FastWindingNumber w6(m.vertices, m.triangles, 6.0);
+  EXPECT_LT(std::fabs(w6({0, 0, 0}) - 1.0), std::fabs(w({0, 0, 0}) - 1.0));
+  // A box with one face missing: 5/6 of the solid angle seen from the centre.
+  TriangleMesh open = test::make_box({-1, -1, -1}, {1, 1, 1});
+  open.triangles.erase(open.triangles.begin(), open.triangles.begin() + 2);
+  const FastWindingNumber wo(open.vertices, open.triangles);
+  EXPECT_NEAR(wo({0, 0, 0}), 5.0 / 6.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace voxshell
