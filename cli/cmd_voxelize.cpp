@@ -57,6 +57,13 @@ int run_voxelize(const Args& a) {
     }
     std::fprintf(stderr, "  %-18s %8.3f s (memory estimate %.1f MiB)\n", "total", total,
                  double(report.memory_estimate) / (1 << 20));
+    if (report.leak_samples)
+      std::fprintf(stderr, "  leak check: %llu of %llu sampled voxels disagree with the winding number\n",
+                   (unsigned long long)report.leak_mismatches, (unsigned long long)report.leak_samples);
+    if (report.union_used)
+      std::fprintf(stderr, "  union: %llu buried surface voxels, %llu contested triangles, %llu fragments\n",
+                   (unsigned long long)report.buried_surface_voxels, (unsigned long long)report.contested_triangles,
+                   (unsigned long long)report.union_fragments);
   }
   return 0;
 }

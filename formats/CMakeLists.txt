@@ -3,6 +3,7 @@ add_library(voxshell_formats STATIC
   atomic_file.cpp
   mesh.cpp
   mesh_openmesh.cpp
+  mesh_sniff.cpp
   mesh_gltf.cpp
   voxmap_file.cpp
   vdb_file.cpp

@@ -92,7 +92,7 @@ StatusOr<TriangleMesh> load_mesh(const std::string& path) {
   const std::string ext = lower_ext(path);
   StatusOr<TriangleMesh> r = Status{Code::kUnsupported, ""};
   if (ext == "obj" || ext == "stl" || ext == "ply" || ext == "off") {
-    r = load_mesh_openmesh(path);
+    r = load_mesh_openmesh(path, ext);
   } else if (ext == "gltf" || ext == "glb") {
     r = load_mesh_gltf(path);
   } else {

@@ -30,7 +30,7 @@ StatusOr<TriangleMesh> load_mesh(const std::string& path);
 void weld_identical_vertices(TriangleMesh& mesh);
 
 // Readers by format, used by load_mesh.
-StatusOr<TriangleMesh> load_mesh_openmesh(const std::string& path);
+StatusOr<TriangleMesh> load_mesh_openmesh(const std::string& path, const std::string& ext);  // ext lower case
 StatusOr<TriangleMesh> load_mesh_gltf(const std::string& path);
 
 // Writers for tests and tools: full double precision for OBJ and OFF.

@@ -44,6 +44,7 @@ class RawImporter : public OpenMesh::IO::BaseImporter {
         bad_index_ = true;
         return FaceHandle();
       }
+    ++faces_;
     if (n > 3) ++mesh_.polygons_triangulated;
     for (size_t i = 1; i + 1 < n; ++i)
       mesh_.triangles.push_back({uint32_t(idx[0].idx()), uint32_t(idx[i].idx()), uint32_t(idx[i + 1].idx())});
@@ -90,15 +91,21 @@ class RawImporter : public OpenMesh::IO::BaseImporter {
   size_t n_faces() const override { return mesh_.triangles.size(); }
   size_t n_edges() const override { return 0; }
   bool bad_index() const { return bad_index_; }
+  int64_t faces() const { return faces_; }
 
  private:
   TriangleMesh& mesh_;
   bool bad_index_ = false;
+  int64_t faces_ = 0;
 };
 
 }  // namespace
 
-StatusOr<TriangleMesh> load_mesh_openmesh(const std::string& path) {
+Status sniff_mesh_file(const std::string& path, const std::string& ext, int64_t* expected_faces);
+
+StatusOr<TriangleMesh> load_mesh_openmesh(const std::string& path, const std::string& ext) {
+  int64_t expected = -1;
+  if (Status s = sniff_mesh_file(path, ext, &expected); !s.ok()) return s;
   // OpenMesh reports problems on its own streams; the caller gets one clear message instead.
   omerr().disable();
   omout().disable();
@@ -111,6 +118,10 @@ StatusOr<TriangleMesh> load_mesh_openmesh(const std::string& path) {
                                               "its extension says); check the file or convert it"};
   if (importer.bad_index())
     return Status{Code::kInvalidInput, path + ": a face refers to a vertex that does not exist; the file is corrupt"};
+  if (expected >= 0 && importer.faces() != expected)
+    return Status{Code::kInvalidInput, path + ": the header declares " + std::to_string(expected) + " faces but " +
+                                           std::to_string(importer.faces()) +
+                                           " could be read; the file is truncated or corrupt"};
   return mesh;
 }
 

@@ -5,6 +5,7 @@ add_executable(voxshell_tests
   test_runtime.cpp
   test_geometry.cpp
   test_voxelize.cpp
+  test_meshes.cpp
 )
 target_link_libraries(voxshell_tests PRIVATE voxshell_voxelizer voxshell_formats GTest::gtest_main ${XXHASH_LIB})
 target_compile_definitions(voxshell_tests PRIVATE

@@ -139,7 +139,8 @@ TEST(FastWindingNumber, InsideOneOutsideZeroAndCloseToExact) {
   TriangleMesh open = test::make_box({-1, -1, -1}, {1, 1, 1});
   open.triangles.erase(open.triangles.begin(), open.triangles.begin() + 2);
   const FastWindingNumber wo(open.vertices, open.triangles);
-  EXPECT_NEAR(wo({0, 0, 0}), 5.0 / 6.0, 1e-9);
+  EXPECT_NEAR(wo.exact({0, 0, 0}), 5.0 / 6.0, 1e-12);
+  EXPECT_NEAR(wo({0, 0, 0}), 5.0 / 6.0, 1e-3);
 }
 
 }  // namespace

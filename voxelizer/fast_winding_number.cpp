@@ -17,18 +17,45 @@ double triangle_winding(Vec3 q, Vec3 a, Vec3 b, Vec3 c) {
 FastWindingNumber::FastWindingNumber(const std::vector<Vec3>& vertices,
                                      const std::vector<std::array<uint32_t, 3>>& triangles, double beta)
     : beta2_(beta * beta) {
+  // Long triangles make every node that holds them wide, so that no node is ever far and a query degrades to
+  // summing every triangle. Solid angles add up, so splitting long triangles (midpoints, in four) changes
+  // nothing but the tree: edges are cut below 1/64 of the bounding box diagonal, at most 4^5 pieces a triangle.
+  Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (const auto& v : vertices) {
+    lo = vmin(lo, v);
+    hi = vmax(hi, v);
+  }
+  const double max_edge2 = vertices.empty() ? 0 : norm2(hi - lo) / (64.0 * 64.0);
+  std::vector<Vec3> centroids;
   a_.reserve(triangles.size());
   b_.reserve(triangles.size());
   c_.reserve(triangles.size());
-  std::vector<Vec3> centroids;
   centroids.reserve(triangles.size());
+  struct Piece {
+    Vec3 a, b, c;
+    int depth;
+  };
+  std::vector<Piece> stack;
   for (const auto& t : triangles) {
-    const Vec3 a = vertices[t[0]], b = vertices[t[1]], c = vertices[t[2]];
-    if (norm2(cross(b - a, c - a)) == 0) continue;  // zero area: no solid angle
-    a_.push_back(a);
-    b_.push_back(b);
-    c_.push_back(c);
-    centroids.push_back((a + b + c) / 3.0);
+    stack.push_back({vertices[t[0]], vertices[t[1]], vertices[t[2]], 0});
+    while (!stack.empty()) {
+      const Piece p = stack.back();
+      stack.pop_back();
+      if (norm2(cross(p.b - p.a, p.c - p.a)) == 0) continue;  // zero area: no solid angle
+      const double e2 = std::max({norm2(p.b - p.a), norm2(p.c - p.b), norm2(p.a - p.c)});
+      if (e2 > max_edge2 && p.depth < 5) {
+        const Vec3 ab = (p.a + p.b) * 0.5, bc = (p.b + p.c) * 0.5, ca = (p.c + p.a) * 0.5;
+        stack.push_back({p.a, ab, ca, p.depth + 1});
+        stack.push_back({ab, p.b, bc, p.depth + 1});
+        stack.push_back({ca, bc, p.c, p.depth + 1});
+        stack.push_back({ab, bc, ca, p.depth + 1});
+        continue;
+      }
+      a_.push_back(p.a);
+      b_.push_back(p.b);
+      c_.push_back(p.c);
+      centroids.push_back((p.a + p.b + p.c) / 3.0);
+    }
   }
   if (!a_.empty()) build(0, uint32_t(a_.size()), centroids);
 }

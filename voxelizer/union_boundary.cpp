@@ -2,6 +2,7 @@
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <iterator>
@@ -32,21 +33,55 @@ int clip(const Vec3* in, int n, Vec3* out, int axis, double bound, bool keep_abo
 }  // namespace
 
 StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Triangle>& tris,
-                                       const std::vector<SurfaceHit>& hits, const FastWindingNumber& fwn,
-                                       Progress& progress) {
+                                       std::vector<SurfaceHit>& hits, const std::vector<uint32_t>& component,
+                                       const FastWindingNumber& fwn, Progress& progress) {
+  progress.stage("union boundary", hits.size());
+  // Voxels that triangles of two or more parts touch, and the triangles that touch such a voxel.
+  tbb::parallel_sort(hits.begin(), hits.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
+    return a.voxel < b.voxel || (a.voxel == b.voxel && a.triangle < b.triangle);
+  });
+  std::vector<uint8_t> contested(tris.size(), 0);
+  for (size_t b = 0; b < hits.size();) {
+    size_t e = b;
+    uint32_t cmin = UINT32_MAX, cmax = 0;
+    for (; e < hits.size() && hits[e].voxel == hits[b].voxel; ++e) {
+      if (tris[hits[e].triangle].degenerate) continue;
+      const uint32_t c = component[tris[hits[e].triangle].source];
+      cmin = std::min(cmin, c);
+      cmax = std::max(cmax, c);
+    }
+    if (cmin < cmax)
+      for (size_t h = b; h < e; ++h) contested[hits[h].triangle] = 1;
+    b = e;
+  }
+  auto probe = [&](Vec3 point, const Triangle& t) {
+    const Vec3 normal = cross(t.b - t.a, t.c - t.a);
+    return fwn(point + normal * (1e-3 / norm(normal))) >= 0.5;  // true: buried
+  };
+  // Whole triangles first.
+  std::vector<uint8_t> buried_tri(tris.size(), 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, tris.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t t = r.begin(); t != r.end(); ++t)
+      if (!contested[t] && !tris[t].degenerate) buried_tri[t] = probe((tris[t].a + tris[t].b + tris[t].c) / 3.0, tris[t]);
+  });
+
   struct Local {
     std::vector<Triangle> prims;
     std::vector<uint64_t> kept_voxels, buried_voxels;
     uint64_t fragments = 0, buried = 0;
   };
   tbb::enumerable_thread_specific<Local> locals;
-  progress.stage("union boundary", hits.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, hits.size(), 512), [&](const tbb::blocked_range<size_t>& r) {
     Local& L = locals.local();
     for (size_t h = r.begin(); h != r.end(); ++h) {
-      const Triangle& t = tris[hits[h].triangle];
+      const uint32_t ti = hits[h].triangle;
+      const Triangle& t = tris[ti];
       if (t.degenerate) continue;
       const uint64_t v = hits[h].voxel;
+      if (!contested[ti]) {
+        (buried_tri[ti] ? L.buried_voxels : L.kept_voxels).push_back(v);
+        continue;
+      }
       const double lo[3] = {double(v % g.nx), double((v / g.nx) % g.ny), double(v / (uint64_t(g.nx) * g.ny))};
       Vec3 a[12], b[12];
       a[0] = t.a;
@@ -59,7 +94,6 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
         n = clip(b, n, a, axis, lo[axis] + 1.0, false);
       }
       if (n < 3) continue;
-      const Vec3 normal = cross(t.b - t.a, t.c - t.a);
       Vec3 centroid{0, 0, 0};
       double area2 = 0;
       for (int i = 1; i + 1 < n; ++i) area2 += norm(cross(a[i] - a[0], a[i + 1] - a[0]));
@@ -67,8 +101,7 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
       for (int i = 0; i < n; ++i) centroid += a[i];
       centroid = centroid / double(n);
       ++L.fragments;
-      const Vec3 probe = centroid + normal * (1e-3 / norm(normal));
-      if (fwn(probe) >= 0.5) {
+      if (probe(centroid, t)) {
         ++L.buried;
         L.buried_voxels.push_back(v);
         continue;
@@ -84,6 +117,10 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
   });
   if (progress.cancelled()) return Status{Code::kCancelled, "cancelled while classifying buried faces"};
   UnionBoundary out;
+  for (size_t t = 0; t < tris.size(); ++t) {
+    out.contested_triangles += contested[t];
+    if (!contested[t] && !tris[t].degenerate && !buried_tri[t]) out.primitives.push_back(tris[t]);
+  }
   std::vector<uint64_t> kept, buried;
   for (auto& L : locals) {
     out.primitives.insert(out.primitives.end(), L.prims.begin(), L.prims.end());
@@ -93,16 +130,15 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
     out.buried_fragments += L.buried;
   }
   for (auto* list : {&kept, &buried}) {
-    std::sort(list->begin(), list->end());
+    tbb::parallel_sort(list->begin(), list->end());
     list->erase(std::unique(list->begin(), list->end()), list->end());
   }
   std::set_difference(buried.begin(), buried.end(), kept.begin(), kept.end(), std::back_inserter(out.buried_voxels));
   return out;
 }
 
-bool has_overlapping_components(const std::vector<Vec3>& vertices,
-                                const std::vector<std::array<uint32_t, 3>>& triangles) {
-  std::vector<uint32_t> parent(vertices.size());
+std::vector<uint32_t> triangle_components(size_t vertex_count, const std::vector<std::array<uint32_t, 3>>& triangles) {
+  std::vector<uint32_t> parent(vertex_count);
   std::iota(parent.begin(), parent.end(), 0u);
   auto find = [&](uint32_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
@@ -115,22 +151,30 @@ bool has_overlapping_components(const std::vector<Vec3>& vertices,
       if (r != r0) parent[r] = r0;
     }
   }
+  std::vector<uint32_t> id(vertex_count, UINT32_MAX), out(triangles.size());
+  uint32_t next = 0;
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    const uint32_t r = find(triangles[t][0]);
+    if (id[r] == UINT32_MAX) id[r] = next++;
+    out[t] = id[r];
+  }
+  return out;
+}
+
+bool has_overlapping_components(const std::vector<Vec3>& vertices,
+                                const std::vector<std::array<uint32_t, 3>>& triangles) {
+  const std::vector<uint32_t> comp = triangle_components(vertices.size(), triangles);
   struct Box {
     Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   };
-  std::vector<int> comp_of(vertices.size(), -1);
   std::vector<Box> boxes;
-  for (const auto& t : triangles)
-    for (uint32_t v : t) {
-      const uint32_t r = find(v);
-      if (comp_of[r] < 0) {
-        comp_of[r] = int(boxes.size());
-        boxes.push_back({});
-      }
-      Box& b = boxes[comp_of[r]];
-      b.lo = vmin(b.lo, vertices[v]);
-      b.hi = vmax(b.hi, vertices[v]);
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    if (comp[t] >= boxes.size()) boxes.resize(comp[t] + 1);
+    for (uint32_t v : triangles[t]) {
+      boxes[comp[t]].lo = vmin(boxes[comp[t]].lo, vertices[v]);
+      boxes[comp[t]].hi = vmax(boxes[comp[t]].hi, vertices[v]);
     }
+  }
   if (boxes.size() < 2) return false;
   std::sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.lo.x < b.lo.x; });
   // Sweep along x; boxes that merely touch do not count as overlapping.

@@ -179,13 +179,16 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
 
   std::vector<Triangle> prims;
   if (use_union) {
-    auto ub = union_boundary(g, tris, hits, winding(), progress);
+    const std::vector<uint32_t> component = triangle_components(mesh.vertices.size(), mesh.triangles);
+    auto ub = union_boundary(g, tris, hits, component, winding(), progress);
     if (!ub.ok()) return ub.status();
     hits.clear();
     hits.shrink_to_fit();
     prims = std::move(ub->primitives);
     for (uint64_t v : ub->buried_voxels) state[v] = kOpen;  // buried: interior of the union
     rep.buried_surface_voxels = ub->buried_voxels.size();
+    rep.contested_triangles = ub->contested_triangles;
+    rep.union_fragments = ub->fragments;
     clock.lap("union boundary");
     if (prims.empty()) return Status{Code::kInvalidInput, "every face of the mesh is buried inside another part"};
   } else {
@@ -210,7 +213,9 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         const Vec3 p{double(v % g.nx) + 0.5, double((v / g.nx) % g.ny) + 0.5, double(v / (size_t(g.nx) * g.ny)) + 0.5};
         const double wn = w(p);
         const bool flood_inside = state[v] == kOpen;
-        if ((flood_inside && wn < 0.1) || (!flood_inside && wn > 0.9)) mismatches.fetch_add(1);
+        // Margins of 0.1 around 1/2 absorb the fast winding number's far-field error; across large holes the
+        // interior of a shape has w of only 0.7 to 0.9.
+        if ((flood_inside && wn < 0.4) || (!flood_inside && wn > 0.6)) mismatches.fetch_add(1);
       }
     });
     rep.leak_samples = sample.size();

@@ -37,7 +37,7 @@ struct VoxelizeReport {
   std::vector<std::string> warnings;
   uint64_t counts[3] = {0, 0, 0};  // exterior, surface, interior
   bool union_used = false;
-  uint64_t buried_surface_voxels = 0;
+  uint64_t buried_surface_voxels = 0, contested_triangles = 0, union_fragments = 0;
   uint64_t leak_samples = 0, leak_mismatches = 0;  // flood fill against the winding number
   uint64_t memory_estimate = 0;
   std::vector<std::pair<std::string, double>> stage_seconds;
