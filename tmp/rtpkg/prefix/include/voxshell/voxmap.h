@@ -1,0 +1,95 @@
+/* voxshell runtime: read-only access to a compact voxmap (.vxm) file.
+ *
+ * The voxmap is the static half of the Voxmap-PointShell method (McNeely, Puterbaugh & Troy, SIGGRAPH 1999):
+ * a regular grid whose voxels store the signed distance from their centre to the obstacle's surface.
+ *
+ * Contracts
+ * - Sign: positive inside the solid (penetration depth), negative outside, in the units of the source mesh
+ *   (SI metres when the mesh was in metres). Values beyond the bands are clamped: inside to +band_in voxels,
+ *   outside to -band_out voxels; a point outside the grid reads as value_min (the far exterior).
+ * - Geometry: voxel (i,j,k) spans origin + [i,i+1]x[j,j+1]x[k,k+1] * voxel_size; its value is the signed distance
+ *   at its centre origin + (i+0.5, j+0.5, k+0.5) * voxel_size. Values are stored x fastest, then y, then z.
+ * - Memory: the caller owns the file bytes (read or memory-mapped) and keeps them alive and unchanged while the
+ *   vs_voxmap that views them is used. Nothing here allocates, locks, throws or logs; all functions are
+ *   reentrant, and one vs_voxmap may be read from any number of threads at once.
+ * - The file format is specified in formats/VXM_SPEC.md.
+ */
+#ifndef VOXSHELL_VOXMAP_H
+#define VOXSHELL_VOXMAP_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum vs_status {
+  VS_OK = 0,
+  VS_ERR_TRUNCATED = 1,           /* fewer bytes than the header or its sections claim */
+  VS_ERR_BAD_MAGIC = 2,           /* not a voxshell voxmap */
+  VS_ERR_UNSUPPORTED_VERSION = 3, /* written by a newer voxshell */
+  VS_ERR_BAD_HEADER = 4,          /* a field is out of range or inconsistent */
+  VS_ERR_HEADER_CHECKSUM = 5,     /* header bytes do not match their checksum */
+  VS_ERR_PAYLOAD_CHECKSUM = 6,    /* values or classes do not match their checksum */
+  VS_ERR_INVALID_ARGUMENT = 7     /* a null pointer where one is not allowed */
+} vs_status;
+
+/* A static English sentence for a status (never null). */
+const char* vs_status_message(vs_status status);
+
+typedef enum vs_encoding { VS_ENCODING_F32 = 0, VS_ENCODING_I16 = 1 } vs_encoding;
+typedef enum vs_method { VS_METHOD_EXACT = 0, VS_METHOD_CHAMFER = 1, VS_METHOD_CHAMFER5 = 2, VS_METHOD_EDT = 3 } vs_method;
+typedef enum vs_sign_mode { VS_SIGN_FLOOD = 0, VS_SIGN_WINDING = 1 } vs_sign_mode;
+typedef enum vs_voxel_class { VS_VOXEL_EXTERIOR = 0, VS_VOXEL_SURFACE = 1, VS_VOXEL_INTERIOR = 2 } vs_voxel_class;
+
+/* vs_voxmap_open flags */
+#define VS_VERIFY_PAYLOAD 1u /* also hash the values and classes (linear in the file size) */
+
+typedef struct vs_voxmap {
+  uint32_t version;
+  uint32_t dims[3];
+  double origin[3];   /* minimum corner of voxel (0,0,0) */
+  double voxel_size;  /* edge length, mesh units */
+  uint32_t encoding;  /* vs_encoding */
+  uint32_t method;    /* vs_method */
+  uint32_t sign_mode; /* vs_sign_mode */
+  double band_in;     /* voxels; negative: the whole interior is stored */
+  double band_out;    /* voxels */
+  double value_scale; /* i16: value = stored * value_scale; f32: 1 */
+  double value_min;   /* the most negative value stored (far exterior), mesh units */
+  double value_max;   /* the largest value stored, mesh units */
+  uint64_t source_hash;       /* XXH64 of the source mesh file's bytes */
+  uint64_t counts[3];         /* voxels per vs_voxel_class */
+  uint64_t voxel_count;       /* dims[0]*dims[1]*dims[2] */
+  const char* build_params;   /* JSON text, build_params_size bytes, not NUL-terminated */
+  uint32_t build_params_size;
+  const unsigned char* values;  /* voxel_count values of the encoding, little-endian */
+  const unsigned char* classes; /* 2 bits per voxel (vs_voxel_class), voxel v at bits 2*(v%4) of byte v/4 */
+} vs_voxmap;
+
+/* Validate the header of a voxmap held in data[0..size) and fill *out with a view into it.
+ * Returns VS_OK or the first problem found; *out is then zeroed. O(1) unless VS_VERIFY_PAYLOAD is set. */
+vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxmap* out);
+
+/* Stored value of voxel (i,j,k), mesh units. Contract: i < dims[0], j < dims[1], k < dims[2]. */
+float vs_voxmap_value(const vs_voxmap* map, uint32_t i, uint32_t j, uint32_t k);
+
+/* Class of voxel (i,j,k). Same contract as vs_voxmap_value. */
+vs_voxel_class vs_voxmap_class(const vs_voxmap* map, uint32_t i, uint32_t j, uint32_t k);
+
+/* Value of the voxel that contains p (mesh units); value_min outside the grid or for a non-finite p. */
+float vs_voxmap_sample_nearest(const vs_voxmap* map, const double p[3]);
+
+/* Trilinear interpolation between voxel centres (clamped to the outermost centres); value_min outside the grid
+ * or for a non-finite p. */
+float vs_voxmap_sample_trilinear(const vs_voxmap* map, const double p[3]);
+
+/* XXH64 (Collet), as used for the file's checksums. */
+uint64_t vs_xxh64(const void* data, size_t size, uint64_t seed);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* VOXSHELL_VOXMAP_H */
