@@ -6,8 +6,11 @@ add_executable(voxshell_tests
   test_geometry.cpp
   test_voxelize.cpp
   test_meshes.cpp
+  test_cli.cpp
 )
-target_link_libraries(voxshell_tests PRIVATE voxshell_voxelizer voxshell_formats GTest::gtest_main ${XXHASH_LIB})
+target_link_libraries(voxshell_tests PRIVATE voxshell_voxelizer voxshell_formats GTest::gtest_main ${XXHASH_LIB}
+  nlohmann_json::nlohmann_json)
+add_dependencies(voxshell_tests voxshell)
 target_compile_definitions(voxshell_tests PRIVATE
   VOXSHELL_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes"
   VOXSHELL_CLI="$<TARGET_FILE:voxshell>")

@@ -1,0 +1,174 @@
+// The voxshell command, run as a user would: exit codes, one-line errors naming the file, nothing left at the
+// output path on failure, and the documented JSON.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "formats/atomic_file.h"
+#include "formats/voxmap_file.h"
+#include "test_util.h"
+
+namespace voxshell {
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+CliRun voxshell(const test::TempDir& tmp, const std::string& args) {
+  const std::string out = tmp.file("stdout.txt"), err = tmp.file("stderr.txt");
+  const std::string cmd = std::string(VOXSHELL_CLI) + " " + args + " >" + out + " 2>" + err + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, "", ""};
+  r.out = read_file_bytes(out).value();
+  r.err = read_file_bytes(err).value();
+  return r;
+}
+
+int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(Cli, HelpForEveryCommand) {
+  test::TempDir tmp;
+  EXPECT_EQ(voxshell(tmp, "--help").code, 0);
+  for (const char* c : {"check", "voxelize", "inspect", "query", "slice", "export"}) {
+    const CliRun r = voxshell(tmp, std::string(c) + " --help");
+    EXPECT_EQ(r.code, 0) << c;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
+  }
+  EXPECT_NE(voxshell(tmp, "").code, 0);
+  EXPECT_NE(voxshell(tmp, "frobnicate").code, 0);
+}
+
+TEST(Cli, BadInputGivesOneLineNamingTheFileAndLeavesNoOutput) {
+  test::TempDir tmp;
+  const std::string out = tmp.file("out.vxm");
+  // Missing, empty, corrupt and wrong-format inputs.
+  ASSERT_TRUE(write_file_atomic(tmp.file("empty.obj"), "", 0).ok());
+  const std::string junk = "solid x\nfacet normal 0 0 1\n garbage";
+  ASSERT_TRUE(write_file_atomic(tmp.file("junk.stl"), junk.data(), junk.size()).ok());
+  ASSERT_TRUE(write_file_atomic(tmp.file("junk.glb"), junk.data(), junk.size()).ok());
+  for (const std::string& in : {tmp.file("missing.obj"), tmp.file("empty.obj"), tmp.file("junk.stl"),
+                                tmp.file("junk.glb"), tmp.file("")}) {
+    const CliRun r = voxshell(tmp, "voxelize '" + in + "' -o " + out + " --resolution 16");
+    EXPECT_NE(r.code, 0) << in;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(in), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+  // A corrupt voxmap, for every command that reads one.
+  ASSERT_TRUE(write_file_atomic(tmp.file("bad.vxm"), "VOXSHVXM\1\0\0\0", 12).ok());
+  for (const std::string& cmd : {"inspect " + tmp.file("bad.vxm"), "query " + tmp.file("bad.vxm") + " --points -",
+                                 "slice " + tmp.file("bad.vxm") + " -o " + tmp.file("s.png"),
+                                 "export " + tmp.file("bad.vxm") + " --vdb " + tmp.file("s.vdb")}) {
+    const CliRun r = voxshell(tmp, cmd);
+    EXPECT_EQ(r.code, 1) << cmd;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("bad.vxm"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("s.png")));
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("s.vdb")));
+  // An output folder that does not exist: an error, and no temporary left behind.
+  const CliRun r = voxshell(tmp, "voxelize " + test::mesh_path("lever.stl") + " -o " + tmp.file("no/such/dir/x.vxm") +
+                                  " --resolution 16");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("x.vxm"), std::string::npos) << r.err;
+  // Usage errors.
+  EXPECT_EQ(voxshell(tmp, "voxelize " + test::mesh_path("lever.stl") + " -o " + out).code, 2);
+  EXPECT_NE(voxshell(tmp, "voxelize " + test::mesh_path("lever.stl") + " -o " + out + " --resolution 8 --voxel-size 1").code, 0);
+  EXPECT_NE(voxshell(tmp, "voxelize " + test::mesh_path("lever.stl") + " -o " + out + " --resolution 8 --method fast").code, 0);
+}
+
+TEST(Cli, VoxelizeInspectQuerySliceExport) {
+  test::TempDir tmp;
+  const std::string vxm = tmp.file("spot.vxm");
+  CliRun r = voxshell(tmp, "voxelize " + test::mesh_path("spot_triangulated.obj") + " -o " + vxm +
+                            " --resolution 32 --band-out 2 --encoding i16");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;  // a closed mesh: no warnings
+  r = voxshell(tmp, "inspect " + vxm + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  auto map = read_voxmap(vxm);
+  ASSERT_TRUE(map.ok());
+  EXPECT_EQ(j["kind"], "voxmap");
+  EXPECT_EQ(j["method"], "exact");
+  EXPECT_EQ(j["encoding"], "i16");
+  EXPECT_EQ(j["band_out"], 2.0);
+  EXPECT_TRUE(j["band_in"].is_null());
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_EQ(j["dims"][a], map->dims[a]);
+    EXPECT_EQ(j["origin"][a], map->origin[a]);
+  }
+  EXPECT_EQ(j["voxel_size"], map->voxel_size);
+  const uint64_t total = j["counts"]["surface"].get<uint64_t>() + j["counts"]["interior"].get<uint64_t>() +
+                         j["counts"]["exterior"].get<uint64_t>();
+  EXPECT_EQ(total, map->count());
+  EXPECT_GT(j["counts"]["interior"].get<uint64_t>(), 0u);
+
+  // Query: the centres of a few voxels give their stored values; a far point gives the far-exterior value.
+  std::ostringstream pts;
+  std::vector<float> expect;
+  for (size_t v = 0; v < map->count(); v += map->count() / 7) {
+    const uint32_t i = uint32_t(v % map->dims[0]), jj = uint32_t((v / map->dims[0]) % map->dims[1]),
+                   k = uint32_t(v / (size_t(map->dims[0]) * map->dims[1]));
+    const Vec3 c = map->origin + Vec3{i + 0.5, jj + 0.5, k + 0.5} * map->voxel_size;
+    pts << std::setprecision(17) << c.x << " " << c.y << " " << c.z << "\n";
+    expect.push_back(map->values[v]);
+  }
+  pts << "1e6 0 0\n";
+  ASSERT_TRUE(write_file_atomic(tmp.file("p.txt"), pts.str().data(), pts.str().size()).ok());
+  for (const std::string& src : {tmp.file("p.txt"), std::string("- < ") + tmp.file("p.txt")}) {
+    const std::string out = tmp.file("q.txt");
+    const int status = std::system((std::string(VOXSHELL_CLI) + " query " + vxm + " --points " + src + " > " + out).c_str());
+    ASSERT_EQ(WEXITSTATUS(status), 0);
+    std::istringstream in(read_file_bytes(out).value());
+    double x, y, z, d;
+    size_t n = 0;
+    while (in >> x >> y >> z >> d) {
+      if (n < expect.size()) {
+        EXPECT_NEAR(d, expect[n], 1e-6 * map->voxel_size) << n;
+      } else {
+        EXPECT_NEAR(d, -2 * map->voxel_size, 1e-5 * map->voxel_size);
+      }
+      ++n;
+    }
+    EXPECT_EQ(n, expect.size() + 1);
+  }
+  ASSERT_TRUE(write_file_atomic(tmp.file("bad.txt"), "1 2\n", 4).ok());
+  r = voxshell(tmp, "query " + vxm + " --points " + tmp.file("bad.txt"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("bad.txt:1"), std::string::npos) << r.err;
+
+  r = voxshell(tmp, "slice " + vxm + " --axis y --at 0.5 -o " + tmp.file("s.png"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string png = read_file_bytes(tmp.file("s.png")).value();
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  r = voxshell(tmp, "export " + vxm + " --vdb " + tmp.file("s.vdb"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(std::filesystem::file_size(tmp.file("s.vdb")), 100u);
+  r = voxshell(tmp, "check " + test::mesh_path("spot_triangulated.obj") + " --json");
+  ASSERT_EQ(r.code, 0);
+  const auto c = nlohmann::json::parse(r.out);
+  EXPECT_EQ(c["triangles"], 5856);
+  EXPECT_EQ(c["watertight"], true);
+  EXPECT_GT(c["volume"].get<double>(), 0.0);
+}
+
+TEST(Cli, OpenMeshWarnsOnStderr) {
+  test::TempDir tmp;
+  const CliRun r = voxshell(tmp, "voxelize " + test::mesh_path("elephant-with-holes.off") + " -o " + tmp.file("e.vxm") +
+                                  " --resolution 64");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.err.find("warning"), std::string::npos);
+  EXPECT_NE(r.err.find("--sign winding"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace voxshell
