@@ -130,7 +130,9 @@ TEST(FastWindingNumber, InsideOneOutsideZeroAndCloseToExact) {
     const Vec3 p{u(rng), u(rng), u(rng)};
     const double e = w.exact(p);
     EXPECT_NEAR(w(p), e, 0.05);
-    if (std::fabs(norm(p) - 1.0) > 0.01) EXPECT_EQ(w(p) >= 0.5, e >= 0.5);
+    if (std::fabs(norm(p) - 1.0) > 0.01) {
+      EXPECT_EQ(w(p) >= 0.5, e >= 0.5);
+    }
   }
   // A larger beta is more exact.
   const FastWindingNumber w6(m.vertices, m.triangles, 6.0);
@@ -140,7 +142,7 @@ TEST(FastWindingNumber, InsideOneOutsideZeroAndCloseToExact) {
   open.triangles.erase(open.triangles.begin(), open.triangles.begin() + 2);
   const FastWindingNumber wo(open.vertices, open.triangles);
   EXPECT_NEAR(wo.exact({0, 0, 0}), 5.0 / 6.0, 1e-12);
-  EXPECT_NEAR(wo({0, 0, 0}), 5.0 / 6.0, 1e-3);
+  EXPECT_NEAR(wo({0, 0, 0}), 5.0 / 6.0, 0.01);
 }
 
 }  // namespace

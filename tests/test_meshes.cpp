@@ -117,7 +117,9 @@ TEST(SharedMeshes, HolesAreDetectedAndWindingSignClassifiesThem) {
     ++checked;
     inside += wn >= 0.75;
     wrong += (w.classes[v] == VS_VOXEL_INTERIOR) != (wn >= 0.75);
-    if (wn >= 0.75) EXPECT_GT(w.values[v], 0);
+    if (wn >= 0.75) {
+      EXPECT_GT(w.values[v], 0);
+    }
   }
   EXPECT_GT(inside, 100u);
   EXPECT_EQ(wrong, 0u) << "of " << checked;

@@ -10,21 +10,28 @@ TriangleBvh::TriangleBvh(std::vector<Triangle> triangles) : tris_(std::move(tria
   if (tris_.empty()) return;
   std::vector<Vec3> centroids(tris_.size());
   for (size_t i = 0; i < tris_.size(); ++i) centroids[i] = (tris_[i].a + tris_[i].b + tris_[i].c) / 3.0;
-  nodes_.reserve(2 * tris_.size() / 2 + 1);
-  build(0, uint32_t(tris_.size()), centroids);
+  std::vector<uint32_t> order(tris_.size());
+  std::iota(order.begin(), order.end(), 0u);
+  nodes_.reserve(tris_.size() / 2 + 1);
+  build(0, uint32_t(tris_.size()), centroids, order);
+  std::vector<Triangle> sorted(tris_.size());
+  for (size_t k = 0; k < order.size(); ++k) sorted[k] = tris_[order[k]];
+  tris_ = std::move(sorted);
 }
 
-uint32_t TriangleBvh::build(uint32_t begin, uint32_t end, std::vector<Vec3>& centroids) {
+// Builds over order[begin, end), a permutation of the triangles, which are gathered in that order afterwards.
+uint32_t TriangleBvh::build(uint32_t begin, uint32_t end, const std::vector<Vec3>& centroids,
+                            std::vector<uint32_t>& order) {
   const uint32_t index = uint32_t(nodes_.size());
   nodes_.push_back({});
   Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   Vec3 clo = lo, chi = hi;
-  for (uint32_t i = begin; i < end; ++i) {
-    const Triangle& t = tris_[i];
+  for (uint32_t k = begin; k < end; ++k) {
+    const Triangle& t = tris_[order[k]];
     lo = vmin(lo, vmin(t.a, vmin(t.b, t.c)));
     hi = vmax(hi, vmax(t.a, vmax(t.b, t.c)));
-    clo = vmin(clo, centroids[i]);
-    chi = vmax(chi, centroids[i]);
+    clo = vmin(clo, centroids[order[k]]);
+    chi = vmax(chi, centroids[order[k]]);
   }
   nodes_[index].lo = lo;
   nodes_[index].hi = hi;
@@ -37,21 +44,10 @@ uint32_t TriangleBvh::build(uint32_t begin, uint32_t end, std::vector<Vec3>& cen
   const Vec3 ext = chi - clo;
   const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
   const uint32_t mid = begin + n / 2;
-  // Sort triangles and centroids together through a permutation of the range.
-  std::vector<uint32_t> order(n);
-  std::iota(order.begin(), order.end(), begin);
-  std::nth_element(order.begin(), order.begin() + (mid - begin), order.end(),
+  std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
                    [&](uint32_t x, uint32_t y) { return centroids[x][axis] < centroids[y][axis]; });
-  std::vector<Triangle> tmp_t(n);
-  std::vector<Vec3> tmp_c(n);
-  for (uint32_t i = 0; i < n; ++i) {
-    tmp_t[i] = tris_[order[i]];
-    tmp_c[i] = centroids[order[i]];
-  }
-  std::copy(tmp_t.begin(), tmp_t.end(), tris_.begin() + begin);
-  std::copy(tmp_c.begin(), tmp_c.end(), centroids.begin() + begin);
-  build(begin, mid, centroids);
-  const uint32_t right = build(mid, end, centroids);
+  build(begin, mid, centroids, order);
+  const uint32_t right = build(mid, end, centroids, order);
   nodes_[index].first_or_right = right;
   nodes_[index].count = 0;
   return index;

@@ -42,7 +42,7 @@ class TriangleBvh {
     uint32_t first_or_right;  // leaf: first triangle; inner: index of the right child (left is this + 1)
     uint32_t count;           // > 0 for a leaf
   };
-  uint32_t build(uint32_t begin, uint32_t end, std::vector<Vec3>& centroids);
+  uint32_t build(uint32_t begin, uint32_t end, const std::vector<Vec3>& centroids, std::vector<uint32_t>& order);
 
   std::vector<Triangle> tris_;
   std::vector<Node> nodes_;

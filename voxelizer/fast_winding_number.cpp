@@ -19,13 +19,13 @@ FastWindingNumber::FastWindingNumber(const std::vector<Vec3>& vertices,
     : beta2_(beta * beta) {
   // Long triangles make every node that holds them wide, so that no node is ever far and a query degrades to
   // summing every triangle. Solid angles add up, so splitting long triangles (midpoints, in four) changes
-  // nothing but the tree: edges are cut below 1/64 of the bounding box diagonal, at most 4^5 pieces a triangle.
+  // nothing but the tree: edges longer than 1/32 of the bounding box diagonal are cut, into at most 4^2 pieces.
   Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   for (const auto& v : vertices) {
     lo = vmin(lo, v);
     hi = vmax(hi, v);
   }
-  const double max_edge2 = vertices.empty() ? 0 : norm2(hi - lo) / (64.0 * 64.0);
+  const double max_edge2 = vertices.empty() ? 0 : norm2(hi - lo) / (32.0 * 32.0);
   std::vector<Vec3> centroids;
   a_.reserve(triangles.size());
   b_.reserve(triangles.size());
@@ -43,7 +43,7 @@ FastWindingNumber::FastWindingNumber(const std::vector<Vec3>& vertices,
       stack.pop_back();
       if (norm2(cross(p.b - p.a, p.c - p.a)) == 0) continue;  // zero area: no solid angle
       const double e2 = std::max({norm2(p.b - p.a), norm2(p.c - p.b), norm2(p.a - p.c)});
-      if (e2 > max_edge2 && p.depth < 5) {
+      if (e2 > max_edge2 && p.depth < 2) {
         const Vec3 ab = (p.a + p.b) * 0.5, bc = (p.b + p.c) * 0.5, ca = (p.c + p.a) * 0.5;
         stack.push_back({p.a, ab, ca, p.depth + 1});
         stack.push_back({ab, p.b, bc, p.depth + 1});
@@ -57,10 +57,25 @@ FastWindingNumber::FastWindingNumber(const std::vector<Vec3>& vertices,
       centroids.push_back((p.a + p.b + p.c) / 3.0);
     }
   }
-  if (!a_.empty()) build(0, uint32_t(a_.size()), centroids);
+  if (a_.empty()) return;
+  order_.resize(a_.size());
+  std::iota(order_.begin(), order_.end(), 0u);
+  nodes_.reserve(a_.size() / 4 + 1);
+  build(0, uint32_t(a_.size()), centroids);
+  auto gather = [&](std::vector<Vec3>& v) {
+    std::vector<Vec3> g(v.size());
+    for (size_t k = 0; k < v.size(); ++k) g[k] = v[order_[k]];
+    v = std::move(g);
+  };
+  gather(a_);
+  gather(b_);
+  gather(c_);
+  order_.clear();
+  order_.shrink_to_fit();
 }
 
 uint32_t FastWindingNumber::build(uint32_t begin, uint32_t end, std::vector<Vec3>& centroids) {
+  // Builds over order_[begin, end), an index permutation; the triangles are gathered in that order afterwards.
   const uint32_t index = uint32_t(nodes_.size());
   nodes_.push_back({});
   Node nd{};
@@ -68,7 +83,8 @@ uint32_t FastWindingNumber::build(uint32_t begin, uint32_t end, std::vector<Vec3
   nd.hi = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   Vec3 clo = nd.lo, chi = nd.hi, weighted{0, 0, 0};
   double area_sum = 0;
-  for (uint32_t i = begin; i < end; ++i) {
+  for (uint32_t k = begin; k < end; ++k) {
+    const uint32_t i = order_[k];
     nd.lo = vmin(nd.lo, vmin(a_[i], vmin(b_[i], c_[i])));
     nd.hi = vmax(nd.hi, vmax(a_[i], vmax(b_[i], c_[i])));
     clo = vmin(clo, centroids[i]);
@@ -81,8 +97,10 @@ uint32_t FastWindingNumber::build(uint32_t begin, uint32_t end, std::vector<Vec3
   }
   nd.centre = area_sum > 0 ? weighted / area_sum : (nd.lo + nd.hi) * 0.5;
   double r2 = 0;
-  for (uint32_t i = begin; i < end; ++i)
+  for (uint32_t k = begin; k < end; ++k) {
+    const uint32_t i = order_[k];
     r2 = std::max({r2, norm2(a_[i] - nd.centre), norm2(b_[i] - nd.centre), norm2(c_[i] - nd.centre)});
+  }
   nd.radius2 = r2;
   const uint32_t n = end - begin;
   if (n <= 8) {
@@ -94,21 +112,8 @@ uint32_t FastWindingNumber::build(uint32_t begin, uint32_t end, std::vector<Vec3
   const Vec3 ext = chi - clo;
   const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
   const uint32_t mid = begin + n / 2;
-  std::vector<uint32_t> order(n);
-  std::iota(order.begin(), order.end(), begin);
-  std::nth_element(order.begin(), order.begin() + (mid - begin), order.end(),
+  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
                    [&](uint32_t x, uint32_t y) { return centroids[x][axis] < centroids[y][axis]; });
-  std::vector<Vec3> ta(n), tb(n), tc(n), tcen(n);
-  for (uint32_t i = 0; i < n; ++i) {
-    ta[i] = a_[order[i]];
-    tb[i] = b_[order[i]];
-    tc[i] = c_[order[i]];
-    tcen[i] = centroids[order[i]];
-  }
-  std::copy(ta.begin(), ta.end(), a_.begin() + begin);
-  std::copy(tb.begin(), tb.end(), b_.begin() + begin);
-  std::copy(tc.begin(), tc.end(), c_.begin() + begin);
-  std::copy(tcen.begin(), tcen.end(), centroids.begin() + begin);
   build(begin, mid, centroids);
   nd.first_or_right = build(mid, end, centroids);
   nd.count = 0;

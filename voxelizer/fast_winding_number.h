@@ -21,6 +21,7 @@ class FastWindingNumber {
   // beta: accuracy parameter (Barill et al. use 2); larger is more exact and slower.
   FastWindingNumber(const std::vector<Vec3>& vertices, const std::vector<std::array<uint32_t, 3>>& triangles,
                     double beta = 2.0);
+  FastWindingNumber() = default;  // no triangles: 0 everywhere
   double operator()(Vec3 q) const;
   // Exact sum over all triangles (for tests).
   double exact(Vec3 q) const;
@@ -35,8 +36,9 @@ class FastWindingNumber {
   };
   uint32_t build(uint32_t begin, uint32_t end, std::vector<Vec3>& centroids);
   std::vector<Vec3> a_, b_, c_;
+  std::vector<uint32_t> order_;  // build only
   std::vector<Node> nodes_;
-  double beta2_;
+  double beta2_ = 4.0;
 };
 
 // Solid angle of triangle (a,b,c) seen from q, over 4 pi (positive when q is behind the triangle's normal).

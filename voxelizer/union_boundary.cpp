@@ -32,9 +32,63 @@ int clip(const Vec3* in, int n, Vec3* out, int axis, double bound, bool keep_abo
 
 }  // namespace
 
+PartWinding::PartWinding(const std::vector<Vec3>& vertices, const std::vector<std::array<uint32_t, 3>>& triangles,
+                         const std::vector<uint32_t>& component) {
+  uint32_t parts = 0;
+  for (uint32_t c : component) parts = std::max(parts, c + 1);
+  std::vector<std::vector<std::array<uint32_t, 3>>> tris(parts);
+  for (size_t t = 0; t < triangles.size(); ++t) tris[component[t]].push_back(triangles[t]);
+  lo_.assign(parts, {HUGE_VAL, HUGE_VAL, HUGE_VAL});
+  hi_.assign(parts, {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL});
+  Vec3 glo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, ghi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (uint32_t p = 0; p < parts; ++p) {
+    for (const auto& t : tris[p])
+      for (uint32_t v : t) {
+        lo_[p] = vmin(lo_[p], vertices[v]);
+        hi_[p] = vmax(hi_[p], vertices[v]);
+      }
+    glo = vmin(glo, lo_[p]);
+    ghi = vmax(ghi, hi_[p]);
+  }
+  parts_.resize(parts);
+  tbb::parallel_for(uint32_t(0), parts, [&](uint32_t p) { parts_[p] = FastWindingNumber(vertices, tris[p]); });
+  const Vec3 ext = ghi - glo;
+  cell_ = std::max({ext.x, ext.y, ext.z, 1e-300}) / 32.0;
+  origin_ = glo;
+  for (int a = 0; a < 3; ++a) dims_[a] = std::max(1, int(std::ceil(ext[a] / cell_)) + 1);
+  cells_.resize(size_t(dims_[0]) * dims_[1] * dims_[2]);
+  for (uint32_t p = 0; p < parts; ++p) {
+    int c0[3], c1[3];
+    for (int a = 0; a < 3; ++a) {
+      c0[a] = std::clamp(int((lo_[p][a] - origin_[a]) / cell_), 0, dims_[a] - 1);
+      c1[a] = std::clamp(int((hi_[p][a] - origin_[a]) / cell_), 0, dims_[a] - 1);
+    }
+    for (int z = c0[2]; z <= c1[2]; ++z)
+      for (int y = c0[1]; y <= c1[1]; ++y)
+        for (int x = c0[0]; x <= c1[0]; ++x) cells_[x + size_t(dims_[0]) * (y + size_t(dims_[1]) * z)].push_back(p);
+  }
+}
+
+bool PartWinding::inside_other(Vec3 q, uint32_t own) const {
+  int c[3];
+  for (int a = 0; a < 3; ++a) {
+    const double u = (q[a] - origin_[a]) / cell_;
+    if (!(u >= 0 && u < dims_[a])) return false;  // outside every part's box
+    c[a] = int(u);
+  }
+  // A closed part has winding number 0 outside its bounding box, so only parts whose box holds q are summed.
+  for (uint32_t p : cells_[c[0] + size_t(dims_[0]) * (c[1] + size_t(dims_[1]) * c[2])]) {
+    if (p == own) continue;
+    if (q.x < lo_[p].x || q.y < lo_[p].y || q.z < lo_[p].z || q.x > hi_[p].x || q.y > hi_[p].y || q.z > hi_[p].z)
+      continue;
+    if (parts_[p](q) >= 0.5) return true;
+  }
+  return false;
+}
+
 StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Triangle>& tris,
                                        std::vector<SurfaceHit>& hits, const std::vector<uint32_t>& component,
-                                       const FastWindingNumber& fwn, Progress& progress) {
+                                       const PartWinding& parts, Progress& progress) {
   progress.stage("union boundary", hits.size());
   // Voxels that triangles of two or more parts touch, and the triangles that touch such a voxel.
   tbb::parallel_sort(hits.begin(), hits.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
@@ -56,7 +110,7 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
   }
   auto probe = [&](Vec3 point, const Triangle& t) {
     const Vec3 normal = cross(t.b - t.a, t.c - t.a);
-    return fwn(point + normal * (1e-3 / norm(normal))) >= 0.5;  // true: buried
+    return parts.inside_other(point + normal * (1e-3 / norm(normal)), component[t.source]);  // true: buried
   };
   // Whole triangles first.
   std::vector<uint8_t> buried_tri(tris.size(), 0);

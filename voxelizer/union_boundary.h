@@ -1,7 +1,10 @@
 // The boundary of the union of overlapping closed parts (CAD assemblies: gears in a housing, bolts in a plate).
 //
 // Method: a point of a part's surface is buried when a probe just outside its own part (moved 1e-3 voxel along
-// the face normal) has generalized winding number >= 1/2, i.e. lies inside another part (fast_winding_number.h).
+// the face normal) lies inside another part: the generalized winding number of some other part whose bounding
+// box holds the probe is >= 1/2 (fast_winding_number.h, one tree a part, so that the probe's own part, whose
+// surface it nearly touches and which is the costliest to sum, is never evaluated). A part that overlaps itself
+// is not split into its own union.
 // A triangle can be partly buried only where another part's surface crosses it, and then both touch one voxel:
 // so a triangle none of whose voxels holds another part's triangles is classified whole, by one probe at its
 // centroid, and kept as it is. The others ("contested") are clipped to each voxel they touch (Sutherland-Hodgman
@@ -34,10 +37,31 @@ struct UnionBoundary {
   uint64_t fragments = 0, buried_fragments = 0, contested_triangles = 0;
 };
 
-// tris and fwn in grid-local coordinates; hits from scan_convert (reordered here); component: per triangle.
+// Inside/outside of points against the parts of an assembly, one winding-number tree a part.
+class PartWinding {
+ public:
+  // vertices and triangles in grid-local coordinates; component: per triangle (triangle_components).
+  PartWinding(const std::vector<Vec3>& vertices, const std::vector<std::array<uint32_t, 3>>& triangles,
+              const std::vector<uint32_t>& component);
+  // Inside some part other than `own`.
+  bool inside_other(Vec3 q, uint32_t own) const;
+  // Inside any part: inside the union.
+  bool inside_any(Vec3 q) const { return inside_other(q, UINT32_MAX); }
+
+ private:
+  std::vector<FastWindingNumber> parts_;
+  std::vector<Vec3> lo_, hi_;
+  // Coarse grid of cells listing the parts whose box meets the cell.
+  Vec3 origin_;
+  double cell_ = 1;
+  int dims_[3] = {1, 1, 1};
+  std::vector<std::vector<uint32_t>> cells_;
+};
+
+// tris in grid-local coordinates; hits from scan_convert (reordered here); component: per mesh triangle.
 StatusOr<UnionBoundary> union_boundary(const GridSpec& grid, const std::vector<Triangle>& tris,
                                        std::vector<SurfaceHit>& hits, const std::vector<uint32_t>& component,
-                                       const FastWindingNumber& fwn, Progress& progress);
+                                       const PartWinding& parts, Progress& progress);
 
 // Connected component (through shared vertices) of every triangle, numbered from 0.
 std::vector<uint32_t> triangle_components(size_t vertex_count, const std::vector<std::array<uint32_t, 3>>& triangles);

@@ -178,9 +178,11 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   }
 
   std::vector<Triangle> prims;
+  std::unique_ptr<PartWinding> parts;
   if (use_union) {
     const std::vector<uint32_t> component = triangle_components(mesh.vertices.size(), mesh.triangles);
-    auto ub = union_boundary(g, tris, hits, component, winding(), progress);
+    parts = std::make_unique<PartWinding>(lv, mesh.triangles, component);
+    auto ub = union_boundary(g, tris, hits, component, *parts, progress);
     if (!ub.ok()) return ub.status();
     hits.clear();
     hits.shrink_to_fit();
@@ -251,10 +253,11 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   // Surface voxels: which side of the surface their centre is on.
   std::unique_ptr<PseudonormalSign> pseudo;
   if (opt.sign == SignMode::kFlood && !use_union) pseudo = std::make_unique<PseudonormalSign>(lv, mesh.triangles);
-  const FastWindingNumber* wsign = pseudo ? nullptr : &winding();
+  const FastWindingNumber* wsign = pseudo || parts ? nullptr : &winding();
   auto surface_inside = [&](Vec3 p, const TriangleBvh::Hit& hit) {
     if (hit.dist2 == 0) return true;
     if (pseudo) return pseudo->inside(p, hit.point, bvh.triangles()[hit.triangle].source, hit.feature);
+    if (parts) return parts->inside_any(p);
     return (*wsign)(p) >= 0.5;
   };
 
