@@ -46,8 +46,12 @@ TEST(VoxelizeBox, ExactMatchesClosedFormAtSeveralResolutions) {
       const double clamped = std::max(ref, -opt.band_out * m.voxel_size);
       ASSERT_NEAR(m.values[v], clamped, tolerance(m, clamped)) << "res " << res << " voxel " << v;
       // Inside/outside exactly right: interior voxels are inside, exterior voxels outside.
-      if (m.classes[v] == VS_VOXEL_INTERIOR) ASSERT_GT(ref, 0);
-      if (m.classes[v] == VS_VOXEL_EXTERIOR) ASSERT_LT(ref, 0);
+      if (m.classes[v] == VS_VOXEL_INTERIOR) {
+        ASSERT_GT(ref, 0);
+      }
+      if (m.classes[v] == VS_VOXEL_EXTERIOR) {
+        ASSERT_LT(ref, 0);
+      }
       inside += ref > 0;
     }
     EXPECT_GT(inside, 0u);

@@ -1,0 +1,154 @@
+// Voxelize time per method and resolution on shared meshes, against OpenVDB's meshToSignedDistanceField on the
+// same mesh and grid (full interior, the same exterior band) in the same run, and each method's error against
+// exact distance. Medians of --repeats runs; ratios are measured side by side. Output: a Markdown table.
+//
+//   bench_voxelize [--meshes a.off,b.off] [--resolutions 64,128,256] [--repeats 3] [--band-out 3]
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/MeshToVolume.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "formats/mesh.h"
+#include "voxelizer/voxelize.h"
+
+using namespace voxshell;
+
+namespace {
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(item);
+  return out;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+template <class F>
+double time_median(int repeats, F&& f) {
+  std::vector<double> t;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return median(t);
+}
+
+struct ErrorStats {
+  double max = 0, mean = 0;
+  double wrong_side = 0;  // fraction of interior voxels whose sign is wrong
+};
+
+// Errors in voxels over the voxels exact calls interior (inside and not clamped).
+ErrorStats compare(const VoxmapData& exact, const std::vector<float>& other) {
+  ErrorStats s;
+  size_t n = 0, wrong = 0;
+  for (size_t v = 0; v < exact.count(); ++v) {
+    if (exact.classes[v] != VS_VOXEL_INTERIOR) continue;
+    const double e = std::fabs(double(other[v]) - exact.values[v]) / exact.voxel_size;
+    s.max = std::max(s.max, e);
+    s.mean += e;
+    wrong += other[v] <= 0;
+    ++n;
+  }
+  if (n) {
+    s.mean /= double(n);
+    s.wrong_side = double(wrong) / double(n);
+  }
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string mesh_dir = VOXSHELL_MESH_DIR;
+  std::vector<std::string> meshes = {"armadillo.off", "fandisk.off"};
+  std::vector<int> resolutions = {64, 128, 256};
+  int repeats = 3;
+  double band_out = 3;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--meshes") meshes = split(v);
+    else if (a == "--resolutions") {
+      resolutions.clear();
+      for (auto& r : split(v)) resolutions.push_back(std::stoi(r));
+    } else if (a == "--repeats") repeats = std::stoi(v);
+    else if (a == "--band-out") band_out = std::stod(v);
+    else if (a == "--mesh-dir") mesh_dir = v;
+  }
+  openvdb::initialize();
+  std::printf("| mesh | N | grid | method | median s | Mvoxels/s | vs exact | max err (vox) | mean err (vox) | wrong side |\n");
+  std::printf("|---|---:|---|---|---:|---:|---:|---:|---:|---:|\n");
+  for (const std::string& name : meshes) {
+    const std::string path = name.find('/') == std::string::npos ? mesh_dir + "/" + name : name;
+    auto mesh = load_mesh(path);
+    if (!mesh.ok()) {
+      std::fprintf(stderr, "%s\n", mesh.status().message().c_str());
+      return 1;
+    }
+    for (int res : resolutions) {
+      VoxelizeOptions opt;
+      opt.resolution = res;
+      opt.band_out = band_out;
+      VoxmapData exact;
+      std::vector<std::pair<vs_method, double>> times;
+      std::vector<std::pair<vs_method, VoxmapData>> maps;
+      for (vs_method m : {VS_METHOD_EXACT, VS_METHOD_CHAMFER, VS_METHOD_CHAMFER5, VS_METHOD_EDT}) {
+        opt.method = m;
+        VoxmapData out;
+        const double t = time_median(repeats, [&] { out = std::move(voxelize(mesh.value(), opt)).value(); });
+        times.emplace_back(m, t);
+        maps.emplace_back(m, std::move(out));
+      }
+      const VoxmapData& ex = maps[0].second;
+      // OpenVDB on the same grid: index (i,j,k) at our voxel centre, full interior, the same exterior band.
+      auto xform = openvdb::math::Transform::createLinearTransform(ex.voxel_size);
+      xform->postTranslate(openvdb::Vec3d(ex.origin.x + 0.5 * ex.voxel_size, ex.origin.y + 0.5 * ex.voxel_size,
+                                          ex.origin.z + 0.5 * ex.voxel_size));
+      std::vector<openvdb::Vec3s> pts;
+      for (const auto& p : mesh->vertices) pts.emplace_back(float(p.x), float(p.y), float(p.z));
+      std::vector<openvdb::Vec3I> tris;
+      for (const auto& t : mesh->triangles) tris.emplace_back(t[0], t[1], t[2]);
+      std::vector<openvdb::Vec4I> quads;
+      openvdb::FloatGrid::Ptr vdb;
+      const double tv = time_median(repeats, [&] {
+        vdb = openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(*xform, pts, tris, quads,
+                                                                             float(band_out), FLT_MAX);
+      });
+      std::vector<float> vdb_values(ex.count());
+      auto acc = vdb->getConstAccessor();
+      size_t v = 0;
+      for (uint32_t k = 0; k < ex.dims[2]; ++k)
+        for (uint32_t j = 0; j < ex.dims[1]; ++j)
+          for (uint32_t i = 0; i < ex.dims[0]; ++i, ++v)
+            vdb_values[v] = -acc.getValue(openvdb::Coord(int(i), int(j), int(k)));
+      char grid[64];
+      std::snprintf(grid, sizeof grid, "%ux%ux%u", ex.dims[0], ex.dims[1], ex.dims[2]);
+      const double voxels = double(ex.count());
+      const double t_exact = times[0].second;
+      for (size_t m = 0; m < times.size(); ++m) {
+        const ErrorStats e = compare(ex, maps[m].second.values);
+        std::printf("| %s | %d | %s | %s | %.3f | %.1f | %.2fx | %.4f | %.4f | %.3f%% |\n", name.c_str(), res, grid,
+                    method_name(times[m].first), times[m].second, voxels / times[m].second / 1e6,
+                    t_exact / times[m].second, e.max, e.mean, 100 * e.wrong_side);
+      }
+      const ErrorStats e = compare(ex, vdb_values);
+      std::printf("| %s | %d | %s | OpenVDB meshToSignedDistanceField | %.3f | %.1f | %.2fx | %.4f | %.4f | %.3f%% |\n",
+                  name.c_str(), res, grid, tv, voxels / tv / 1e6, t_exact / tv, e.max, e.mean, 100 * e.wrong_side);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
