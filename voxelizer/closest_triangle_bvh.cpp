@@ -17,6 +17,12 @@ TriangleBvh::TriangleBvh(std::vector<Triangle> triangles) : tris_(std::move(tria
   std::vector<Triangle> sorted(tris_.size());
   for (size_t k = 0; k < order.size(); ++k) sorted[k] = tris_[order[k]];
   tris_ = std::move(sorted);
+  spheres_.resize(tris_.size());
+  for (size_t i = 0; i < tris_.size(); ++i) {
+    const Triangle& t = tris_[i];
+    const Vec3 c = (t.a + t.b + t.c) / 3.0;
+    spheres_[i] = {c, std::sqrt(std::max({norm2(t.a - c), norm2(t.b - c), norm2(t.c - c)}))};
+  }
 }
 
 // Builds over order[begin, end), a permutation of the triangles, which are gathered in that order afterwards.
@@ -75,6 +81,9 @@ TriangleBvh::Hit TriangleBvh::nearest(Vec3 p, double limit2, uint32_t hint) cons
     if (node.count) {
       for (uint32_t i = node.first_or_right, end = node.first_or_right + node.count; i < end; ++i) {
         if (i == hint) continue;
+        // The triangle lies in its bounding sphere: skip it when the sphere is already farther than the best.
+        const double dc = norm(p - spheres_[i].centre) - spheres_[i].radius;
+        if (dc > 0 && dc * dc >= best.dist2) continue;
         const Triangle& t = tris_[i];
         ClosestPoint cp = closest_on_triangle(p, t.a, t.b, t.c, t.degenerate);
         if (cp.dist2 < best.dist2) best = {cp.dist2, i, cp.point, cp.feature};

@@ -45,6 +45,11 @@ class TriangleBvh {
   uint32_t build(uint32_t begin, uint32_t end, const std::vector<Vec3>& centroids, std::vector<uint32_t>& order);
 
   std::vector<Triangle> tris_;
+  struct Sphere {
+    Vec3 centre;
+    double radius;
+  };
+  std::vector<Sphere> spheres_;  // per triangle: a cheap reject before the exact closest-point test
   std::vector<Node> nodes_;
 };
 

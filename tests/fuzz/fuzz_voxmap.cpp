@@ -1,0 +1,18 @@
+// libFuzzer target: the runtime's .vxm reader must return a status for any bytes, never read out of bounds.
+#include <cstddef>
+#include <cstdint>
+
+#include "voxshell/voxmap.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  vs_voxmap m;
+  if (vs_voxmap_open(data, size, VS_VERIFY_PAYLOAD, &m) == VS_OK) {
+    double p[3] = {m.origin[0] + 0.5 * m.voxel_size, m.origin[1], m.origin[2]};
+    (void)vs_voxmap_sample_nearest(&m, p);
+    (void)vs_voxmap_sample_trilinear(&m, p);
+    (void)vs_voxmap_value(&m, m.dims[0] - 1, m.dims[1] - 1, m.dims[2] - 1);
+    (void)vs_voxmap_class(&m, 0, 0, 0);
+  }
+  (void)vs_voxmap_open(data, size, 0, &m);
+  return 0;
+}
