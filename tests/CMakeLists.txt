@@ -8,7 +8,7 @@ add_executable(voxshell_tests
   test_meshes.cpp
   test_cli.cpp
 )
-target_link_libraries(voxshell_tests PRIVATE voxshell_voxelizer voxshell_formats GTest::gtest_main ${XXHASH_LIB}
+target_link_libraries(voxshell_tests PRIVATE voxshell_voxelizer voxshell_formats GTest::gtest_main ${XXHASH_LIB} TBB::tbb
   nlohmann_json::nlohmann_json)
 add_dependencies(voxshell_tests voxshell)
 target_compile_definitions(voxshell_tests PRIVATE

@@ -1,6 +1,7 @@
 // The voxmap pipeline against analytic answers: a box and a sphere at several resolutions, every method, bands,
 // encodings, the union of overlapping parts, and the memory guard.
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -185,6 +186,20 @@ TEST(VoxelizeSphere, ChamferAndEdtStayInsideTheirErrorEnvelopes) {
   // The speed/accuracy ladder: chamfer is the coarsest, the 5x5x5 mask better, the EDT better still.
   EXPECT_LT(mean_error[VS_METHOD_EDT], mean_error[VS_METHOD_CHAMFER5]);
   EXPECT_LT(mean_error[VS_METHOD_CHAMFER5], mean_error[VS_METHOD_CHAMFER]);
+}
+
+// The chamfer passes run as a pipeline over slices; any thread count must give the serial result bit for bit.
+TEST(VoxelizeSphere, ChamferPipelineMatchesOneThread) {
+  const TriangleMesh sphere = test::make_icosphere({0, 0, 0}, 1.0, 3);
+  for (vs_method method : {VS_METHOD_CHAMFER, VS_METHOD_CHAMFER5}) {
+    VoxelizeOptions opt;
+    opt.resolution = 40;
+    opt.method = method;
+    VoxmapData one, many;
+    tbb::task_arena(1).execute([&] { one = run(sphere, opt); });
+    tbb::task_arena(4).execute([&] { many = run(sphere, opt); });
+    EXPECT_EQ(one.values, many.values) << method_name(method);
+  }
 }
 
 TEST(VoxelizeBands, ClampAndRecord) {

@@ -4,6 +4,10 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <thread>
+#include <atomic>
+
+#include <tbb/task_arena.h>
 
 namespace voxshell {
 namespace {
@@ -34,53 +38,71 @@ std::vector<Offset> forward_offsets(ChamferMask mask) {
   return out;
 }
 
+// One raster pass. Slice k needs slices k-1 .. k-r finished up to row j + r, so slices are handed round-robin to
+// the threads of a pipeline: a thread starts row j of its slice once the previous slice has passed row j + r.
 void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool forward) {
   const int nx = int(g.nx), ny = int(g.ny), nz = int(g.nz);
   const int64_t sy = nx, sz = int64_t(nx) * ny;
   int r = 0;
-  for (const auto& o : offs) r = std::max(r, std::abs(o.di));
+  for (const auto& o : offs) r = std::max(r, std::max(std::abs(o.di), std::abs(o.dj)));
   struct Rel {
     int64_t delta;
     int di;
     float w;
   };
-  std::vector<Rel> valid;
-  valid.reserve(offs.size());
-  for (int kk = 0; kk < nz; ++kk) {
-    const int k = forward ? kk : nz - 1 - kk;
-    for (int jj = 0; jj < ny; ++jj) {
-      const int j = forward ? jj : ny - 1 - jj;
-      valid.clear();
-      for (const auto& o : offs) {
-        const int di = forward ? o.di : -o.di, dj = forward ? o.dj : -o.dj, dk = forward ? o.dk : -o.dk;
-        if (j + dj < 0 || j + dj >= ny || k + dk < 0 || k + dk >= nz) continue;
-        valid.push_back({di + dj * sy + dk * sz, di, o.w});
-      }
-      float* row = d + j * sy + k * sz;
-      auto relax_checked = [&](int i) {
-        float best = row[i];
-        for (const Rel& v : valid) {
-          if (i + v.di < 0 || i + v.di >= nx) continue;
-          best = std::min(best, row[i + v.delta] + v.w);
+  // rows_done[kk]: rows of the kk-th slice in pass order that are finished.
+  std::vector<std::atomic<int>> rows_done(static_cast<size_t>(nz));
+  for (auto& a : rows_done) a.store(0, std::memory_order_relaxed);
+  const int threads = std::max(1, std::min(tbb::this_task_arena::max_concurrency(), nz));
+  auto worker = [&](int t) {
+    std::vector<Rel> valid;
+    valid.reserve(offs.size());
+    for (int kk = t; kk < nz; kk += threads) {
+      const int k = forward ? kk : nz - 1 - kk;
+      for (int jj = 0; jj < ny; ++jj) {
+        if (kk > 0) {
+          const int need = std::min(ny, jj + r + 1);
+          while (rows_done[size_t(kk - 1)].load(std::memory_order_acquire) < need) std::this_thread::yield();
         }
-        row[i] = best;
-      };
-      auto relax = [&](int i) {
-        float best = row[i];
-        for (const Rel& v : valid) best = std::min(best, row[i + v.delta] + v.w);
-        row[i] = best;
-      };
-      if (forward) {
-        for (int i = 0; i < std::min(r, nx); ++i) relax_checked(i);
-        for (int i = r; i < nx - r; ++i) relax(i);
-        for (int i = std::max(r, nx - r); i < nx; ++i) relax_checked(i);
-      } else {
-        for (int i = nx - 1; i >= std::max(nx - r, r); --i) relax_checked(i);
-        for (int i = nx - r - 1; i >= r; --i) relax(i);
-        for (int i = std::min(r, nx) - 1; i >= 0; --i) relax_checked(i);
+        const int j = forward ? jj : ny - 1 - jj;
+        valid.clear();
+        for (const auto& o : offs) {
+          const int di = forward ? o.di : -o.di, dj = forward ? o.dj : -o.dj, dk = forward ? o.dk : -o.dk;
+          if (j + dj < 0 || j + dj >= ny || k + dk < 0 || k + dk >= nz) continue;
+          valid.push_back({di + dj * sy + dk * sz, di, o.w});
+        }
+        float* row = d + j * sy + k * sz;
+        auto relax_checked = [&](int i) {
+          float best = row[i];
+          for (const Rel& v : valid) {
+            if (i + v.di < 0 || i + v.di >= nx) continue;
+            best = std::min(best, row[i + v.delta] + v.w);
+          }
+          row[i] = best;
+        };
+        auto relax = [&](int i) {
+          float best = row[i];
+          for (const Rel& v : valid) best = std::min(best, row[i + v.delta] + v.w);
+          row[i] = best;
+        };
+        if (forward) {
+          for (int i = 0; i < std::min(r, nx); ++i) relax_checked(i);
+          for (int i = r; i < nx - r; ++i) relax(i);
+          for (int i = std::max(r, nx - r); i < nx; ++i) relax_checked(i);
+        } else {
+          for (int i = nx - 1; i >= std::max(nx - r, r); --i) relax_checked(i);
+          for (int i = nx - r - 1; i >= r; --i) relax(i);
+          for (int i = std::min(r, nx) - 1; i >= 0; --i) relax_checked(i);
+        }
+        rows_done[size_t(kk)].store(jj + 1, std::memory_order_release);
       }
     }
-  }
+  };
+  // Dedicated threads: the pipeline's stages wait on each other, which a task scheduler must not be asked to do.
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+  worker(0);
+  for (auto& th : pool) th.join();
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
-// Exterior flood fill: breadth-first search from every non-surface voxel on the grid border ("universe"),
-// 6-connected, through non-surface voxels (McNeely et al. 1999; lecture "The Voxmap-Pointshell Approach").
+// Exterior flood fill from every non-surface voxel on the grid border ("universe"), 6-connected, through
+// non-surface voxels (McNeely et al. 1999; lecture "The Voxmap-Pointshell Approach"), as a span fill
+// (P. Heckbert, "A Seed Fill Algorithm", Graphics Gems, 1990) extended to three dimensions.
 // Every voxel it reaches becomes kExterior; what stays kOpen is interior.
 #pragma once
 #include <cstdint>

@@ -108,8 +108,8 @@ bool parse_method(const std::string& s, vs_method* m) {
 }
 
 uint64_t estimate_memory(uint64_t voxels, uint64_t triangles, vs_method method, bool union_mode) {
-  // state 1 + classes 1 + values 4 + flood-fill queue up to 8 + encoded output up to 4.25 bytes a voxel.
-  double per_voxel = 18.25;
+  // state 1 + classes 1 + values 4 + encoded output up to 4.25 bytes a voxel (+ the span fill's stack).
+  double per_voxel = 11.25;
   if (method == VS_METHOD_EXACT) per_voxel += 1;  // exterior band mask
   if (method == VS_METHOD_CHAMFER || method == VS_METHOD_CHAMFER5) per_voxel += 4;
   if (method == VS_METHOD_EDT) per_voxel += 8;
