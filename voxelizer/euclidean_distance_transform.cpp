@@ -75,7 +75,8 @@ void edt_nearest_seed(const GridSpec& g, std::vector<uint32_t>& seed_of, std::ve
   const int dims[3] = {int(g.nx), int(g.ny), int(g.nz)};
   tbb::enumerable_thread_specific<LineBuffers> buffers;
   for (int axis = 0; axis < 3; ++axis) {
-    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    // Consecutive lines are neighbours along the lowest other axis, so that a block of lines shares cache lines.
+    const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
     const int len = dims[axis];
     const size_t lines = size_t(dims[a1]) * dims[a2];
     tbb::parallel_for(tbb::blocked_range<size_t>(0, lines, 64), [&](const tbb::blocked_range<size_t>& r) {

@@ -62,7 +62,7 @@ void dilate_chebyshev(const GridSpec& g, std::vector<uint8_t>& mask, int r) {
   const int64_t strides[3] = {1, int64_t(g.nx), int64_t(g.nx) * g.ny};
   const int dims[3] = {int(g.nx), int(g.ny), int(g.nz)};
   for (int axis = 0; axis < 3; ++axis) {
-    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3, len = dims[axis];
+    const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2, len = dims[axis];  // neighbouring lines share cache lines
     const size_t lines = size_t(dims[a1]) * dims[a2];
     tbb::parallel_for(tbb::blocked_range<size_t>(0, lines, 256), [&](const tbb::blocked_range<size_t>& br) {
       std::vector<int> dist(static_cast<size_t>(len));
@@ -337,16 +337,20 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     if (opt.method == VS_METHOD_EDT) {
       std::vector<uint32_t> seed_of(n, kNoSeed);
       for (size_t s = 0; s < seeds.size(); ++s) seed_of[seeds[s]] = uint32_t(s);
-      edt_nearest_seed(g, seed_of);
+      std::vector<float> seed_d2;
+      edt_nearest_seed(g, seed_of, &seed_d2);
       clock.lap("edt");
       dist.resize(n);
+      // Exterior voxels whose nearest surface voxel centre is more than band_out + sqrt(3)/2 away are beyond the
+      // band (the surface point lies within sqrt(3)/2 of that centre): no triangle distance needed.
+      const double far2 = (band_out + 0.8661) * (band_out + 0.8661);
       tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 16), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t row = r.begin(); row != r.end(); ++row) {
           const uint32_t j = uint32_t(row % g.ny), k = uint32_t(row / g.ny);
           for (uint32_t i = 0; i < g.nx; ++i) {
             const size_t v = g.index(i, j, k);
             const uint32_t s = seed_of[v];
-            if (s == kNoSeed) {
+            if (s == kNoSeed || (state[v] == kExterior && seed_d2[v] > far2)) {
               dist[v] = float(kInf);
               continue;
             }
