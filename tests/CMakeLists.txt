@@ -16,4 +16,4 @@ target_compile_definitions(voxshell_tests PRIVATE
   VOXSHELL_CLI="$<TARGET_FILE:voxshell>")
 voxshell_warnings(voxshell_tests)
 include(GoogleTest)
-gtest_discover_tests(voxshell_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+gtest_discover_tests(voxshell_tests DISCOVERY_TIMEOUT 60)
