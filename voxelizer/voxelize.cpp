@@ -194,10 +194,9 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     clock.lap("union boundary");
     if (prims.empty()) return Status{Code::kInvalidInput, "every face of the mesh is buried inside another part"};
   } else {
-    prims = tris;
+    prims = std::move(tris);
   }
-  tris.clear();
-  tris.shrink_to_fit();
+  tris = {};
   const TriangleBvh bvh(std::move(prims));
   clock.lap("bvh");
 
