@@ -86,13 +86,30 @@ void edt_nearest_seed(const GridSpec& g, std::vector<uint32_t>& seed_of, std::ve
         const int64_t u = int64_t(line % dims[a1]), w = int64_t(line / dims[a1]);
         const int64_t base = u * strides[a1] + w * strides[a2];
         const int64_t s = strides[axis];
+        if (axis == 0) {
+          // First pass: f is 0 at seeds and infinite elsewhere, so the envelope is the nearest seed along the
+          // row, found by two sweeps (rows are contiguous).
+          uint32_t* row = seed_of.data() + base;
+          float* out = d2.data() + base;
+          int last = -1;
+          for (int q = 0; q < len; ++q) {
+            if (row[q] != kNoSeed) last = q;
+            b.v[q] = last;
+          }
+          last = -1;
+          for (int q = len - 1; q >= 0; --q) {
+            if (row[q] != kNoSeed) last = q;
+            int p = b.v[q];
+            if (last >= 0 && (p < 0 || last - q < q - p)) p = last;
+            b.out_ft[q] = p < 0 ? kNoSeed : row[p];
+            out[q] = p < 0 ? std::numeric_limits<float>::infinity() : float(q - p) * float(q - p);
+          }
+          for (int q = 0; q < len; ++q) row[q] = b.out_ft[q];
+          continue;
+        }
         for (int q = 0; q < len; ++q) {
           const size_t v = size_t(base + q * s);
-          if (axis == 0) {
-            b.f[q] = seed_of[v] == kNoSeed ? kInf : 0.0;
-          } else {
-            b.f[q] = d2[v] == std::numeric_limits<float>::infinity() ? kInf : double(d2[v]);
-          }
+          b.f[q] = d2[v];
           b.ft[q] = seed_of[v];
         }
         envelope(len, b);

@@ -377,11 +377,18 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   }
 
   out.classes.resize(n);
-  for (size_t v = 0; v < n; ++v) {
-    const uint8_t c = state[v] == kSurface ? VS_VOXEL_SURFACE : (state[v] == kExterior ? VS_VOXEL_EXTERIOR : VS_VOXEL_INTERIOR);
-    out.classes[v] = c;
-    ++rep.counts[c];
-  }
+  std::atomic<uint64_t> counts[3] = {0, 0, 0};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
+    uint64_t local[3] = {0, 0, 0};
+    for (size_t v = r.begin(); v != r.end(); ++v) {
+      const uint8_t c = state[v] == kSurface ? VS_VOXEL_SURFACE
+                                             : (state[v] == kExterior ? VS_VOXEL_EXTERIOR : VS_VOXEL_INTERIOR);
+      out.classes[v] = c;
+      ++local[c];
+    }
+    for (int c = 0; c < 3; ++c) counts[c].fetch_add(local[c], std::memory_order_relaxed);
+  });
+  for (int c = 0; c < 3; ++c) rep.counts[c] = counts[c].load();
   char params[512];
   std::snprintf(params, sizeof params,
                 "{\"tool\":\"voxshell 0.1.0\",\"method\":\"%s\",\"voxel_size\":%.17g,\"resolution\":%d,"
