@@ -18,7 +18,8 @@ endif()
 include(GNUInstallDirs)
 
 function(voxshell_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow=local -Wno-unused-parameter)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter
+    $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>)
   if(VOXSHELL_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -99,8 +99,8 @@ void add_voxelize(CLI::App& app, Runner& run) {
   c->add_option("--threads", a->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
   c->add_flag("-q,--quiet", a->quiet, "Print nothing but warnings and errors");
   c->add_flag("-v,--verbose", a->verbose, "Print the time each stage took");
-  c->callback([a, c, &run] {
-    run = [a, c] {
+  c->callback([a, &run] {
+    run = [a] {
       if (a->voxel_size <= 0 && a->resolution <= 0) return fail("voxelize: give --voxel-size S or --resolution N", 2);
       return run_voxelize(*a);
     };
