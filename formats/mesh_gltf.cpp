@@ -110,6 +110,10 @@ struct Loader {
     count = acc.count;
     component_type = acc.componentType;
     if (count == 0) return buf.data.data();
+    if (count > bv.byteLength / stride + 1) {  // also keeps the products below from overflowing
+      error = "an accessor declares more elements than its buffer view holds (truncated or corrupt)";
+      return nullptr;
+    }
     const size_t need = acc.byteOffset + stride * (count - 1) + elem;
     if (stride < elem || bv.byteOffset > buf.data.size() || bv.byteLength > buf.data.size() - bv.byteOffset ||
         need > bv.byteLength || need < acc.byteOffset) {

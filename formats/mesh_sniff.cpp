@@ -32,6 +32,11 @@ Status sniff_mesh_file(const std::string& path, const std::string& ext, int64_t*
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) return bad(path, "cannot open the mesh");
   const uint64_t size = uint64_t(st.st_size);
+  // OpenMesh reserves memory for, and loops over, every element a header declares: refuse counts that cannot fit
+  // in the file (each ASCII vertex takes at least 6 bytes, "0 0 0\n"; a binary one 12).
+  auto plausible_counts = [size](int64_t nv, int64_t nf, uint64_t vbytes, uint64_t fbytes) {
+    return nv >= 0 && nf >= 0 && uint64_t(nv) <= size / vbytes && uint64_t(nf) <= size / fbytes;
+  };
   if (ext == "ply") {
     const std::string head = read_prefix(path, 1 << 16);
     if (head.compare(0, 3, "ply") != 0) return bad(path, "not a PLY file (it does not start with 'ply')");
@@ -40,7 +45,8 @@ Status sniff_mesh_file(const std::string& path, const std::string& ext, int64_t*
       return bad(path, "the PLY header is truncated or corrupt (no end_header in the first 64 KiB)");
     std::istringstream lines(head.substr(0, end));
     std::string line;
-    bool format = false;
+    bool format = false, binary = false;
+    int64_t vertices = 0;
     while (std::getline(lines, line)) {
       std::istringstream ls(line);
       std::string word, name;
@@ -51,14 +57,18 @@ Status sniff_mesh_file(const std::string& path, const std::string& ext, int64_t*
         if (kind != "ascii" && kind != "binary_little_endian" && kind != "binary_big_endian")
           return bad(path, "unknown PLY format '" + kind + "'");
         format = true;
+        binary = kind != "ascii";
       } else if (word == "element") {
         int64_t count = -1;
         ls >> name >> count;
         if (!ls || count < 0) return bad(path, "a PLY element line is malformed: '" + line + "'");
         if (name == "face") *expected_faces = count;
+        if (name == "vertex") vertices = count;
       }
     }
     if (!format) return bad(path, "the PLY header has no format line");
+    if (!plausible_counts(vertices, *expected_faces, binary ? 12 : 6, binary ? 13 : 8))
+      return bad(path, "the PLY header declares more vertices or faces than the file can hold; truncated or corrupt");
   } else if (ext == "stl") {
     const std::string head = read_prefix(path, 1024);
     uint32_t count = 0;
@@ -99,6 +109,8 @@ Status sniff_mesh_file(const std::string& path, const std::string& ext, int64_t*
       }
       in >> nf;
       if (nv < 0 || nf < 0) return bad(path, "the OFF header has no vertex and face counts");
+      if (!plausible_counts(nv, nf, 6, 8))
+        return bad(path, "the OFF header declares more vertices or faces than the file can hold; truncated or corrupt");
       *expected_faces = nf;
     }
   }
