@@ -134,16 +134,4 @@ Status write_mesh_obj(const TriangleMesh& mesh, const std::string& path) {
   return write_text_atomic(path, out);
 }
 
-Status write_mesh_off(const TriangleMesh& mesh, const std::string& path) {
-  std::string out = "OFF\n" + std::to_string(mesh.vertices.size()) + " " + std::to_string(mesh.triangles.size()) +
-                    " 0\n";
-  for (const auto& v : mesh.vertices) append_vertex(out, "", v);
-  char buf[64];
-  for (const auto& t : mesh.triangles) {
-    std::snprintf(buf, sizeof buf, "3 %u %u %u\n", t[0], t[1], t[2]);
-    out += buf;
-  }
-  return write_text_atomic(path, out);
-}
-
 }  // namespace voxshell

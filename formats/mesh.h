@@ -36,9 +36,8 @@ void weld_identical_vertices(TriangleMesh& mesh);
 StatusOr<TriangleMesh> load_mesh_openmesh(const std::string& path, const std::string& ext);  // ext lower case
 StatusOr<TriangleMesh> load_mesh_gltf(const std::string& path);
 
-// Writers for tests and tools: full double precision for OBJ and OFF.
+// OBJ writer with full double precision (tests write meshes in a second format with it).
 Status write_mesh_obj(const TriangleMesh& mesh, const std::string& path);
-Status write_mesh_off(const TriangleMesh& mesh, const std::string& path);
 
 // XXH64 of a file's bytes; 0 if it cannot be read.
 uint64_t hash_file(const std::string& path);

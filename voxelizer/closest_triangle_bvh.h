@@ -34,7 +34,6 @@ class TriangleBvh {
   Hit nearest(Vec3 p, double limit2, uint32_t hint = kNone) const;
 
   const std::vector<Triangle>& triangles() const { return tris_; }
-  size_t node_count() const { return nodes_.size(); }
 
  private:
   struct Node {

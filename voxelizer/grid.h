@@ -18,9 +18,6 @@ struct GridSpec {
   size_t count() const { return size_t(nx) * ny * nz; }
   size_t index(uint32_t i, uint32_t j, uint32_t k) const { return i + size_t(nx) * (j + size_t(ny) * k); }
   Vec3 to_local(Vec3 world) const { return (world - origin) / voxel_size; }
-  Vec3 centre_world(uint32_t i, uint32_t j, uint32_t k) const {
-    return origin + Vec3{i + 0.5, j + 0.5, k + 0.5} * voxel_size;
-  }
 };
 
 // Grid around [lo, hi] with voxel_size, or with `resolution` voxels along the longest side when voxel_size is 0,
