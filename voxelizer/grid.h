@@ -18,6 +18,10 @@ struct GridSpec {
   size_t count() const { return size_t(nx) * ny * nz; }
   size_t index(uint32_t i, uint32_t j, uint32_t k) const { return i + size_t(nx) * (j + size_t(ny) * k); }
   Vec3 to_local(Vec3 world) const { return (world - origin) / voxel_size; }
+  // Grid-local minimum corner of the voxel with linear index v; its centre is this + 0.5.
+  Vec3 corner_local(size_t v) const {
+    return {double(v % nx), double((v / nx) % ny), double(v / (size_t(nx) * ny))};
+  }
 };
 
 // Grid around [lo, hi] with voxel_size, or with `resolution` voxels along the longest side when voxel_size is 0,

@@ -136,7 +136,7 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
         (buried_tri[ti] ? L.buried_voxels : L.kept_voxels).push_back(v);
         continue;
       }
-      const double lo[3] = {double(v % g.nx), double((v / g.nx) % g.ny), double(v / (uint64_t(g.nx) * g.ny))};
+      const Vec3 lo = g.corner_local(v);
       Vec3 a[12], b[12];
       a[0] = t.a;
       a[1] = t.b;

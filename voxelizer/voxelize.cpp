@@ -211,7 +211,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     tbb::parallel_for(tbb::blocked_range<size_t>(0, sample.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t s = r.begin(); s != r.end(); ++s) {
         const size_t v = sample[s];
-        const Vec3 p{double(v % g.nx) + 0.5, double((v / g.nx) % g.ny) + 0.5, double(v / (size_t(g.nx) * g.ny)) + 0.5};
+        const Vec3 p = g.corner_local(v) + Vec3{0.5, 0.5, 0.5};
         const double wn = w(p);
         const bool flood_inside = state[v] == kOpen;
         // Margins of 0.1 around 1/2 absorb the fast winding number's far-field error; across large holes the
@@ -322,7 +322,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       uint32_t hint = TriangleBvh::kNone;
       for (size_t s = r.begin(); s != r.end(); ++s) {
         const uint64_t v = seeds[s];
-        const Vec3 p{double(v % g.nx) + 0.5, double((v / g.nx) % g.ny) + 0.5, double(v / (size_t(g.nx) * g.ny)) + 0.5};
+        const Vec3 p = g.corner_local(v) + Vec3{0.5, 0.5, 0.5};
         const TriangleBvh::Hit hit = bvh.nearest(p, kInf, hint);
         hint = hit.triangle;
         seed_tri[s] = hit.triangle;
