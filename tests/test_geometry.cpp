@@ -115,6 +115,78 @@ TEST(TriangleBvh, NearestEqualsBruteForce) {
   }
 }
 
+// The block query must give exactly the brute-force distance (and the lowest-index triangle among equals) for
+// every active lane: an icosphere (whose centre is equidistant from every triangle, so candidate lists overflow
+// into the scalar fallback), plus slivers, a zero-area triangle and duplicates, at grid-like coordinates.
+TEST(TriangleBvh, BlockQueryEqualsBruteForce) {
+  TriangleMesh m = test::make_icosphere({40.3, 61.7, 35.2}, 12.0, 3);
+  const size_t nv = m.vertices.size();
+  m.vertices.push_back({30, 50, 30});
+  m.vertices.push_back({50, 50.000001, 30});
+  m.vertices.push_back({40, 50, 30.0000001});  // a sliver
+  m.vertices.push_back({45, 45, 45});
+  m.triangles.push_back({uint32_t(nv), uint32_t(nv + 1), uint32_t(nv + 2)});
+  m.triangles.push_back({uint32_t(nv + 3), uint32_t(nv + 3), uint32_t(nv + 3)});  // a point
+  m.triangles.push_back({uint32_t(nv), uint32_t(nv + 1), uint32_t(nv + 1)});      // a segment
+  m.triangles.push_back(m.triangles[5]);                                          // a duplicate
+  // A 96-sided prism around the axis x = y = 25.5: points on the axis are equidistant from its 192 side
+  // triangles, more candidates than a lane keeps, so the scalar fallback answers.
+  const uint32_t base_v = uint32_t(m.vertices.size());
+  for (int s = 0; s < 96; ++s) {
+    const double a = 2 * M_PI * s / 96;
+    m.vertices.push_back({25.5 + 5 * std::cos(a), 25.5 + 5 * std::sin(a), 20});
+    m.vertices.push_back({25.5 + 5 * std::cos(a), 25.5 + 5 * std::sin(a), 31});
+  }
+  for (uint32_t s = 0; s < 96; ++s) {
+    const uint32_t a0 = base_v + 2 * s, a1 = a0 + 1, b0 = base_v + 2 * ((s + 1) % 96), b1 = b0 + 1;
+    m.triangles.push_back({a0, b0, b1});
+    m.triangles.push_back({a0, b1, a1});
+  }
+  std::vector<Triangle> tris;
+  for (auto& t : m.triangles) {
+    Triangle tri{m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], uint32_t(tris.size()), false};
+    tri.degenerate = is_degenerate(tri.a, tri.b, tri.c);
+    tris.push_back(tri);
+  }
+  const TriangleBvh bvh(std::move(tris));
+  const auto& sorted = bvh.triangles();
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(20, 60);
+  std::uniform_int_distribution<int> coin(0, 3);
+  int checked = 0;
+  for (int q = 0; q < 3000; ++q) {
+    // A 2x2x2 block of voxel centres; every fifth block sits at the sphere's centre, every seventh on the prism's
+    // axis.
+    Vec3 base{std::floor(u(rng)) + 0.5, std::floor(u(rng)) + 0.5, std::floor(u(rng)) + 0.5};
+    if (q % 5 == 0) base = {39.5, 61.5, 34.5};
+    if (q % 7 == 0) base = {25.5, 25.5, 24.5};
+    Vec3 p[8];
+    double lim2[8];
+    uint32_t active = 0;
+    for (int l = 0; l < 8; ++l) {
+      p[l] = base + (q % 7 == 0 ? Vec3{0, 0, double(l)} : Vec3{double(l & 1), double(l >> 1 & 1), double(l >> 2)});
+      lim2[l] = coin(rng) == 0 ? 9.0 : HUGE_VAL;  // some lanes have a band limit of 3
+      if (coin(rng) != 0) active |= 1u << l;
+    }
+    const uint32_t hints[2] = {uint32_t(q % sorted.size()), 7};
+    TriangleBvh::Hit out[8];
+    bvh.nearest_block(p, active, lim2, hints, q % 3, out);
+    for (int l = 0; l < 8; ++l) {
+      if (!(active >> l & 1)) continue;
+      double best = lim2[l];
+      uint32_t best_t = TriangleBvh::kNone;
+      for (uint32_t t = 0; t < sorted.size(); ++t) {
+        const double d2 = closest_on_triangle(p[l], sorted[t].a, sorted[t].b, sorted[t].c, sorted[t].degenerate).dist2;
+        if (d2 < best) best = d2, best_t = t;
+      }
+      ASSERT_EQ(out[l].triangle, best_t) << "block " << q << " lane " << l;
+      ASSERT_EQ(out[l].dist2, best);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 10000);
+}
+
 TEST(FastWindingNumber, InsideOneOutsideZeroAndCloseToExact) {
   const TriangleMesh m = test::make_icosphere({0, 0, 0}, 1.0, 4);
   const FastWindingNumber w(m.vertices, m.triangles);

@@ -3,6 +3,7 @@ add_library(voxshell_voxelizer STATIC
   grid.cpp
   triangle_box_overlap.cpp
   closest_triangle_bvh.cpp
+  closest_triangle_block.cpp
   fast_winding_number.cpp
   pseudonormal_sign.cpp
   scan_convert.cpp

@@ -1,7 +1,11 @@
 // Bounding-volume hierarchy for nearest-triangle queries, built once and queried many times (read-only, so
-// queries may run on any number of threads). Median split on the longest centroid axis, at most 4 triangles a
-// leaf, nodes in depth-first order; queries visit the nearer child first and prune every box farther than the
-// best distance so far, which a caller seeds with a hint (the neighbouring voxel's triangle) or a band limit.
+// queries may run on any number of threads). A binary tree (median split on the longest centroid axis, at most 4
+// triangles a leaf) is collapsed into a 4-wide tree (Wald, Benthin and Boulos, "Getting rid of packets", 2008;
+// Dammertz et al., "Shallow bounding volume hierarchies", 2008) whose child boxes are stored as float, rounded
+// outwards, and tested four at a time. Queries visit the nearer children first and prune every box farther than the
+// best distance so far, which a caller seeds with a hint (the neighbouring voxel's triangle) or a band limit. Box
+// tests in float only prune (with a margin that covers float rounding); every distance returned is computed in
+// double, so results equal a brute-force search exactly.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -30,40 +34,56 @@ class TriangleBvh {
     TriFeature feature;
   };
 
-  // The nearest triangle to p among those strictly closer than sqrt(limit2). hint (or kNone) is tried first.
+  // The nearest triangle to p among those strictly closer than sqrt(limit2), the lowest index among equidistant
+  // ones. hint (or kNone) is tried first.
   Hit nearest(Vec3 p, double limit2, uint32_t hint = kNone) const;
+
+  // The nearest triangles for up to eight points at once (bit l of active says whether p[l] counts), such as the
+  // centres of a 2x2x2 block of voxels, in one traversal with float SIMD distances confirmed in double:
+  // out[l] has the distance that nearest(p[l], limit2[l]) returns and, among equidistant triangles, the one with
+  // the lowest index. hints (triangles near the block, e.g. the previous block's) are tried first. Coordinates
+  // must be below 1e18 in magnitude (float squares).
+  void nearest_block(const Vec3* p, uint32_t active, const double* limit2, const uint32_t* hints, int hint_count,
+                     Hit* out) const;
 
   const std::vector<Triangle>& triangles() const { return tris_; }
 
  private:
-  struct Node {
+  struct BinaryNode {
     Vec3 lo, hi;
     uint32_t first_or_right;  // leaf: first triangle; inner: index of the right child (left is this + 1)
     uint32_t count;           // > 0 for a leaf
   };
-  uint32_t build(uint32_t begin, uint32_t end, const std::vector<Vec3>& centroids, std::vector<uint32_t>& order);
+  // Four children; an unused slot has an empty box (lo = +inf, hi = -inf), which is never visited.
+  struct alignas(64) Node4 {
+    float lo[3][4], hi[3][4];
+    uint32_t child[4];  // kLeafBit | leaf index, else the index of an inner node
+  };
+  // Up to four triangles with float lower bounds for each: a bounding sphere and the supporting plane (unit normal
+  // through the centroid; zero for a degenerate triangle).
+  struct alignas(64) Leaf4 {
+    float c[3][4], r[4], n[3][4];
+    uint32_t first, count;
+  };
+  static constexpr uint32_t kLeafBit = 0x80000000u;
+  uint32_t build(uint32_t begin, uint32_t end, const std::vector<Vec3>& centroids, std::vector<uint32_t>& order,
+                 std::vector<BinaryNode>& nodes);
+  uint32_t collapse(const std::vector<BinaryNode>& bin, uint32_t b);
+
+  uint32_t make_leaf(const BinaryNode& b);
+  // Per triangle, in float for nearest_block(): vertices, edges (v[k+1] - v[k]) with 1 / |edge|^2, the unit
+  // normal, the inward edge normals in the plane, and a bounding sphere. inside_off = 1 turns off the face region
+  // of a degenerate triangle.
+  struct TriF {
+    float v[3][3], e[3][3], m[3][3], n[3], il2[3], centre[3], radius, inside_off;
+  };
+  void prepare_block_data();
+  std::vector<TriF> tri_f_;
 
   std::vector<Triangle> tris_;
-  struct Sphere {
-    Vec3 centre;
-    double radius;
-  };
-  std::vector<Sphere> spheres_;  // per triangle: a cheap reject before the exact closest-point test
-  std::vector<Node> nodes_;
+  std::vector<Node4> nodes_;
+  std::vector<Leaf4> leaves_;
+  double extent_ = 0;  // largest coordinate magnitude of any box: scales the float rounding margin
 };
-
-inline double box_dist2(Vec3 p, Vec3 lo, Vec3 hi) {
-  double d2 = 0;
-  for (int k = 0; k < 3; ++k) {
-    double d = lo[k] - p[k];
-    if (d > 0) {
-      d2 += d * d;
-    } else {
-      d = p[k] - hi[k];
-      if (d > 0) d2 += d * d;
-    }
-  }
-  return d2;
-}
 
 }  // namespace voxshell

@@ -1,11 +1,13 @@
 #include "voxelizer/voxelize.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -57,33 +59,107 @@ class StageClock {
   std::chrono::steady_clock::time_point t_;
 };
 
-// Marks every voxel within Chebyshev distance r of a marked voxel: three separable 1D dilations.
+// Marks every voxel within Chebyshev distance r of a marked voxel (mask values 0 or 1): three separable 1D
+// dilations, each an OR of 2r + 1 shifted copies of whole rows (x: bytes of a row; y: rows of a plane; z: planes),
+// so that every access is sequential and the inner loops vectorise. r is the band width in voxels, a few.
+// Byte loops over the grid take restrict pointers and a count by value: uint8_t stores may alias anything, and
+// would otherwise force the compiler to reload bounds and give up on vectorising.
+void mark_equal(const uint8_t* __restrict in, uint8_t* __restrict out, size_t n, uint8_t value) {
+  for (size_t i = 0; i < n; ++i) out[i] = in[i] == value;
+}
+
+// Voxel classes from the fill states, and how many of each.
+void classify(const uint8_t* __restrict state, uint8_t* __restrict classes, size_t n, uint64_t counts[3]) {
+  uint64_t surface = 0, exterior = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const uint8_t s = state[i];
+    classes[i] = s == kSurface ? uint8_t(VS_VOXEL_SURFACE) : s == kExterior ? uint8_t(VS_VOXEL_EXTERIOR) : uint8_t(VS_VOXEL_INTERIOR);
+    surface += s == kSurface;
+    exterior += s == kExterior;
+  }
+  counts[VS_VOXEL_SURFACE] = surface;
+  counts[VS_VOXEL_EXTERIOR] = exterior;
+  counts[VS_VOXEL_INTERIOR] = n - surface - exterior;
+}
+
+void or_into(uint8_t* __restrict out, const uint8_t* __restrict in, size_t n) {
+  for (size_t i = 0; i < n; ++i) out[i] |= in[i];
+}
+
 void dilate_chebyshev(const GridSpec& g, std::vector<uint8_t>& mask, int r) {
-  const int64_t strides[3] = {1, int64_t(g.nx), int64_t(g.nx) * g.ny};
-  const int dims[3] = {int(g.nx), int(g.ny), int(g.nz)};
-  for (int axis = 0; axis < 3; ++axis) {
-    const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2, len = dims[axis];  // neighbouring lines share cache lines
-    const size_t lines = size_t(dims[a1]) * dims[a2];
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, lines, 256), [&](const tbb::blocked_range<size_t>& br) {
-      std::vector<int> dist(static_cast<size_t>(len));
-      for (size_t line = br.begin(); line != br.end(); ++line) {
-        const int64_t base = int64_t(line % dims[a1]) * strides[a1] + int64_t(line / dims[a1]) * strides[a2];
-        const int64_t s = strides[axis];
-        int last = -(1 << 29);
-        for (int q = 0; q < len; ++q) {
-          if (mask[size_t(base + q * s)]) last = q;
-          dist[q] = q - last;
+  if (r <= 0) return;
+  const ptrdiff_t nx = g.nx, ny = g.ny, nz = g.nz, plane = nx * ny;
+  std::vector<uint8_t> tmp(mask.size());
+  // out[q] = OR of in[q + d * step] over |d| <= r and 0 <= q/step + d < len, for `count` lines of `len` elements.
+  auto pass = [&](const uint8_t* in, uint8_t* out, ptrdiff_t lines, ptrdiff_t line_stride, ptrdiff_t len,
+                  ptrdiff_t step, ptrdiff_t width) {
+    tbb::parallel_for(tbb::blocked_range<ptrdiff_t>(0, lines, 1), [&](const tbb::blocked_range<ptrdiff_t>& br) {
+      for (ptrdiff_t line = br.begin(); line != br.end(); ++line) {
+        const uint8_t* src = in + line * line_stride;
+        uint8_t* dst = out + line * line_stride;
+        for (ptrdiff_t q = 0; q < len; ++q) {
+          uint8_t* o = dst + q * step;
+          std::memcpy(o, src + q * step, size_t(width));
+          const ptrdiff_t lo = std::max<ptrdiff_t>(0, q - r), hi = std::min<ptrdiff_t>(len - 1, q + r);
+          for (ptrdiff_t d = lo; d <= hi; ++d) or_into(o, src + d * step, size_t(width));
         }
-        last = 1 << 29;
-        for (int q = len - 1; q >= 0; --q) {
-          if (mask[size_t(base + q * s)]) last = q;
-          dist[q] = std::min(dist[q], last - q);
-        }
-        for (int q = 0; q < len; ++q)
-          if (dist[q] <= r) mask[size_t(base + q * s)] = 1;
       }
     });
+  };
+  // x: elements are bytes, one line per row.
+  tbb::parallel_for(tbb::blocked_range<ptrdiff_t>(0, ny * nz, 64), [&](const tbb::blocked_range<ptrdiff_t>& br) {
+    for (ptrdiff_t row = br.begin(); row != br.end(); ++row) {
+      const uint8_t* src = mask.data() + row * nx;
+      uint8_t* dst = tmp.data() + row * nx;
+      std::memcpy(dst, src, size_t(nx));
+      for (ptrdiff_t d = 1; d <= r; ++d) {
+        or_into(dst, src + d, size_t(nx - d));
+        or_into(dst + d, src, size_t(nx - d));
+      }
+    }
+  });
+  pass(tmp.data(), mask.data(), nz, plane, ny, nx, nx);  // y: rows within each plane
+  // z: planes, split into strips so that both cores share the work.
+  const ptrdiff_t strip = 8192, strips = (plane + strip - 1) / strip;
+  tbb::parallel_for(tbb::blocked_range<ptrdiff_t>(0, strips, 1), [&](const tbb::blocked_range<ptrdiff_t>& br) {
+    for (ptrdiff_t s = br.begin(); s != br.end(); ++s) {
+      const ptrdiff_t lo = s * strip, w = std::min(strip, plane - lo);
+      for (ptrdiff_t k = 0; k < nz; ++k) {
+        uint8_t* o = tmp.data() + k * plane + lo;
+        std::memcpy(o, mask.data() + k * plane + lo, size_t(w));
+        for (ptrdiff_t d = std::max<ptrdiff_t>(0, k - r); d <= std::min(nz - 1, k + r); ++d)
+          or_into(o, mask.data() + d * plane + lo, size_t(w));
+      }
+    }
+  });
+  mask.swap(tmp);
+}
+
+// Up to eight distinct triangles found for the previous block: the next block's first guesses.
+struct BlockHints {
+  uint32_t tri[8];
+  int count = 0;
+  size_t cursor = 0;  // free for the caller: where the row's output goes
+  void add(uint32_t t) {
+    for (int k = 0; k < count; ++k)
+      if (tri[k] == t) return;
+    if (count < 8) tri[count++] = t;
   }
+};
+
+// Calls fn(i0, j0, k0, hints) for every 2x2x2 block of voxels (the last ones cut by the grid), in parallel over
+// rows of blocks along x, each row in order so that hints carry from one block to the next.
+template <class Fn>
+void for_each_block(const GridSpec& g, Progress& progress, Fn&& fn) {
+  const uint32_t by = (g.ny + 1) / 2, bz = (g.nz + 1) / 2;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(by) * bz, 2), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t row = r.begin(); row != r.end(); ++row) {
+      const uint32_t j0 = uint32_t(row % by) * 2, k0 = uint32_t(row / by) * 2;
+      BlockHints hints;
+      for (uint32_t i0 = 0; i0 < g.nx; i0 += 2) fn(i0, j0, k0, hints);
+      if (!progress.advance(1)) return;
+    }
+  });
 }
 
 }  // namespace
@@ -161,23 +237,38 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     tris[t].degenerate = is_degenerate(tris[t].a, tris[t].b, tris[t].c);
   }
 
+  // The trees that depend only on the mesh are built alongside scan conversion and the flood fill.
+  tbb::task_group side;
+  struct WaitOnExit {
+    tbb::task_group& g;
+    ~WaitOnExit() {
+      try {
+        g.wait();
+      } catch (...) {
+      }
+    }
+  } wait_on_exit{side};
+  std::unique_ptr<FastWindingNumber> fwn;
+  std::unique_ptr<TriangleBvh> bvh_ptr;
+  std::unique_ptr<PseudonormalSign> pseudo;
+  side.run([&] { fwn = std::make_unique<FastWindingNumber>(lv, mesh.triangles); });
+  if (!use_union) {
+    side.run([&] { bvh_ptr = std::make_unique<TriangleBvh>(tris); });
+    if (opt.sign == SignMode::kFlood) side.run([&] { pseudo = std::make_unique<PseudonormalSign>(lv, mesh.triangles); });
+  }
+
   std::vector<uint8_t> state(n, kOpen);
   std::vector<SurfaceHit> hits;
   if (Status s = scan_convert(g, tris, state, use_union ? &hits : nullptr, progress); !s.ok()) return s;
   clock.lap("scan conversion");
 
-  std::unique_ptr<FastWindingNumber> fwn;
-  auto winding = [&]() -> const FastWindingNumber& {
-    if (!fwn) fwn = std::make_unique<FastWindingNumber>(lv, mesh.triangles);
-    return *fwn;
-  };
-
   if (opt.sign == SignMode::kFlood) {
     flood_fill_exterior(g, state);
     clock.lap("flood fill");
   }
+  side.wait();
+  clock.lap("trees (built alongside)");
 
-  std::vector<Triangle> prims;
   std::unique_ptr<PartWinding> parts;
   if (use_union) {
     const std::vector<uint32_t> component = triangle_components(mesh.vertices.size(), mesh.triangles);
@@ -186,19 +277,19 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     if (!ub.ok()) return ub.status();
     hits.clear();
     hits.shrink_to_fit();
-    prims = std::move(ub->primitives);
     for (uint64_t v : ub->buried_voxels) state[v] = kOpen;  // buried: interior of the union
     rep.buried_surface_voxels = ub->buried_voxels.size();
     rep.contested_triangles = ub->contested_triangles;
     rep.union_fragments = ub->fragments;
     clock.lap("union boundary");
-    if (prims.empty()) return Status{Code::kInvalidInput, "every face of the mesh is buried inside another part"};
-  } else {
-    prims = std::move(tris);
+    if (ub->primitives.empty())
+      return Status{Code::kInvalidInput, "every face of the mesh is buried inside another part"};
+    bvh_ptr = std::make_unique<TriangleBvh>(std::move(ub->primitives));
+    clock.lap("bvh");
   }
   tris = {};
-  const TriangleBvh bvh(std::move(prims));
-  clock.lap("bvh");
+  const TriangleBvh& bvh = *bvh_ptr;
+  const FastWindingNumber& winding = *fwn;
 
   if (opt.sign == SignMode::kFlood) {
     // Leak check: the flood fill leaks through holes; compare it with the winding number on a sample.
@@ -207,7 +298,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     for (size_t v = stride / 2; v < n; v += stride)
       if (state[v] != kSurface) sample.push_back(v);
     std::atomic<uint64_t> mismatches{0};
-    const FastWindingNumber& w = winding();
+    const FastWindingNumber& w = winding;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, sample.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t s = r.begin(); s != r.end(); ++s) {
         const size_t v = sample[s];
@@ -232,7 +323,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     }
     clock.lap("leak check");
   } else {
-    const FastWindingNumber& w = winding();
+    const FastWindingNumber& w = winding;
     progress.stage("winding numbers", g.nz);
     tbb::parallel_for(tbb::blocked_range<uint32_t>(0, g.nz), [&](const tbb::blocked_range<uint32_t>& r) {
       for (uint32_t k = r.begin(); k != r.end(); ++k) {
@@ -250,9 +341,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   }
 
   // Surface voxels: which side of the surface their centre is on.
-  std::unique_ptr<PseudonormalSign> pseudo;
-  if (opt.sign == SignMode::kFlood && !use_union) pseudo = std::make_unique<PseudonormalSign>(lv, mesh.triangles);
-  const FastWindingNumber* wsign = pseudo || parts ? nullptr : &winding();
+  const FastWindingNumber* wsign = pseudo || parts ? nullptr : &winding;
   auto surface_inside = [&](Vec3 p, const TriangleBvh::Hit& hit) {
     if (hit.dist2 == 0) return true;
     if (pseudo) return pseudo->inside(p, hit.point, bvh.triangles()[hit.triangle].source, hit.feature);
@@ -278,59 +367,108 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     values[v] = float(inside ? std::min(d_voxels, in_clamp) * h : -std::min(d_voxels, band_out) * h);
   };
   const size_t rows = size_t(g.ny) * g.nz;
+  const size_t block_rows = size_t((g.ny + 1) / 2) * ((g.nz + 1) / 2);
 
   if (opt.method == VS_METHOD_EXACT) {
-    std::vector<uint8_t> band(n, 0);
-    for (size_t v = 0; v < n; ++v) band[v] = state[v] == kSurface;
+    std::vector<uint8_t> band(n);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
+      mark_equal(state.data() + r.begin(), band.data() + r.begin(), r.size(), kSurface);
+    });
     dilate_chebyshev(g, band, int(std::ceil(band_out + 0.5)));
     clock.lap("exterior band");
-    progress.stage("exact distance", rows);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 4), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t row = r.begin(); row != r.end(); ++row) {
-        const uint32_t j = uint32_t(row % g.ny), k = uint32_t(row / g.ny);
-        uint32_t hint = TriangleBvh::kNone;
-        for (uint32_t i = 0; i < g.nx; ++i) {
-          const size_t v = g.index(i, j, k);
-          const uint8_t st = state[v];
-          if (st == kExterior && !band[v]) continue;
-          const Vec3 p{i + 0.5, j + 0.5, k + 0.5};
-          const double lim = st == kSurface ? kInf : (st == kExterior ? band_out : in_clamp);
-          const TriangleBvh::Hit hit = bvh.nearest(p, lim == kInf ? kInf : lim * lim, hint);
-          if (hit.triangle == TriangleBvh::kNone) {
-            store(v, lim, st != kExterior);
-            continue;
-          }
-          hint = hit.triangle;
-          const bool inside = st == kOpen || (st == kSurface && surface_inside(p, hit));
-          store(v, std::sqrt(hit.dist2), inside);
+    progress.stage("exact distance", block_rows);
+    for_each_block(g, progress, [&](uint32_t i0, uint32_t j0, uint32_t k0, BlockHints& hints) {
+      Vec3 p[8];
+      double lim2[8];
+      size_t idx[8];
+      uint32_t active = 0;
+      for (int l = 0; l < 8; ++l) {
+        const uint32_t i = i0 + (l & 1), j = j0 + (l >> 1 & 1), k = k0 + (l >> 2);
+        if (i >= g.nx || j >= g.ny || k >= g.nz) continue;
+        const size_t v = g.index(i, j, k);
+        const uint8_t st = state[v];
+        if (st == kExterior && !band[v]) continue;
+        const double lim = st == kSurface ? kInf : (st == kExterior ? band_out : in_clamp);
+        p[l] = Vec3{i + 0.5, j + 0.5, k + 0.5};
+        lim2[l] = lim == kInf ? kInf : lim * lim;
+        idx[l] = v;
+        active |= 1u << l;
+      }
+      if (!active) return;
+      TriangleBvh::Hit res[8];
+      bvh.nearest_block(p, active, lim2, hints.tri, hints.count, res);
+      hints.count = 0;
+      for (int l = 0; l < 8; ++l) {
+        if (!(active >> l & 1)) continue;
+        const size_t v = idx[l];
+        const uint8_t st = state[v];
+        if (res[l].triangle == TriangleBvh::kNone) {
+          store(v, std::sqrt(lim2[l]), st != kExterior);
+          continue;
         }
-        if (!progress.advance(1)) return;
+        hints.add(res[l].triangle);
+        const bool inside = st == kOpen || (st == kSurface && surface_inside(p[l], res[l]));
+        store(v, std::sqrt(res[l].dist2), inside);
       }
     });
     if (progress.cancelled()) return Status{Code::kCancelled, "cancelled during the exact distance pass"};
     clock.lap("exact distance");
   } else {
-    // Seeds: surface voxels with their exact distance (and closest point, for the EDT).
-    std::vector<uint64_t> seeds;
-    for (size_t v = 0; v < n; ++v)
-      if (state[v] == kSurface) seeds.push_back(v);
-    std::vector<uint32_t> seed_tri(seeds.size());
-    std::vector<uint8_t> seed_inside(seeds.size());
-    std::vector<float> seed_d(seeds.size());
-    progress.stage("surface distance", seeds.size());
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, seeds.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-      uint32_t hint = TriangleBvh::kNone;
-      for (size_t s = r.begin(); s != r.end(); ++s) {
-        const uint64_t v = seeds[s];
-        const Vec3 p = g.corner_local(v) + Vec3{0.5, 0.5, 0.5};
-        const TriangleBvh::Hit hit = bvh.nearest(p, kInf, hint);
-        hint = hit.triangle;
-        seed_tri[s] = hit.triangle;
-        seed_d[s] = float(std::sqrt(hit.dist2));
-        seed_inside[s] = surface_inside(p, hit);
+    // Seeds: surface voxels with their exact distance (and closest triangle, for the EDT), in block order: a
+    // count per row of blocks, then one pass of block queries that writes each row's share.
+    const uint32_t by = (g.ny + 1) / 2, bz = (g.nz + 1) / 2;
+    std::vector<size_t> row_start(size_t(by) * bz + 1, 0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(by) * bz, 16), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t row = r.begin(); row != r.end(); ++row) {
+        const uint32_t j0 = uint32_t(row % by) * 2, k0 = uint32_t(row / by) * 2;
+        size_t c = 0;
+        for (uint32_t k = k0; k < std::min(k0 + 2, g.nz); ++k)
+          for (uint32_t j = j0; j < std::min(j0 + 2, g.ny); ++j) {
+            const uint8_t* st = state.data() + g.index(0, j, k);
+            for (uint32_t i = 0; i < g.nx; ++i) c += st[i] == kSurface;
+          }
+        row_start[row + 1] = c;
       }
-      progress.advance(r.size());
     });
+    for (size_t row = 0; row + 1 < row_start.size(); ++row) row_start[row + 1] += row_start[row];
+    const size_t seed_count = row_start.back();
+    std::vector<uint64_t> seeds(seed_count);
+    std::vector<uint32_t> seed_tri(seed_count);
+    std::vector<uint8_t> seed_inside(seed_count);
+    std::vector<float> seed_d(seed_count);
+    progress.stage("surface distance", block_rows);
+    for_each_block(g, progress, [&](uint32_t i0, uint32_t j0, uint32_t k0, BlockHints& hints) {
+      Vec3 p[8];
+      size_t idx[8];
+      const double lim2[8] = {kInf, kInf, kInf, kInf, kInf, kInf, kInf, kInf};
+      uint32_t active = 0;
+      for (int l = 0; l < 8; ++l) {
+        const uint32_t i = i0 + (l & 1), j = j0 + (l >> 1 & 1), k = k0 + (l >> 2);
+        if (i >= g.nx || j >= g.ny || k >= g.nz) continue;
+        const size_t v = g.index(i, j, k);
+        if (state[v] != kSurface) continue;
+        p[l] = Vec3{i + 0.5, j + 0.5, k + 0.5};
+        idx[l] = v;
+        active |= 1u << l;
+      }
+      // Blocks of a row come in order, so a row's seeds follow on from where its previous block stopped.
+      size_t& pos = hints.cursor;
+      if (i0 == 0) pos = row_start[size_t(k0 / 2) * by + j0 / 2];
+      if (!active) return;
+      TriangleBvh::Hit res[8];
+      bvh.nearest_block(p, active, lim2, hints.tri, hints.count, res);
+      hints.count = 0;
+      for (int l = 0; l < 8; ++l) {
+        if (!(active >> l & 1)) continue;
+        hints.add(res[l].triangle);
+        seeds[pos] = idx[l];
+        seed_tri[pos] = res[l].triangle;
+        seed_d[pos] = float(std::sqrt(res[l].dist2));
+        seed_inside[pos] = surface_inside(p[l], res[l]);
+        ++pos;
+      }
+    });
+    if (progress.cancelled()) return Status{Code::kCancelled, "cancelled during the surface distance pass"};
     clock.lap("surface distance");
     std::vector<float> dist;
     if (opt.method == VS_METHOD_EDT) {
@@ -379,13 +517,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   out.classes.resize(n);
   std::atomic<uint64_t> counts[3] = {0, 0, 0};
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
-    uint64_t local[3] = {0, 0, 0};
-    for (size_t v = r.begin(); v != r.end(); ++v) {
-      const uint8_t c = state[v] == kSurface ? VS_VOXEL_SURFACE
-                                             : (state[v] == kExterior ? VS_VOXEL_EXTERIOR : VS_VOXEL_INTERIOR);
-      out.classes[v] = c;
-      ++local[c];
-    }
+    uint64_t local[3];
+    classify(state.data() + r.begin(), out.classes.data() + r.begin(), r.size(), local);
     for (int c = 0; c < 3; ++c) counts[c].fetch_add(local[c], std::memory_order_relaxed);
   });
   for (int c = 0; c < 3; ++c) rep.counts[c] = counts[c].load();
