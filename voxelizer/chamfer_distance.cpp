@@ -40,7 +40,7 @@ std::vector<Offset> forward_offsets(ChamferMask mask) {
 
 // One raster pass. Slice k needs slices k-1 .. k-r finished up to row j + r, so slices are handed round-robin to
 // the threads of a pipeline: a thread starts row j of its slice once the previous slice has passed row j + r.
-void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool forward) {
+void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool forward, const RowSpan* spans) {
   const int nx = int(g.nx), ny = int(g.ny), nz = int(g.nz);
   const int64_t sy = nx, sz = int64_t(nx) * ny;
   int r = 0;
@@ -85,14 +85,17 @@ void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool for
           for (const Rel& v : valid) best = std::min(best, row[i + v.delta] + v.w);
           row[i] = best;
         };
+        // Voxels closer than r to either end of the row check that their neighbours exist.
+        const int lo = spans ? spans[j + int64_t(k) * ny].lo : 0, hi = spans ? spans[j + int64_t(k) * ny].hi : nx;
+        const int m0 = std::clamp(r, lo, std::max(lo, hi)), m1 = std::clamp(nx - r, m0, std::max(m0, hi));
         if (forward) {
-          for (int i = 0; i < std::min(r, nx); ++i) relax_checked(i);
-          for (int i = r; i < nx - r; ++i) relax(i);
-          for (int i = std::max(r, nx - r); i < nx; ++i) relax_checked(i);
+          for (int i = lo; i < m0; ++i) relax_checked(i);
+          for (int i = m0; i < m1; ++i) relax(i);
+          for (int i = m1; i < hi; ++i) relax_checked(i);
         } else {
-          for (int i = nx - 1; i >= std::max(nx - r, r); --i) relax_checked(i);
-          for (int i = nx - r - 1; i >= r; --i) relax(i);
-          for (int i = std::min(r, nx) - 1; i >= 0; --i) relax_checked(i);
+          for (int i = hi - 1; i >= m1; --i) relax_checked(i);
+          for (int i = m1 - 1; i >= m0; --i) relax(i);
+          for (int i = m0 - 1; i >= lo; --i) relax_checked(i);
         }
         rows_done[size_t(kk)].store(jj + 1, std::memory_order_release);
       }
@@ -107,10 +110,11 @@ void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool for
 
 }  // namespace
 
-void chamfer_propagate(const GridSpec& grid, std::vector<float>& dist, ChamferMask mask) {
+void chamfer_propagate(const GridSpec& grid, float* dist, ChamferMask mask, const std::vector<RowSpan>* spans) {
   const auto offs = forward_offsets(mask);
-  pass(grid, dist.data(), offs, true);
-  pass(grid, dist.data(), offs, false);
+  const RowSpan* s = spans ? spans->data() : nullptr;
+  pass(grid, dist, offs, true, s);
+  pass(grid, dist, offs, false, s);
 }
 
 }  // namespace voxshell

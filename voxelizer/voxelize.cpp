@@ -135,6 +135,43 @@ void dilate_chebyshev(const GridSpec& g, std::vector<uint8_t>& mask, int r) {
   mask.swap(tmp);
 }
 
+// For every row (j + k * ny), the voxels within Chebyshev distance w of a voxel that is not exterior, rounded out
+// to one stretch [lo, hi) per row: the row's own first and last such voxels, then the extremes over the rows
+// within w in j and in k, widened by w.
+std::vector<RowSpan> solid_row_spans(const GridSpec& g, const std::vector<uint8_t>& state, int w) {
+  const int nx = int(g.nx), ny = int(g.ny), nz = int(g.nz);
+  std::vector<RowSpan> own(size_t(ny) * nz), spans(own.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, own.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t row = r.begin(); row != r.end(); ++row) {
+      const uint8_t* s = state.data() + row * size_t(nx);
+      int lo = 0, hi = nx;
+      while (lo < nx && s[lo] == kExterior) ++lo;
+      while (hi > lo && s[hi - 1] == kExterior) --hi;
+      own[row] = lo < hi ? RowSpan{lo, hi} : RowSpan{nx, 0};
+    }
+  });
+  auto widen = [&](const std::vector<RowSpan>& in, std::vector<RowSpan>& out, bool along_k) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, in.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t row = r.begin(); row != r.end(); ++row) {
+        const int j = int(row % size_t(ny)), k = int(row / size_t(ny));
+        RowSpan u{nx, 0};
+        const int c = along_k ? k : j, len = along_k ? nz : ny;
+        for (int q = std::max(0, c - w); q <= std::min(len - 1, c + w); ++q) {
+          const RowSpan& o = in[along_k ? size_t(j) + size_t(q) * ny : size_t(q) + size_t(k) * ny];
+          u.lo = std::min(u.lo, o.lo), u.hi = std::max(u.hi, o.hi);
+        }
+        out[row] = u;
+      }
+    });
+  };
+  widen(own, spans, false);
+  widen(spans, own, true);
+  for (size_t row = 0; row < own.size(); ++row)
+    spans[row] = own[row].lo < own[row].hi ? RowSpan{std::max(0, own[row].lo - w), std::min(nx, own[row].hi + w)}
+                                           : RowSpan{0, 0};
+  return spans;
+}
+
 // Up to eight distinct triangles found for the previous block: the next block's first guesses.
 struct BlockHints {
   uint32_t tri[8];
@@ -360,8 +397,12 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   out.band_in = band_in;
   out.band_out = band_out;
   out.source_hash = mesh.source_hash;
-  out.values.assign(n, float(-band_out * g.voxel_size));
   std::vector<float>& values = out.values;
+  values.resize(n);
+  const float far_value = opt.method == VS_METHOD_EXACT ? float(-band_out * g.voxel_size) : HUGE_VALF;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
+    std::fill(values.begin() + ptrdiff_t(r.begin()), values.begin() + ptrdiff_t(r.end()), far_value);
+  });
   const double h = g.voxel_size;
   auto store = [&](size_t v, double d_voxels, bool inside) {
     values[v] = float(inside ? std::min(d_voxels, in_clamp) * h : -std::min(d_voxels, band_out) * h);
@@ -470,45 +511,52 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     });
     if (progress.cancelled()) return Status{Code::kCancelled, "cancelled during the surface distance pass"};
     clock.lap("surface distance");
-    std::vector<float> dist;
+    // The region that needs values: every row's stretch within Chebyshev distance band_out + 2 of the solid.
+    // A chamfer value within the exterior band comes from a path that stays within band_out of its seed, so the
+    // band is as if the whole grid were swept; the rest of the exterior is clamped to -band_out anyway.
+    const std::vector<RowSpan> spans = solid_row_spans(g, state, int(std::ceil(band_out)) + 2);
+    std::vector<uint32_t> seed_of;
     if (opt.method == VS_METHOD_EDT) {
-      std::vector<uint32_t> seed_of(n, kNoSeed);
+      seed_of.assign(n, kNoSeed);
       for (size_t s = 0; s < seeds.size(); ++s) seed_of[seeds[s]] = uint32_t(s);
       std::vector<float> seed_d2;
       edt_nearest_seed(g, seed_of, &seed_d2);
       clock.lap("edt");
-      dist.resize(n);
       // Exterior voxels whose nearest surface voxel centre is more than band_out + sqrt(3)/2 away are beyond the
       // band (the surface point lies within sqrt(3)/2 of that centre): no triangle distance needed.
       const double far2 = (band_out + 0.8661) * (band_out + 0.8661);
       tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 16), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t row = r.begin(); row != r.end(); ++row) {
           const uint32_t j = uint32_t(row % g.ny), k = uint32_t(row / g.ny);
-          for (uint32_t i = 0; i < g.nx; ++i) {
-            const size_t v = g.index(i, j, k);
+          for (int i = spans[row].lo; i < spans[row].hi; ++i) {
+            const size_t v = g.index(uint32_t(i), j, k);
             const uint32_t s = seed_of[v];
-            if (s == kNoSeed || (state[v] == kExterior && seed_d2[v] > far2)) {
-              dist[v] = float(kInf);
-              continue;
-            }
+            if (s == kNoSeed || (state[v] == kExterior && seed_d2[v] > far2)) continue;
             // Distance to the nearest seed's closest triangle: a true distance to the surface, so never below
             // exact, and exact wherever the voxel shares that triangle with its nearest surface voxel.
             const Triangle& t = bvh.triangles()[seed_tri[s]];
-            dist[v] = float(std::sqrt(closest_on_triangle(Vec3{i + 0.5, j + 0.5, k + 0.5}, t.a, t.b, t.c, t.degenerate).dist2));
+            values[v] = float(std::sqrt(closest_on_triangle(Vec3{i + 0.5, j + 0.5, k + 0.5}, t.a, t.b, t.c, t.degenerate).dist2));
           }
         }
       });
     } else {
-      dist.assign(n, float(kInf));
-      for (size_t s = 0; s < seeds.size(); ++s) dist[seeds[s]] = seed_d[s];
-      chamfer_propagate(g, dist,
-                        opt.method == VS_METHOD_CHAMFER ? ChamferMask::kChamfer345 : ChamferMask::kChamfer5x5x5);
+      for (size_t s = 0; s < seeds.size(); ++s) values[seeds[s]] = seed_d[s];
+      chamfer_propagate(g, values.data(),
+                        opt.method == VS_METHOD_CHAMFER ? ChamferMask::kChamfer345 : ChamferMask::kChamfer5x5x5,
+                        &spans);
       clock.lap("chamfer");
     }
-    for (size_t s = 0; s < seeds.size(); ++s) dist[seeds[s]] = seed_d[s];
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t v = r.begin(); v != r.end(); ++v)
-        if (state[v] != kSurface) store(v, dist[v], state[v] == kOpen);
+    // Unsigned voxel distances to signed, clamped mesh units; outside the spans, the far exterior value.
+    const float far_exterior = float(-band_out * g.voxel_size);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 16), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t row = r.begin(); row != r.end(); ++row) {
+        const size_t base = row * g.nx;
+        const int lo = std::min(spans[row].lo, int(g.nx)), hi = std::max(spans[row].hi, lo);
+        std::fill(values.begin() + ptrdiff_t(base), values.begin() + ptrdiff_t(base + size_t(lo)), far_exterior);
+        for (size_t v = base + size_t(lo); v < base + size_t(hi); ++v)
+          if (state[v] != kSurface) store(v, values[v], state[v] == kOpen);
+        std::fill(values.begin() + ptrdiff_t(base + size_t(hi)), values.begin() + ptrdiff_t(base + g.nx), far_exterior);
+      }
     });
     for (size_t s = 0; s < seeds.size(); ++s) store(seeds[s], seed_d[s], seed_inside[s]);
     clock.lap("signs");
