@@ -1,11 +1,14 @@
 // Geometric kernels against brute force and known answers.
 #include <gtest/gtest.h>
 
+#include <deque>
 #include <random>
 
 #include "test_util.h"
 #include "voxelizer/closest_triangle_bvh.h"
 #include "voxelizer/fast_winding_number.h"
+#include "voxelizer/flood_fill.h"
+#include "voxelizer/voxel_state.h"
 #include "voxelizer/point_triangle_distance.h"
 #include "voxelizer/triangle_box_overlap.h"
 
@@ -215,6 +218,60 @@ TEST(FastWindingNumber, InsideOneOutsideZeroAndCloseToExact) {
   const FastWindingNumber wo(open.vertices, open.triangles);
   EXPECT_NEAR(wo.exact({0, 0, 0}), 5.0 / 6.0, 1e-12);
   EXPECT_NEAR(wo({0, 0, 0}), 5.0 / 6.0, 0.01);
+}
+
+
+// The two-step fill (row ends, then span fill from seeds) against a plain 6-connected breadth-first search from
+// the border, on random grids: noise at several densities (many small pockets, corridors and cavities) and a
+// hollow box with a hole through it.
+TEST(FloodFill, EqualsBreadthFirstSearch) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 12; ++trial) {
+    GridSpec g;
+    g.nx = 7 + trial * 3, g.ny = 9 + trial, g.nz = 5 + 2 * trial;
+    g.voxel_size = 1;
+    const size_t n = g.count();
+    std::vector<uint8_t> state(n, kOpen);
+    std::bernoulli_distribution wall(0.08 + 0.05 * (trial % 6));
+    for (auto& s : state) s = wall(rng) ? kSurface : kOpen;
+    if (trial % 3 == 0) {
+      // A hollow box: its inside is open but unreachable, unless the hole is cut (every other such trial).
+      for (uint32_t k = 1; k + 1 < g.nz; ++k)
+        for (uint32_t j = 1; j + 1 < g.ny; ++j)
+          for (uint32_t i = 1; i + 1 < g.nx; ++i) {
+            const bool shell = i == 1 || j == 1 || k == 1 || i + 2 == g.nx || j + 2 == g.ny || k + 2 == g.nz;
+            state[g.index(i, j, k)] = shell ? kSurface : kOpen;
+          }
+      if (trial % 2 == 0) state[g.index(1, g.ny / 2, g.nz / 2)] = kOpen;
+    }
+    std::vector<uint8_t> expect = state;
+    std::deque<size_t> queue;
+    for (uint32_t k = 0; k < g.nz; ++k)
+      for (uint32_t j = 0; j < g.ny; ++j)
+        for (uint32_t i = 0; i < g.nx; ++i) {
+          const bool border = i == 0 || j == 0 || k == 0 || i + 1 == g.nx || j + 1 == g.ny || k + 1 == g.nz;
+          const size_t v = g.index(i, j, k);
+          if (border && expect[v] == kOpen) expect[v] = kExterior, queue.push_back(v);
+        }
+    while (!queue.empty()) {
+      const size_t v = queue.front();
+      queue.pop_front();
+      const Vec3 c = g.corner_local(v);
+      const int64_t p[3] = {int64_t(c.x), int64_t(c.y), int64_t(c.z)};
+      const int64_t dims[3] = {g.nx, g.ny, g.nz};
+      for (int a = 0; a < 3; ++a)
+        for (int d = -1; d <= 1; d += 2) {
+          int64_t q[3] = {p[0], p[1], p[2]};
+          q[a] += d;
+          if (q[a] < 0 || q[a] >= dims[a]) continue;
+          const size_t w = g.index(uint32_t(q[0]), uint32_t(q[1]), uint32_t(q[2]));
+          if (expect[w] == kOpen) expect[w] = kExterior, queue.push_back(w);
+        }
+    }
+    const uint64_t filled = flood_fill_exterior(g, state);
+    ASSERT_EQ(state, expect) << "trial " << trial;
+    EXPECT_EQ(filled, uint64_t(std::count(expect.begin(), expect.end(), uint8_t(kExterior))));
+  }
 }
 
 }  // namespace
