@@ -97,6 +97,38 @@ TEST(PointTriangleDistance, DegenerateTrianglesGiveFiniteDistances) {
   EXPECT_FALSE(is_degenerate(a, b, {0, 1, 0}));
 }
 
+// The per-voxel test with set-up equals the plain separating-axis test: on random triangles (where ties are
+// improbable) and on triangles with vertices on a half-voxel lattice (touching cases, computed exactly).
+TEST(TriangleVoxelTest, EqualsSeparatingAxisTest) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 4);
+  std::uniform_int_distribution<int> h(-2, 8);
+  int overlaps = 0;
+  for (int q = 0; q < 4000; ++q) {
+    Vec3 v[3];
+    for (auto& x : v) x = q % 2 ? Vec3{u(rng), u(rng), u(rng)} : Vec3{h(rng) * 0.5, h(rng) * 0.5, h(rng) * 0.5};
+    if (q % 7 == 0) v[2] = v[1];  // a segment
+    const TriangleVoxelTest test(v[0], v[1], v[2]);
+    for (int k = -1; k <= 3; ++k)
+      for (int j = -1; j <= 3; ++j)
+        for (int i = -1; i <= 3; ++i) {
+          // Only voxels that meet the bounding box are asked.
+          const Vec3 lo = vmin(v[0], vmin(v[1], v[2])), hi = vmax(v[0], vmax(v[1], v[2]));
+          if (i + 1 < lo.x || i > hi.x || j + 1 < lo.y || j > hi.y || k + 1 < lo.z || k > hi.z) continue;
+          const bool want = triangle_box_overlap({i + 0.5, j + 0.5, k + 0.5}, {0.5, 0.5, 0.5}, v[0], v[1], v[2]);
+          ASSERT_EQ(test.overlaps(i, j, k), want) << q << " " << i << " " << j << " " << k;
+          overlaps += want;
+        }
+  }
+  EXPECT_GT(overlaps, 5000);
+  // A face of the mesh's bounding box lies on a voxel face (x = 132) far from the origin: the contact must hold
+  // (a triangle of hinge.stl at resolution 128, whose loss let the flood fill leak).
+  const Vec3 a{93.600001441955513, 9.3366791017587278, 15.666380665313019};
+  const Vec3 b{132, 9.3366791017587278, 15.666380665313019}, c{93.600001441955513, 9.6831622430448405, 14.373286231448038};
+  EXPECT_TRUE(TriangleVoxelTest(a, b, c).overlaps(132, 9, 15));
+  EXPECT_TRUE(triangle_box_overlap({132.5, 9.5, 15.5}, {0.5, 0.5, 0.5}, a, b, c));
+}
+
 TEST(TriangleBvh, NearestEqualsBruteForce) {
   const TriangleMesh m = test::make_icosphere({0.1, -0.2, 0.3}, 3.0, 3);
   std::vector<Triangle> tris;

@@ -17,7 +17,16 @@ struct Range {
 };
 
 template <class Emit>
-void descend(const Triangle& t, const Range& r, Emit& emit) {
+void descend(const Triangle& t, const TriangleVoxelTest& test, const Range& r, Emit& emit) {
+  const int64_t volume = int64_t(r.hi[0] - r.lo[0] + 1) * (r.hi[1] - r.lo[1] + 1) * (r.hi[2] - r.lo[2] + 1);
+  if (volume <= 64) {
+    // Small ranges (most triangles of a fine mesh, whole): every voxel with the per-voxel test.
+    for (int k = r.lo[2]; k <= r.hi[2]; ++k)
+      for (int j = r.lo[1]; j <= r.hi[1]; ++j)
+        for (int i = r.lo[0]; i <= r.hi[0]; ++i)
+          if (test.overlaps(i, j, k)) emit(i, j, k);
+    return;
+  }
   const Vec3 lo{double(r.lo[0]), double(r.lo[1]), double(r.lo[2])};
   const Vec3 hi{double(r.hi[0] + 1), double(r.hi[1] + 1), double(r.hi[2] + 1)};
   if (!triangle_box_overlap((lo + hi) * 0.5, (hi - lo) * 0.5, t.a, t.b, t.c)) return;
@@ -35,8 +44,8 @@ void descend(const Triangle& t, const Range& r, Emit& emit) {
   Range left = r, right = r;
   left.hi[axis] = mid;
   right.lo[axis] = mid + 1;
-  descend(t, left, emit);
-  descend(t, right, emit);
+  descend(t, test, left, emit);
+  descend(t, test, right, emit);
 }
 
 }  // namespace
@@ -65,7 +74,7 @@ Status scan_convert(const GridSpec& grid, const std::vector<Triangle>& tris, std
         std::atomic_ref<uint8_t>(state[v]).store(kSurface, std::memory_order_relaxed);
         if (out) out->push_back({uint32_t(ti), v});
       };
-      descend(t, r, emit);
+      descend(t, TriangleVoxelTest(t.a, t.b, t.c), r, emit);
     }
     progress.advance(br.size());
   });

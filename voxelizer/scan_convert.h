@@ -1,7 +1,8 @@
 // Surface scan conversion: every voxel whose closed box a triangle touches becomes a surface voxel.
 // Each triangle's bounding range of voxels is split recursively (longest axis in half) and every sub-box is
 // tested with the exact separating-axis test (triangle_box_overlap.h), so a large slanted CAD triangle costs in
-// proportion to the voxels it touches, not to the volume of its bounding box.
+// proportion to the voxels it touches, not to the volume of its bounding box. Ranges of at most 64 voxels are
+// tested voxel by voxel with the triangle's axes set up once.
 #pragma once
 #include <cstdint>
 #include <vector>
