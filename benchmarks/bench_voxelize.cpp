@@ -52,7 +52,7 @@ struct ErrorStats {
 };
 
 // Errors in voxels over the voxels exact calls interior (inside and not clamped).
-ErrorStats compare(const VoxmapData& exact, const std::vector<float>& other) {
+ErrorStats compare(const VoxmapData& exact, const GridVector<float>& other) {
   ErrorStats s;
   size_t n = 0, wrong = 0;
   for (size_t v = 0; v < exact.count(); ++v) {
@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
         vdb = openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(*xform, pts, tris, quads,
                                                                              float(band_out), FLT_MAX);
       });
-      std::vector<float> vdb_values(ex.count());
+      GridVector<float> vdb_values(ex.count());
       auto acc = vdb->getConstAccessor();
       size_t v = 0;
       for (uint32_t k = 0; k < ex.dims[2]; ++k)

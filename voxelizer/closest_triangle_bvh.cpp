@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numeric>
 
+#include <tbb/parallel_invoke.h>
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -34,9 +36,8 @@ TriangleBvh::TriangleBvh(std::vector<Triangle> triangles) : tris_(std::move(tria
   for (size_t i = 0; i < tris_.size(); ++i) centroids[i] = (tris_[i].a + tris_[i].b + tris_[i].c) / 3.0;
   std::vector<uint32_t> order(tris_.size());
   std::iota(order.begin(), order.end(), 0u);
-  std::vector<BinaryNode> bin;
-  bin.reserve(tris_.size() / 2 + 1);
-  build(0, uint32_t(tris_.size()), centroids, order, bin);
+  std::vector<BinaryNode> bin(binary_node_count(uint32_t(tris_.size())));
+  build(0, uint32_t(tris_.size()), 0, centroids, order, bin);
   std::vector<Triangle> sorted(tris_.size());
   for (size_t k = 0; k < order.size(); ++k) sorted[k] = tris_[order[k]];
   tris_ = std::move(sorted);
@@ -58,11 +59,16 @@ TriangleBvh::TriangleBvh(std::vector<Triangle> triangles) : tris_(std::move(tria
   prepare_block_data();
 }
 
-// Builds over order[begin, end), a permutation of the triangles, which are gathered in that order afterwards.
-uint32_t TriangleBvh::build(uint32_t begin, uint32_t end, const std::vector<Vec3>& centroids,
-                            std::vector<uint32_t>& order, std::vector<BinaryNode>& nodes) {
-  const uint32_t index = uint32_t(nodes.size());
-  nodes.push_back({});
+// Nodes of the binary tree over n triangles: the split is always at the median, so the count, and with it every
+// node's position in depth-first order, is known before building, and the halves can be built in parallel.
+uint32_t TriangleBvh::binary_node_count(uint32_t n) {
+  return n <= 4 ? 1 : 1 + binary_node_count(n / 2) + binary_node_count(n - n / 2);
+}
+
+// Builds node `index` over order[begin, end), a permutation of the triangles, which are gathered in that order
+// afterwards.
+void TriangleBvh::build(uint32_t begin, uint32_t end, uint32_t index, const std::vector<Vec3>& centroids,
+                        std::vector<uint32_t>& order, std::vector<BinaryNode>& nodes) const {
   Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   Vec3 clo = lo, chi = hi;
   for (uint32_t k = begin; k < end; ++k) {
@@ -72,24 +78,31 @@ uint32_t TriangleBvh::build(uint32_t begin, uint32_t end, const std::vector<Vec3
     clo = vmin(clo, centroids[order[k]]);
     chi = vmax(chi, centroids[order[k]]);
   }
-  nodes[index].lo = lo;
-  nodes[index].hi = hi;
+  BinaryNode& node = nodes[index];
+  node.lo = lo;
+  node.hi = hi;
   const uint32_t n = end - begin;
   if (n <= 4) {
-    nodes[index].first_or_right = begin;
-    nodes[index].count = n;
-    return index;
+    node.first_or_right = begin;
+    node.count = n;
+    return;
   }
   const Vec3 ext = chi - clo;
   const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
   const uint32_t mid = begin + n / 2;
   std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
                    [&](uint32_t x, uint32_t y) { return centroids[x][axis] < centroids[y][axis]; });
-  build(begin, mid, centroids, order, nodes);
-  const uint32_t right = build(mid, end, centroids, order, nodes);
-  nodes[index].first_or_right = right;
-  nodes[index].count = 0;
-  return index;
+  const uint32_t right = index + 1 + binary_node_count(n / 2);
+  node.first_or_right = right;
+  node.count = 0;
+  auto left_half = [&] { build(begin, mid, index + 1, centroids, order, nodes); };
+  auto right_half = [&] { build(mid, end, right, centroids, order, nodes); };
+  if (n > 4096) {
+    tbb::parallel_invoke(left_half, right_half);
+  } else {
+    left_half();
+    right_half();
+  }
 }
 
 uint32_t TriangleBvh::make_leaf(const BinaryNode& b) {

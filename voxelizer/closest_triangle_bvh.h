@@ -66,8 +66,9 @@ class TriangleBvh {
     uint32_t first, count;
   };
   static constexpr uint32_t kLeafBit = 0x80000000u;
-  uint32_t build(uint32_t begin, uint32_t end, const std::vector<Vec3>& centroids, std::vector<uint32_t>& order,
-                 std::vector<BinaryNode>& nodes);
+  static uint32_t binary_node_count(uint32_t n);
+  void build(uint32_t begin, uint32_t end, uint32_t index, const std::vector<Vec3>& centroids,
+             std::vector<uint32_t>& order, std::vector<BinaryNode>& nodes) const;
   uint32_t collapse(const std::vector<BinaryNode>& bin, uint32_t b);
 
   uint32_t make_leaf(const BinaryNode& b);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include <tbb/parallel_invoke.h>
+
 namespace voxshell {
 
 double triangle_winding(Vec3 q, Vec3 a, Vec3 b, Vec3 c) {
@@ -60,8 +62,10 @@ FastWindingNumber::FastWindingNumber(const std::vector<Vec3>& vertices,
   if (a_.empty()) return;
   order_.resize(a_.size());
   std::iota(order_.begin(), order_.end(), 0u);
-  nodes_.reserve(a_.size() / 4 + 1);
-  build(0, uint32_t(a_.size()), centroids);
+  std::vector<Vec3> area_normal(a_.size());
+  for (size_t i = 0; i < a_.size(); ++i) area_normal[i] = cross(b_[i] - a_[i], c_[i] - a_[i]) * 0.5;
+  nodes_.resize(node_count(uint32_t(a_.size())));
+  build(0, uint32_t(a_.size()), 0, centroids, area_normal);
   auto gather = [&](std::vector<Vec3>& v) {
     std::vector<Vec3> g(v.size());
     for (size_t k = 0; k < v.size(); ++k) g[k] = v[order_[k]];
@@ -74,10 +78,16 @@ FastWindingNumber::FastWindingNumber(const std::vector<Vec3>& vertices,
   order_.shrink_to_fit();
 }
 
-uint32_t FastWindingNumber::build(uint32_t begin, uint32_t end, std::vector<Vec3>& centroids) {
-  // Builds over order_[begin, end), an index permutation; the triangles are gathered in that order afterwards.
-  const uint32_t index = uint32_t(nodes_.size());
-  nodes_.push_back({});
+// The split is always at the median, so every node's depth-first position is known before building and the
+// halves are built in parallel.
+uint32_t FastWindingNumber::node_count(uint32_t n) {
+  return n <= 8 ? 1 : 1 + node_count(n / 2) + node_count(n - n / 2);
+}
+
+void FastWindingNumber::build(uint32_t begin, uint32_t end, uint32_t index, const std::vector<Vec3>& centroids,
+                              const std::vector<Vec3>& area_normal) {
+  // Builds node `index` over order_[begin, end), an index permutation; the triangles are gathered in that order
+  // afterwards.
   Node nd{};
   nd.lo = {HUGE_VAL, HUGE_VAL, HUGE_VAL};
   nd.hi = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
@@ -89,9 +99,8 @@ uint32_t FastWindingNumber::build(uint32_t begin, uint32_t end, std::vector<Vec3
     nd.hi = vmax(nd.hi, vmax(a_[i], vmax(b_[i], c_[i])));
     clo = vmin(clo, centroids[i]);
     chi = vmax(chi, centroids[i]);
-    const Vec3 an = cross(b_[i] - a_[i], c_[i] - a_[i]) * 0.5;
-    const double area = norm(an);
-    nd.area_normal += an;
+    const double area = norm(area_normal[i]);
+    nd.area_normal += area_normal[i];
     weighted += centroids[i] * area;
     area_sum += area;
   }
@@ -107,18 +116,24 @@ uint32_t FastWindingNumber::build(uint32_t begin, uint32_t end, std::vector<Vec3
     nd.first_or_right = begin;
     nd.count = n;
     nodes_[index] = nd;
-    return index;
+    return;
   }
   const Vec3 ext = chi - clo;
   const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
   const uint32_t mid = begin + n / 2;
   std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
                    [&](uint32_t x, uint32_t y) { return centroids[x][axis] < centroids[y][axis]; });
-  build(begin, mid, centroids);
-  nd.first_or_right = build(mid, end, centroids);
+  nd.first_or_right = index + 1 + node_count(n / 2);
   nd.count = 0;
   nodes_[index] = nd;
-  return index;
+  auto left = [&] { build(begin, mid, index + 1, centroids, area_normal); };
+  auto right = [&] { build(mid, end, nd.first_or_right, centroids, area_normal); };
+  if (n > 4096) {
+    tbb::parallel_invoke(left, right);
+  } else {
+    left();
+    right();
+  }
 }
 
 double FastWindingNumber::operator()(Vec3 q) const {

@@ -34,7 +34,9 @@ class FastWindingNumber {
     double radius2;    // squared radius about centre enclosing the node's vertices
     uint32_t first_or_right, count;
   };
-  uint32_t build(uint32_t begin, uint32_t end, std::vector<Vec3>& centroids);
+  static uint32_t node_count(uint32_t n);
+  void build(uint32_t begin, uint32_t end, uint32_t index, const std::vector<Vec3>& centroids,
+             const std::vector<Vec3>& area_normal);
   std::vector<Vec3> a_, b_, c_;
   std::vector<uint32_t> order_;  // build only
   std::vector<Node> nodes_;

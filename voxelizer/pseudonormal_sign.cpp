@@ -2,15 +2,26 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 namespace voxshell {
 
 PseudonormalSign::PseudonormalSign(const std::vector<Vec3>& v, const std::vector<std::array<uint32_t, 3>>& tris)
     : tris_(tris), face_n_(tris.size()), vertex_n_(v.size()), edge_n_(3 * tris.size()) {
-  std::unordered_map<uint64_t, Vec3> edge_sum;
-  edge_sum.reserve(tris.size() * 2);
-  auto key = [](uint32_t a, uint32_t b) { return a < b ? (uint64_t(a) << 32 | b) : (uint64_t(b) << 32 | a); };
+  // Edges are matched through their lower vertex: every half-edge is listed under min(a, b) (counting sort), and
+  // the few half-edges under one vertex are compared by their other end.
+  const size_t nv = v.size(), nh = 3 * tris.size();
+  std::vector<uint32_t> start(nv + 1, 0);
+  for (const auto& tri : tris)
+    for (int c = 0; c < 3; ++c) ++start[std::min(tri[c], tri[(c + 1) % 3]) + 1];
+  for (size_t i = 0; i < nv; ++i) start[i + 1] += start[i];
+  std::vector<uint32_t> half(nh), fill(start.begin(), start.end() - 1);
+  for (size_t t = 0; t < tris.size(); ++t)
+    for (int c = 0; c < 3; ++c) half[fill[std::min(tris[t][c], tris[t][(c + 1) % 3])]++] = uint32_t(3 * t + c);
+  auto other_end = [&](uint32_t h) {
+    const auto& tri = tris[h / 3];
+    return std::max(tri[h % 3], tri[(h % 3 + 1) % 3]);
+  };
+
   for (size_t t = 0; t < tris.size(); ++t) {
     const auto& tri = tris[t];
     const Vec3 n = cross(v[tri[1]] - v[tri[0]], v[tri[2]] - v[tri[0]]);
@@ -24,11 +35,17 @@ PseudonormalSign::PseudonormalSign(const std::vector<Vec3>& v, const std::vector
         const double angle = std::acos(std::clamp(dot(e1, e2) / (l1 * l2), -1.0, 1.0));
         vertex_n_[tri[c]] += u * angle;
       }
-      edge_sum[key(tri[c], tri[(c + 1) % 3])] += u;
     }
   }
-  for (size_t t = 0; t < tris.size(); ++t)
-    for (int e = 0; e < 3; ++e) edge_n_[3 * t + e] = edge_sum[key(tris[t][e], tris[t][(e + 1) % 3])];
+  // Edge pseudonormal: the sum of the unit normals of every face on the edge.
+  for (size_t lo = 0; lo < nv; ++lo)
+    for (uint32_t a = start[lo]; a < start[lo + 1]; ++a) {
+      Vec3 sum{0, 0, 0};
+      const uint32_t hi = other_end(half[a]);
+      for (uint32_t b = start[lo]; b < start[lo + 1]; ++b)
+        if (other_end(half[b]) == hi) sum += face_n_[half[b] / 3];
+      edge_n_[half[a]] = sum;
+    }
 }
 
 bool PseudonormalSign::inside(Vec3 p, Vec3 closest, uint32_t t, TriFeature f) const {

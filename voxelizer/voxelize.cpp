@@ -397,7 +397,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   out.band_in = band_in;
   out.band_out = band_out;
   out.source_hash = mesh.source_hash;
-  std::vector<float>& values = out.values;
+  GridVector<float>& values = out.values;
   values.resize(n);
   const float far_value = opt.method == VS_METHOD_EXACT ? float(-band_out * g.voxel_size) : HUGE_VALF;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
