@@ -415,7 +415,9 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
       mark_equal(state.data() + r.begin(), band.data() + r.begin(), r.size(), kSurface);
     });
-    dilate_chebyshev(g, band, int(std::ceil(band_out + 0.5)));
+    // A voxel centre within band_out of the surface has its closest surface point in some surface voxel, whose
+    // centre is within band_out + 1/2 in every coordinate: index offsets of at most floor(band_out + 1/2).
+    dilate_chebyshev(g, band, int(std::floor(band_out + 0.5)));
     clock.lap("exterior band");
     progress.stage("exact distance", block_rows);
     for_each_block(g, progress, [&](uint32_t i0, uint32_t j0, uint32_t k0, BlockHints& hints) {
@@ -519,7 +521,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     if (opt.method == VS_METHOD_EDT) {
       seed_of.assign(n, kNoSeed);
       for (size_t s = 0; s < seeds.size(); ++s) seed_of[seeds[s]] = uint32_t(s);
-      std::vector<float> seed_d2;
+      GridVector<uint32_t> seed_d2;
       edt_nearest_seed(g, seed_of, &seed_d2);
       clock.lap("edt");
       // Exterior voxels whose nearest surface voxel centre is more than band_out + sqrt(3)/2 away are beyond the
@@ -531,7 +533,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
           for (int i = spans[row].lo; i < spans[row].hi; ++i) {
             const size_t v = g.index(uint32_t(i), j, k);
             const uint32_t s = seed_of[v];
-            if (s == kNoSeed || (state[v] == kExterior && seed_d2[v] > far2)) continue;
+            if (s == kNoSeed || (state[v] == kExterior && double(seed_d2[v]) > far2)) continue;
             // Distance to the nearest seed's closest triangle: a true distance to the surface, so never below
             // exact, and exact wherever the voxel shares that triangle with its nearest surface voxel.
             const Triangle& t = bvh.triangles()[seed_tri[s]];
