@@ -53,9 +53,10 @@ VOXSHELL_INLINE bool any8(i8 m) {
   return (w[0] | w[1] | w[2] | w[3]) != 0;
 }
 VOXSHELL_INLINE f8 splat(float x) { return f8{x, x, x, x, x, x, x, x}; }
-VOXSHELL_INLINE f8 select(i8 m, f8 a, f8 b) { return (f8)(((i8)a & m) | ((i8)b & ~m)); }
-VOXSHELL_INLINE f8 vmin8(f8 a, f8 b) { return select(a < b, a, b); }
-VOXSHELL_INLINE f8 vmax8(f8 a, f8 b) { return select(a > b, a, b); }
+// Vector conditionals (GCC and Clang): blends, and min / max instructions for the compare-and-pick forms.
+VOXSHELL_INLINE f8 select(i8 m, f8 a, f8 b) { return m ? a : b; }
+VOXSHELL_INLINE f8 vmin8(f8 a, f8 b) { return a < b ? a : b; }
+VOXSHELL_INLINE f8 vmax8(f8 a, f8 b) { return a > b ? a : b; }
 
 float round_up_f(double x) {
   float f = float(x);
