@@ -263,7 +263,7 @@ TEST(FloodFill, EqualsBreadthFirstSearch) {
     g.nx = 7 + trial * 3, g.ny = 9 + trial, g.nz = 5 + 2 * trial;
     g.voxel_size = 1;
     const size_t n = g.count();
-    std::vector<uint8_t> state(n, kOpen);
+    VoxelStates state(n, kOpen);
     std::bernoulli_distribution wall(0.08 + 0.05 * (trial % 6));
     for (auto& s : state) s = wall(rng) ? kSurface : kOpen;
     if (trial % 3 == 0) {
@@ -276,7 +276,7 @@ TEST(FloodFill, EqualsBreadthFirstSearch) {
           }
       if (trial % 2 == 0) state[g.index(1, g.ny / 2, g.nz / 2)] = kOpen;
     }
-    std::vector<uint8_t> expect = state;
+    VoxelStates expect = state;
     std::deque<size_t> queue;
     for (uint32_t k = 0; k < g.nz; ++k)
       for (uint32_t j = 0; j < g.ny; ++j)

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "formats/voxmap_file.h"
+#include "formats/grid_vector.h"
 
 namespace voxshell {
 namespace {

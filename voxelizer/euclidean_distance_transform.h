@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "formats/voxmap_file.h"
+#include "formats/grid_vector.h"
 #include "voxelizer/grid.h"
 
 namespace voxshell {

@@ -7,10 +7,11 @@
 #include <vector>
 
 #include "voxelizer/grid.h"
+#include "voxelizer/voxel_state.h"
 
 namespace voxshell {
 
 // Returns the number of exterior voxels.
-uint64_t flood_fill_exterior(const GridSpec& grid, std::vector<uint8_t>& state);
+uint64_t flood_fill_exterior(const GridSpec& grid, VoxelStates& state);
 
 }  // namespace voxshell

@@ -50,7 +50,7 @@ void descend(const Triangle& t, const TriangleVoxelTest& test, const Range& r, E
 
 }  // namespace
 
-Status scan_convert(const GridSpec& grid, const std::vector<Triangle>& tris, std::vector<uint8_t>& state,
+Status scan_convert(const GridSpec& grid, const std::vector<Triangle>& tris, VoxelStates& state,
                     std::vector<SurfaceHit>* hits, Progress& progress) {
   const int dims[3] = {int(grid.nx), int(grid.ny), int(grid.nz)};
   tbb::enumerable_thread_specific<std::vector<SurfaceHit>> local_hits;

@@ -10,6 +10,7 @@
 #include "formats/status.h"
 #include "voxelizer/closest_triangle_bvh.h"
 #include "voxelizer/grid.h"
+#include "voxelizer/voxel_state.h"
 #include "voxelizer/progress.h"
 
 namespace voxshell {
@@ -21,7 +22,7 @@ struct SurfaceHit {
 
 // tris are in grid-local coordinates. Sets state[v] = kSurface for touched voxels (other entries unchanged).
 // hits, if given, receives every (triangle, voxel) pair, in no particular order.
-Status scan_convert(const GridSpec& grid, const std::vector<Triangle>& tris, std::vector<uint8_t>& state,
+Status scan_convert(const GridSpec& grid, const std::vector<Triangle>& tris, VoxelStates& state,
                     std::vector<SurfaceHit>* hits, Progress& progress);
 
 }  // namespace voxshell

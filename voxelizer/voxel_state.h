@@ -2,6 +2,8 @@
 #pragma once
 #include <cstdint>
 
+#include "formats/grid_vector.h"
+
 namespace voxshell {
 
 enum VoxelState : uint8_t {
@@ -9,5 +11,8 @@ enum VoxelState : uint8_t {
   kSurface = 1,   // touched by a triangle
   kExterior = 2,  // reached from the grid border
 };
+
+// One VoxelState per voxel, x fastest.
+using VoxelStates = GridVector<uint8_t>;
 
 }  // namespace voxshell

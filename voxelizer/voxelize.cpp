@@ -86,10 +86,10 @@ void or_into(uint8_t* __restrict out, const uint8_t* __restrict in, size_t n) {
   for (size_t i = 0; i < n; ++i) out[i] |= in[i];
 }
 
-void dilate_chebyshev(const GridSpec& g, std::vector<uint8_t>& mask, int r) {
+void dilate_chebyshev(const GridSpec& g, GridVector<uint8_t>& mask, int r) {
   if (r <= 0) return;
   const ptrdiff_t nx = g.nx, ny = g.ny, nz = g.nz, plane = nx * ny;
-  std::vector<uint8_t> tmp(mask.size());
+  GridVector<uint8_t> tmp(mask.size());
   // out[q] = OR of in[q + d * step] over |d| <= r and 0 <= q/step + d < len, for `count` lines of `len` elements.
   auto pass = [&](const uint8_t* in, uint8_t* out, ptrdiff_t lines, ptrdiff_t line_stride, ptrdiff_t len,
                   ptrdiff_t step, ptrdiff_t width) {
@@ -138,7 +138,7 @@ void dilate_chebyshev(const GridSpec& g, std::vector<uint8_t>& mask, int r) {
 // For every row (j + k * ny), the voxels within Chebyshev distance w of a voxel that is not exterior, rounded out
 // to one stretch [lo, hi) per row: the row's own first and last such voxels, then the extremes over the rows
 // within w in j and in k, widened by w.
-std::vector<RowSpan> solid_row_spans(const GridSpec& g, const std::vector<uint8_t>& state, int w) {
+std::vector<RowSpan> solid_row_spans(const GridSpec& g, const VoxelStates& state, int w) {
   const int nx = int(g.nx), ny = int(g.ny), nz = int(g.nz);
   std::vector<RowSpan> own(size_t(ny) * nz), spans(own.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, own.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
@@ -294,7 +294,10 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     if (opt.sign == SignMode::kFlood) side.run([&] { pseudo = std::make_unique<PseudonormalSign>(lv, mesh.triangles); });
   }
 
-  std::vector<uint8_t> state(n, kOpen);
+  VoxelStates state(n);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
+    std::memset(state.data() + r.begin(), kOpen, r.size());
+  });
   std::vector<SurfaceHit> hits;
   if (Status s = scan_convert(g, tris, state, use_union ? &hits : nullptr, progress); !s.ok()) return s;
   clock.lap("scan conversion");
@@ -411,7 +414,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   const size_t block_rows = size_t((g.ny + 1) / 2) * ((g.nz + 1) / 2);
 
   if (opt.method == VS_METHOD_EXACT) {
-    std::vector<uint8_t> band(n);
+    GridVector<uint8_t> band(n);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
       mark_equal(state.data() + r.begin(), band.data() + r.begin(), r.size(), kSurface);
     });
