@@ -46,17 +46,17 @@ VOXSHELL_INLINE f8 load8(const float* p) {
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-VOXSHELL_INLINE void store8(float* p, f8 v) { std::memcpy(p, &v, sizeof v); }
-VOXSHELL_INLINE bool any8(i8 m) {
+VOXSHELL_INLINE void store8(float* p, const f8& v) { std::memcpy(p, &v, sizeof v); }
+VOXSHELL_INLINE bool any8(const i8& m) {
   uint64_t w[4];
   std::memcpy(w, &m, sizeof w);
   return (w[0] | w[1] | w[2] | w[3]) != 0;
 }
 VOXSHELL_INLINE f8 splat(float x) { return f8{x, x, x, x, x, x, x, x}; }
 // Vector conditionals (GCC and Clang): blends, and min / max instructions for the compare-and-pick forms.
-VOXSHELL_INLINE f8 select(i8 m, f8 a, f8 b) { return m ? a : b; }
-VOXSHELL_INLINE f8 vmin8(f8 a, f8 b) { return a < b ? a : b; }
-VOXSHELL_INLINE f8 vmax8(f8 a, f8 b) { return a > b ? a : b; }
+VOXSHELL_INLINE f8 select(const i8& m, const f8& a, const f8& b) { return m ? a : b; }
+VOXSHELL_INLINE f8 vmin8(const f8& a, const f8& b) { return a < b ? a : b; }
+VOXSHELL_INLINE f8 vmax8(const f8& a, const f8& b) { return a > b ? a : b; }
 
 float round_up_f(double x) {
   float f = float(x);
@@ -64,7 +64,7 @@ float round_up_f(double x) {
 }
 
 // Squared distance from the eight points to segment v + t e, t in [0, 1] (il2 = 1 / |e|^2, 0 for a point).
-VOXSHELL_INLINE f8 segment_d2(f8 qx, f8 qy, f8 qz, const float* e, float il2) {
+VOXSHELL_INLINE f8 segment_d2(const f8& qx, const f8& qy, const f8& qz, const float* e, float il2) {
   const f8 ex = splat(e[0]), ey = splat(e[1]), ez = splat(e[2]);
   f8 t = (qx * ex + qy * ey + qz * ez) * splat(il2);
   t = vmin8(vmax8(t, splat(0.0f)), splat(1.0f));

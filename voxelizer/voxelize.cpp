@@ -274,7 +274,11 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     tris[t].degenerate = is_degenerate(tris[t].a, tris[t].b, tris[t].c);
   }
 
-  // The trees that depend only on the mesh are built alongside scan conversion and the flood fill.
+  // The trees that depend only on the mesh are built alongside scan conversion and the flood fill. They are
+  // declared first so that they outlive the wait of an early return.
+  std::unique_ptr<FastWindingNumber> fwn;
+  std::unique_ptr<TriangleBvh> bvh_ptr;
+  std::unique_ptr<PseudonormalSign> pseudo;
   tbb::task_group side;
   struct WaitOnExit {
     tbb::task_group& g;
@@ -285,9 +289,6 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       }
     }
   } wait_on_exit{side};
-  std::unique_ptr<FastWindingNumber> fwn;
-  std::unique_ptr<TriangleBvh> bvh_ptr;
-  std::unique_ptr<PseudonormalSign> pseudo;
   side.run([&] { fwn = std::make_unique<FastWindingNumber>(lv, mesh.triangles); });
   if (!use_union) {
     side.run([&] { bvh_ptr = std::make_unique<TriangleBvh>(tris); });
