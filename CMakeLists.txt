@@ -54,6 +54,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(formats)
 add_subdirectory(voxelizer)
+add_subdirectory(pointshell)
 add_subdirectory(cli)
 if(VOXSHELL_BUILD_TESTS)
   enable_testing()

@@ -7,7 +7,8 @@ add_executable(voxshell
   cmd_query.cpp
   cmd_slice.cpp
   cmd_export.cpp
+  cmd_pointshell.cpp
 )
-target_link_libraries(voxshell PRIVATE voxshell_voxelizer voxshell_formats CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(voxshell PRIVATE voxshell_pointshell voxshell_voxelizer voxshell_formats CLI11::CLI11 nlohmann_json::nlohmann_json)
 voxshell_warnings(voxshell)
 install(TARGETS voxshell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,4 +1,4 @@
-// voxshell inspect FILE [--json]: what a voxshell file holds.
+// voxshell inspect FILE [--json]: what a voxshell file (voxmap or point shell) holds.
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -7,17 +7,75 @@
 #include "cli/common.h"
 #include "formats/atomic_file.h"
 #include "voxelizer/voxelize.h"
+#include "voxshell/pointshell.h"
 #include "voxshell/voxmap.h"
+#include "voxshell/vps_layout.h"
 
 namespace voxshell::cli {
 namespace {
 
+int inspect_pointshell(const std::string& path, const std::string& bytes, bool json) {
+  vs_pointshell s;
+  const vs_status st = vs_pointshell_open(bytes.data(), bytes.size(), VS_VERIFY_PAYLOAD, &s);
+  if (st != VS_OK) return fail(path + ": " + vs_status_message(st) + " (not a valid .vps point shell)");
+  auto vec = [](const double* v) { return nlohmann::json{v[0], v[1], v[2]}; };
+  nlohmann::json j;
+  j["kind"] = "pointshell";
+  j["version"] = s.version;
+  j["points"] = s.point_count;
+  j["method"] = s.method == VS_SAMPLING_VOXEL ? "voxel" : "poisson";
+  j["spacing"] = s.spacing;
+  j["coverage"] = s.coverage;
+  j["surface_error"] = s.surface_error;
+  j["bbox"] = {vec(s.bbox_min), vec(s.bbox_max)};
+  j["mass"] = s.mass;
+  j["volume"] = s.volume;
+  j["density"] = s.density;
+  j["mass_from"] = s.flags & VS_VPS_FLAG_CLOSED_MESH ? "closed mesh" : "voxelization";
+  j["center_of_mass"] = vec(s.center_of_mass);
+  j["inertia"] = {vec(s.inertia[0]), vec(s.inertia[1]), vec(s.inertia[2])};
+  j["principal_moments"] = vec(s.principal_moments);
+  j["principal_axes"] = {vec(s.principal_axes[0]), vec(s.principal_axes[1]), vec(s.principal_axes[2])};
+  j["hierarchy_nodes"] = s.node_count;
+  char hash[24];
+  std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)s.source_hash);
+  j["source_hash"] = hash;
+  j["file_bytes"] = bytes.size();
+  try {
+    j["build_params"] = nlohmann::json::parse(std::string(s.build_params, s.build_params_size));
+  } catch (const std::exception&) {
+    j["build_params"] = std::string(s.build_params, s.build_params_size);
+  }
+  if (json) {
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("%s: point shell v%u, %u points (%s sampling), spacing %.9g\n", path.c_str(), s.version, s.point_count,
+              s.method == VS_SAMPLING_VOXEL ? "voxel" : "poisson", s.spacing);
+  std::printf("  coverage      every surface point within %.9g of a point; points within %.3g of the surface\n",
+              s.coverage, s.surface_error);
+  std::printf("  bbox          %.9g %.9g %.9g .. %.9g %.9g %.9g\n", s.bbox_min[0], s.bbox_min[1], s.bbox_min[2],
+              s.bbox_max[0], s.bbox_max[1], s.bbox_max[2]);
+  std::printf("  mass          %.9g (volume %.9g, density %.9g, from the %s)\n", s.mass, s.volume, s.density,
+              s.flags & VS_VPS_FLAG_CLOSED_MESH ? "closed mesh" : "voxelization");
+  std::printf("  centre        %.9g %.9g %.9g\n", s.center_of_mass[0], s.center_of_mass[1], s.center_of_mass[2]);
+  for (int r = 0; r < 3; ++r)
+    std::printf("  %s %.9g %.9g %.9g\n", r == 0 ? "inertia      " : "             ", s.inertia[r][0], s.inertia[r][1],
+                s.inertia[r][2]);
+  std::printf("  principal     %.9g %.9g %.9g\n", s.principal_moments[0], s.principal_moments[1], s.principal_moments[2]);
+  std::printf("  hierarchy     %u spheres\n  source hash   %s\n  built with    %.*s\n", s.node_count, hash,
+              int(s.build_params_size), s.build_params);
+  return 0;
+}
+
 int run_inspect(const std::string& path, bool json) {
   auto bytes = read_file_bytes(path);
   if (!bytes.ok()) return fail(bytes.status());
+  if (bytes->size() >= 8 && std::memcmp(bytes->data(), VS_VPS_MAGIC, 8) == 0) return inspect_pointshell(path, *bytes, json);
   vs_voxmap m;
   const vs_status st = vs_voxmap_open(bytes->data(), bytes->size(), VS_VERIFY_PAYLOAD, &m);
-  if (st == VS_ERR_BAD_MAGIC) return fail(path + ": not a voxshell file (unknown magic bytes); expected a .vxm voxmap");
+  if (st == VS_ERR_BAD_MAGIC)
+    return fail(path + ": not a voxshell file (unknown magic bytes); expected a .vxm voxmap or a .vps point shell");
   if (st != VS_OK) return fail(path + ": " + vs_status_message(st));
   nlohmann::json j;
   j["kind"] = "voxmap";
@@ -66,8 +124,8 @@ int run_inspect(const std::string& path, bool json) {
 void add_inspect(CLI::App& app, Runner& run) {
   auto path = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  CLI::App* c = app.add_subcommand("inspect", "Describe a voxshell file (.vxm)");
-  c->add_option("file", *path, "A .vxm voxmap")->required();
+  CLI::App* c = app.add_subcommand("inspect", "Describe a voxshell file (.vxm voxmap or .vps point shell)");
+  c->add_option("file", *path, "A .vxm voxmap or .vps point shell")->required();
   c->add_flag("--json", *json, "Machine-readable output");
   c->callback([=, &run] { run = [=] { return run_inspect(*path, *json); }; });
 }

@@ -25,5 +25,6 @@ void add_inspect(CLI::App& app, Runner& run);
 void add_query(CLI::App& app, Runner& run);
 void add_slice(CLI::App& app, Runner& run);
 void add_export(CLI::App& app, Runner& run);
+void add_pointshell(CLI::App& app, Runner& run);
 
 }  // namespace voxshell::cli

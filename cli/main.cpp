@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   Runner run;
   add_check(app, run);
   add_voxelize(app, run);
+  add_pointshell(app, run);
   add_inspect(app, run);
   add_query(app, run);
   add_slice(app, run);

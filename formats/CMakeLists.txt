@@ -6,6 +6,8 @@ add_library(voxshell_formats STATIC
   mesh_sniff.cpp
   mesh_gltf.cpp
   voxmap_file.cpp
+  pointshell_file.cpp
+  pointcloud_draco.cpp
   vdb_file.cpp
   png_image.cpp
 )
@@ -15,4 +17,4 @@ target_link_libraries(voxshell_formats PUBLIC voxshell::runtime PRIVATE OpenMesh
 target_include_directories(voxshell_formats PRIVATE /usr/include/stb /usr/include/draco)
 voxshell_warnings(voxshell_formats)
 # tinygltf and Draco are third-party code compiled in mesh_gltf.cpp; their warnings are not ours.
-set_source_files_properties(mesh_gltf.cpp png_image.cpp PROPERTIES COMPILE_OPTIONS "-w")
+set_source_files_properties(mesh_gltf.cpp png_image.cpp pointcloud_draco.cpp PROPERTIES COMPILE_OPTIONS "-w")

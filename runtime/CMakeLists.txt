@@ -10,6 +10,7 @@ endif()
 add_library(voxshell_runtime
   src/xxhash64.cpp
   src/voxmap_reader.cpp
+  src/pointshell_reader.cpp
 )
 add_library(voxshell::runtime ALIAS voxshell_runtime)
 set_target_properties(voxshell_runtime PROPERTIES OUTPUT_NAME voxshell_runtime EXPORT_NAME runtime

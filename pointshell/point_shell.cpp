@@ -1,0 +1,216 @@
+#include "pointshell/point_shell.h"
+
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "pointshell/coverage.h"
+#include "pointshell/mass_properties.h"
+#include "pointshell/poisson_sampling.h"
+#include "pointshell/sphere_hierarchy.h"
+#include "pointshell/voxel_sampling.h"
+#include "voxelizer/closest_triangle_bvh.h"
+#include "voxelizer/mesh_check.h"
+#include "voxelizer/voxelize.h"
+#include "voxshell/vps_layout.h"
+
+namespace voxshell {
+namespace {
+
+constexpr double kMaxPoints = 5e7;
+// Surface voxels per unit of area / h^2, on average over orientations: between 1 (axis-aligned) and sqrt(3).
+constexpr double kVoxelsPerArea = 1.5;
+
+class Clock {
+ public:
+  explicit Clock(PointShellReport& r) : r_(r), t_(std::chrono::steady_clock::now()) {}
+  void lap(const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    r_.stage_seconds.emplace_back(name, std::chrono::duration<double>(now - t_).count());
+    t_ = now;
+  }
+
+ private:
+  PointShellReport& r_;
+  std::chrono::steady_clock::time_point t_;
+};
+
+}  // namespace
+
+const char* sampling_name(vs_sampling m) { return m == VS_SAMPLING_VOXEL ? "voxel" : "poisson"; }
+
+bool parse_sampling(const std::string& s, vs_sampling* m) {
+  if (s == "voxel") return *m = VS_SAMPLING_VOXEL, true;
+  if (s == "poisson") return *m = VS_SAMPLING_POISSON, true;
+  return false;
+}
+
+StatusOr<PointShellData> build_point_shell(const TriangleMesh& input, const PointShellOptions& opt,
+                                           PointShellReport* report) {
+  PointShellReport local;
+  PointShellReport& rep = report ? *report : local;
+  Clock clock(rep);
+  Progress progress(opt.progress);
+  if (input.triangles.empty()) return Status{Code::kInvalidInput, "the mesh has no triangles"};
+  if ((opt.spacing > 0) == (opt.points > 0) || !std::isfinite(opt.spacing))
+    return Status{Code::kInvalidInput, "give exactly one of --spacing S (S > 0) and --points N (N > 0)"};
+  if (std::isnan(opt.density) || std::isnan(opt.mass) || opt.density < 0 || opt.mass < 0 ||
+      !std::isfinite(opt.density) || !std::isfinite(opt.mass) || (opt.density > 0 && opt.mass > 0))
+    return Status{Code::kInvalidInput, "give at most one of --density and --mass, finite and positive"};
+
+  // Degenerate faces have no normal and no area: sampling works on the others.
+  TriangleMesh mesh;
+  mesh.vertices = input.vertices;
+  for (const auto& t : input.triangles)
+    if (!is_degenerate(input.vertices[t[0]], input.vertices[t[1]], input.vertices[t[2]])) mesh.triangles.push_back(t);
+  if (mesh.triangles.empty()) return Status{Code::kInvalidInput, "every triangle of the mesh is degenerate"};
+  for (const auto& t : mesh.triangles)
+    rep.area += 0.5 * norm(cross(mesh.vertices[t[1]] - mesh.vertices[t[0]], mesh.vertices[t[2]] - mesh.vertices[t[0]]));
+
+  const MeshCheck check = check_mesh(input, false);
+  rep.closed = check.watertight;
+  const bool inward_faces = check.signed_volume < 0;
+  clock.lap("mesh check");
+
+  // Spacing and count.
+  double spacing = opt.spacing;
+  size_t count = opt.points;
+  if (opt.method == VS_SAMPLING_POISSON) {
+    if (count == 0) count = size_t(std::ceil(2.0 * rep.area / (std::sqrt(3.0) * spacing * spacing)));
+    else spacing = poisson_spacing(rep.area, double(count));
+  } else if (spacing == 0) {
+    spacing = std::sqrt(kVoxelsPerArea * rep.area / double(count));
+  }
+  const double expected = opt.method == VS_SAMPLING_POISSON ? double(count) : kVoxelsPerArea * rep.area / (spacing * spacing);
+  if (!(expected <= kMaxPoints))
+    return Status{Code::kTooLarge, "the spacing asks for about " + std::to_string(uint64_t(expected)) +
+                                       " points (at most 50 million); use a larger --spacing or fewer --points"};
+
+  // Samples.
+  std::vector<SurfaceSample> samples;
+  if (opt.method == VS_SAMPLING_VOXEL) {
+    auto s = voxel_samples(mesh, spacing, progress);
+    if (!s.ok()) return s.status();
+    samples = std::move(s.value());
+  } else {
+    auto s = poisson_samples(mesh, count, opt.seed, progress);
+    if (!s.ok()) return s.status();
+    samples = std::move(s.value());
+  }
+  rep.sampled = samples.size();
+  clock.lap("sampling");
+  const CoverageReport cov = ensure_coverage(mesh, spacing, samples, progress);
+  if (progress.cancelled()) return Status{Code::kCancelled, "cancelled during the coverage check"};
+  rep.added = cov.added;
+  rep.probes = cov.probes;
+  rep.probe_gap = cov.probe_gap;
+  rep.coverage_bound = cov.bound;
+  clock.lap("coverage");
+  if (samples.size() > VS_VPS_MAX_POINTS) return Status{Code::kTooLarge, "too many points for a .vps file"};
+
+  PointShellData out;
+  out.method = opt.method;
+  out.spacing = spacing;
+  out.coverage = cov.bound;
+  out.source_hash = input.source_hash;
+  const std::vector<Vec3> normals = inward_face_normals(mesh, inward_faces);
+  out.points.resize(samples.size());
+  out.normals.resize(samples.size());
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const Vec3 n = normals[samples[i].triangle];
+    for (int a = 0; a < 3; ++a) out.points[i][a] = float(samples[i].p[a]), out.normals[i][a] = float(n[a]);
+  }
+
+  // On-surface error of the stored (float) points, against the mesh in double.
+  {
+    std::vector<Triangle> tris(mesh.triangles.size());
+    for (size_t t = 0; t < tris.size(); ++t) {
+      const auto& f = mesh.triangles[t];
+      tris[t] = {mesh.vertices[f[0]], mesh.vertices[f[1]], mesh.vertices[f[2]], uint32_t(t), false};
+    }
+    const TriangleBvh bvh(std::move(tris));
+    std::atomic<uint64_t> worst{0};  // bits of a non-negative double: ordered like the values
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, samples.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
+      double local_worst = 0;
+      for (size_t i = r.begin(); i != r.end(); ++i) {
+        const Vec3 p{out.points[i][0], out.points[i][1], out.points[i][2]};
+        local_worst = std::max(local_worst, bvh.nearest(p, HUGE_VAL, samples[i].triangle).dist2);
+      }
+      uint64_t bits;
+      std::memcpy(&bits, &local_worst, 8);
+      uint64_t cur = worst.load();
+      while (bits > cur && !worst.compare_exchange_weak(cur, bits)) {
+      }
+    });
+    const uint64_t bits = worst.load();
+    double w2;
+    std::memcpy(&w2, &bits, 8);
+    rep.surface_error = out.surface_error = std::sqrt(w2);
+  }
+  clock.lap("surface error");
+
+  // Mass properties.
+  MassProperties unit;
+  if (rep.closed) {
+    unit = mesh_mass_properties(input.vertices, input.triangles);
+  }
+  if (!rep.closed || !(unit.volume > 0)) {
+    rep.warnings.push_back(rep.closed ? "the mesh encloses no volume; mass properties come from its voxelization"
+                                      : "the mesh is not closed; mass properties come from its voxelization "
+                                        "(winding-number inside test), not from the surface");
+    VoxelizeOptions vo;
+    vo.resolution = 128;
+    vo.method = VS_METHOD_CHAMFER;
+    vo.sign = SignMode::kWinding;
+    vo.band_out = 0;
+    vo.union_mode = UnionMode::kOff;
+    auto vm = voxelize(input, vo);
+    if (!vm.ok()) return vm.status();
+    std::vector<Vec3> inside;
+    const double h = vm->voxel_size;
+    size_t v = 0;
+    for (uint32_t k = 0; k < vm->dims[2]; ++k)
+      for (uint32_t j = 0; j < vm->dims[1]; ++j)
+        for (uint32_t i = 0; i < vm->dims[0]; ++i, ++v)
+          if (vm->values[v] > 0) inside.push_back(vm->origin + Vec3{i + 0.5, j + 0.5, k + 0.5} * h);
+    unit = voxel_mass_properties(inside, h);
+    if (!(unit.volume > 0)) return Status{Code::kInvalidInput, "the mesh encloses no volume: no mass properties"};
+  }
+  const double density = opt.density > 0 ? opt.density : opt.mass > 0 ? opt.mass / unit.volume : 1.0;
+  if (opt.density == 0 && opt.mass == 0)
+    rep.warnings.push_back("no --density or --mass: density 1, so the mass equals the volume in mesh units");
+  const MassProperties mp = with_density(unit, density);
+  out.mass_from_closed_mesh = mp.from_closed_mesh;
+  out.mass = mp.mass, out.volume = mp.volume, out.density = mp.density;
+  out.center_of_mass = mp.center_of_mass;
+  for (int a = 0; a < 3; ++a) {
+    out.principal_moments[a] = mp.principal_moments[a];
+    for (int c = 0; c < 3; ++c) out.inertia[a][c] = mp.inertia[a][c], out.principal_axes[a][c] = mp.principal_axes[a][c];
+  }
+  clock.lap("mass properties");
+
+  out.nodes = build_sphere_hierarchy(out.points, out.normals);
+  out.bbox_min = {HUGE_VAL, HUGE_VAL, HUGE_VAL};
+  out.bbox_max = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (const auto& p : out.points) {
+    const Vec3 q{p[0], p[1], p[2]};
+    out.bbox_min = vmin(out.bbox_min, q);
+    out.bbox_max = vmax(out.bbox_max, q);
+  }
+  clock.lap("hierarchy");
+  char params[512];
+  std::snprintf(params, sizeof params,
+                "{\"tool\":\"voxshell 0.1.0\",\"method\":\"%s\",\"spacing\":%.17g,\"points_requested\":%zu,"
+                "\"density\":%.17g,\"seed\":%llu,\"sampled\":%zu,\"added\":%zu,\"triangles\":%zu}",
+                sampling_name(opt.method), spacing, opt.points, density, (unsigned long long)opt.seed, rep.sampled,
+                rep.added, input.triangles.size());
+  out.build_params = params;
+  progress.finish();
+  return out;
+}
+
+}  // namespace voxshell

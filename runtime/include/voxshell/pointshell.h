@@ -1,0 +1,80 @@
+/* voxshell runtime: read-only access to a compact point-shell (.vps) file.
+ *
+ * The point shell is the dynamic half of the Voxmap-PointShell method (McNeely, Puterbaugh & Troy, SIGGRAPH
+ * 1999): points on the surface of the object the user holds, each with the inward unit normal along which a
+ * penetrating point is pushed (F_i = k * d_i * n_i), the object's mass properties for rigid-body dynamics, and a
+ * hierarchy of bounding spheres over the points.
+ *
+ * Contracts
+ * - Frame and units: points, normals, the centre of mass and the inertia tensor are in the object's local frame,
+ *   the coordinates of the source mesh, in its units (SI metres and kilograms when the mesh was in metres and the
+ *   density in kg/m^3). The inertia tensor is about the centre of mass: I = integral of (|r|^2 E - r r^T) dm.
+ * - Normals point into the object. A point on a sharp edge or corner carries the normal of the face it was
+ *   sampled from, never an average, so its force cannot flip direction as the object moves.
+ * - Hierarchy: nodes[0] is the root; the children of a node are nodes[first_child .. first_child + child_count),
+ *   always after it, so the array runs coarse to fine. A node's points are points[first .. first + count); its
+ *   sphere contains them; `representative` is the point nearest the cluster's centroid, which may stand in for
+ *   the whole cluster (weighted by count) under a point budget. A leaf has child_count 0.
+ * - Memory: the caller owns the file bytes (read or memory-mapped, at least 4-byte aligned, on a little-endian
+ *   host) and keeps them alive and unchanged while the vs_pointshell that views them is used. Nothing here
+ *   allocates, locks, throws or logs; one vs_pointshell may be read from any number of threads at once.
+ * - The file format is specified in formats/VPS_SPEC.md.
+ */
+#ifndef VOXSHELL_POINTSHELL_H
+#define VOXSHELL_POINTSHELL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "voxshell/voxmap.h" /* vs_status, vs_status_message, VS_VERIFY_PAYLOAD, vs_xxh64 */
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum vs_sampling { VS_SAMPLING_VOXEL = 0, VS_SAMPLING_POISSON = 1 } vs_sampling;
+
+/* One cluster of the hierarchy, exactly as stored (48 bytes, little-endian). */
+typedef struct vs_pointshell_node {
+  float centre[3];
+  float radius;
+  uint32_t first, count;              /* points[first .. first + count) */
+  uint32_t first_child, child_count;  /* nodes[first_child .. first_child + child_count); 0 children: a leaf */
+  uint32_t representative;            /* a point index in [first, first + count) */
+  uint32_t reserved[3];               /* 0 */
+} vs_pointshell_node;
+
+typedef struct vs_pointshell {
+  uint32_t version;
+  uint32_t point_count;
+  uint32_t node_count;
+  uint32_t method;           /* vs_sampling */
+  uint32_t flags;            /* VS_VPS_FLAG_CLOSED_MESH (vps_layout.h): mass properties from the closed mesh */
+  double spacing;            /* every surface point has a shell point within this distance */
+  double coverage;           /* the largest gap measured when building (<= spacing) */
+  double surface_error;      /* the largest distance from a stored point to the mesh, measured */
+  double bbox_min[3], bbox_max[3]; /* of the points */
+  double mass, volume, density;
+  double center_of_mass[3];
+  double inertia[3][3];          /* about the centre of mass */
+  double principal_moments[3];   /* ascending */
+  double principal_axes[3][3];   /* row r: the unit axis of principal_moments[r]; right-handed */
+  uint64_t source_hash;          /* XXH64 of the source mesh file's bytes */
+  const char* build_params;      /* JSON text, build_params_size bytes, not NUL-terminated */
+  uint32_t build_params_size;
+  const float* points;           /* 3 floats per point */
+  const float* normals;          /* 3 floats per point, unit, inward */
+  const vs_pointshell_node* nodes;
+} vs_pointshell;
+
+/* Validate a point shell held in data[0..size) and fill *out with a view into it. The header and the hierarchy
+ * (every index in range, children after their parent and covering its points) are always checked, O(nodes);
+ * VS_VERIFY_PAYLOAD also checks the payload checksum and that every point and normal is finite. Returns VS_OK or
+ * the first problem found; *out is then zeroed. */
+vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_pointshell* out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* VOXSHELL_POINTSHELL_H */

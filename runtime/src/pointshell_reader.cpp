@@ -1,0 +1,163 @@
+// Reader for the compact point-shell file (formats/VPS_SPEC.md). Every header field and every hierarchy index is
+// checked before a view is handed out, so that a truncated, corrupt or hostile file yields a status and never an
+// out-of-bounds read, a cycle or an infinite loop in a traversal.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include "voxshell/pointshell.h"
+#include "voxshell/vps_layout.h"
+
+namespace {
+
+uint32_t rd_u32(const unsigned char* p) {
+  return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
+}
+uint64_t rd_u64(const unsigned char* p) {
+  uint64_t v = 0;
+  for (int i = 7; i >= 0; --i) v = (v << 8) | p[i];
+  return v;
+}
+double rd_f64(const unsigned char* p) {
+  const uint64_t bits = rd_u64(p);
+  double d;
+  std::memcpy(&d, &bits, sizeof d);
+  return d;
+}
+
+uint64_t header_hash(const unsigned char* b, uint32_t header_size) {
+  const uint32_t after = VS_VPS_OFF_HEADER_HASH + 8;
+  const uint64_t tail = vs_xxh64(b + after, header_size - after, 0);
+  return vs_xxh64(b, VS_VPS_OFF_HEADER_HASH, tail);
+}
+
+vs_status fail(vs_pointshell* out, vs_status s) {
+  std::memset(out, 0, sizeof *out);
+  return s;
+}
+
+bool little_endian() {
+  const uint32_t one = 1;
+  unsigned char c;
+  std::memcpy(&c, &one, 1);
+  return c == 1;
+}
+
+// A section of `bytes` at `offset`: inside the file, after the header, aligned.
+bool section_ok(uint64_t offset, uint64_t bytes, uint32_t header_size, size_t size) {
+  return offset >= header_size && offset % VS_VPS_ALIGN == 0 && offset <= size && bytes <= size - offset;
+}
+
+}  // namespace
+
+extern "C" {
+
+uint64_t vs_vps_header_hash(const unsigned char* header, uint32_t header_size) { return header_hash(header, header_size); }
+
+vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_pointshell* out) {
+  if (!out) return VS_ERR_INVALID_ARGUMENT;
+  if (!data || reinterpret_cast<uintptr_t>(data) % 4 != 0 || !little_endian())
+    return fail(out, VS_ERR_INVALID_ARGUMENT);
+  const unsigned char* b = static_cast<const unsigned char*>(data);
+  if (size < 8) return fail(out, VS_ERR_TRUNCATED);
+  if (std::memcmp(b, VS_VPS_MAGIC, 8) != 0) return fail(out, VS_ERR_BAD_MAGIC);
+  if (size < VS_VPS_FIXED_HEADER) return fail(out, VS_ERR_TRUNCATED);
+  const uint32_t version = rd_u32(b + VS_VPS_OFF_VERSION);
+  if (version == 0) return fail(out, VS_ERR_BAD_HEADER);
+  if (version > VS_VPS_VERSION) return fail(out, VS_ERR_UNSUPPORTED_VERSION);
+  const uint32_t header_size = rd_u32(b + VS_VPS_OFF_HEADER_SIZE);
+  if (header_size < VS_VPS_FIXED_HEADER || header_size % VS_VPS_ALIGN) return fail(out, VS_ERR_BAD_HEADER);
+  if (header_size > size) return fail(out, VS_ERR_TRUNCATED);
+  if (header_hash(b, header_size) != rd_u64(b + VS_VPS_OFF_HEADER_HASH)) return fail(out, VS_ERR_HEADER_CHECKSUM);
+
+  vs_pointshell s;
+  std::memset(&s, 0, sizeof s);
+  s.version = version;
+  s.point_count = rd_u32(b + VS_VPS_OFF_POINT_COUNT);
+  s.node_count = rd_u32(b + VS_VPS_OFF_NODE_COUNT);
+  s.method = rd_u32(b + VS_VPS_OFF_METHOD);
+  s.flags = rd_u32(b + VS_VPS_OFF_FLAGS);
+  if (s.point_count == 0 || s.point_count > VS_VPS_MAX_POINTS || s.node_count == 0 || s.node_count > s.point_count ||
+      s.method > VS_SAMPLING_POISSON || (s.flags & ~uint32_t(VS_VPS_FLAG_CLOSED_MESH)))
+    return fail(out, VS_ERR_BAD_HEADER);
+  s.spacing = rd_f64(b + VS_VPS_OFF_SPACING);
+  s.coverage = rd_f64(b + VS_VPS_OFF_COVERAGE);
+  s.surface_error = rd_f64(b + VS_VPS_OFF_SURFACE_ERROR);
+  s.mass = rd_f64(b + VS_VPS_OFF_MASS);
+  s.volume = rd_f64(b + VS_VPS_OFF_VOLUME);
+  s.density = rd_f64(b + VS_VPS_OFF_DENSITY);
+  bool finite = std::isfinite(s.spacing) && s.spacing > 0 && std::isfinite(s.coverage) && s.coverage >= 0 &&
+                std::isfinite(s.surface_error) && s.surface_error >= 0 && std::isfinite(s.mass) && s.mass > 0 &&
+                std::isfinite(s.volume) && s.volume > 0 && std::isfinite(s.density) && s.density > 0;
+  for (int a = 0; a < 3; ++a) {
+    s.bbox_min[a] = rd_f64(b + VS_VPS_OFF_BBOX_MIN + 8 * a);
+    s.bbox_max[a] = rd_f64(b + VS_VPS_OFF_BBOX_MAX + 8 * a);
+    s.center_of_mass[a] = rd_f64(b + VS_VPS_OFF_CENTER_OF_MASS + 8 * a);
+    s.principal_moments[a] = rd_f64(b + VS_VPS_OFF_PRINCIPAL_MOMENTS + 8 * a);
+    finite = finite && std::isfinite(s.bbox_min[a]) && std::isfinite(s.bbox_max[a]) && s.bbox_min[a] <= s.bbox_max[a] &&
+             std::isfinite(s.center_of_mass[a]) && std::isfinite(s.principal_moments[a]) && s.principal_moments[a] >= 0;
+    for (int c = 0; c < 3; ++c) {
+      s.inertia[a][c] = rd_f64(b + VS_VPS_OFF_INERTIA + 8 * (3 * a + c));
+      s.principal_axes[a][c] = rd_f64(b + VS_VPS_OFF_PRINCIPAL_AXES + 8 * (3 * a + c));
+      finite = finite && std::isfinite(s.inertia[a][c]) && std::isfinite(s.principal_axes[a][c]);
+    }
+  }
+  if (!finite) return fail(out, VS_ERR_BAD_HEADER);
+  s.source_hash = rd_u64(b + VS_VPS_OFF_SOURCE_HASH);
+  s.build_params_size = rd_u32(b + VS_VPS_OFF_PARAMS_SIZE);
+  if (s.build_params_size > header_size - VS_VPS_FIXED_HEADER) return fail(out, VS_ERR_BAD_HEADER);
+  s.build_params = reinterpret_cast<const char*>(b + VS_VPS_FIXED_HEADER);
+
+  const uint64_t vec_bytes = uint64_t(s.point_count) * 12, node_bytes = uint64_t(s.node_count) * VS_VPS_NODE_SIZE;
+  const uint64_t points_off = rd_u64(b + VS_VPS_OFF_POINTS_OFFSET), normals_off = rd_u64(b + VS_VPS_OFF_NORMALS_OFFSET),
+                 nodes_off = rd_u64(b + VS_VPS_OFF_NODES_OFFSET);
+  if (points_off < header_size || normals_off < points_off + vec_bytes || nodes_off < normals_off + vec_bytes)
+    return fail(out, points_off > size || normals_off > size || nodes_off > size ? VS_ERR_TRUNCATED : VS_ERR_BAD_HEADER);
+  if (!section_ok(points_off, vec_bytes, header_size, size) || !section_ok(normals_off, vec_bytes, header_size, size) ||
+      !section_ok(nodes_off, node_bytes, header_size, size))
+    return fail(out, nodes_off + node_bytes > size ? VS_ERR_TRUNCATED : VS_ERR_BAD_HEADER);
+  s.points = reinterpret_cast<const float*>(b + points_off);
+  s.normals = reinterpret_cast<const float*>(b + normals_off);
+  s.nodes = reinterpret_cast<const vs_pointshell_node*>(b + nodes_off);
+
+  // The hierarchy: the root covers every point; children come after their parent and tile its range in order;
+  // parents claim their children in node order, each the next unclaimed run (breadth-first layout), so every node
+  // but the root is exactly one node's child and a traversal visits each node once.
+  uint64_t next_unclaimed = 1;
+  for (uint32_t i = 0; i < s.node_count; ++i) {
+    vs_pointshell_node n;
+    std::memcpy(&n, b + nodes_off + uint64_t(i) * VS_VPS_NODE_SIZE, sizeof n);
+    const bool sphere_ok = std::isfinite(n.centre[0]) && std::isfinite(n.centre[1]) && std::isfinite(n.centre[2]) &&
+                           std::isfinite(n.radius) && n.radius >= 0;
+    if (!sphere_ok || n.count == 0 || n.first > s.point_count || n.count > s.point_count - n.first ||
+        n.representative < n.first || n.representative - n.first >= n.count ||
+        n.reserved[0] | n.reserved[1] | n.reserved[2])
+      return fail(out, VS_ERR_BAD_HEADER);
+    if (i == 0 && (n.first != 0 || n.count != s.point_count)) return fail(out, VS_ERR_BAD_HEADER);
+    if (n.child_count == 0) continue;
+    if (n.first_child <= i || n.first_child != next_unclaimed || n.child_count > s.node_count - n.first_child)
+      return fail(out, VS_ERR_BAD_HEADER);
+    uint64_t next = n.first;
+    for (uint32_t c = 0; c < n.child_count; ++c) {
+      vs_pointshell_node k;
+      std::memcpy(&k, b + nodes_off + uint64_t(n.first_child + c) * VS_VPS_NODE_SIZE, sizeof k);
+      if (k.first != next) return fail(out, VS_ERR_BAD_HEADER);
+      next += k.count;
+    }
+    if (next != uint64_t(n.first) + n.count) return fail(out, VS_ERR_BAD_HEADER);
+    next_unclaimed += n.child_count;
+  }
+  if (next_unclaimed != s.node_count) return fail(out, VS_ERR_BAD_HEADER);
+
+  if (flags & VS_VERIFY_PAYLOAD) {
+    const uint64_t end = nodes_off + node_bytes;
+    if (vs_xxh64(b + points_off, size_t(end - points_off), 0) != rd_u64(b + VS_VPS_OFF_PAYLOAD_HASH))
+      return fail(out, VS_ERR_PAYLOAD_CHECKSUM);
+    for (uint64_t i = 0; i < 3 * uint64_t(s.point_count); ++i)
+      if (!std::isfinite(s.points[i]) || !std::isfinite(s.normals[i])) return fail(out, VS_ERR_BAD_HEADER);
+  }
+  *out = s;
+  return VS_OK;
+}
+
+}  // extern "C"
