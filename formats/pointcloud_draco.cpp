@@ -21,6 +21,9 @@ Status write_points_draco(const PointShellData& m, const std::string& path) {
   draco::Encoder encoder;
   encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, 14);
   encoder.SetAttributeQuantization(draco::GeometryAttribute::NORMAL, 10);
+  // Sequential coding keeps the points in the shell's order (point i of the .drc is point i of the .vps), which
+  // the kd-tree coder would not.
+  encoder.SetEncodingMethod(draco::POINT_CLOUD_SEQUENTIAL_ENCODING);
   draco::EncoderBuffer buffer;
   const draco::Status st = encoder.EncodePointCloudToBuffer(*pc, &buffer);
   if (!st.ok()) return Status{Code::kInternal, path + ": Draco encoding failed: " + st.error_msg_string()};

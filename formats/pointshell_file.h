@@ -37,7 +37,7 @@ StatusOr<PointShellData> read_pointshell(const std::string& path);
 bool is_pointshell_file(const std::string& path);
 
 // Exports: PLY with per-vertex normals (binary little-endian; opens in MeshLab), and a Draco point cloud with
-// positions (14-bit) and normals (10-bit) quantized.
+// positions (14-bit) and normals (10-bit) quantized, in the shell's point order.
 Status write_points_ply(const PointShellData& shell, const std::string& path);
 Status write_points_draco(const PointShellData& shell, const std::string& path);
 

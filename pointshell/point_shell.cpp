@@ -163,7 +163,7 @@ StatusOr<PointShellData> build_point_shell(const TriangleMesh& input, const Poin
                                       : "the mesh is not closed; mass properties come from its voxelization "
                                         "(winding-number inside test), not from the surface");
     VoxelizeOptions vo;
-    vo.resolution = 128;
+    vo.resolution = 96;
     vo.method = VS_METHOD_CHAMFER;
     vo.sign = SignMode::kWinding;
     vo.band_out = 0;

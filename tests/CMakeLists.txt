@@ -7,13 +7,15 @@ add_executable(voxshell_tests
   test_voxelize.cpp
   test_meshes.cpp
   test_cli.cpp
+  test_pointshell.cpp
 )
-target_link_libraries(voxshell_tests PRIVATE voxshell_voxelizer voxshell_formats GTest::gtest_main ${XXHASH_LIB} TBB::tbb
+target_link_libraries(voxshell_tests PRIVATE voxshell_pointshell voxshell_voxelizer voxshell_formats OpenMeshCore draco::draco GTest::gtest_main ${XXHASH_LIB} TBB::tbb
   nlohmann_json::nlohmann_json)
 add_dependencies(voxshell_tests voxshell)
 target_compile_definitions(voxshell_tests PRIVATE
   VOXSHELL_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes"
   VOXSHELL_CLI="$<TARGET_FILE:voxshell>")
 voxshell_warnings(voxshell_tests)
+target_include_directories(voxshell_tests PRIVATE /usr/include/draco)
 include(GoogleTest)
 gtest_discover_tests(voxshell_tests DISCOVERY_TIMEOUT 60)

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "formats/atomic_file.h"
+#include "formats/pointshell_file.h"
 #include "formats/voxmap_file.h"
 #include "test_util.h"
 
@@ -36,7 +37,7 @@ int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n'
 TEST(Cli, HelpForEveryCommand) {
   test::TempDir tmp;
   EXPECT_EQ(voxshell(tmp, "--help").code, 0);
-  for (const char* c : {"check", "voxelize", "inspect", "query", "slice", "export"}) {
+  for (const char* c : {"check", "voxelize", "pointshell", "inspect", "query", "slice", "export"}) {
     const CliRun r = voxshell(tmp, std::string(c) + " --help");
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
@@ -159,6 +160,63 @@ TEST(Cli, VoxelizeInspectQuerySliceExport) {
   EXPECT_EQ(c["triangles"], 5856);
   EXPECT_EQ(c["watertight"], true);
   EXPECT_GT(c["volume"].get<double>(), 0.0);
+}
+
+TEST(Cli, PointshellInspectExport) {
+  test::TempDir tmp;
+  const std::string vps = tmp.file("spot.vps");
+  CliRun r = voxshell(tmp, "pointshell " + test::mesh_path("spot_triangulated.obj") + " -o " + vps +
+                            " --points 4000 --method voxel --mass 2.5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;  // closed, and the mass is given: no warnings
+  EXPECT_NE(r.out.find("coverage"), std::string::npos);
+  r = voxshell(tmp, "inspect " + vps + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  auto s = read_pointshell(vps);
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(j["kind"], "pointshell");
+  EXPECT_EQ(j["points"], s->points.size());
+  EXPECT_EQ(j["spacing"], s->spacing);
+  EXPECT_EQ(j["mass"], 2.5);
+  EXPECT_EQ(j["method"], "voxel");
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_EQ(j["bbox"][0][a], s->bbox_min[a]);
+    EXPECT_EQ(j["bbox"][1][a], s->bbox_max[a]);
+    EXPECT_EQ(j["center_of_mass"][a], s->center_of_mass[a]);
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(j["inertia"][a][c], s->inertia[a][c]);
+  }
+  EXPECT_LE(j["coverage"].get<double>(), j["spacing"].get<double>());
+  r = voxshell(tmp, "export " + vps + " --ply " + tmp.file("s.ply") + " --drc " + tmp.file("s.drc"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(tmp.file("s.ply")));
+  EXPECT_TRUE(std::filesystem::exists(tmp.file("s.drc")));
+  // Wrong pairings and bad input: one line, non-zero, nothing written.
+  r = voxshell(tmp, "export " + vps + " --vdb " + tmp.file("s.vdb"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1);
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("s.vdb")));
+  r = voxshell(tmp, "pointshell " + tmp.file("missing.obj") + " -o " + tmp.file("m.vps") + " --spacing 0.1");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(lines(r.err), 1);
+  EXPECT_NE(r.err.find("missing.obj"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("m.vps")));
+  EXPECT_NE(voxshell(tmp, "pointshell " + test::mesh_path("lever.stl") + " -o " + tmp.file("m.vps")).code, 0);
+  EXPECT_NE(voxshell(tmp, "pointshell " + test::mesh_path("lever.stl") + " -o " + tmp.file("m.vps") +
+                              " --spacing 1 --points 10").code, 0);
+  r = voxshell(tmp, "pointshell " + test::mesh_path("lever.stl") + " -o " + tmp.file("m.vps") + " --spacing 1e-9");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("lever.stl"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("m.vps")));
+  const std::string bad = std::string("VOXSHVPS") + std::string(600, '\0');
+  ASSERT_TRUE(write_file_atomic(tmp.file("bad.vps"), bad.data(), bad.size()).ok());
+  for (const std::string& cmd : {"inspect " + tmp.file("bad.vps"), "export " + tmp.file("bad.vps") + " --ply " + tmp.file("b.ply")}) {
+    r = voxshell(tmp, cmd);
+    EXPECT_EQ(r.code, 1) << cmd;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("bad.vps"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("b.ply")));
 }
 
 TEST(Cli, OpenMeshWarnsOnStderr) {
