@@ -76,7 +76,7 @@ int run_inspect(const std::string& path, bool json) {
   const vs_status st = vs_voxmap_open(bytes->data(), bytes->size(), VS_VERIFY_PAYLOAD, &m);
   if (st == VS_ERR_BAD_MAGIC)
     return fail(path + ": not a voxshell file (unknown magic bytes); expected a .vxm voxmap or a .vps point shell");
-  if (st != VS_OK) return fail(path + ": " + vs_status_message(st));
+  if (st != VS_OK) return fail(path + ": " + vs_status_message(st) + " (not a valid .vxm voxmap)");
   nlohmann::json j;
   j["kind"] = "voxmap";
   j["version"] = m.version;

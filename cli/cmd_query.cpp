@@ -17,7 +17,7 @@ int run_query(const std::string& path, const std::string& points, const std::str
   if (!bytes.ok()) return fail(bytes.status());
   vs_voxmap m;
   const vs_status st = vs_voxmap_open(bytes->data(), bytes->size(), VS_VERIFY_PAYLOAD, &m);
-  if (st != VS_OK) return fail(path + ": " + vs_status_message(st));
+  if (st != VS_OK) return fail(path + ": " + vs_status_message(st) + " (not a valid .vxm voxmap)");
   std::ifstream file;
   std::istream* in = &std::cin;
   if (points != "-") {

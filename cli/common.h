@@ -26,5 +26,6 @@ void add_query(CLI::App& app, Runner& run);
 void add_slice(CLI::App& app, Runner& run);
 void add_export(CLI::App& app, Runner& run);
 void add_pointshell(CLI::App& app, Runner& run);
+void add_force(CLI::App& app, Runner& run);
 
 }  // namespace voxshell::cli

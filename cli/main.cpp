@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   add_query(app, run);
   add_slice(app, run);
   add_export(app, run);
+  add_force(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -104,7 +104,7 @@ StatusOr<VoxmapData> read_voxmap(const std::string& path, vs_encoding* encoding)
   if (!bytes.ok()) return bytes.status();
   vs_voxmap v;
   vs_status st = vs_voxmap_open(bytes->data(), bytes->size(), VS_VERIFY_PAYLOAD, &v);
-  if (st != VS_OK) return Status{Code::kInvalidInput, path + ": " + vs_status_message(st)};
+  if (st != VS_OK) return Status{Code::kInvalidInput, path + ": " + vs_status_message(st) + " (not a valid .vxm voxmap)"};
   VoxmapData m;
   for (int a = 0; a < 3; ++a) {
     m.dims[a] = v.dims[a];

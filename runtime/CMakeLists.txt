@@ -11,6 +11,7 @@ add_library(voxshell_runtime
   src/xxhash64.cpp
   src/voxmap_reader.cpp
   src/pointshell_reader.cpp
+  src/contact.cpp
 )
 add_library(voxshell::runtime ALIAS voxshell_runtime)
 set_target_properties(voxshell_runtime PROPERTIES OUTPUT_NAME voxshell_runtime EXPORT_NAME runtime

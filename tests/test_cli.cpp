@@ -37,7 +37,7 @@ int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n'
 TEST(Cli, HelpForEveryCommand) {
   test::TempDir tmp;
   EXPECT_EQ(voxshell(tmp, "--help").code, 0);
-  for (const char* c : {"check", "voxelize", "pointshell", "inspect", "query", "slice", "export"}) {
+  for (const char* c : {"check", "voxelize", "pointshell", "inspect", "query", "slice", "export", "force"}) {
     const CliRun r = voxshell(tmp, std::string(c) + " --help");
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
@@ -217,6 +217,36 @@ TEST(Cli, PointshellInspectExport) {
     EXPECT_NE(r.err.find("bad.vps"), std::string::npos) << r.err;
   }
   EXPECT_FALSE(std::filesystem::exists(tmp.file("b.ply")));
+}
+
+TEST(Cli, ForceGivesTheDocumentedJson) {
+  test::TempDir tmp;
+  const std::string vxm = tmp.file("box.vxm"), vps = tmp.file("ball.vps");
+  // The fandisk as the static object, spot as the dynamic one: they overlap around the origin.
+  CliRun r = voxshell(tmp, "voxelize " + test::mesh_path("fandisk.off") + " -o " + vxm + " --resolution 48");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = voxshell(tmp, "pointshell " + test::mesh_path("spot_triangulated.obj") + " -o " + vps + " --points 3000 --mass 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = voxshell(tmp, "force " + vxm + " " + vps + " --pose \"0 0 0 1 0 0 0\" --stiffness 100 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"force", "torque", "contacts", "points", "max_depth"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["force"].size(), 3u);
+  EXPECT_GT(j["contacts"].get<int>(), 0);  // spot and fandisk overlap around the origin
+  auto shell = read_pointshell(vps);
+  ASSERT_TRUE(shell.ok());
+  EXPECT_EQ(j["points"], shell->points.size());
+  // Trilinear too; and a zero stiffness gives zero force with the same contacts.
+  r = voxshell(tmp, "force " + vxm + " " + vps + " --stiffness 0 --interp trilinear --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["force"][0], 0.0);
+  // Usage and input errors.
+  EXPECT_EQ(voxshell(tmp, "force " + vxm + " " + vps + " --stiffness 1 --pose \"1 2 3\"").code, 2);
+  EXPECT_EQ(voxshell(tmp, "force " + vxm + " " + vps + " --stiffness 1 --pose \"0 0 0 0 0 0 0\"").code, 1);
+  r = voxshell(tmp, "force " + vps + " " + vxm + " --stiffness 1");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(lines(r.err), 1);
+  EXPECT_NE(r.err.find("ball.vps"), std::string::npos) << r.err;
 }
 
 TEST(Cli, OpenMeshWarnsOnStderr) {

@@ -46,12 +46,12 @@ const char* vs_status_message(vs_status status) {
   switch (status) {
     case VS_OK: return "ok";
     case VS_ERR_TRUNCATED: return "the file is truncated (shorter than its header says)";
-    case VS_ERR_BAD_MAGIC: return "not a voxshell voxmap (bad magic bytes)";
-    case VS_ERR_UNSUPPORTED_VERSION: return "the voxmap was written by an unsupported format version";
-    case VS_ERR_BAD_HEADER: return "the voxmap header is inconsistent or out of range";
-    case VS_ERR_HEADER_CHECKSUM: return "the voxmap header is corrupt (checksum mismatch)";
-    case VS_ERR_PAYLOAD_CHECKSUM: return "the voxmap values are corrupt (checksum mismatch)";
-    case VS_ERR_INVALID_ARGUMENT: return "invalid argument (null pointer)";
+    case VS_ERR_BAD_MAGIC: return "not a voxshell file of this kind (bad magic bytes)";
+    case VS_ERR_UNSUPPORTED_VERSION: return "written by an unsupported format version";
+    case VS_ERR_BAD_HEADER: return "the header or the file's structure is inconsistent or out of range";
+    case VS_ERR_HEADER_CHECKSUM: return "the header is corrupt (checksum mismatch)";
+    case VS_ERR_PAYLOAD_CHECKSUM: return "the data is corrupt (checksum mismatch)";
+    case VS_ERR_INVALID_ARGUMENT: return "invalid argument (a null, misaligned or non-finite input)";
   }
   return "unknown status";
 }

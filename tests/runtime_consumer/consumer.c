@@ -1,6 +1,8 @@
 /* Plain C against the installed runtime header: the C API must be usable from C. */
 #include <stdio.h>
 #include <string.h>
+#include <voxshell/contact.h>
+#include <voxshell/pointshell.h>
 #include <voxshell/voxmap.h>
 
 int main(void) {
@@ -13,6 +15,19 @@ int main(void) {
   const char junk[16] = "VOXSHVXM";
   if (vs_voxmap_open(junk, sizeof junk, 0, &map) != VS_ERR_TRUNCATED) {
     fprintf(stderr, "a 16-byte file must be reported truncated\n");
+    return 1;
+  }
+  vs_pointshell shell;
+  const char shell_junk[16] = "VOXSHVPS";
+  if (vs_pointshell_open(shell_junk, sizeof shell_junk, 0, &shell) != VS_ERR_TRUNCATED) {
+    fprintf(stderr, "a 16-byte point shell must be reported truncated\n");
+    return 1;
+  }
+  vs_contact_result result;
+  vs_pose pose = {{0, 0, 0}, {1, 0, 0, 0}};
+  vs_contact_params params = {1.0, VS_DEPTH_NEAREST, 0};
+  if (vs_contact_pair(NULL, &shell, &pose, &params, &result) != VS_ERR_INVALID_ARGUMENT || result.contacts != 0) {
+    fprintf(stderr, "a null voxmap must be refused\n");
     return 1;
   }
   printf("runtime consumer: ok (%s)\n", vs_status_message(VS_ERR_TRUNCATED));

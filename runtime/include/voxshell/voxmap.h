@@ -27,7 +27,7 @@ extern "C" {
 typedef enum vs_status {
   VS_OK = 0,
   VS_ERR_TRUNCATED = 1,           /* fewer bytes than the header or its sections claim */
-  VS_ERR_BAD_MAGIC = 2,           /* not a voxshell voxmap */
+  VS_ERR_BAD_MAGIC = 2,           /* not a voxshell file of the expected kind */
   VS_ERR_UNSUPPORTED_VERSION = 3, /* written by a newer voxshell */
   VS_ERR_BAD_HEADER = 4,          /* a field is out of range or inconsistent */
   VS_ERR_HEADER_CHECKSUM = 5,     /* header bytes do not match their checksum */

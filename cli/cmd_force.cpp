@@ -1,0 +1,78 @@
+// voxshell force VOXMAP POINTSHELL --pose ... --stiffness K: the VPS contact wrench of one pose
+// (runtime/include/voxshell/contact.h), as a haptic loop would compute it in one tick.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <sstream>
+
+#include "cli/common.h"
+#include "formats/atomic_file.h"
+#include "voxshell/contact.h"
+
+namespace voxshell::cli {
+namespace {
+
+struct Args {
+  std::string map, shell, pose = "0 0 0 1 0 0 0", interp = "nearest";
+  double stiffness = 0;
+  bool json = false;
+};
+
+int run_force(const Args& a) {
+  std::istringstream in(a.pose);
+  vs_pose pose;
+  if (!(in >> pose.p[0] >> pose.p[1] >> pose.p[2] >> pose.q[0] >> pose.q[1] >> pose.q[2] >> pose.q[3]))
+    return fail("force: --pose needs seven numbers \"tx ty tz qw qx qy qz\"", 2);
+  std::string extra;
+  if (in >> extra) return fail("force: --pose needs exactly seven numbers \"tx ty tz qw qx qy qz\"", 2);
+  auto map_bytes = read_file_bytes(a.map);
+  if (!map_bytes.ok()) return fail(map_bytes.status());
+  auto shell_bytes = read_file_bytes(a.shell);
+  if (!shell_bytes.ok()) return fail(shell_bytes.status());
+  vs_voxmap map;
+  vs_status st = vs_voxmap_open(map_bytes->data(), map_bytes->size(), VS_VERIFY_PAYLOAD, &map);
+  if (st != VS_OK) return fail(a.map + ": " + vs_status_message(st) + " (expected a .vxm voxmap)");
+  vs_pointshell shell;
+  st = vs_pointshell_open(shell_bytes->data(), shell_bytes->size(), VS_VERIFY_PAYLOAD, &shell);
+  if (st != VS_OK) return fail(a.shell + ": " + vs_status_message(st) + " (expected a .vps point shell)");
+  const vs_contact_params params{a.stiffness, a.interp == "trilinear" ? uint32_t(VS_DEPTH_TRILINEAR) : uint32_t(VS_DEPTH_NEAREST), 0};
+  vs_contact_result r;
+  st = vs_contact_pair(&map, &shell, &pose, &params, &r);
+  if (st != VS_OK) return fail("force: the pose is not a finite rotation and translation (a zero quaternion?)");
+  if (a.json) {
+    nlohmann::json j;
+    j["force"] = {r.force[0], r.force[1], r.force[2]};
+    j["torque"] = {r.torque[0], r.torque[1], r.torque[2]};
+    j["contacts"] = r.contacts;
+    j["points"] = shell.point_count;
+    j["max_depth"] = r.max_depth;
+    j["evaluated"] = r.evaluated;
+    j["skipped_clusters"] = r.skipped_clusters;
+    j["frame"] = "voxmap";
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("force     %.9g %.9g %.9g\ntorque    %.9g %.9g %.9g (about the shell's centre of mass)\n", r.force[0],
+              r.force[1], r.force[2], r.torque[0], r.torque[1], r.torque[2]);
+  std::printf("contacts  %u of %u points (%u evaluated, %u clusters skipped), largest depth %.9g\n", r.contacts,
+              shell.point_count, r.evaluated, r.skipped_clusters, r.max_depth);
+  return 0;
+}
+
+}  // namespace
+
+void add_force(CLI::App& app, Runner& run) {
+  auto a = std::make_shared<Args>();
+  CLI::App* c = app.add_subcommand("force", "The contact force and torque of a point shell at a pose in a voxmap");
+  c->add_option("voxmap", a->map, "The static object (.vxm)")->required();
+  c->add_option("pointshell", a->shell, "The dynamic object (.vps)")->required();
+  c->add_option("--pose", a->pose, "Shell frame to voxmap frame: \"tx ty tz qw qx qy qz\"")->capture_default_str();
+  c->add_option("--stiffness", a->stiffness, "Force per unit depth per point (N/m)")->required()->check(CLI::NonNegativeNumber);
+  c->add_option("--interp", a->interp, "Depth: nearest (voxel depth plus the tangent-plane term) or trilinear")
+      ->check(CLI::IsMember({"nearest", "trilinear"}))
+      ->capture_default_str();
+  c->add_flag("--json", a->json, "Machine-readable output");
+  c->callback([a, &run] { run = [a] { return run_force(*a); }; });
+}
+
+}  // namespace voxshell::cli

@@ -1,0 +1,64 @@
+/* voxshell runtime: Voxmap-PointShell contact forces between one point shell and one voxmap.
+ *
+ * The force on one point (McNeely, Puterbaugh & Troy 1999; lecture "The Force Acting on one Point"): the shell
+ * point P_i with inward normal n_i is carried by the shell's pose into the voxmap's frame; the voxel that holds it
+ * gives the depth of its centre c (positive inside the obstacle), and the depth of the point itself is
+ *     d_i = depth(c) + (c - P_i) . n_i     (nearest mode: deeper along -n_i means more depth)
+ *     d_i = trilinear depth at P_i          (trilinear mode: continuous in P_i)
+ * A point with d_i > 0 is in contact and contributes F_i = k d_i n_i, and the torque (P_i - C) x F_i about the
+ * shell's centre of mass C (in the voxmap's frame). Depth saturates at the voxmap's stored band: it never grows
+ * past what the file holds. Points outside the grid, and in the far exterior, contribute nothing.
+ *
+ * Contracts
+ * - Units: SI when the files are (metres, newtons, N/m for k); frames: the result is in the voxmap's frame.
+ * - A pose maps the shell's local frame into the voxmap's: x_map = R(q) x_local + p, q = (w, x, y, z) a unit
+ *   quaternion (normalised here; a zero or non-finite pose is VS_ERR_INVALID_ARGUMENT).
+ * - Clusters of the shell's hierarchy whose bounding sphere stays clear of the obstacle are skipped whole.
+ * - No allocation, locking, exceptions or logging; reentrant; the voxmap and shell views are only read.
+ */
+#ifndef VOXSHELL_CONTACT_H
+#define VOXSHELL_CONTACT_H
+
+#include <stdint.h>
+
+#include "voxshell/pointshell.h"
+#include "voxshell/voxmap.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum vs_depth_mode { VS_DEPTH_NEAREST = 0, VS_DEPTH_TRILINEAR = 1 } vs_depth_mode;
+
+typedef struct vs_pose {
+  double p[3]; /* translation, voxmap units */
+  double q[4]; /* rotation, unit quaternion w, x, y, z */
+} vs_pose;
+
+typedef struct vs_contact_params {
+  double stiffness;    /* k, force per unit depth per point (N/m) */
+  uint32_t depth_mode; /* vs_depth_mode */
+  uint32_t reserved;   /* 0 */
+} vs_contact_params;
+
+typedef struct vs_contact_result {
+  double force[3];           /* sum of k d_i n_i over points with d_i > 0 */
+  double torque[3];          /* sum of (P_i - C) x F_i */
+  double max_depth;          /* largest d_i (0 without contact) */
+  uint32_t contacts;         /* points with d_i > 0 */
+  uint32_t evaluated;        /* points whose depth was read */
+  uint32_t skipped_clusters; /* hierarchy clusters skipped as clear of the obstacle */
+  uint32_t reserved;
+} vs_contact_result;
+
+/* The contact wrench of `shell` at pose `shell_in_map` against `map`. Returns VS_OK, or
+ * VS_ERR_INVALID_ARGUMENT (null pointers, a non-finite or zero pose, non-finite or negative stiffness, an unknown
+ * depth mode), with *out zeroed. */
+vs_status vs_contact_pair(const vs_voxmap* map, const vs_pointshell* shell, const vs_pose* shell_in_map,
+                          const vs_contact_params* params, vs_contact_result* out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* VOXSHELL_CONTACT_H */

@@ -1,0 +1,226 @@
+// VPS contact forces (runtime/include/voxshell/contact.h) against closed forms: a box voxmap and single points,
+// a cube shell pressed into a face, symmetry under the box's rotations, culling, saturation and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "formats/pointshell_file.h"
+#include "formats/voxmap_file.h"
+#include "pointshell/point_shell.h"
+#include "test_util.h"
+#include "voxelizer/voxelize.h"
+#include "voxshell/contact.h"
+
+namespace voxshell {
+namespace {
+
+// A voxmap and a point shell kept as bytes, with views into them, as a driver would hold them.
+struct Scene {
+  std::string map_bytes, shell_bytes;
+  vs_voxmap map;
+  vs_pointshell shell;
+};
+
+std::string voxmap_bytes(const TriangleMesh& mesh, double h, vs_method method = VS_METHOD_EXACT, double band_in = -1) {
+  VoxelizeOptions o;
+  o.voxel_size = h;
+  o.method = method;
+  o.band_out = 3;
+  o.band_in = band_in;
+  auto m = voxelize(mesh, o);
+  EXPECT_TRUE(m.ok());
+  return encode_voxmap(m.value(), VS_ENCODING_F32);
+}
+
+// A shell of the given points and normals (one leaf), centre of mass `com`.
+PointShellData hand_shell(const std::vector<std::array<float, 3>>& p, const std::vector<std::array<float, 3>>& n, Vec3 com) {
+  PointShellData s;
+  s.points = p;
+  s.normals = n;
+  s.spacing = 1, s.coverage = 1, s.mass = 1, s.volume = 1, s.density = 1;
+  s.center_of_mass = com;
+  s.bbox_min = s.bbox_max = {p[0][0], p[0][1], p[0][2]};
+  vs_pointshell_node root{};
+  root.count = uint32_t(p.size());
+  root.radius = 1e3f;
+  s.nodes = {root};
+  return s;
+}
+
+void open_scene(Scene& sc) {
+  ASSERT_EQ(vs_voxmap_open(sc.map_bytes.data(), sc.map_bytes.size(), VS_VERIFY_PAYLOAD, &sc.map), VS_OK);
+  ASSERT_EQ(vs_pointshell_open(sc.shell_bytes.data(), sc.shell_bytes.size(), VS_VERIFY_PAYLOAD, &sc.shell), VS_OK);
+}
+
+vs_contact_result contact(const Scene& sc, vs_pose pose, double k, vs_depth_mode mode) {
+  const vs_contact_params params{k, uint32_t(mode), 0};
+  vs_contact_result r;
+  EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &pose, &params, &r), VS_OK);
+  return r;
+}
+
+constexpr vs_pose kIdentity{{0, 0, 0}, {1, 0, 0, 0}};
+
+TEST(Contact, OnePointUnderAFaceHasTheClosedFormForceAndTorque) {
+  Scene sc;
+  sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.05);
+  // A point 0.13 below the top face, off-centre, with normal +z (it belongs to something resting on the box).
+  const std::array<float, 3> p{0.21f, -0.17f, 0.87f};
+  sc.shell_bytes = encode_pointshell(hand_shell({p}, {{0, 0, 1}}, {0.2, -0.1, 1.5}));
+  open_scene(sc);
+  const double depth = 1 - double(p[2]), k = 200;
+  for (vs_depth_mode mode : {VS_DEPTH_NEAREST, VS_DEPTH_TRILINEAR}) {
+    const vs_contact_result r = contact(sc, kIdentity, k, mode);
+    EXPECT_EQ(r.contacts, 1u);
+    EXPECT_NEAR(r.max_depth, depth, 1e-6);
+    EXPECT_NEAR(r.force[0], 0, 1e-9);
+    EXPECT_NEAR(r.force[1], 0, 1e-9);
+    EXPECT_NEAR(r.force[2], k * depth, 1e-4);
+    // (P - C) x F with C = (0.2, -0.1, 1.5), F = (0, 0, F).
+    const double f = r.force[2];
+    EXPECT_NEAR(r.torque[0], (double(p[1]) + 0.1) * f, 1e-9);
+    EXPECT_NEAR(r.torque[1], -(double(p[0]) - 0.2) * f, 1e-9);
+    EXPECT_NEAR(r.torque[2], 0, 1e-9);
+  }
+  // Outside the box: no force; beside the box within the band, evaluated but not in contact.
+  const vs_contact_result r = contact(sc, vs_pose{{0, 0, 0.2}, {1, 0, 0, 0}}, k, VS_DEPTH_NEAREST);
+  EXPECT_EQ(r.contacts, 0u);
+  EXPECT_EQ(r.force[2], 0);
+}
+
+TEST(Contact, DepthFollowsTheTranslationLinearlyAndRotationRotatesIt) {
+  Scene sc;
+  sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.05);
+  sc.shell_bytes = encode_pointshell(hand_shell({{0, 0, 0}}, {{0, 0, 1}}, {0, 0, 0}));
+  open_scene(sc);
+  // Slide the point down through the top face: depth grows as 1 - z, in both modes, to the tangent plane's
+  // accuracy (exact here: the distance field is linear under a face).
+  for (double z = 0.99; z > 0.7; z -= 0.0173) {
+    for (vs_depth_mode mode : {VS_DEPTH_NEAREST, VS_DEPTH_TRILINEAR}) {
+      const vs_contact_result r = contact(sc, vs_pose{{0.013, -0.021, z}, {1, 0, 0, 0}}, 1, mode);
+      EXPECT_NEAR(r.force[2], 1 - z, 2e-6) << z;
+    }
+  }
+  // The box is symmetric under a quarter turn about z: turning the shell's pose about the z axis turns the force.
+  Scene side;
+  side.map_bytes = sc.map_bytes;
+  side.shell_bytes = encode_pointshell(hand_shell({{0.3f, 0.1f, 0}}, {{0.6f, 0, 0.8f}}, {0, 0, 0}));
+  open_scene(side);
+  const vs_pose a{{0.2, 0.35, 0.8}, {1, 0, 0, 0}};
+  const double s = std::sqrt(0.5);
+  const vs_pose b{{-0.35, 0.2, 0.8}, {s, 0, 0, s}};  // a rotated by 90 degrees about z, the translation too
+  const vs_contact_result ra = contact(side, a, 10, VS_DEPTH_NEAREST), rb = contact(side, b, 10, VS_DEPTH_NEAREST);
+  ASSERT_EQ(ra.contacts, 1u);
+  EXPECT_NEAR(rb.force[0], -ra.force[1], 1e-6);
+  EXPECT_NEAR(rb.force[1], ra.force[0], 1e-6);
+  EXPECT_NEAR(rb.force[2], ra.force[2], 1e-6);
+  EXPECT_NEAR(rb.torque[0], -ra.torque[1], 1e-6);
+  EXPECT_NEAR(rb.torque[1], ra.torque[0], 1e-6);
+  EXPECT_NEAR(rb.torque[2], ra.torque[2], 1e-6);
+}
+
+TEST(Contact, CubeShellPressedIntoAFace) {
+  Scene sc;
+  sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.04);
+  PointShellOptions o;
+  o.method = VS_SAMPLING_VOXEL;
+  o.spacing = 0.05;
+  auto shell = build_point_shell(test::make_box({-0.3, -0.25, 0}, {0.3, 0.25, 0.4}), o);
+  ASSERT_TRUE(shell.ok());
+  sc.shell_bytes = encode_pointshell(shell.value());
+  open_scene(sc);
+  const double delta = 0.07, k = 50;
+  size_t bottom = 0;
+  for (size_t i = 0; i < shell->points.size(); ++i) bottom += shell->normals[i][2] == 1.0f;
+  const vs_contact_result r = contact(sc, vs_pose{{0, 0, 1 - delta}, {1, 0, 0, 0}}, k, VS_DEPTH_NEAREST);
+  // Every bottom point is exactly delta deep; side points push sideways only; nothing else is inside.
+  EXPECT_NEAR(r.force[2], k * delta * double(bottom), 1e-4 * k * delta * double(bottom));
+  EXPECT_NEAR(r.max_depth, delta, 1e-6);
+  EXPECT_GE(r.contacts, bottom);
+  // The clusters high above the face are skipped without touching their points.
+  EXPECT_GT(r.skipped_clusters, 0u);
+  EXPECT_LT(r.evaluated, shell->points.size());
+  // Far away: the root is skipped and nothing is read.
+  const vs_contact_result far = contact(sc, vs_pose{{10, 0, 0}, {1, 0, 0, 0}}, k, VS_DEPTH_NEAREST);
+  EXPECT_EQ(far.evaluated, 0u);
+  EXPECT_EQ(far.skipped_clusters, 1u);
+  EXPECT_EQ(far.force[2], 0);
+}
+
+TEST(Contact, CullingNeverChangesTheResult) {
+  // The same scene with the hierarchy and with one flat leaf (nothing skipped) must agree exactly, for every method.
+  auto mesh = load_mesh(test::mesh_path("fandisk.off"));
+  ASSERT_TRUE(mesh.ok());
+  PointShellOptions o;
+  o.points = 3000;
+  auto shell = build_point_shell(test::make_icosphere({0, 0, 0}, 0.6, 3), o);
+  ASSERT_TRUE(shell.ok());
+  PointShellData flat = shell.value();
+  vs_pointshell_node root = flat.nodes[0];
+  root.child_count = 0;
+  root.first_child = 0;
+  flat.nodes = {root};
+  for (vs_method method : {VS_METHOD_EXACT, VS_METHOD_CHAMFER, VS_METHOD_EDT}) {
+    Scene a, b;
+    a.map_bytes = b.map_bytes = voxmap_bytes(mesh.value(), 0.05, method);
+    a.shell_bytes = encode_pointshell(shell.value());
+    b.shell_bytes = encode_pointshell(flat);
+    open_scene(a);
+    open_scene(b);
+    for (int t = 0; t < 40; ++t) {
+      const double s = std::sin(0.3 * t), c = std::cos(0.3 * t);
+      const vs_pose pose{{0.3 * c, 0.2 * s, 0.05 * t - 1}, {c, 0.3 * s, 0.1, -0.2 * s}};
+      for (vs_depth_mode mode : {VS_DEPTH_NEAREST, VS_DEPTH_TRILINEAR}) {
+        const vs_contact_result ra = contact(a, pose, 3, mode), rb = contact(b, pose, 3, mode);
+        EXPECT_EQ(ra.contacts, rb.contacts) << method_name(method) << " " << t;
+        for (int i = 0; i < 3; ++i) {
+          EXPECT_NEAR(ra.force[i], rb.force[i], 1e-9 * (1 + std::fabs(rb.force[i])));
+          EXPECT_NEAR(ra.torque[i], rb.torque[i], 1e-9 * (1 + std::fabs(rb.torque[i])));
+        }
+      }
+    }
+  }
+}
+
+TEST(Contact, DepthSaturatesAtTheStoredBand) {
+  Scene sc;
+  sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.05, VS_METHOD_EXACT, 4);  // 4 voxels deep
+  sc.shell_bytes = encode_pointshell(hand_shell({{0, 0, 0}}, {{0, 0, 1}}, {0, 0, 0}));
+  open_scene(sc);
+  double last = 0;
+  for (double z = 0.99; z > -0.5; z -= 0.05) {
+    const vs_contact_result r = contact(sc, vs_pose{{0.01, 0.02, z}, {1, 0, 0, 0}}, 1, VS_DEPTH_TRILINEAR);
+    EXPECT_LE(r.max_depth, 4 * 0.05 * (1 + 1e-6));  // the band, as stored in float
+    EXPECT_GE(r.force[2], last - 1e-9);  // deeper never means less
+    last = r.force[2];
+  }
+  EXPECT_NEAR(last, 0.2, 1e-6);
+}
+
+TEST(Contact, BadArgumentsAreRefused) {
+  Scene sc;
+  sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.1);
+  sc.shell_bytes = encode_pointshell(hand_shell({{0, 0, 0}}, {{0, 0, 1}}, {0, 0, 0}));
+  open_scene(sc);
+  vs_contact_result r;
+  const vs_contact_params ok{1, VS_DEPTH_NEAREST, 0};
+  vs_pose nan_pose = kIdentity;
+  nan_pose.p[1] = NAN;
+  EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &nan_pose, &ok, &r), VS_ERR_INVALID_ARGUMENT);
+  const vs_pose zero_q{{0, 0, 0}, {0, 0, 0, 0}};
+  EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &zero_q, &ok, &r), VS_ERR_INVALID_ARGUMENT);
+  const vs_contact_params bad_k{-1, VS_DEPTH_NEAREST, 0}, bad_mode{1, 7, 0};
+  EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &kIdentity, &bad_k, &r), VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &kIdentity, &bad_mode, &r), VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(vs_contact_pair(nullptr, &sc.shell, &kIdentity, &ok, &r), VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(r.contacts, 0u);
+  EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &kIdentity, &ok, nullptr), VS_ERR_INVALID_ARGUMENT);
+  // A non-unit quaternion is normalised: the same as the unit one.
+  const vs_pose scaled{{0, 0, 0.9}, {3, 0, 0, 0}};
+  const vs_contact_result a = contact(sc, scaled, 1, VS_DEPTH_NEAREST), b = contact(sc, vs_pose{{0, 0, 0.9}, {1, 0, 0, 0}}, 1, VS_DEPTH_NEAREST);
+  EXPECT_EQ(a.force[2], b.force[2]);
+}
+
+}  // namespace
+}  // namespace voxshell
