@@ -27,5 +27,6 @@ void add_slice(CLI::App& app, Runner& run);
 void add_export(CLI::App& app, Runner& run);
 void add_pointshell(CLI::App& app, Runner& run);
 void add_force(CLI::App& app, Runner& run);
+void add_bench(CLI::App& app, Runner& run);
 
 }  // namespace voxshell::cli

@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   add_slice(app, run);
   add_export(app, run);
   add_force(app, run);
+  add_bench(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

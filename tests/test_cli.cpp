@@ -37,7 +37,7 @@ int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n'
 TEST(Cli, HelpForEveryCommand) {
   test::TempDir tmp;
   EXPECT_EQ(voxshell(tmp, "--help").code, 0);
-  for (const char* c : {"check", "voxelize", "pointshell", "inspect", "query", "slice", "export", "force"}) {
+  for (const char* c : {"check", "voxelize", "pointshell", "inspect", "query", "slice", "export", "force", "bench"}) {
     const CliRun r = voxshell(tmp, std::string(c) + " --help");
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
@@ -247,6 +247,12 @@ TEST(Cli, ForceGivesTheDocumentedJson) {
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(lines(r.err), 1);
   EXPECT_NE(r.err.find("ball.vps"), std::string::npos) << r.err;
+  // The kernel benchmark: every point of the sunk shell is in contact.
+  r = voxshell(tmp, "bench runtime --points 1000 --grid 16 --repeats 3 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto b = nlohmann::json::parse(r.out);
+  EXPECT_GT(b["ns_per_point"].get<double>(), 0);
+  EXPECT_EQ(b["nearest"]["contacts"], b["points"]);
 }
 
 TEST(Cli, OpenMeshWarnsOnStderr) {

@@ -59,6 +59,33 @@ struct Map {
   uint64_t index(const uint32_t ijk[3]) const {
     return ijk[0] + uint64_t(v->dims[0]) * (ijk[1] + uint64_t(v->dims[1]) * ijk[2]);
   }
+  // Trilinear depth between voxel centres, clamped to the outermost centres; the far-exterior value outside the
+  // grid (as vs_voxmap_sample_trilinear, inlined).
+  double trilinear(const double p[3]) const {
+    uint64_t base = 0, step[3];
+    double t[3];
+    const uint64_t stride[3] = {1, v->dims[0], uint64_t(v->dims[0]) * v->dims[1]};
+    for (int a = 0; a < 3; ++a) {
+      const double u = (p[a] - v->origin[a]) * inv_h;
+      if (!(u >= 0.0 && u <= double(v->dims[a]))) return v->value_min;
+      const uint32_t n = v->dims[a];
+      double c = u - 0.5;
+      c = c < 0 ? 0 : (c > double(n - 1) ? double(n - 1) : c);
+      uint32_t f = uint32_t(c);
+      if (f + 1 >= n) f = n > 1 ? n - 2 : 0;
+      t[a] = c - double(f);
+      base += f * stride[a];
+      step[a] = n > 1 ? stride[a] : 0;
+    }
+    const double v000 = value(base), v100 = value(base + step[0]), v010 = value(base + step[1]),
+                 v110 = value(base + step[0] + step[1]), v001 = value(base + step[2]),
+                 v101 = value(base + step[0] + step[2]), v011 = value(base + step[1] + step[2]),
+                 v111 = value(base + step[0] + step[1] + step[2]);
+    const double x00 = v000 + (v100 - v000) * t[0], x10 = v010 + (v110 - v010) * t[0];
+    const double x01 = v001 + (v101 - v001) * t[0], x11 = v011 + (v111 - v011) * t[0];
+    const double y0 = x00 + (x10 - x00) * t[1], y1 = x01 + (x11 - x01) * t[1];
+    return y0 + (y1 - y0) * t[2];
+  }
   // Distance from p to the grid's box (0 inside).
   double outside(const double p[3]) const {
     double d2 = 0;
@@ -114,9 +141,8 @@ extern "C" vs_status vs_contact_pair(const vs_voxmap* map, const vs_pointshell* 
     for (int a = 0; a < 3; ++a) p[a] += pose->p[a];
     double d;
     if (trilinear) {
-      const float v = vs_voxmap_sample_trilinear(map, p);
-      if (!(v > far)) return;
-      d = v;
+      d = m.trilinear(p);
+      if (!(d > far)) return;
     } else {
       uint32_t ijk[3];
       if (!m.voxel(p, ijk)) return;
@@ -155,7 +181,8 @@ extern "C" vs_status vs_contact_pair(const vs_voxmap* map, const vs_pointshell* 
   stack[top++] = 0;
   while (top > 0) {
     const vs_pointshell_node& nd = shell->nodes[stack[--top]];
-    if (clear(nd)) {
+    // Leaves are evaluated without a test: one costs about as much as a few points.
+    if ((nd.child_count != 0 || top == 0) && clear(nd)) {
       ++acc.skipped;
       continue;
     }
