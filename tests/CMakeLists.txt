@@ -9,6 +9,7 @@ add_executable(voxshell_tests
   test_cli.cpp
   test_pointshell.cpp
   test_contact.cpp
+  test_dynamics.cpp
 )
 target_link_libraries(voxshell_tests PRIVATE voxshell_pointshell voxshell_voxelizer voxshell_formats OpenMeshCore draco::draco GTest::gtest_main ${XXHASH_LIB} TBB::tbb
   nlohmann_json::nlohmann_json)

@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <voxshell/contact.h>
+#include <voxshell/dynamics.h>
 #include <voxshell/pointshell.h>
 #include <voxshell/voxmap.h>
 
@@ -28,6 +29,12 @@ int main(void) {
   vs_contact_params params = {1.0, VS_DEPTH_NEAREST, 0};
   if (vs_contact_pair(NULL, &shell, &pose, &params, &result) != VS_ERR_INVALID_ARGUMENT || result.contacts != 0) {
     fprintf(stderr, "a null voxmap must be refused\n");
+    return 1;
+  }
+  vs_body body = {0.2, {{1e-4, 0, 0}, {0, 2e-4, 0}, {0, 0, 3e-4}}};
+  vs_coupling coupling;
+  if (vs_coupling_defaults(&body, 2000.0, &coupling) != VS_OK || coupling.k_t != 2000.0) {
+    fprintf(stderr, "coupling defaults failed\n");
     return 1;
   }
   printf("runtime consumer: ok (%s)\n", vs_status_message(VS_ERR_TRUNCATED));
