@@ -28,5 +28,6 @@ void add_export(CLI::App& app, Runner& run);
 void add_pointshell(CLI::App& app, Runner& run);
 void add_force(CLI::App& app, Runner& run);
 void add_bench(CLI::App& app, Runner& run);
+void add_simulate(CLI::App& app, Runner& run);
 
 }  // namespace voxshell::cli

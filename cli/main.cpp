@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   add_export(app, run);
   add_force(app, run);
   add_bench(app, run);
+  add_simulate(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -13,6 +13,7 @@ add_library(voxshell_runtime
   src/pointshell_reader.cpp
   src/contact.cpp
   src/dynamics.cpp
+  src/simulation.cpp
 )
 add_library(voxshell::runtime ALIAS voxshell_runtime)
 set_target_properties(voxshell_runtime PROPERTIES OUTPUT_NAME voxshell_runtime EXPORT_NAME runtime

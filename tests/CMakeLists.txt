@@ -21,3 +21,10 @@ voxshell_warnings(voxshell_tests)
 target_include_directories(voxshell_tests PRIVATE /usr/include/draco)
 include(GoogleTest)
 gtest_discover_tests(voxshell_tests DISCOVERY_TIMEOUT 60)
+
+# The haptic tick in its own program: it replaces the global allocation functions to count them.
+add_executable(voxshell_sim_tests test_simulation.cpp)
+target_link_libraries(voxshell_sim_tests PRIVATE voxshell_pointshell voxshell_voxelizer voxshell_formats GTest::gtest_main TBB::tbb)
+target_compile_definitions(voxshell_sim_tests PRIVATE VOXSHELL_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
+voxshell_warnings(voxshell_sim_tests)
+gtest_discover_tests(voxshell_sim_tests DISCOVERY_TIMEOUT 60)

@@ -37,7 +37,8 @@ int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n'
 TEST(Cli, HelpForEveryCommand) {
   test::TempDir tmp;
   EXPECT_EQ(voxshell(tmp, "--help").code, 0);
-  for (const char* c : {"check", "voxelize", "pointshell", "inspect", "query", "slice", "export", "force", "bench"}) {
+  for (const char* c : {"check", "voxelize", "pointshell", "inspect", "query", "slice", "export", "force", "bench",
+                        "simulate"}) {
     const CliRun r = voxshell(tmp, std::string(c) + " --help");
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
@@ -247,6 +248,18 @@ TEST(Cli, ForceGivesTheDocumentedJson) {
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(lines(r.err), 1);
   EXPECT_NE(r.err.find("ball.vps"), std::string::npos) << r.err;
+  // The loop against the simulated hand: a CSV row per tick with the documented columns.
+  r = voxshell(tmp, "simulate " + vxm + " " + vps + " --push 0,0,-0.05 --duration 0.2 --rate 500 --csv " + tmp.file("s.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = read_file_bytes(tmp.file("s.csv")).value();
+  EXPECT_EQ(lines(csv), 101);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "t,handle_x,handle_y,handle_z,handle_qw,handle_qx,handle_qy,handle_qz,object_x,object_y,object_z,"
+            "object_qw,object_qx,object_qy,object_qz,force_x,force_y,force_z,torque_x,torque_y,torque_z,contacts,tick_us");
+  EXPECT_EQ(voxshell(tmp, "simulate " + vxm + " " + vps + " --push 1,2 --duration 0.1").code, 2);
+  r = voxshell(tmp, "simulate " + vxm + " " + vps + " --handle-path " + tmp.file("none.txt") + " --duration 0.1");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("none.txt"), std::string::npos);
   // The kernel benchmark: every point of the sunk shell is in contact.
   r = voxshell(tmp, "bench runtime --points 1000 --grid 16 --repeats 3 --json");
   ASSERT_EQ(r.code, 0) << r.err;

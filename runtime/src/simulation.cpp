@@ -1,0 +1,202 @@
+// One haptic tick: contacts, motion, coupling, safe output (voxshell/simulation.h).
+#include "voxshell/simulation.h"
+
+#include <cmath>
+#include <cstring>
+#include <new>
+
+struct vs_sim {
+  vs_sim_config config;
+  vs_body body;
+  vs_coupling coupling;
+  const vs_pointshell* shell;
+  const vs_voxmap* maps[VS_SIM_MAX_VOXMAPS];
+  vs_pose map_poses[VS_SIM_MAX_VOXMAPS];
+  uint32_t map_count;
+  vs_body_state state;
+  double last_force[3], last_torque[3];
+  uint32_t error;
+};
+
+namespace {
+
+bool finite(const double* v, int n) {
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(v[i])) return false;
+  return true;
+}
+void qmul(const double a[4], const double b[4], double out[4]) {
+  const double w = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
+  const double x = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
+  const double y = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
+  const double z = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
+  out[0] = w, out[1] = x, out[2] = y, out[3] = z;
+}
+void rotate(const double q[4], const double v[3], double out[3]) {
+  const double p[4] = {0, v[0], v[1], v[2]}, qc[4] = {q[0], -q[1], -q[2], -q[3]};
+  double t[4], r[4];
+  qmul(q, p, t);
+  qmul(t, qc, r);
+  out[0] = r[1], out[1] = r[2], out[2] = r[3];
+}
+bool unit(const double q[4], double out[4]) {
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (!(n > 1e-300) || !std::isfinite(n)) return false;
+  for (int i = 0; i < 4; ++i) out[i] = q[i] / n;
+  return true;
+}
+// Scales v down to at most `limit` in length; true if it did.
+bool clamp(double v[3], double limit) {
+  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  if (!(limit > 0) || n <= limit) return false;
+  for (int a = 0; a < 3; ++a) v[a] *= limit / n;
+  return true;
+}
+
+}  // namespace
+
+extern "C" {
+
+vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell, vs_sim** out) {
+  if (!out) return VS_ERR_INVALID_ARGUMENT;
+  *out = nullptr;
+  if (!config || !shell || !(config->dt > 0) || !std::isfinite(config->dt) || !(config->contact_stiffness >= 0) ||
+      !std::isfinite(config->contact_stiffness) || config->depth_mode > VS_DEPTH_TRILINEAR ||
+      !finite(&config->limits.max_force, 4) || !(config->limits.max_force > 0) || !(config->limits.max_torque > 0) ||
+      !(config->limits.max_stiffness > 0) || config->limits.max_force_rate < 0 || !finite(&config->coupling.k_t, 4))
+    return VS_ERR_INVALID_ARGUMENT;
+  vs_sim* s = new (std::nothrow) vs_sim();
+  if (!s) return VS_ERR_INVALID_ARGUMENT;
+  s->config = *config;
+  s->shell = shell;
+  s->body.mass = shell->mass;
+  std::memcpy(s->body.inertia, shell->inertia, sizeof s->body.inertia);
+  const vs_coupling& c = config->coupling;
+  if (c.k_t == 0 && c.c_t == 0 && c.k_r == 0 && c.c_r == 0) {
+    if (vs_coupling_defaults(&s->body, config->limits.max_stiffness, &s->coupling) != VS_OK) {
+      delete s;
+      return VS_ERR_INVALID_ARGUMENT;
+    }
+  } else {
+    s->coupling = c;
+  }
+  const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}};
+  vs_sim_reset(s, &identity);
+  *out = s;
+  return VS_OK;
+}
+
+void vs_sim_destroy(vs_sim* sim) { delete sim; }
+
+vs_coupling vs_sim_coupling(const vs_sim* sim) { return sim ? sim->coupling : vs_coupling{}; }
+
+vs_status vs_sim_add_voxmap(vs_sim* sim, const vs_voxmap* map, const vs_pose* pose) {
+  if (!sim || !map || !pose || sim->map_count >= VS_SIM_MAX_VOXMAPS || !finite(pose->p, 3)) return VS_ERR_INVALID_ARGUMENT;
+  vs_pose p = *pose;
+  if (!unit(pose->q, p.q)) return VS_ERR_INVALID_ARGUMENT;
+  sim->maps[sim->map_count] = map;
+  sim->map_poses[sim->map_count] = p;
+  ++sim->map_count;
+  return VS_OK;
+}
+
+vs_status vs_sim_reset(vs_sim* sim, const vs_pose* shell_pose) {
+  if (!sim || !shell_pose || !finite(shell_pose->p, 3)) return VS_ERR_INVALID_ARGUMENT;
+  vs_body_state& st = sim->state;
+  std::memset(&st, 0, sizeof st);
+  if (!unit(shell_pose->q, st.q)) return VS_ERR_INVALID_ARGUMENT;
+  double c[3];
+  rotate(st.q, sim->shell->center_of_mass, c);
+  for (int a = 0; a < 3; ++a) st.p[a] = shell_pose->p[a] + c[a];
+  std::memset(sim->last_force, 0, sizeof sim->last_force);
+  std::memset(sim->last_torque, 0, sizeof sim->last_torque);
+  sim->error = 0;
+  return VS_OK;
+}
+
+vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* out) {
+  if (!sim || !handle || !out) return VS_ERR_INVALID_ARGUMENT;
+  std::memset(out, 0, sizeof *out);
+  auto fail = [&] {
+    sim->error = 1;
+    std::memset(sim->last_force, 0, sizeof sim->last_force);
+    std::memset(sim->last_torque, 0, sizeof sim->last_torque);
+    out->error = 1;
+    out->object = sim->state;
+    return VS_ERR_INVALID_ARGUMENT;
+  };
+  if (sim->error) {
+    out->error = 1;
+    out->object = sim->state;
+    return VS_OK;  // zero output until reset
+  }
+  if (!finite(handle->p, 3) || !finite(handle->q, 4) || !finite(handle->v, 3) || !finite(handle->w, 3)) return fail();
+  vs_body_state& st = sim->state;
+
+  // 1. Contacts, shell frame at the object's pose, in every voxmap.
+  double shell_t[3], c[3];
+  rotate(st.q, sim->shell->center_of_mass, c);
+  for (int a = 0; a < 3; ++a) shell_t[a] = st.p[a] - c[a];
+  double fc[3] = {0, 0, 0}, mc[3] = {0, 0, 0};
+  const vs_contact_params params{sim->config.contact_stiffness, sim->config.depth_mode, 0};
+  for (uint32_t i = 0; i < sim->map_count; ++i) {
+    const vs_pose& mp = sim->map_poses[i];
+    const double mq_conj[4] = {mp.q[0], -mp.q[1], -mp.q[2], -mp.q[3]};
+    vs_pose rel;
+    qmul(mq_conj, st.q, rel.q);
+    const double dt_[3] = {shell_t[0] - mp.p[0], shell_t[1] - mp.p[1], shell_t[2] - mp.p[2]};
+    rotate(mq_conj, dt_, rel.p);
+    vs_contact_result r;
+    if (vs_contact_pair(sim->maps[i], sim->shell, &rel, &params, &r) != VS_OK) return fail();
+    double f[3], m[3];
+    rotate(mp.q, r.force, f);
+    rotate(mp.q, r.torque, m);
+    for (int a = 0; a < 3; ++a) fc[a] += f[a], mc[a] += m[a];
+    out->contacts += r.contacts;
+    if (r.max_depth > out->max_depth) out->max_depth = r.max_depth;
+  }
+  const double inv_n = 1.0 / double(sim->shell->point_count);
+  for (int a = 0; a < 3; ++a) fc[a] *= inv_n, mc[a] *= inv_n;
+
+  // 2, 3. The object moves under coupling and contact.
+  double fs[3], ms[3];
+  if (vs_coupling_wrench(&sim->coupling, handle, &st, fs, ms) != VS_OK) return fail();
+  double f_total[3], m_total[3];
+  for (int a = 0; a < 3; ++a) f_total[a] = fs[a] + fc[a], m_total[a] = ms[a] + mc[a];
+  vs_body_state next = st;
+  if (vs_body_step(&sim->body, &next, f_total, m_total, sim->config.dt) != VS_OK) return fail();
+
+  // 4. The handle feels the coupling's reaction at the new state, limited.
+  if (vs_coupling_wrench(&sim->coupling, handle, &next, fs, ms) != VS_OK) return fail();
+  double f_dev[3] = {-fs[0], -fs[1], -fs[2]}, m_dev[3] = {-ms[0], -ms[1], -ms[2]};
+  if (!finite(f_dev, 3) || !finite(m_dev, 3)) return fail();
+  bool limited = clamp(f_dev, sim->config.limits.max_force);
+  limited |= clamp(m_dev, sim->config.limits.max_torque);
+  if (sim->config.limits.max_force_rate > 0) {
+    const double step = sim->config.limits.max_force_rate * sim->config.dt;
+    double df[3] = {f_dev[0] - sim->last_force[0], f_dev[1] - sim->last_force[1], f_dev[2] - sim->last_force[2]};
+    if (clamp(df, step)) {
+      limited = true;
+      for (int a = 0; a < 3; ++a) f_dev[a] = sim->last_force[a] + df[a];
+    }
+    // Torque rate: the same limit relative to the torque range.
+    const double tstep = step * sim->config.limits.max_torque / sim->config.limits.max_force;
+    double dm[3] = {m_dev[0] - sim->last_torque[0], m_dev[1] - sim->last_torque[1], m_dev[2] - sim->last_torque[2]};
+    if (clamp(dm, tstep)) {
+      limited = true;
+      for (int a = 0; a < 3; ++a) m_dev[a] = sim->last_torque[a] + dm[a];
+    }
+  }
+  st = next;
+  for (int a = 0; a < 3; ++a) {
+    out->force[a] = sim->last_force[a] = f_dev[a];
+    out->torque[a] = sim->last_torque[a] = m_dev[a];
+    out->contact_force[a] = fc[a];
+    out->contact_torque[a] = mc[a];
+  }
+  out->clamped = limited;
+  out->object = st;
+  return VS_OK;
+}
+
+}  // extern "C"

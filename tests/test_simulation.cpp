@@ -1,0 +1,167 @@
+// The haptic tick (runtime/include/voxshell/simulation.h): a cube pushed onto a table comes to rest on it and
+// pushes the hand back, within the device's limits; free motion follows the handle; bad input gives zero output;
+// and a tick allocates nothing (this test binary counts every allocation).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include "formats/pointshell_file.h"
+#include "formats/voxmap_file.h"
+#include "pointshell/point_shell.h"
+#include "test_util.h"
+#include "voxelizer/voxelize.h"
+#include "voxshell/simulation.h"
+
+namespace {
+std::atomic<uint64_t> g_allocations{0};
+}
+
+// Replacements of the global allocation functions for this test program: count, then allocate.
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace voxshell {
+namespace {
+
+struct Table {
+  std::string map_bytes, shell_bytes;
+  vs_voxmap map;
+  vs_pointshell shell;
+  Table() {
+    VoxelizeOptions o;
+    o.voxel_size = 0.002;
+    auto m = voxelize(test::make_box({-0.2, -0.2, -0.1}, {0.2, 0.2, 0}), o);  // top face at z = 0
+    map_bytes = encode_voxmap(m.value(), VS_ENCODING_F32);
+    PointShellOptions po;
+    po.method = VS_SAMPLING_VOXEL;
+    po.spacing = 0.002;
+    po.density = 1000;
+    auto s = build_point_shell(test::make_box({-0.02, -0.02, 0}, {0.02, 0.02, 0.04}), po);  // a 4 cm cube, 64 g
+    shell_bytes = encode_pointshell(s.value());
+    vs_voxmap_open(map_bytes.data(), map_bytes.size(), 0, &map);
+    vs_pointshell_open(shell_bytes.data(), shell_bytes.size(), 0, &shell);
+  }
+};
+
+vs_sim_config config() {
+  vs_sim_config c{};
+  c.dt = 1e-3;
+  c.contact_stiffness = 20000;
+  c.limits = {8, 0.5, 2000, 4000};
+  return c;
+}
+
+double norm3(const double v[3]) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+TEST(Simulation, CubePushedOntoATableRestsOnItAndPushesBack) {
+  Table t;
+  vs_sim* sim = nullptr;
+  const vs_sim_config cfg = config();
+  ASSERT_EQ(vs_sim_create(&cfg, &t.shell, &sim), VS_OK);
+  const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}}, start{{0, 0, 0.005}, {1, 0, 0, 0}};
+  ASSERT_EQ(vs_sim_add_voxmap(sim, &t.map, &identity), VS_OK);
+  ASSERT_EQ(vs_sim_reset(sim, &start), VS_OK);
+  // The hand holds the handle 1 cm below the cube's resting height: the cube presses on the table.
+  vs_body_state handle{};
+  handle.p[2] = 0.02 - 0.01;  // the cube's centre of mass would be at z = 0.02 when resting
+  handle.q[0] = 1;
+  vs_sim_output o{};
+  double last[3] = {0, 0, 0};
+  const uint64_t before = g_allocations.load();
+  for (int k = 0; k < 3000; ++k) {
+    ASSERT_EQ(vs_sim_tick(sim, &handle, &o), VS_OK);
+    ASSERT_EQ(o.error, 0u);
+    ASSERT_LE(norm3(o.force), cfg.limits.max_force * (1 + 1e-12));
+    ASSERT_LE(norm3(o.torque), cfg.limits.max_torque * (1 + 1e-12));
+    const double df[3] = {o.force[0] - last[0], o.force[1] - last[1], o.force[2] - last[2]};
+    ASSERT_LE(norm3(df), cfg.limits.max_force_rate * cfg.dt * (1 + 1e-9));  // no spike, ever
+    for (int a = 0; a < 3; ++a) last[a] = o.force[a];
+  }
+  EXPECT_EQ(g_allocations.load(), before) << "a tick allocated";
+  static void* volatile sink;
+  sink = ::operator new(8);  // the counter itself works
+  ::operator delete(sink);
+  EXPECT_EQ(g_allocations.load(), before + 1);
+  // At rest on the table where the coupling spring (k_t, pulling 1 cm down) balances the contact: the lecture's
+  // (1/N) sum k_v d n over the bottom face's share f of the points is a spring k_v f, so the depth is
+  // k_t 0.01 / (k_t + k_v f).
+  uint32_t bottom = 0;
+  for (uint32_t i = 0; i < t.shell.point_count; ++i) bottom += t.shell.normals[3 * i + 2] == 1.0f;
+  const double k_t = vs_sim_coupling(sim).k_t, k_c = cfg.contact_stiffness * bottom / t.shell.point_count;
+  const double depth = k_t * 0.01 / (k_t + k_c);
+  EXPECT_NEAR(0.02 - o.object.p[2], depth, 0.15 * depth);
+  EXPECT_LT(norm3(o.object.v), 0.01);
+  EXPECT_GT(o.contacts, bottom / 2);
+  // The device pushes the hand up with the coupling's pull, k_t (0.01 - depth) = 12.5 N, limited to 8 N.
+  EXPECT_NEAR(o.force[2], std::min(cfg.limits.max_force, k_t * (0.01 - depth)), 0.1);
+  EXPECT_LT(std::hypot(o.force[0], o.force[1]), 0.1 * o.force[2]);  // frictionless, nearly symmetric contact
+  vs_sim_destroy(sim);
+}
+
+TEST(Simulation, FreeMotionFollowsTheHandle) {
+  Table t;
+  vs_sim* sim = nullptr;
+  const vs_sim_config cfg = config();
+  ASSERT_EQ(vs_sim_create(&cfg, &t.shell, &sim), VS_OK);  // no voxmap: free space
+  const vs_pose start{{0, 0, 0.5}, {1, 0, 0, 0}};
+  ASSERT_EQ(vs_sim_reset(sim, &start), VS_OK);
+  vs_body_state handle{};
+  handle.p[0] = 0.01, handle.p[2] = 0.52;  // 1 cm to the side of the centre of mass
+  handle.q[0] = std::cos(0.1), handle.q[3] = std::sin(0.1);  // and turned by 0.2 rad
+  vs_sim_output o{};
+  for (int k = 0; k < 1000; ++k) ASSERT_EQ(vs_sim_tick(sim, &handle, &o), VS_OK);
+  EXPECT_NEAR(o.object.p[0], 0.01, 1e-5);
+  EXPECT_NEAR(o.object.p[2], 0.52, 1e-5);
+  EXPECT_NEAR(2 * std::atan2(o.object.q[3], o.object.q[0]), 0.2, 1e-4);
+  EXPECT_LT(norm3(o.force), 1e-3);
+  EXPECT_EQ(o.contacts, 0u);
+  vs_sim_destroy(sim);
+}
+
+TEST(Simulation, NonFiniteInputZeroesTheOutputUntilReset) {
+  Table t;
+  vs_sim* sim = nullptr;
+  const vs_sim_config cfg = config();
+  ASSERT_EQ(vs_sim_create(&cfg, &t.shell, &sim), VS_OK);
+  vs_body_state handle{};
+  handle.q[0] = 1;
+  handle.p[2] = 0.03;
+  vs_sim_output o{};
+  for (int k = 0; k < 10; ++k) ASSERT_EQ(vs_sim_tick(sim, &handle, &o), VS_OK);
+  EXPECT_GT(norm3(o.force), 0);
+  handle.v[1] = NAN;
+  EXPECT_EQ(vs_sim_tick(sim, &handle, &o), VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(o.error, 1u);
+  EXPECT_EQ(norm3(o.force), 0);
+  handle.v[1] = 0;
+  EXPECT_EQ(vs_sim_tick(sim, &handle, &o), VS_OK);  // still in the error state: zero
+  EXPECT_EQ(o.error, 1u);
+  EXPECT_EQ(norm3(o.force), 0);
+  const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}};
+  ASSERT_EQ(vs_sim_reset(sim, &identity), VS_OK);
+  EXPECT_EQ(vs_sim_tick(sim, &handle, &o), VS_OK);
+  EXPECT_EQ(o.error, 0u);
+  vs_sim_destroy(sim);
+  // Bad configurations are refused.
+  vs_sim_config bad = cfg;
+  bad.dt = 0;
+  EXPECT_EQ(vs_sim_create(&bad, &t.shell, &sim), VS_ERR_INVALID_ARGUMENT);
+  bad = cfg;
+  bad.limits.max_force = NAN;
+  EXPECT_EQ(vs_sim_create(&bad, &t.shell, &sim), VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(sim, nullptr);
+}
+
+}  // namespace
+}  // namespace voxshell
