@@ -15,6 +15,7 @@
 #include "test_util.h"
 #include "voxelizer/voxelize.h"
 #include "voxshell/simulation.h"
+#include "voxshell/voxshell.hpp"
 
 namespace {
 std::atomic<uint64_t> g_allocations{0};
@@ -188,6 +189,29 @@ TEST(Simulation, NonFiniteInputZeroesTheOutputUntilReset) {
   bad.limits.max_force = NAN;
   EXPECT_EQ(vs_sim_create(&bad, &t.shell, &sim), VS_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(sim, nullptr);
+}
+
+TEST(Simulation, TheCppLayerOwnsAndForwards) {
+  Table t;
+  rt::Sim sim;
+  EXPECT_FALSE(sim);
+  ASSERT_EQ(sim.create(config(), t.shell), VS_OK);
+  ASSERT_TRUE(sim);
+  ASSERT_EQ(sim.add_voxmap(t.map, vs_pose{{0, 0, 0}, {1, 0, 0, 0}}), VS_OK);
+  ASSERT_EQ(sim.reset(vs_pose{{0, 0, 0.001}, {1, 0, 0, 0}}), VS_OK);
+  vs_body_state handle{};
+  handle.q[0] = 1;
+  handle.p[2] = 0.015;
+  vs_sim_output o{};
+  for (int k = 0; k < 200; ++k) ASSERT_EQ(sim.tick(handle, o), VS_OK);
+  EXPECT_GT(o.contacts, 0u);
+  rt::Sim moved = std::move(sim);
+  EXPECT_FALSE(sim);
+  EXPECT_TRUE(moved);
+  vs_status st;
+  const vs_contact_result r = rt::contact(t.map, t.shell, vs_pose{{0, 0, -0.001}, {1, 0, 0, 0}}, 100, VS_DEPTH_NEAREST, &st);
+  EXPECT_EQ(st, VS_OK);
+  EXPECT_GT(r.force[2], 0);
 }
 
 }  // namespace

@@ -5,3 +5,6 @@ find_package(voxshell REQUIRED CONFIG)
 add_executable(consumer consumer.c)
 target_link_libraries(consumer PRIVATE voxshell::runtime)
 set_target_properties(consumer PROPERTIES LINKER_LANGUAGE CXX)
+# The C++ layer compiles against the installed headers alone.
+add_executable(consumer_cpp consumer.cpp)
+target_link_libraries(consumer_cpp PRIVATE voxshell::runtime)
