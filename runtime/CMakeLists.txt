@@ -14,8 +14,11 @@ add_library(voxshell_runtime
   src/contact.cpp
   src/dynamics.cpp
   src/simulation.cpp
+  src/haptic_loop.cpp
 )
 add_library(voxshell::runtime ALIAS voxshell_runtime)
+find_package(Threads REQUIRED)
+target_link_libraries(voxshell_runtime PUBLIC Threads::Threads)  # the haptic loop's thread
 set_target_properties(voxshell_runtime PROPERTIES OUTPUT_NAME voxshell_runtime EXPORT_NAME runtime
   POSITION_INDEPENDENT_CODE ON)
 target_compile_features(voxshell_runtime PUBLIC cxx_std_17)
@@ -34,7 +37,7 @@ install(DIRECTORY include/voxshell DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT voxshellRuntimeTargets NAMESPACE voxshell:: FILE voxshellTargets.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/voxshell)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/voxshellConfig.cmake
-  "include(\${CMAKE_CURRENT_LIST_DIR}/voxshellTargets.cmake)\n")
+  "include(CMakeFindDependencyMacro)\nfind_dependency(Threads)\ninclude(\${CMAKE_CURRENT_LIST_DIR}/voxshellTargets.cmake)\n")
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/voxshellConfigVersion.cmake
   VERSION 0.1.0 COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/voxshellConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/voxshellConfigVersion.cmake

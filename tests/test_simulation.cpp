@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <thread>
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
@@ -14,6 +16,7 @@
 #include "pointshell/point_shell.h"
 #include "test_util.h"
 #include "voxelizer/voxelize.h"
+#include "voxshell/haptic_loop.h"
 #include "voxshell/simulation.h"
 #include "voxshell/voxshell.hpp"
 
@@ -189,6 +192,76 @@ TEST(Simulation, NonFiniteInputZeroesTheOutputUntilReset) {
   bad.limits.max_force = NAN;
   EXPECT_EQ(vs_sim_create(&bad, &t.shell, &sim), VS_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(sim, nullptr);
+}
+
+// A device that holds the handle still and records what it is asked to render.
+struct StillHand {
+  vs_body_state handle{};
+  std::atomic<uint64_t> reads{0}, writes{0};
+  std::atomic<double> last_fz{1e9};
+  static int read(void* u, vs_body_state* h) {
+    auto* self = static_cast<StillHand*>(u);
+    *h = self->handle;
+    self->reads.fetch_add(1);
+    return 0;
+  }
+  static void write(void* u, const double f[3], const double[3]) {
+    auto* self = static_cast<StillHand*>(u);
+    self->last_fz.store(f[2]);
+    self->writes.fetch_add(1);
+  }
+};
+
+TEST(HapticLoop, RunsAtItsRateTakesSceneUpdatesAndNeverAllocates) {
+  Table t;
+  vs_sim* sim = nullptr;
+  const vs_sim_config cfg = config();
+  ASSERT_EQ(vs_sim_create(&cfg, &t.shell, &sim), VS_OK);
+  const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}};
+  ASSERT_EQ(vs_sim_add_voxmap(sim, &t.map, &identity), VS_OK);
+  const vs_pose start{{0, 0, 0.0005}, {1, 0, 0, 0}};
+  ASSERT_EQ(vs_sim_reset(sim, &start), VS_OK);
+  StillHand hand;
+  hand.handle.q[0] = 1;
+  hand.handle.p[2] = 0.015;  // 5 mm below resting: the cube presses on the table
+  const vs_device device{&hand, &StillHand::read, &StillHand::write};
+  vs_loop* loop = nullptr;
+  ASSERT_EQ(vs_loop_create(sim, &device, 1000, &loop), VS_OK);
+  ASSERT_EQ(vs_loop_start(loop), VS_OK);
+  EXPECT_EQ(vs_loop_start(loop), VS_ERR_INVALID_ARGUMENT);  // already running
+  const uint64_t before = g_allocations.load();
+  // The application moves the table away and back while the loop runs; it never waits for the loop.
+  vs_scene_update update{};
+  update.count = 1;
+  vs_sim_output latest{};
+  uint32_t seen_contact = 0, seen_free = 0;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(400);
+  for (int k = 0; std::chrono::steady_clock::now() < end; ++k) {
+    update.active[0] = (k / 50) % 2 == 0;  // about 100 ms on, 100 ms off
+    update.poses[0] = identity;
+    ASSERT_EQ(vs_loop_publish(loop, &update), VS_OK);
+    ASSERT_EQ(vs_loop_latest(loop, &latest), VS_OK);
+    seen_contact += latest.contacts > 0;
+    seen_free += latest.contacts == 0;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  const uint64_t during = g_allocations.load() - before;
+  vs_loop_stop(loop);
+  const vs_loop_stats st = vs_loop_get_stats(loop);
+  EXPECT_EQ(during, 0u) << "the loop or the exchange allocated";
+  // About 400 ticks (a loaded machine may run late; the count and the misses say so, the test does not time).
+  EXPECT_GT(st.ticks, 100u);
+  EXPECT_LT(st.ticks, 500u);
+  EXPECT_EQ(hand.reads.load(), st.ticks);
+  EXPECT_EQ(hand.writes.load(), st.ticks + 1);  // and a zero wrench at the stop
+  EXPECT_EQ(hand.last_fz.load(), 0.0);
+  EXPECT_GT(st.updates, 10u);
+  EXPECT_GT(seen_contact, 0u);
+  EXPECT_GT(seen_free, 0u);
+  EXPECT_GT(st.max_period_us, 0);
+  EXPECT_EQ(st.read_failures, 0u);
+  vs_loop_destroy(loop);
+  vs_sim_destroy(sim);
 }
 
 TEST(Simulation, TheCppLayerOwnsAndForwards) {

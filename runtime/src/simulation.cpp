@@ -12,6 +12,7 @@ struct vs_sim {
   const vs_pointshell* shell;
   const vs_voxmap* maps[VS_SIM_MAX_VOXMAPS];
   vs_pose map_poses[VS_SIM_MAX_VOXMAPS];
+  uint32_t map_active[VS_SIM_MAX_VOXMAPS];
   uint32_t map_count;
   vs_body_state state;
   double last_force[3], last_torque[3];
@@ -96,7 +97,17 @@ vs_status vs_sim_add_voxmap(vs_sim* sim, const vs_voxmap* map, const vs_pose* po
   if (!unit(pose->q, p.q)) return VS_ERR_INVALID_ARGUMENT;
   sim->maps[sim->map_count] = map;
   sim->map_poses[sim->map_count] = p;
+  sim->map_active[sim->map_count] = 1;
   ++sim->map_count;
+  return VS_OK;
+}
+
+vs_status vs_sim_set_voxmap(vs_sim* sim, uint32_t index, const vs_pose* pose, uint32_t active) {
+  if (!sim || !pose || index >= sim->map_count || !finite(pose->p, 3)) return VS_ERR_INVALID_ARGUMENT;
+  vs_pose p = *pose;
+  if (!unit(pose->q, p.q)) return VS_ERR_INVALID_ARGUMENT;
+  sim->map_poses[index] = p;
+  sim->map_active[index] = active != 0;
   return VS_OK;
 }
 
@@ -140,6 +151,7 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
   double fc[3] = {0, 0, 0}, mc[3] = {0, 0, 0};
   const vs_contact_params params{sim->config.contact_stiffness, sim->config.depth_mode, 0};
   for (uint32_t i = 0; i < sim->map_count; ++i) {
+    if (!sim->map_active[i]) continue;
     const vs_pose& mp = sim->map_poses[i];
     const double mq_conj[4] = {mp.q[0], -mp.q[1], -mp.q[2], -mp.q[3]};
     vs_pose rel;

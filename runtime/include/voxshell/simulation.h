@@ -68,6 +68,9 @@ void vs_sim_destroy(vs_sim* sim);
 /* Adds a static voxmap at a pose in the world (at most VS_SIM_MAX_VOXMAPS). Not during a tick. */
 vs_status vs_sim_add_voxmap(vs_sim* sim, const vs_voxmap* map, const vs_pose* pose);
 
+/* Moves voxmap `index` (in the order added) and switches it on or off. Not during a tick. */
+vs_status vs_sim_set_voxmap(vs_sim* sim, uint32_t index, const vs_pose* pose, uint32_t active);
+
 /* Places the object: its shell frame at `pose` in the world, at rest; clears the error flag. */
 vs_status vs_sim_reset(vs_sim* sim, const vs_pose* shell_pose);
 
