@@ -2,6 +2,7 @@
 // pushes the hand back, within the device's limits; free motion follows the handle; bad input gives zero output;
 // and a tick allocates nothing (this test binary counts every allocation).
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <atomic>
 #include <chrono>
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
+#include <memory>
 #include <new>
 
 #include "formats/pointshell_file.h"
@@ -213,7 +215,12 @@ struct StillHand {
 };
 
 TEST(HapticLoop, RunsAtItsRateTakesSceneUpdatesAndNeverAllocates) {
+  // The scene is built on this thread alone: under ThreadSanitizer (scripts/test's TSan stage), TBB's
+  // uninstrumented hand-offs would otherwise read as races; the threads under test are the loop's.
+  std::unique_ptr<tbb::global_control> serial =
+      std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, 1);
   Table t;
+  serial.reset();
   vs_sim* sim = nullptr;
   const vs_sim_config cfg = config();
   ASSERT_EQ(vs_sim_create(&cfg, &t.shell, &sim), VS_OK);

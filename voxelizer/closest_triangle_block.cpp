@@ -25,7 +25,9 @@
 #include <emmintrin.h>
 #endif
 
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+// Not under the sanitizers: an ifunc resolver runs before their runtime is set up.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(__SANITIZE_THREAD__)
 #define VOXSHELL_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define VOXSHELL_SIMD_CLONES
