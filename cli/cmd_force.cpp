@@ -6,7 +6,6 @@
 #include <sstream>
 
 #include "cli/common.h"
-#include "formats/atomic_file.h"
 #include "voxshell/contact.h"
 
 namespace voxshell::cli {
@@ -25,19 +24,13 @@ int run_force(const Args& a) {
     return fail("force: --pose needs seven numbers \"tx ty tz qw qx qy qz\"", 2);
   std::string extra;
   if (in >> extra) return fail("force: --pose needs exactly seven numbers \"tx ty tz qw qx qy qz\"", 2);
-  auto map_bytes = read_file_bytes(a.map);
-  if (!map_bytes.ok()) return fail(map_bytes.status());
-  auto shell_bytes = read_file_bytes(a.shell);
-  if (!shell_bytes.ok()) return fail(shell_bytes.status());
+  std::string map_bytes, shell_bytes;
   vs_voxmap map;
-  vs_status st = vs_voxmap_open(map_bytes->data(), map_bytes->size(), VS_VERIFY_PAYLOAD, &map);
-  if (st != VS_OK) return fail(a.map + ": " + vs_status_message(st) + " (expected a .vxm voxmap)");
   vs_pointshell shell;
-  st = vs_pointshell_open(shell_bytes->data(), shell_bytes->size(), VS_VERIFY_PAYLOAD, &shell);
-  if (st != VS_OK) return fail(a.shell + ": " + vs_status_message(st) + " (expected a .vps point shell)");
+  if (int rc = open_voxmap_and_shell(a.map, a.shell, map_bytes, shell_bytes, map, shell)) return rc;
   const vs_contact_params params{a.stiffness, a.interp == "trilinear" ? uint32_t(VS_DEPTH_TRILINEAR) : uint32_t(VS_DEPTH_NEAREST), 0};
   vs_contact_result r;
-  st = vs_contact_pair(&map, &shell, &pose, &params, &r);
+  const vs_status st = vs_contact_pair(&map, &shell, &pose, &params, &r);
   if (st != VS_OK) return fail("force: the pose is not a finite rotation and translation (a zero quaternion?)");
   if (a.json) {
     nlohmann::json j;

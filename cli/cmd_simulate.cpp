@@ -29,16 +29,10 @@ struct Waypoint {
 };
 
 int run_simulate(const Args& a) {
-  auto map_bytes = read_file_bytes(a.map);
-  if (!map_bytes.ok()) return fail(map_bytes.status());
-  auto shell_bytes = read_file_bytes(a.shell);
-  if (!shell_bytes.ok()) return fail(shell_bytes.status());
+  std::string map_bytes, shell_bytes;
   vs_voxmap map;
-  vs_status st = vs_voxmap_open(map_bytes->data(), map_bytes->size(), VS_VERIFY_PAYLOAD, &map);
-  if (st != VS_OK) return fail(a.map + ": " + vs_status_message(st) + " (expected a .vxm voxmap)");
   vs_pointshell shell;
-  st = vs_pointshell_open(shell_bytes->data(), shell_bytes->size(), VS_VERIFY_PAYLOAD, &shell);
-  if (st != VS_OK) return fail(a.shell + ": " + vs_status_message(st) + " (expected a .vps point shell)");
+  if (int rc = open_voxmap_and_shell(a.map, a.shell, map_bytes, shell_bytes, map, shell)) return rc;
   vs_pose start;
   {
     std::istringstream in(a.start);

@@ -6,6 +6,8 @@
 #include <string>
 
 #include "formats/status.h"
+#include "voxshell/pointshell.h"
+#include "voxshell/voxmap.h"
 #include "voxelizer/progress.h"
 
 namespace voxshell::cli {
@@ -13,6 +15,11 @@ namespace voxshell::cli {
 // Prints "voxshell: error: MESSAGE" on one line to stderr and returns the exit code for it.
 int fail(const std::string& message, int code = 1);
 int fail(const Status& s);
+
+// Reads a voxmap and a point shell and opens fully verified views on their bytes (which the caller keeps).
+// Returns 0, or the exit code of the one-line error it printed.
+int open_voxmap_and_shell(const std::string& map_path, const std::string& shell_path, std::string& map_bytes,
+                          std::string& shell_bytes, vs_voxmap& map, vs_pointshell& shell);
 
 // A progress callback that draws on stderr when it is a terminal, and stays silent otherwise.
 ProgressFn terminal_progress();

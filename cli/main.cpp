@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "cli/common.h"
+#include "formats/atomic_file.h"
 
 namespace voxshell::cli {
 
@@ -16,6 +17,21 @@ int fail(const std::string& message, int code) {
 }
 
 int fail(const Status& s) { return fail(s.message(), s.code() == Code::kCancelled ? 130 : 1); }
+
+int open_voxmap_and_shell(const std::string& map_path, const std::string& shell_path, std::string& map_bytes,
+                          std::string& shell_bytes, vs_voxmap& map, vs_pointshell& shell) {
+  auto mb = read_file_bytes(map_path);
+  if (!mb.ok()) return fail(mb.status());
+  auto sb = read_file_bytes(shell_path);
+  if (!sb.ok()) return fail(sb.status());
+  map_bytes = std::move(mb.value());
+  shell_bytes = std::move(sb.value());
+  vs_status st = vs_voxmap_open(map_bytes.data(), map_bytes.size(), VS_VERIFY_PAYLOAD, &map);
+  if (st != VS_OK) return fail(map_path + ": " + vs_status_message(st) + " (expected a .vxm voxmap)");
+  st = vs_pointshell_open(shell_bytes.data(), shell_bytes.size(), VS_VERIFY_PAYLOAD, &shell);
+  if (st != VS_OK) return fail(shell_path + ": " + vs_status_message(st) + " (expected a .vps point shell)");
+  return 0;
+}
 
 ProgressFn terminal_progress() {
   if (!::isatty(2)) return nullptr;

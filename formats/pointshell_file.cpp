@@ -4,27 +4,12 @@
 #include <fstream>
 
 #include "formats/atomic_file.h"
+#include "formats/byte_writer.h"
 #include "voxshell/vps_layout.h"
 
 namespace voxshell {
 namespace {
 
-void put_u32(std::string& s, size_t off, uint32_t v) {
-  for (int i = 0; i < 4; ++i) s[off + i] = char((v >> (8 * i)) & 0xFF);
-}
-void put_u64(std::string& s, size_t off, uint64_t v) {
-  for (int i = 0; i < 8; ++i) s[off + i] = char((v >> (8 * i)) & 0xFF);
-}
-void put_f64(std::string& s, size_t off, double d) {
-  uint64_t u;
-  std::memcpy(&u, &d, 8);
-  put_u64(s, off, u);
-}
-void put_f32(std::string& s, size_t off, float f) {
-  uint32_t u;
-  std::memcpy(&u, &f, 4);
-  put_u32(s, off, u);
-}
 size_t align_up(size_t v) { return (v + VS_VPS_ALIGN - 1) / VS_VPS_ALIGN * VS_VPS_ALIGN; }
 
 }  // namespace

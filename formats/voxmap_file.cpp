@@ -5,23 +5,13 @@
 #include <cstring>
 
 #include "formats/atomic_file.h"
+#include "formats/byte_writer.h"
 #include "voxshell/vxm_layout.h"
 
 
 namespace voxshell {
 namespace {
 
-void put_u32(std::string& s, size_t off, uint32_t v) {
-  for (int i = 0; i < 4; ++i) s[off + i] = char((v >> (8 * i)) & 0xFF);
-}
-void put_u64(std::string& s, size_t off, uint64_t v) {
-  for (int i = 0; i < 8; ++i) s[off + i] = char((v >> (8 * i)) & 0xFF);
-}
-void put_f64(std::string& s, size_t off, double d) {
-  uint64_t u;
-  std::memcpy(&u, &d, 8);
-  put_u64(s, off, u);
-}
 size_t align_up(size_t v) { return (v + VS_VXM_ALIGN - 1) / VS_VXM_ALIGN * VS_VXM_ALIGN; }
 
 }  // namespace

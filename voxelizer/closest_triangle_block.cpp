@@ -20,6 +20,7 @@
 #include <cstring>
 
 #include "voxelizer/closest_triangle_bvh.h"
+#include "voxelizer/bvh4_traversal.h"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -214,20 +215,11 @@ void TriangleBvh::nearest_block(const Vec3* p, uint32_t active, const double* li
   for (int k = 0; k < hint_count; ++k)
     if (hints[k] < tris_.size()) visit(hints[k]);
 
-  struct Entry {
-    uint32_t ref;
-    float d2;
-  };
-  Entry stack[256];
+  bvh4::Entry stack[256];
   int top = 0;
   stack[top++] = {0, 0.0f};
-#if defined(__SSE2__)
-  const __m128 lox = _mm_set1_ps(plo[0]), loy = _mm_set1_ps(plo[1]), loz = _mm_set1_ps(plo[2]);
-  const __m128 hix = _mm_set1_ps(phi[0]), hiy = _mm_set1_ps(phi[1]), hiz = _mm_set1_ps(phi[2]);
-  const __m128 zero = _mm_setzero_ps();
-#endif
   while (top > 0) {
-    const Entry e = stack[--top];
+    const bvh4::Entry e = stack[--top];
     if (e.d2 > thr_node) continue;
     if (e.ref & kLeafBit) {
       const Leaf4& leaf = leaves_[e.ref & ~kLeafBit];
@@ -235,34 +227,9 @@ void TriangleBvh::nearest_block(const Vec3* p, uint32_t active, const double* li
       continue;
     }
     const Node4& node = nodes_[e.ref];
-    alignas(16) float d2[4];
-#if defined(__SSE2__)
-    {
-      const __m128 dx = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(node.lo[0]), hix), _mm_sub_ps(lox, _mm_load_ps(node.hi[0]))), zero);
-      const __m128 dy = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(node.lo[1]), hiy), _mm_sub_ps(loy, _mm_load_ps(node.hi[1]))), zero);
-      const __m128 dz = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(node.lo[2]), hiz), _mm_sub_ps(loz, _mm_load_ps(node.hi[2]))), zero);
-      _mm_store_ps(d2, _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz)));
-    }
-#else
-    for (int s = 0; s < 4; ++s) {
-      const float dx = std::max(std::max(node.lo[0][s] - phi[0], plo[0] - node.hi[0][s]), 0.0f);
-      const float dy = std::max(std::max(node.lo[1][s] - phi[1], plo[1] - node.hi[1][s]), 0.0f);
-      const float dz = std::max(std::max(node.lo[2][s] - phi[2], plo[2] - node.hi[2][s]), 0.0f);
-      d2[s] = dx * dx + dy * dy + dz * dz;
-    }
-#endif
-    Entry kids[4];
-    int n = 0;
-    for (int s = 0; s < 4; ++s) {
-      if (!(d2[s] <= thr_node)) continue;
-      int k = n++;
-      while (k > 0 && kids[k - 1].d2 < d2[s]) {
-        kids[k] = kids[k - 1];
-        --k;
-      }
-      kids[k] = {node.child[s], d2[s]};
-    }
-    for (int k = 0; k < n; ++k) stack[top++] = kids[k];
+    float d2[4];
+    bvh4::child_d2(node.lo, node.hi, plo, phi, d2);
+    top = bvh4::push_children(node.child, d2, thr_node, stack, top);
   }
 
   // Double pass: the surviving candidates of each point, exactly.

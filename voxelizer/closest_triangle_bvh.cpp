@@ -1,4 +1,5 @@
 #include "voxelizer/closest_triangle_bvh.h"
+#include "voxelizer/bvh4_traversal.h"
 
 #include <algorithm>
 #include <cfloat>
@@ -185,18 +186,15 @@ TriangleBvh::Hit TriangleBvh::nearest(Vec3 p, double limit2, uint32_t hint) cons
   if (hint != kNone && hint < tris_.size()) consider(hint);
   const float px = float(p.x), py = float(p.y), pz = float(p.z);
 
-  struct Entry {
-    uint32_t ref;
-    float d2;
-  };
-  Entry stack[256];
+  bvh4::Entry stack[256];
   int top = 0;
   stack[top++] = {0, 0.0f};
+  const float q[3] = {px, py, pz};
 #if defined(__SSE2__)
   const __m128 vx = _mm_set1_ps(px), vy = _mm_set1_ps(py), vz = _mm_set1_ps(pz), zero = _mm_setzero_ps();
 #endif
   while (top > 0) {
-    const Entry e = stack[--top];
+    const bvh4::Entry e = stack[--top];
     if (e.d2 > thr) continue;
     if (e.ref & kLeafBit) {
       const Leaf4& leaf = leaves_[e.ref & ~kLeafBit];
@@ -229,35 +227,9 @@ TriangleBvh::Hit TriangleBvh::nearest(Vec3 p, double limit2, uint32_t hint) cons
       continue;
     }
     const Node4& node = nodes_[e.ref];
-    alignas(16) float d2[4];
-#if defined(__SSE2__)
-    {
-      const __m128 dx = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(node.lo[0]), vx), _mm_sub_ps(vx, _mm_load_ps(node.hi[0]))), zero);
-      const __m128 dy = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(node.lo[1]), vy), _mm_sub_ps(vy, _mm_load_ps(node.hi[1]))), zero);
-      const __m128 dz = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(node.lo[2]), vz), _mm_sub_ps(vz, _mm_load_ps(node.hi[2]))), zero);
-      _mm_store_ps(d2, _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz)));
-    }
-#else
-    for (int s = 0; s < 4; ++s) {
-      const float dx = std::max(std::max(node.lo[0][s] - px, px - node.hi[0][s]), 0.0f);
-      const float dy = std::max(std::max(node.lo[1][s] - py, py - node.hi[1][s]), 0.0f);
-      const float dz = std::max(std::max(node.lo[2][s] - pz, pz - node.hi[2][s]), 0.0f);
-      d2[s] = dx * dx + dy * dy + dz * dz;
-    }
-#endif
-    // Push the children that survive, farthest first, so that the nearest is visited next.
-    Entry kids[4];
-    int n = 0;
-    for (int s = 0; s < 4; ++s) {
-      if (!(d2[s] <= thr)) continue;
-      int k = n++;
-      while (k > 0 && kids[k - 1].d2 < d2[s]) {
-        kids[k] = kids[k - 1];
-        --k;
-      }
-      kids[k] = {node.child[s], d2[s]};
-    }
-    for (int k = 0; k < n; ++k) stack[top++] = kids[k];
+    float d2[4];
+    bvh4::child_d2(node.lo, node.hi, q, q, d2);
+    top = bvh4::push_children(node.child, d2, thr, stack, top);
   }
   return best;
 }

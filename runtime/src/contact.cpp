@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "quaternion.h"
+
 namespace {
 
 struct Rotation {
@@ -17,18 +19,10 @@ struct Rotation {
 
 bool rotation_of(const double q_in[4], Rotation& R) {
   double q[4];
-  double n2 = 0;
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < 4; ++i)
     if (!std::isfinite(q_in[i])) return false;
-    n2 += q_in[i] * q_in[i];
-  }
-  if (!(n2 > 1e-300)) return false;
-  const double inv = 1 / std::sqrt(n2);
-  for (int i = 0; i < 4; ++i) q[i] = q_in[i] * inv;
-  const double w = q[0], x = q[1], y = q[2], z = q[3];
-  R.m[0][0] = 1 - 2 * (y * y + z * z), R.m[0][1] = 2 * (x * y - w * z), R.m[0][2] = 2 * (x * z + w * y);
-  R.m[1][0] = 2 * (x * y + w * z), R.m[1][1] = 1 - 2 * (x * x + z * z), R.m[1][2] = 2 * (y * z - w * x);
-  R.m[2][0] = 2 * (x * z - w * y), R.m[2][1] = 2 * (y * z + w * x), R.m[2][2] = 1 - 2 * (x * x + y * y);
+  if (!voxshell::detail::qunit(q_in, q)) return false;
+  voxshell::detail::qmatrix(q, R.m);
   return true;
 }
 

@@ -4,7 +4,13 @@
 #include <cmath>
 #include <cstring>
 
+#include "quaternion.h"
+
 namespace {
+
+using voxshell::detail::qmul;
+bool normalise(double q[4]) { return voxshell::detail::qunit(q, q); }
+void rotation(const double q[4], double R[3][3]) { voxshell::detail::qmatrix(q, R); }
 
 bool finite(const double* v, int n) {
   for (int i = 0; i < n; ++i)
@@ -15,26 +21,6 @@ double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * 
 void cross3(const double a[3], const double b[3], double out[3]) {
   const double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2], z = a[0] * b[1] - a[1] * b[0];
   out[0] = x, out[1] = y, out[2] = z;
-}
-// Quaternion product a * b (w, x, y, z).
-void qmul(const double a[4], const double b[4], double out[4]) {
-  const double w = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
-  const double x = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
-  const double y = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
-  const double z = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
-  out[0] = w, out[1] = x, out[2] = y, out[3] = z;
-}
-bool normalise(double q[4]) {
-  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  if (!(n > 1e-300) || !std::isfinite(n)) return false;
-  for (int i = 0; i < 4; ++i) q[i] /= n;
-  return true;
-}
-void rotation(const double q[4], double R[3][3]) {
-  const double w = q[0], x = q[1], y = q[2], z = q[3];
-  R[0][0] = 1 - 2 * (y * y + z * z), R[0][1] = 2 * (x * y - w * z), R[0][2] = 2 * (x * z + w * y);
-  R[1][0] = 2 * (x * y + w * z), R[1][1] = 1 - 2 * (x * x + z * z), R[1][2] = 2 * (y * z - w * x);
-  R[2][0] = 2 * (x * z - w * y), R[2][1] = 2 * (y * z + w * x), R[2][2] = 1 - 2 * (x * x + y * y);
 }
 void mul(const double M[3][3], const double v[3], double out[3]) {
   const double a = dot3(M[0], v), b = dot3(M[1], v), c = dot3(M[2], v);
@@ -77,10 +63,9 @@ bool solve(const double A[3][3], const double b[3], double x[3]) {
   return true;
 }
 
-bool body_ok(const vs_body* b) {
-  if (!b || !(b->mass > 0) || !std::isfinite(b->mass) || !finite(&b->inertia[0][0], 9)) return false;
-  double inv[3][3];
-  return invert(b->inertia, inv);
+// A usable body: positive mass, finite positive-definite inertia; its inverse inertia.
+bool body_ok(const vs_body* b, double inv[3][3]) {
+  return b && b->mass > 0 && std::isfinite(b->mass) && finite(&b->inertia[0][0], 9) && invert(b->inertia, inv);
 }
 // Smallest eigenvalue of a symmetric 3x3 matrix (trigonometric closed form).
 double smallest_eigenvalue(const double a[3][3]) {
@@ -147,7 +132,8 @@ vs_status vs_coupling_wrench(const vs_coupling* c, const vs_body_state* h, const
 vs_status vs_coupling_defaults(const vs_body* body, double max_stiffness, vs_coupling* out) {
   if (!out) return VS_ERR_INVALID_ARGUMENT;
   std::memset(out, 0, sizeof *out);
-  if (!body_ok(body) || !(max_stiffness > 0) || !std::isfinite(max_stiffness)) return VS_ERR_INVALID_ARGUMENT;
+  double inv[3][3];
+  if (!body_ok(body, inv) || !(max_stiffness > 0) || !std::isfinite(max_stiffness)) return VS_ERR_INVALID_ARGUMENT;
   const double j = smallest_eigenvalue(body->inertia);
   if (!(j > 0)) return VS_ERR_INVALID_ARGUMENT;
   const double omega = std::sqrt(max_stiffness / body->mass);
@@ -159,14 +145,14 @@ vs_status vs_coupling_defaults(const vs_body* body, double max_stiffness, vs_cou
 }
 
 vs_status vs_body_step(const vs_body* body, vs_body_state* s, const double force[3], const double torque[3], double dt) {
-  if (!body_ok(body) || !s || !force || !torque || !(dt > 0) || !std::isfinite(dt) || !finite(force, 3) ||
+  double J_inv[3][3];
+  if (!body_ok(body, J_inv) || !s || !force || !torque || !(dt > 0) || !std::isfinite(dt) || !finite(force, 3) ||
       !finite(torque, 3) || !finite(s->p, 3) || !finite(s->q, 4) || !finite(s->v, 3) || !finite(s->w, 3))
     return VS_ERR_INVALID_ARGUMENT;
   double q[4];
   std::memcpy(q, s->q, sizeof q);
   if (!normalise(q)) return VS_ERR_INVALID_ARGUMENT;
-  double J_inv[3][3], R[3][3];
-  invert(body->inertia, J_inv);
+  double R[3][3];
   rotation(q, R);
   // Velocities first (semi-implicit), then the pose with the new velocities.
   double v[3], p[3];

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <new>
 
+#include "quaternion.h"
+
 struct vs_sim {
   vs_sim_config config;
   vs_body body;
@@ -21,29 +23,13 @@ struct vs_sim {
 
 namespace {
 
+using voxshell::detail::qmul;
+constexpr auto rotate = voxshell::detail::qrotate;
+constexpr auto unit = voxshell::detail::qunit;
+
 bool finite(const double* v, int n) {
   for (int i = 0; i < n; ++i)
     if (!std::isfinite(v[i])) return false;
-  return true;
-}
-void qmul(const double a[4], const double b[4], double out[4]) {
-  const double w = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
-  const double x = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
-  const double y = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
-  const double z = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
-  out[0] = w, out[1] = x, out[2] = y, out[3] = z;
-}
-void rotate(const double q[4], const double v[3], double out[3]) {
-  const double p[4] = {0, v[0], v[1], v[2]}, qc[4] = {q[0], -q[1], -q[2], -q[3]};
-  double t[4], r[4];
-  qmul(q, p, t);
-  qmul(t, qc, r);
-  out[0] = r[1], out[1] = r[2], out[2] = r[3];
-}
-bool unit(const double q[4], double out[4]) {
-  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  if (!(n > 1e-300) || !std::isfinite(n)) return false;
-  for (int i = 0; i < 4; ++i) out[i] = q[i] / n;
   return true;
 }
 // Scales v down to at most `limit` in length; true if it did.

@@ -3,32 +3,17 @@
 #include <cmath>
 #include <cstring>
 
+#include "byte_order.h"
 #include "voxshell/voxmap.h"
 #include "voxshell/vxm_layout.h"
 
 namespace {
 
-uint32_t rd_u32(const unsigned char* p) {
-  return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
-}
-uint64_t rd_u64(const unsigned char* p) {
-  uint64_t v = 0;
-  for (int i = 7; i >= 0; --i) v = (v << 8) | p[i];
-  return v;
-}
-double rd_f64(const unsigned char* p) {
-  uint64_t bits = rd_u64(p);
-  double d;
-  std::memcpy(&d, &bits, sizeof d);
-  return d;
-}
-
-// Header hash: XXH64 of [0, header-hash field) seeded with XXH64 of what follows the field, so the reader needs
-// no scratch copy of the header.
+using voxshell::detail::rd_f64;
+using voxshell::detail::rd_u32;
+using voxshell::detail::rd_u64;
 uint64_t header_hash(const unsigned char* b, uint32_t header_size) {
-  const uint32_t after = VS_VXM_OFF_HEADER_HASH + 8;
-  uint64_t tail = vs_xxh64(b + after, header_size - after, 0);
-  return vs_xxh64(b, VS_VXM_OFF_HEADER_HASH, tail);
+  return voxshell::detail::header_hash(b, header_size, VS_VXM_OFF_HEADER_HASH);
 }
 
 vs_status fail(vs_voxmap* out, vs_status s) {
