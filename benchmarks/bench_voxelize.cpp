@@ -2,7 +2,7 @@
 // same mesh and grid (full interior, the same exterior band) in the same run, and each method's error against
 // exact distance. Medians of --repeats runs; ratios are measured side by side. Output: a Markdown table.
 //
-//   bench_voxelize [--meshes a.off,b.off] [--resolutions 64,128,256] [--repeats 3] [--band-out 3]
+//   bench_voxelize [--meshes a.off,b.off] [--resolutions 64,128,256] [--repeats 3] [--band-out 3] [--stages]
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/MeshToVolume.h>
 
@@ -78,6 +78,9 @@ int main(int argc, char** argv) {
   std::vector<int> resolutions = {64, 128, 256};
   int repeats = 3;
   double band_out = 3;
+  bool stages = false;
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--stages") stages = true;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--meshes") meshes = split(v);
@@ -108,7 +111,17 @@ int main(int argc, char** argv) {
       for (vs_method m : {VS_METHOD_EXACT, VS_METHOD_CHAMFER, VS_METHOD_CHAMFER5, VS_METHOD_EDT}) {
         opt.method = m;
         VoxmapData out;
-        const double t = time_median(repeats, [&] { out = std::move(voxelize(mesh.value(), opt)).value(); });
+        VoxelizeReport rep;
+        const double t = time_median(repeats, [&] {
+          rep = {};
+          out = std::move(voxelize(mesh.value(), opt, &rep)).value();
+        });
+        if (stages) {
+          // Stage times of the last run, to see where a method's time goes (stderr: the table stays clean).
+          std::fprintf(stderr, "%s N=%d %s:", name.c_str(), res, method_name(m));
+          for (const auto& [stage, sec] : rep.stage_seconds) std::fprintf(stderr, " %s %.3f;", stage.c_str(), sec);
+          std::fprintf(stderr, "\n");
+        }
         times.emplace_back(m, t);
         maps.emplace_back(m, std::move(out));
       }

@@ -10,6 +10,8 @@
 #include "voxelizer/flood_fill.h"
 #include "voxelizer/voxel_state.h"
 #include "voxelizer/point_triangle_distance.h"
+#include "voxelizer/scan_convert.h"
+#include "voxelizer/surface_voxel_distance.h"
 #include "voxelizer/triangle_box_overlap.h"
 
 namespace voxshell {
@@ -150,10 +152,10 @@ TEST(TriangleBvh, NearestEqualsBruteForce) {
   }
 }
 
-// The block query must give exactly the brute-force distance (and the lowest-index triangle among equals) for
-// every active lane: an icosphere (whose centre is equidistant from every triangle, so candidate lists overflow
-// into the scalar fallback), plus slivers, a zero-area triangle and duplicates, at grid-like coordinates.
-TEST(TriangleBvh, BlockQueryEqualsBruteForce) {
+// Triangles that stress nearest-triangle searches, at grid-like coordinates (20..60): an icosphere (whose centre is
+// equidistant from every triangle), slivers, a zero-area triangle and duplicates, and a 96-sided prism around the
+// axis x = y = 25.5 (points on the axis are equidistant from its 192 side triangles).
+std::vector<Triangle> hard_triangles() {
   TriangleMesh m = test::make_icosphere({40.3, 61.7, 35.2}, 12.0, 3);
   const size_t nv = m.vertices.size();
   m.vertices.push_back({30, 50, 30});
@@ -164,8 +166,6 @@ TEST(TriangleBvh, BlockQueryEqualsBruteForce) {
   m.triangles.push_back({uint32_t(nv + 3), uint32_t(nv + 3), uint32_t(nv + 3)});  // a point
   m.triangles.push_back({uint32_t(nv), uint32_t(nv + 1), uint32_t(nv + 1)});      // a segment
   m.triangles.push_back(m.triangles[5]);                                          // a duplicate
-  // A 96-sided prism around the axis x = y = 25.5: points on the axis are equidistant from its 192 side
-  // triangles, more candidates than a lane keeps, so the scalar fallback answers.
   const uint32_t base_v = uint32_t(m.vertices.size());
   for (int s = 0; s < 96; ++s) {
     const double a = 2 * M_PI * s / 96;
@@ -183,6 +183,24 @@ TEST(TriangleBvh, BlockQueryEqualsBruteForce) {
     tri.degenerate = is_degenerate(tri.a, tri.b, tri.c);
     tris.push_back(tri);
   }
+  return tris;
+}
+
+// The lowest-index nearest triangle to p strictly within sqrt(limit2), by brute force.
+std::pair<uint32_t, double> brute_nearest(const std::vector<Triangle>& tris, Vec3 p, double limit2) {
+  double best = limit2;
+  uint32_t best_t = TriangleBvh::kNone;
+  for (uint32_t t = 0; t < tris.size(); ++t) {
+    const double d2 = closest_on_triangle(p, tris[t].a, tris[t].b, tris[t].c, tris[t].degenerate).dist2;
+    if (d2 < best) best = d2, best_t = t;
+  }
+  return {best_t, best};
+}
+
+// The block query must give exactly the brute-force distance (and the lowest-index triangle among equals) for
+// every active lane, including where candidate lists overflow into the scalar fallback.
+TEST(TriangleBvh, BlockQueryEqualsBruteForce) {
+  std::vector<Triangle> tris = hard_triangles();
   const TriangleBvh bvh(std::move(tris));
   const auto& sorted = bvh.triangles();
   std::mt19937 rng(4);
@@ -208,18 +226,56 @@ TEST(TriangleBvh, BlockQueryEqualsBruteForce) {
     bvh.nearest_block(p, active, lim2, hints, q % 3, out);
     for (int l = 0; l < 8; ++l) {
       if (!(active >> l & 1)) continue;
-      double best = lim2[l];
-      uint32_t best_t = TriangleBvh::kNone;
-      for (uint32_t t = 0; t < sorted.size(); ++t) {
-        const double d2 = closest_on_triangle(p[l], sorted[t].a, sorted[t].b, sorted[t].c, sorted[t].degenerate).dist2;
-        if (d2 < best) best = d2, best_t = t;
-      }
+      const auto [best_t, best] = brute_nearest(sorted, p[l], lim2[l]);
       ASSERT_EQ(out[l].triangle, best_t) << "block " << q << " lane " << l;
       ASSERT_EQ(out[l].dist2, best);
       ++checked;
     }
   }
   EXPECT_GT(checked, 10000);
+}
+
+// Scattering triangles over the surface voxels gives, for every surface voxel from scan conversion, exactly the
+// brute-force nearest triangle (the lowest index among equals, so ties at the icosphere's and prism's equidistant
+// centres are tested); voxels called surface that no triangle touches go to the tree, given or built on demand.
+TEST(SurfaceVoxelDistance, EqualsBruteForce) {
+  const std::vector<Triangle> tris = hard_triangles();
+  GridSpec g;
+  g.nx = 70, g.ny = 80, g.nz = 64;
+  g.voxel_size = 1;
+  VoxelStates state(g.count(), kOpen);
+  Progress progress(nullptr);
+  ASSERT_TRUE(scan_convert(g, tris, state, nullptr, progress).ok());
+  // Far from every triangle: the fallback.
+  for (uint32_t k : {2u, 5u, 60u}) state[g.index(3, 4, k)] = kSurface;
+  const size_t rows = size_t(g.ny) * g.nz;
+  std::vector<size_t> row_start(rows + 1, 0);
+  std::vector<uint64_t> seeds;
+  for (size_t row = 0; row < rows; ++row) {
+    for (uint32_t i = 0; i < g.nx; ++i)
+      if (state[row * g.nx + i] == kSurface) seeds.push_back(row * g.nx + i);
+    row_start[row + 1] = seeds.size();
+  }
+  ASSERT_GT(seeds.size(), 2000u);
+  const TriangleBvh bvh(tris);
+  for (bool with_tree : {false, true}) {
+    const std::vector<Triangle>& prims = with_tree ? bvh.triangles() : tris;
+    const auto hits = surface_voxel_distance(g, prims, with_tree ? &bvh : nullptr, seeds, row_start, progress);
+    ASSERT_EQ(hits.size(), seeds.size());
+    for (size_t s = 0; s < seeds.size(); ++s) {
+      const Vec3 p = g.corner_local(seeds[s]) + Vec3{0.5, 0.5, 0.5};
+      const auto [best_t, best] = brute_nearest(prims, p, HUGE_VAL);
+      ASSERT_EQ(hits[s].dist2, best) << "seed " << s;
+      const bool fallback = best > 0.75 + 1e-9;  // squared distance beyond sqrt(3)/2: only the three far voxels
+      if (!fallback || with_tree) {
+        ASSERT_EQ(hits[s].triangle, best_t) << "seed " << s;
+      }
+      const ClosestPoint cp = closest_on_triangle(p, prims[hits[s].triangle].a, prims[hits[s].triangle].b,
+                                                  prims[hits[s].triangle].c, prims[hits[s].triangle].degenerate);
+      EXPECT_EQ(cp.dist2, hits[s].dist2);
+      EXPECT_EQ(cp.feature, hits[s].feature);
+    }
+  }
 }
 
 TEST(FastWindingNumber, InsideOneOutsideZeroAndCloseToExact) {

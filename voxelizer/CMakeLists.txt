@@ -8,6 +8,7 @@ add_library(voxshell_voxelizer STATIC
   pseudonormal_sign.cpp
   scan_convert.cpp
   flood_fill.cpp
+  surface_voxel_distance.cpp
   chamfer_distance.cpp
   euclidean_distance_transform.cpp
   union_boundary.cpp

@@ -1,13 +1,14 @@
 #include "voxelizer/chamfer_distance.h"
 
+#include <tbb/task_arena.h>
+
 #include <algorithm>
+#include <atomic>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
 #include <thread>
-#include <atomic>
-
-#include <tbb/task_arena.h>
 
 namespace voxshell {
 namespace {
@@ -38,13 +39,26 @@ std::vector<Offset> forward_offsets(ChamferMask mask) {
   return out;
 }
 
-// One raster pass. Slice k needs slices k-1 .. k-r finished up to row j + r, so slices are handed round-robin to
-// the threads of a pipeline: a thread starts row j of its slice once the previous slice has passed row j + r.
+// dst[i] = min(dst[i], src[i] + w); src is another row, so the two never overlap.
+void relax_from(float* __restrict dst, const float* __restrict src, int n, float w) {
+  for (int i = 0; i < n; ++i) dst[i] = std::min(dst[i], src[i] + w);
+}
+
+// One raster pass. Slice k needs slices k-1 .. k-r finished up to row j + r, so slices are handed round-robin
+// to the threads of a pipeline: a thread starts row j of its slice once the previous slice has passed row j +
+// r.
 void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool forward, const RowSpan* spans) {
   const int nx = int(g.nx), ny = int(g.ny), nz = int(g.nz);
   const int64_t sy = nx, sz = int64_t(nx) * ny;
   int r = 0;
-  for (const auto& o : offs) r = std::max(r, std::max(std::abs(o.di), std::abs(o.dj)));
+  float step = HUGE_VALF;  // weight of the in-row neighbour (-1, 0, 0)
+  for (const auto& o : offs) {
+    r = std::max(r, std::max(std::abs(o.di), std::abs(o.dj)));
+    if (o.dj == 0 && o.dk == 0) {
+      assert(o.di == -1);
+      step = o.w;
+    }
+  }
   struct Rel {
     int64_t delta;
     int di;
@@ -68,40 +82,34 @@ void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool for
         valid.clear();
         for (const auto& o : offs) {
           const int di = forward ? o.di : -o.di, dj = forward ? o.dj : -o.dj, dk = forward ? o.dk : -o.dk;
+          if (dj == 0 && dk == 0) continue;  // the in-row neighbour: the scan below
           if (j + dj < 0 || j + dj >= ny || k + dk < 0 || k + dk >= nz) continue;
           valid.push_back({di + dj * sy + dk * sz, di, o.w});
         }
         float* row = d + j * sy + k * sz;
-        auto relax_checked = [&](int i) {
-          float best = row[i];
+        const int lo = spans ? spans[j + int64_t(k) * ny].lo : 0,
+                  hi = spans ? spans[j + int64_t(k) * ny].hi : nx;
+        if (lo < hi) {
+          // Neighbours in finished rows first, a whole row at a time (vectorised), then the one neighbour in
+          // this row as a scan. min is exact and order-free, so this gives the same bytes as voxel by voxel.
           for (const Rel& v : valid) {
-            if (i + v.di < 0 || i + v.di >= nx) continue;
-            best = std::min(best, row[i + v.delta] + v.w);
+            const int a = std::max(lo, -v.di), b = std::min(hi, nx - v.di);
+            if (a < b) relax_from(row + a, row + a + v.delta, b - a, v.w);
           }
-          row[i] = best;
-        };
-        auto relax = [&](int i) {
-          float best = row[i];
-          for (const Rel& v : valid) best = std::min(best, row[i + v.delta] + v.w);
-          row[i] = best;
-        };
-        // Voxels closer than r to either end of the row check that their neighbours exist.
-        const int lo = spans ? spans[j + int64_t(k) * ny].lo : 0, hi = spans ? spans[j + int64_t(k) * ny].hi : nx;
-        const int m0 = std::clamp(r, lo, std::max(lo, hi)), m1 = std::clamp(nx - r, m0, std::max(m0, hi));
-        if (forward) {
-          for (int i = lo; i < m0; ++i) relax_checked(i);
-          for (int i = m0; i < m1; ++i) relax(i);
-          for (int i = m1; i < hi; ++i) relax_checked(i);
-        } else {
-          for (int i = hi - 1; i >= m1; --i) relax_checked(i);
-          for (int i = m1 - 1; i >= m0; --i) relax(i);
-          for (int i = m0 - 1; i >= lo; --i) relax_checked(i);
+          if (forward) {
+            float prev = lo > 0 ? row[lo - 1] : HUGE_VALF;
+            for (int i = lo; i < hi; ++i) prev = row[i] = std::min(row[i], prev + step);
+          } else {
+            float prev = hi < nx ? row[hi] : HUGE_VALF;
+            for (int i = hi - 1; i >= lo; --i) prev = row[i] = std::min(row[i], prev + step);
+          }
         }
         rows_done[size_t(kk)].store(jj + 1, std::memory_order_release);
       }
     }
   };
-  // Dedicated threads: the pipeline's stages wait on each other, which a task scheduler must not be asked to do.
+  // Dedicated threads: the pipeline's stages wait on each other, which a task scheduler must not be asked to
+  // do.
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
   worker(0);
@@ -110,7 +118,8 @@ void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool for
 
 }  // namespace
 
-void chamfer_propagate(const GridSpec& grid, float* dist, ChamferMask mask, const std::vector<RowSpan>* spans) {
+void chamfer_propagate(const GridSpec& grid, float* dist, ChamferMask mask,
+                       const std::vector<RowSpan>* spans) {
   const auto offs = forward_offsets(mask);
   const RowSpan* s = spans ? spans->data() : nullptr;
   pass(grid, dist, offs, true, s);

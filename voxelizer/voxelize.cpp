@@ -20,6 +20,7 @@
 #include "voxelizer/grid.h"
 #include "voxelizer/pseudonormal_sign.h"
 #include "voxelizer/scan_convert.h"
+#include "voxelizer/surface_voxel_distance.h"
 #include "voxelizer/union_boundary.h"
 #include "voxelizer/voxel_state.h"
 
@@ -66,6 +67,12 @@ class StageClock {
 // would otherwise force the compiler to reload bounds and give up on vectorising.
 void mark_equal(const uint8_t* __restrict in, uint8_t* __restrict out, size_t n, uint8_t value) {
   for (size_t i = 0; i < n; ++i) out[i] = in[i] == value;
+}
+
+size_t count_equal(const uint8_t* __restrict in, size_t n, uint8_t value) {
+  size_t c = 0;
+  for (size_t i = 0; i < n; ++i) c += in[i] == value;
+  return c;
 }
 
 // Voxel classes from the fill states, and how many of each.
@@ -176,7 +183,6 @@ std::vector<RowSpan> solid_row_spans(const GridSpec& g, const VoxelStates& state
 struct BlockHints {
   uint32_t tri[8];
   int count = 0;
-  size_t cursor = 0;  // free for the caller: where the row's output goes
   void add(uint32_t t) {
     for (int k = 0; k < count; ++k)
       if (tri[k] == t) return;
@@ -291,7 +297,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   } wait_on_exit{side};
   side.run([&] { fwn = std::make_unique<FastWindingNumber>(lv, mesh.triangles); });
   if (!use_union) {
-    side.run([&] { bvh_ptr = std::make_unique<TriangleBvh>(tris); });
+    // chamfer and edt seed only the surface voxels, which surface_voxel_distance() finds without a tree.
+    if (opt.method == VS_METHOD_EXACT) side.run([&] { bvh_ptr = std::make_unique<TriangleBvh>(tris); });
     if (opt.sign == SignMode::kFlood) side.run([&] { pseudo = std::make_unique<PseudonormalSign>(lv, mesh.triangles); });
   }
 
@@ -306,6 +313,37 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   if (opt.sign == SignMode::kFlood) {
     flood_fill_exterior(g, state);
     clock.lap("flood fill");
+  }
+  // Chamfer and EDT seeds: surface voxels with their exact distance. Outside union mode they need neither the
+  // trees nor the sign, so they are found while the trees are still being built.
+  const size_t rows = size_t(g.ny) * g.nz;
+  std::vector<size_t> row_start;
+  std::vector<uint64_t> seeds;
+  std::vector<TriangleBvh::Hit> hits_s;
+  auto find_seeds_with = [&](const std::vector<Triangle>& prims, const TriangleBvh* tree) {
+    row_start.assign(rows + 1, 0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t row = r.begin(); row != r.end(); ++row)
+        row_start[row + 1] = count_equal(state.data() + row * g.nx, g.nx, kSurface);
+    });
+    for (size_t row = 0; row < rows; ++row) row_start[row + 1] += row_start[row];
+    const size_t seed_count = row_start.back();
+    seeds.resize(seed_count);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t row = r.begin(); row != r.end(); ++row) {
+        size_t pos = row_start[row];
+        const uint8_t* st = state.data() + row * g.nx;
+        for (uint32_t i = 0; i < g.nx; ++i)
+          if (st[i] == kSurface) seeds[pos++] = row * g.nx + i;
+      }
+    });
+    progress.stage("surface distance", (g.nz + 3) / 4);
+    hits_s = surface_voxel_distance(g, prims, tree, seeds, row_start, progress);
+  };
+  if (opt.method != VS_METHOD_EXACT && !use_union) {
+    find_seeds_with(tris, nullptr);
+    if (progress.cancelled()) return Status{Code::kCancelled, "cancelled during the surface distance pass"};
+    clock.lap("surface distance");
   }
   side.wait();
   clock.lap("trees (built alongside)");
@@ -328,8 +366,9 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     bvh_ptr = std::make_unique<TriangleBvh>(std::move(ub->primitives));
     clock.lap("bvh");
   }
-  tris = {};
-  const TriangleBvh& bvh = *bvh_ptr;
+  if (bvh_ptr) tris = {};
+  // The triangles distances are measured to: the tree's when there is one (the union's boundary in union mode).
+  const std::vector<Triangle>& prims = bvh_ptr ? bvh_ptr->triangles() : tris;
   const FastWindingNumber& winding = *fwn;
 
   if (opt.sign == SignMode::kFlood) {
@@ -385,7 +424,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   const FastWindingNumber* wsign = pseudo || parts ? nullptr : &winding;
   auto surface_inside = [&](Vec3 p, const TriangleBvh::Hit& hit) {
     if (hit.dist2 == 0) return true;
-    if (pseudo) return pseudo->inside(p, hit.point, bvh.triangles()[hit.triangle].source, hit.feature);
+    if (pseudo) return pseudo->inside(p, hit.point, prims[hit.triangle].source, hit.feature);
     if (parts) return parts->inside_any(p);
     return (*wsign)(p) >= 0.5;
   };
@@ -411,7 +450,6 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   auto store = [&](size_t v, double d_voxels, bool inside) {
     values[v] = float(inside ? std::min(d_voxels, in_clamp) * h : -std::min(d_voxels, band_out) * h);
   };
-  const size_t rows = size_t(g.ny) * g.nz;
   const size_t block_rows = size_t((g.ny + 1) / 2) * ((g.nz + 1) / 2);
 
   if (opt.method == VS_METHOD_EXACT) {
@@ -443,7 +481,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       }
       if (!active) return;
       TriangleBvh::Hit res[8];
-      bvh.nearest_block(p, active, lim2, hints.tri, hints.count, res);
+      bvh_ptr->nearest_block(p, active, lim2, hints.tri, hints.count, res);
       hints.count = 0;
       for (int l = 0; l < 8; ++l) {
         if (!(active >> l & 1)) continue;
@@ -461,62 +499,25 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     if (progress.cancelled()) return Status{Code::kCancelled, "cancelled during the exact distance pass"};
     clock.lap("exact distance");
   } else {
-    // Seeds: surface voxels with their exact distance (and closest triangle, for the EDT), in block order: a
-    // count per row of blocks, then one pass of block queries that writes each row's share.
-    const uint32_t by = (g.ny + 1) / 2, bz = (g.nz + 1) / 2;
-    std::vector<size_t> row_start(size_t(by) * bz + 1, 0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(by) * bz, 16), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t row = r.begin(); row != r.end(); ++row) {
-        const uint32_t j0 = uint32_t(row % by) * 2, k0 = uint32_t(row / by) * 2;
-        size_t c = 0;
-        for (uint32_t k = k0; k < std::min(k0 + 2, g.nz); ++k)
-          for (uint32_t j = j0; j < std::min(j0 + 2, g.ny); ++j) {
-            const uint8_t* st = state.data() + g.index(0, j, k);
-            for (uint32_t i = 0; i < g.nx; ++i) c += st[i] == kSurface;
-          }
-        row_start[row + 1] = c;
-      }
-    });
-    for (size_t row = 0; row + 1 < row_start.size(); ++row) row_start[row + 1] += row_start[row];
-    const size_t seed_count = row_start.back();
-    std::vector<uint64_t> seeds(seed_count);
+    if (row_start.empty()) {
+      find_seeds_with(prims, bvh_ptr.get());
+      clock.lap("surface distance");
+    }
+    if (progress.cancelled()) return Status{Code::kCancelled, "cancelled during the surface distance pass"};
+    const size_t seed_count = seeds.size();
     std::vector<uint32_t> seed_tri(seed_count);
     std::vector<uint8_t> seed_inside(seed_count);
     std::vector<float> seed_d(seed_count);
-    progress.stage("surface distance", block_rows);
-    for_each_block(g, progress, [&](uint32_t i0, uint32_t j0, uint32_t k0, BlockHints& hints) {
-      Vec3 p[8];
-      size_t idx[8];
-      const double lim2[8] = {kInf, kInf, kInf, kInf, kInf, kInf, kInf, kInf};
-      uint32_t active = 0;
-      for (int l = 0; l < 8; ++l) {
-        const uint32_t i = i0 + (l & 1), j = j0 + (l >> 1 & 1), k = k0 + (l >> 2);
-        if (i >= g.nx || j >= g.ny || k >= g.nz) continue;
-        const size_t v = g.index(i, j, k);
-        if (state[v] != kSurface) continue;
-        p[l] = Vec3{i + 0.5, j + 0.5, k + 0.5};
-        idx[l] = v;
-        active |= 1u << l;
-      }
-      // Blocks of a row come in order, so a row's seeds follow on from where its previous block stopped.
-      size_t& pos = hints.cursor;
-      if (i0 == 0) pos = row_start[size_t(k0 / 2) * by + j0 / 2];
-      if (!active) return;
-      TriangleBvh::Hit res[8];
-      bvh.nearest_block(p, active, lim2, hints.tri, hints.count, res);
-      hints.count = 0;
-      for (int l = 0; l < 8; ++l) {
-        if (!(active >> l & 1)) continue;
-        hints.add(res[l].triangle);
-        seeds[pos] = idx[l];
-        seed_tri[pos] = res[l].triangle;
-        seed_d[pos] = float(std::sqrt(res[l].dist2));
-        seed_inside[pos] = surface_inside(p[l], res[l]);
-        ++pos;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, seed_count, 1024), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t s = r.begin(); s != r.end(); ++s) {
+        const uint64_t v = seeds[s];
+        const Vec3 p{double(v % g.nx) + 0.5, double(v / g.nx % g.ny) + 0.5, double(v / g.nx / g.ny) + 0.5};
+        seed_tri[s] = hits_s[s].triangle;
+        seed_d[s] = float(std::sqrt(hits_s[s].dist2));
+        seed_inside[s] = surface_inside(p, hits_s[s]);
       }
     });
-    if (progress.cancelled()) return Status{Code::kCancelled, "cancelled during the surface distance pass"};
-    clock.lap("surface distance");
+    clock.lap("surface signs");
     // The region that needs values: every row's stretch within Chebyshev distance band_out + 2 of the solid.
     // A chamfer value within the exterior band comes from a path that stays within band_out of its seed, so the
     // band is as if the whole grid were swept; the rest of the exterior is clamped to -band_out anyway.
@@ -540,7 +541,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
             if (s == kNoSeed || (state[v] == kExterior && double(seed_d2[v]) > far2)) continue;
             // Distance to the nearest seed's closest triangle: a true distance to the surface, so never below
             // exact, and exact wherever the voxel shares that triangle with its nearest surface voxel.
-            const Triangle& t = bvh.triangles()[seed_tri[s]];
+            const Triangle& t = prims[seed_tri[s]];
             values[v] = float(std::sqrt(closest_on_triangle(Vec3{i + 0.5, j + 0.5, k + 0.5}, t.a, t.b, t.c, t.degenerate).dist2));
           }
         }

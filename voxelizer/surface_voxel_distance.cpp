@@ -1,0 +1,129 @@
+#include "voxelizer/surface_voxel_distance.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+namespace voxshell {
+
+std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const std::vector<Triangle>& tris,
+                                                     const TriangleBvh* bvh,
+                                                     const std::vector<uint64_t>& seeds,
+                                                     const std::vector<size_t>& row_start,
+                                                     Progress& progress) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // sqrt(3)/2 and a margin for the scan conversion's touching tolerance and rounding.
+  constexpr double kReach = 0.8660254037844386 + 1e-9;
+  constexpr int kSlab = 4;  // z-slices a task owns
+  std::vector<TriangleBvh::Hit> out(seeds.size(),
+                                    TriangleBvh::Hit{kInf, TriangleBvh::kNone, Vec3{}, TriFeature::kFace});
+  if (seeds.empty()) return out;
+
+  // Each triangle's voxel range: centres i + 0.5 within [lo - reach, hi + reach].
+  struct Range {
+    int i0, i1, j0, j1, k0, k1;
+  };
+  auto range_of = [&](const Triangle& t) {
+    const Vec3 lo{std::min({t.a.x, t.b.x, t.c.x}), std::min({t.a.y, t.b.y, t.c.y}),
+                  std::min({t.a.z, t.b.z, t.c.z})};
+    const Vec3 hi{std::max({t.a.x, t.b.x, t.c.x}), std::max({t.a.y, t.b.y, t.c.y}),
+                  std::max({t.a.z, t.b.z, t.c.z})};
+    auto first = [](double x) { return int(std::max(-1.0, std::ceil(x - kReach - 0.5))); };
+    auto last = [](double x, uint32_t n) { return int(std::min(double(n), std::floor(x + kReach - 0.5))); };
+    Range r{first(lo.x), last(hi.x, g.nx), first(lo.y), last(hi.y, g.ny), first(lo.z), last(hi.z, g.nz)};
+    r.i0 = std::max(r.i0, 0), r.j0 = std::max(r.j0, 0), r.k0 = std::max(r.k0, 0);
+    r.i1 = std::min(r.i1, int(g.nx) - 1), r.j1 = std::min(r.j1, int(g.ny) - 1),
+    r.k1 = std::min(r.k1, int(g.nz) - 1);
+    return r;
+  };
+  // Triangles binned by the slabs their range meets (counting sort).
+  const int slabs = int((g.nz + kSlab - 1) / kSlab);
+  std::vector<size_t> bin_start(size_t(slabs) + 1, 0);
+  std::vector<Range> ranges(tris.size());
+  for (size_t t = 0; t < tris.size(); ++t) {
+    ranges[t] = range_of(tris[t]);
+    const Range& r = ranges[t];
+    if (r.i0 > r.i1 || r.j0 > r.j1 || r.k0 > r.k1) continue;
+    for (int s = r.k0 / kSlab; s <= r.k1 / kSlab; ++s) ++bin_start[size_t(s) + 1];
+  }
+  for (int s = 0; s < slabs; ++s) bin_start[size_t(s) + 1] += bin_start[size_t(s)];
+  std::vector<uint32_t> bins(bin_start.back());
+  {
+    std::vector<size_t> fill(bin_start.begin(), bin_start.end() - 1);
+    for (size_t t = 0; t < tris.size(); ++t) {
+      const Range& r = ranges[t];
+      if (r.i0 > r.i1 || r.j0 > r.j1 || r.k0 > r.k1) continue;
+      for (int s = r.k0 / kSlab; s <= r.k1 / kSlab; ++s) bins[fill[size_t(s)]++] = uint32_t(t);
+    }
+  }
+
+  const uint64_t nx = g.nx, ny = g.ny;
+  tbb::parallel_for(tbb::blocked_range<int>(0, slabs, 1), [&](const tbb::blocked_range<int>& sr) {
+    for (int s = sr.begin(); s != sr.end(); ++s) {
+      const int z0 = s * kSlab, z1 = std::min(int(g.nz), z0 + kSlab) - 1;
+      for (size_t b = bin_start[size_t(s)]; b < bin_start[size_t(s) + 1]; ++b) {
+        const uint32_t t = bins[b];
+        const Triangle& tri = tris[t];
+        const Range& r = ranges[t];
+        // Supporting plane (unit normal): most centres in the box are farther than the reach from it.
+        Vec3 nrm = cross(tri.b - tri.a, tri.c - tri.a);
+        const double len = std::sqrt(norm2(nrm));
+        const bool use_plane = !tri.degenerate && len > 0;
+        if (use_plane) nrm = nrm * (1.0 / len);
+        for (int k = std::max(r.k0, z0); k <= std::min(r.k1, z1); ++k)
+          for (int j = r.j0; j <= r.j1; ++j) {
+            const uint64_t row = uint64_t(j) + uint64_t(k) * ny;
+            const uint64_t first_v = row * nx + uint64_t(r.i0), last_v = row * nx + uint64_t(r.i1);
+            auto it = std::lower_bound(seeds.begin() + ptrdiff_t(row_start[row]),
+                                       seeds.begin() + ptrdiff_t(row_start[row + 1]), first_v);
+            for (; it != seeds.begin() + ptrdiff_t(row_start[row + 1]) && *it <= last_v; ++it) {
+              const Vec3 p{double(*it - row * nx) + 0.5, j + 0.5, k + 0.5};
+              if (use_plane && std::fabs(dot(nrm, p - tri.a)) > kReach) continue;
+              const ClosestPoint cp = closest_on_triangle(p, tri.a, tri.b, tri.c, tri.degenerate);
+              TriangleBvh::Hit& h = out[size_t(it - seeds.begin())];
+              if (cp.dist2 < h.dist2 || (cp.dist2 == h.dist2 && t < h.triangle))
+                h = {cp.dist2, t, cp.point, cp.feature};
+            }
+          }
+      }
+      if (!progress.advance(1)) return;
+    }
+  });
+  // A candidate beyond the reach may hide a nearer triangle outside the boxes searched; and a voxel may have
+  // no candidate at all (a caller's surface voxel that touches none of these triangles): the tree decides
+  // those.
+  auto decided = [&](size_t s) {
+    return out[s].triangle != TriangleBvh::kNone && out[s].dist2 <= kReach * kReach;
+  };
+  size_t undecided = 0;
+  for (size_t s = 0; s < seeds.size(); ++s) undecided += !decided(s);
+  if (!undecided) return out;
+  // A tree of its own keeps tris' indices as sources, to map its (reordered) triangles back.
+  std::unique_ptr<TriangleBvh> own;
+  if (!bvh) {
+    std::vector<Triangle> copy(tris);
+    for (size_t t = 0; t < copy.size(); ++t) copy[t].source = uint32_t(t);
+    own = std::make_unique<TriangleBvh>(std::move(copy));
+  }
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, seeds.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t s = r.begin(); s != r.end(); ++s) {
+          if (decided(s)) continue;
+          const uint64_t v = seeds[s];
+          const Vec3 p{double(v % nx) + 0.5, double(v / nx % ny) + 0.5, double(v / nx / ny) + 0.5};
+          if (bvh) {
+            out[s] = bvh->nearest(p, kInf);
+          } else {
+            TriangleBvh::Hit h = own->nearest(p, kInf);
+            h.triangle = own->triangles()[h.triangle].source;
+            out[s] = h;
+          }
+        }
+      });
+  return out;
+}
+
+}  // namespace voxshell

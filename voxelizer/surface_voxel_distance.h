@@ -1,0 +1,30 @@
+// Exact distance from the centre of every surface voxel to the nearest triangle, by scattering triangles
+// rather than gathering with a tree: a surface voxel touches some triangle, so its nearest triangle lies
+// within sqrt(3)/2 of its centre (the half-diagonal of a voxel), and enumerating, for each triangle, the
+// surface-voxel centres in its box grown by sqrt(3)/2 finds every triangle that close. Work is split into
+// slabs of z-slices, each slab owning its voxels, so no two threads write the same answer and no atomics are
+// needed.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "voxelizer/closest_triangle_bvh.h"
+#include "voxelizer/grid.h"
+#include "voxelizer/progress.h"
+
+namespace voxshell {
+
+// seeds: the surface voxels' indices in raster order; row_start (ny * nz + 1 entries): seeds of row j + k *
+// ny are seeds[row_start[row] .. row_start[row + 1]). Returns, per seed, the nearest of tris (grid-local
+// voxel units) and, among equidistant ones, the lowest index: what TriangleBvh::nearest(centre, +inf) over
+// tris returns. A seed that no triangle comes within sqrt(3)/2 of (a voxel the caller calls surface for
+// another reason) is decided by a tree: bvh if given (it must hold tris, in that order), else one built from
+// tris on demand (whose choice among equidistant triangles follows its own order). Cancellable through
+// progress (the result is then incomplete; check progress.cancelled()).
+std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const std::vector<Triangle>& tris,
+                                                     const TriangleBvh* bvh,
+                                                     const std::vector<uint64_t>& seeds,
+                                                     const std::vector<size_t>& row_start,
+                                                     Progress& progress);
+
+}  // namespace voxshell
