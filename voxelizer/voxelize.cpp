@@ -190,16 +190,23 @@ struct BlockHints {
   }
 };
 
-// Calls fn(i0, j0, k0, hints) for every 2x2x2 block of voxels (the last ones cut by the grid), in parallel over
-// rows of blocks along x, each row in order so that hints carry from one block to the next.
+// Calls fn(i0, j0, k0, hints) for every 2x2x2 block of voxels (the last ones cut by the grid) that meets the
+// spans of its rows, in parallel over rows of blocks along x, each row in order so that hints carry from one
+// block to the next.
 template <class Fn>
-void for_each_block(const GridSpec& g, Progress& progress, Fn&& fn) {
+void for_each_block(const GridSpec& g, const std::vector<RowSpan>& spans, Progress& progress, Fn&& fn) {
   const uint32_t by = (g.ny + 1) / 2, bz = (g.nz + 1) / 2;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(by) * bz, 2), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t row = r.begin(); row != r.end(); ++row) {
       const uint32_t j0 = uint32_t(row % by) * 2, k0 = uint32_t(row / by) * 2;
+      int lo = int(g.nx), hi = 0;
+      for (uint32_t k = k0; k < std::min(k0 + 2, g.nz); ++k)
+        for (uint32_t j = j0; j < std::min(j0 + 2, g.ny); ++j) {
+          const RowSpan& sp = spans[j + size_t(k) * g.ny];
+          if (sp.lo < sp.hi) lo = std::min(lo, sp.lo), hi = std::max(hi, sp.hi);
+        }
       BlockHints hints;
-      for (uint32_t i0 = 0; i0 < g.nx; i0 += 2) fn(i0, j0, k0, hints);
+      for (uint32_t i0 = uint32_t(lo) & ~1u; int(i0) < hi; i0 += 2) fn(i0, j0, k0, hints);
       if (!progress.advance(1)) return;
     }
   });
@@ -460,9 +467,11 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     // A voxel centre within band_out of the surface has its closest surface point in some surface voxel, whose
     // centre is within band_out + 1/2 in every coordinate: index offsets of at most floor(band_out + 1/2).
     dilate_chebyshev(g, band, int(std::floor(band_out + 0.5)));
+    // Every voxel the blocks must see (surface, interior, band) is within the band's reach of a solid voxel.
+    const std::vector<RowSpan> spans = solid_row_spans(g, state, int(std::floor(band_out + 0.5)) + 1);
     clock.lap("exterior band");
     progress.stage("exact distance", block_rows);
-    for_each_block(g, progress, [&](uint32_t i0, uint32_t j0, uint32_t k0, BlockHints& hints) {
+    for_each_block(g, spans, progress, [&](uint32_t i0, uint32_t j0, uint32_t k0, BlockHints& hints) {
       Vec3 p[8];
       double lim2[8];
       size_t idx[8];
