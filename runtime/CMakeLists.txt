@@ -12,6 +12,7 @@ add_library(voxshell_runtime
   src/voxmap_reader.cpp
   src/pointshell_reader.cpp
   src/contact.cpp
+  src/contact_kernel.cpp
   src/dynamics.cpp
   src/simulation.cpp
   src/haptic_loop.cpp

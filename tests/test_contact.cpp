@@ -1,5 +1,6 @@
-// VPS contact forces (runtime/include/voxshell/contact.h) against closed forms: a box voxmap and single points,
-// a cube shell pressed into a face, symmetry under the box's rotations, culling, saturation and bad input.
+// VPS contact forces (runtime/include/voxshell/contact.h) against closed forms: a box voxmap and single
+// points, a cube shell pressed into a face, symmetry under the box's rotations, culling, saturation and bad
+// input.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,7 +23,8 @@ struct Scene {
   vs_pointshell shell;
 };
 
-std::string voxmap_bytes(const TriangleMesh& mesh, double h, vs_method method = VS_METHOD_EXACT, double band_in = -1) {
+std::string voxmap_bytes(const TriangleMesh& mesh, double h, vs_method method = VS_METHOD_EXACT,
+                         double band_in = -1) {
   VoxelizeOptions o;
   o.voxel_size = h;
   o.method = method;
@@ -34,7 +36,8 @@ std::string voxmap_bytes(const TriangleMesh& mesh, double h, vs_method method = 
 }
 
 // A shell of the given points and normals (one leaf), centre of mass `com`.
-PointShellData hand_shell(const std::vector<std::array<float, 3>>& p, const std::vector<std::array<float, 3>>& n, Vec3 com) {
+PointShellData hand_shell(const std::vector<std::array<float, 3>>& p,
+                          const std::vector<std::array<float, 3>>& n, Vec3 com) {
   PointShellData s;
   s.points = p;
   s.normals = n;
@@ -50,7 +53,8 @@ PointShellData hand_shell(const std::vector<std::array<float, 3>>& p, const std:
 
 void open_scene(Scene& sc) {
   ASSERT_EQ(vs_voxmap_open(sc.map_bytes.data(), sc.map_bytes.size(), VS_VERIFY_PAYLOAD, &sc.map), VS_OK);
-  ASSERT_EQ(vs_pointshell_open(sc.shell_bytes.data(), sc.shell_bytes.size(), VS_VERIFY_PAYLOAD, &sc.shell), VS_OK);
+  ASSERT_EQ(vs_pointshell_open(sc.shell_bytes.data(), sc.shell_bytes.size(), VS_VERIFY_PAYLOAD, &sc.shell),
+            VS_OK);
 }
 
 vs_contact_result contact(const Scene& sc, vs_pose pose, double k, vs_depth_mode mode) {
@@ -62,7 +66,25 @@ vs_contact_result contact(const Scene& sc, vs_pose pose, double k, vs_depth_mode
 
 constexpr vs_pose kIdentity{{0, 0, 0}, {1, 0, 0, 0}};
 
-TEST(Contact, OnePointUnderAFaceHasTheClosedFormForceAndTorque) {
+// Every contact test runs with both kernels: the portable scalar one (double) and the SIMD one (float, where
+// the CPU has it; elsewhere it is the scalar one again).
+class Contact : public ::testing::TestWithParam<uint32_t> {
+ protected:
+  void SetUp() override { vs_contact_set_kernel(GetParam()); }
+  void TearDown() override { vs_contact_set_kernel(VS_KERNEL_AUTO); }
+};
+INSTANTIATE_TEST_SUITE_P(Kernels, Contact,
+                         ::testing::Values(uint32_t(VS_KERNEL_SCALAR), uint32_t(VS_KERNEL_SIMD)),
+                         [](const ::testing::TestParamInfo<uint32_t>& i) {
+                           return std::string(i.param == VS_KERNEL_SCALAR ? "scalar" : "simd");
+                         });
+
+// Tolerance t for the double-precision kernel; float rounding (a few 1e-7 of the magnitude) for the SIMD one.
+double tol(double t, double magnitude) {
+  return vs_contact_kernel() == VS_KERNEL_SIMD ? std::max(t, 2e-6 * (1 + std::fabs(magnitude))) : t;
+}
+
+TEST_P(Contact, OnePointUnderAFaceHasTheClosedFormForceAndTorque) {
   Scene sc;
   sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.05);
   // A point 0.13 below the top face, off-centre, with normal +z (it belongs to something resting on the box).
@@ -79,9 +101,9 @@ TEST(Contact, OnePointUnderAFaceHasTheClosedFormForceAndTorque) {
     EXPECT_NEAR(r.force[2], k * depth, 1e-4);
     // (P - C) x F with C = (0.2, -0.1, 1.5), F = (0, 0, F).
     const double f = r.force[2];
-    EXPECT_NEAR(r.torque[0], (double(p[1]) + 0.1) * f, 1e-9);
-    EXPECT_NEAR(r.torque[1], -(double(p[0]) - 0.2) * f, 1e-9);
-    EXPECT_NEAR(r.torque[2], 0, 1e-9);
+    EXPECT_NEAR(r.torque[0], (double(p[1]) + 0.1) * f, tol(1e-9, f));
+    EXPECT_NEAR(r.torque[1], -(double(p[0]) - 0.2) * f, tol(1e-9, f));
+    EXPECT_NEAR(r.torque[2], 0, tol(1e-9, f));
   }
   // Outside the box: no force; beside the box within the band, evaluated but not in contact.
   const vs_contact_result r = contact(sc, vs_pose{{0, 0, 0.2}, {1, 0, 0, 0}}, k, VS_DEPTH_NEAREST);
@@ -89,7 +111,7 @@ TEST(Contact, OnePointUnderAFaceHasTheClosedFormForceAndTorque) {
   EXPECT_EQ(r.force[2], 0);
 }
 
-TEST(Contact, DepthFollowsTheTranslationLinearlyAndRotationRotatesIt) {
+TEST_P(Contact, DepthFollowsTheTranslationLinearlyAndRotationRotatesIt) {
   Scene sc;
   sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.05);
   sc.shell_bytes = encode_pointshell(hand_shell({{0, 0, 0}}, {{0, 0, 1}}, {0, 0, 0}));
@@ -102,7 +124,8 @@ TEST(Contact, DepthFollowsTheTranslationLinearlyAndRotationRotatesIt) {
       EXPECT_NEAR(r.force[2], 1 - z, 2e-6) << z;
     }
   }
-  // The box is symmetric under a quarter turn about z: turning the shell's pose about the z axis turns the force.
+  // The box is symmetric under a quarter turn about z: turning the shell's pose about the z axis turns the
+  // force.
   Scene side;
   side.map_bytes = sc.map_bytes;
   side.shell_bytes = encode_pointshell(hand_shell({{0.3f, 0.1f, 0}}, {{0.6f, 0, 0.8f}}, {0, 0, 0}));
@@ -110,7 +133,8 @@ TEST(Contact, DepthFollowsTheTranslationLinearlyAndRotationRotatesIt) {
   const vs_pose a{{0.2, 0.35, 0.8}, {1, 0, 0, 0}};
   const double s = std::sqrt(0.5);
   const vs_pose b{{-0.35, 0.2, 0.8}, {s, 0, 0, s}};  // a rotated by 90 degrees about z, the translation too
-  const vs_contact_result ra = contact(side, a, 10, VS_DEPTH_NEAREST), rb = contact(side, b, 10, VS_DEPTH_NEAREST);
+  const vs_contact_result ra = contact(side, a, 10, VS_DEPTH_NEAREST),
+                          rb = contact(side, b, 10, VS_DEPTH_NEAREST);
   ASSERT_EQ(ra.contacts, 1u);
   EXPECT_NEAR(rb.force[0], -ra.force[1], 1e-6);
   EXPECT_NEAR(rb.force[1], ra.force[0], 1e-6);
@@ -120,7 +144,7 @@ TEST(Contact, DepthFollowsTheTranslationLinearlyAndRotationRotatesIt) {
   EXPECT_NEAR(rb.torque[2], ra.torque[2], 1e-6);
 }
 
-TEST(Contact, CubeShellPressedIntoAFace) {
+TEST_P(Contact, CubeShellPressedIntoAFace) {
   Scene sc;
   sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.04);
   PointShellOptions o;
@@ -148,8 +172,9 @@ TEST(Contact, CubeShellPressedIntoAFace) {
   EXPECT_EQ(far.force[2], 0);
 }
 
-TEST(Contact, CullingNeverChangesTheResult) {
-  // The same scene with the hierarchy and with one flat leaf (nothing skipped) must agree exactly, for every method.
+TEST_P(Contact, CullingNeverChangesTheResult) {
+  // The same scene with the hierarchy and with one flat leaf (nothing skipped) must agree exactly, for every
+  // method.
   auto mesh = load_mesh(test::mesh_path("fandisk.off"));
   ASSERT_TRUE(mesh.ok());
   PointShellOptions o;
@@ -175,30 +200,35 @@ TEST(Contact, CullingNeverChangesTheResult) {
         const vs_contact_result ra = contact(a, pose, 3, mode), rb = contact(b, pose, 3, mode);
         EXPECT_EQ(ra.contacts, rb.contacts) << method_name(method) << " " << t;
         for (int i = 0; i < 3; ++i) {
-          EXPECT_NEAR(ra.force[i], rb.force[i], 1e-9 * (1 + std::fabs(rb.force[i])));
-          EXPECT_NEAR(ra.torque[i], rb.torque[i], 1e-9 * (1 + std::fabs(rb.torque[i])));
+          // The SIMD kernel sums in float per 256 points, so a different split of the points rounds
+          // differently.
+          const double fs = std::fabs(rb.force[0]) + std::fabs(rb.force[1]) + std::fabs(rb.force[2]);
+          const double ts = std::fabs(rb.torque[0]) + std::fabs(rb.torque[1]) + std::fabs(rb.torque[2]);
+          EXPECT_NEAR(ra.force[i], rb.force[i], tol(1e-9 * (1 + std::fabs(rb.force[i])), fs));
+          EXPECT_NEAR(ra.torque[i], rb.torque[i], tol(1e-9 * (1 + std::fabs(rb.torque[i])), ts));
         }
       }
     }
   }
 }
 
-TEST(Contact, DepthSaturatesAtTheStoredBand) {
+TEST_P(Contact, DepthSaturatesAtTheStoredBand) {
   Scene sc;
-  sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.05, VS_METHOD_EXACT, 4);  // 4 voxels deep
+  sc.map_bytes =
+      voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.05, VS_METHOD_EXACT, 4);  // 4 voxels deep
   sc.shell_bytes = encode_pointshell(hand_shell({{0, 0, 0}}, {{0, 0, 1}}, {0, 0, 0}));
   open_scene(sc);
   double last = 0;
   for (double z = 0.99; z > -0.5; z -= 0.05) {
     const vs_contact_result r = contact(sc, vs_pose{{0.01, 0.02, z}, {1, 0, 0, 0}}, 1, VS_DEPTH_TRILINEAR);
     EXPECT_LE(r.max_depth, 4 * 0.05 * (1 + 1e-6));  // the band, as stored in float
-    EXPECT_GE(r.force[2], last - 1e-9);  // deeper never means less
+    EXPECT_GE(r.force[2], last - 1e-9);             // deeper never means less
     last = r.force[2];
   }
   EXPECT_NEAR(last, 0.2, 1e-6);
 }
 
-TEST(Contact, BadArgumentsAreRefused) {
+TEST_P(Contact, BadArgumentsAreRefused) {
   Scene sc;
   sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.1);
   sc.shell_bytes = encode_pointshell(hand_shell({{0, 0, 0}}, {{0, 0, 1}}, {0, 0, 0}));
@@ -218,9 +248,61 @@ TEST(Contact, BadArgumentsAreRefused) {
   EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &kIdentity, &ok, nullptr), VS_ERR_INVALID_ARGUMENT);
   // A non-unit quaternion is normalised: the same as the unit one.
   const vs_pose scaled{{0, 0, 0.9}, {3, 0, 0, 0}};
-  const vs_contact_result a = contact(sc, scaled, 1, VS_DEPTH_NEAREST), b = contact(sc, vs_pose{{0, 0, 0.9}, {1, 0, 0, 0}}, 1, VS_DEPTH_NEAREST);
+  const vs_contact_result a = contact(sc, scaled, 1, VS_DEPTH_NEAREST),
+                          b = contact(sc, vs_pose{{0, 0, 0.9}, {1, 0, 0, 0}}, 1, VS_DEPTH_NEAREST);
   EXPECT_EQ(a.force[2], b.force[2]);
 }
 
 }  // namespace
+// The SIMD kernel against the double-precision scalar one over many poses of a real scene: float and int16
+// voxmaps, both depth modes, a shell whose point count is no multiple of 16. Per point the two agree to float
+// rounding, so a contact decision may differ only for a point within rounding of a voxel face or of zero
+// depth.
+TEST(ContactKernels, SimdAgreesWithScalar) {
+  if (vs_contact_set_kernel(VS_KERNEL_SIMD) != VS_KERNEL_SIMD) GTEST_SKIP() << "no SIMD kernel on this CPU";
+  vs_contact_set_kernel(VS_KERNEL_AUTO);
+  auto mesh = load_mesh(test::mesh_path("fandisk.off"));
+  ASSERT_TRUE(mesh.ok());
+  VoxelizeOptions vo;
+  vo.voxel_size = 0.04;
+  vo.method = VS_METHOD_CHAMFER;
+  vo.band_out = 3;
+  auto vm = voxelize(mesh.value(), vo);
+  ASSERT_TRUE(vm.ok());
+  PointShellOptions o;
+  o.points = 4001;
+  auto shell = build_point_shell(test::make_icosphere({0.1, 0, 0}, 0.5, 3), o);
+  ASSERT_TRUE(shell.ok());
+  ASSERT_NE(shell->points.size() % 16, 0u);
+  for (vs_encoding enc : {VS_ENCODING_F32, VS_ENCODING_I16}) {
+    Scene sc;
+    sc.map_bytes = encode_voxmap(vm.value(), enc);
+    sc.shell_bytes = encode_pointshell(shell.value());
+    open_scene(sc);
+    uint64_t contacts = 0;
+    for (int t = 0; t < 60; ++t) {
+      const double s = std::sin(0.7 * t), c = std::cos(0.45 * t);
+      const vs_pose pose{{0.4 * c, 0.3 * s, 0.6 * std::sin(0.2 * t)}, {c, 0.3 * s, 0.5, -0.2 * s}};
+      for (vs_depth_mode mode : {VS_DEPTH_NEAREST, VS_DEPTH_TRILINEAR}) {
+        vs_contact_set_kernel(VS_KERNEL_SCALAR);
+        const vs_contact_result a = contact(sc, pose, 7, mode);
+        vs_contact_set_kernel(VS_KERNEL_SIMD);
+        const vs_contact_result b = contact(sc, pose, 7, mode);
+        vs_contact_set_kernel(VS_KERNEL_AUTO);
+        contacts += a.contacts;
+        EXPECT_LE(std::abs(int(a.contacts) - int(b.contacts)), 1) << t;
+        EXPECT_LE(std::abs(int(a.evaluated) - int(b.evaluated)), 1) << t;
+        // A point that flips adds at most k * (rounding-sized depth); otherwise float sums of the same terms.
+        const double fs = 7 * a.max_depth * double(a.contacts) + 1e-6;
+        for (int i = 0; i < 3; ++i) {
+          EXPECT_NEAR(a.force[i], b.force[i], 1e-5 * fs) << t << " " << i;
+          EXPECT_NEAR(a.torque[i], b.torque[i], 1e-5 * fs * 1.5) << t << " " << i;
+        }
+        EXPECT_NEAR(a.max_depth, b.max_depth, 1e-5 * vo.voxel_size);
+      }
+    }
+    EXPECT_GT(contacts, 20000u);  // the poses do press the shell in
+  }
+}
+
 }  // namespace voxshell

@@ -14,6 +14,8 @@
  * - A pose maps the shell's local frame into the voxmap's: x_map = R(q) x_local + p, q = (w, x, y, z) a unit
  *   quaternion (normalised here; a zero or non-finite pose is VS_ERR_INVALID_ARGUMENT).
  * - Clusters of the shell's hierarchy whose bounding sphere stays clear of the obstacle are skipped whole.
+ * - Kernels: the points are evaluated 16 at a time with AVX-512 where the CPU has it (float arithmetic, depths
+ *   within about 1e-5 voxel of the double-precision scalar kernel), else by the portable scalar kernel (double).
  * - No allocation, locking, exceptions or logging; reentrant; the voxmap and shell views are only read.
  */
 #ifndef VOXSHELL_CONTACT_H
@@ -56,6 +58,18 @@ typedef struct vs_contact_result {
  * depth mode), with *out zeroed. */
 vs_status vs_contact_pair(const vs_voxmap* map, const vs_pointshell* shell, const vs_pose* shell_in_map,
                           const vs_contact_params* params, vs_contact_result* out);
+
+typedef enum vs_contact_kernel_kind {
+  VS_KERNEL_AUTO = 0,   /* the widest the CPU runs (the default) */
+  VS_KERNEL_SCALAR = 1, /* portable, double precision */
+  VS_KERNEL_SIMD = 2    /* AVX-512 (F, DQ) when available; else as AUTO */
+} vs_contact_kernel_kind;
+
+/* Chooses the kernel for every later vs_contact_pair() in the process (for tests and benchmarks; not while a
+ * tick runs on another thread). Returns the kernel now in effect, VS_KERNEL_SCALAR or VS_KERNEL_SIMD. */
+uint32_t vs_contact_set_kernel(uint32_t kernel);
+/* The kernel in effect, VS_KERNEL_SCALAR or VS_KERNEL_SIMD. */
+uint32_t vs_contact_kernel(void);
 
 #ifdef __cplusplus
 }

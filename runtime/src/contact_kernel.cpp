@@ -1,0 +1,325 @@
+// Per-point VPS depths and force sums over a range of shell points (contact_kernel.h): McNeely, Puterbaugh
+// and Troy (1999) with the tangent-plane depth, or trilinear depth. The AVX-512 form keeps the points in the
+// file's interleaved layout and transposes 16 at a time in registers (two permutes per coordinate), reads the
+// voxmap with masked gathers, and accumulates in float per lane, flushed into double every 256 points.
+#include "contact_kernel.h"
+
+#include <cmath>
+#include <cstring>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// GCC 12 warns about the _mm512_undefined_* placeholders inside its own intrinsics (a known false positive).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#include <immintrin.h>
+#define VOXSHELL_HAVE_AVX512_KERNEL 1
+#endif
+
+namespace voxshell::detail {
+namespace {
+
+struct Grid {
+  const vs_voxmap* v;
+  bool f32;
+  float value(uint64_t index) const {
+    if (f32) {
+      float f;
+      std::memcpy(&f, v->values + 4 * index, 4);
+      return f;
+    }
+    int16_t s;
+    std::memcpy(&s, v->values + 2 * index, 2);
+    return float(s * v->value_scale);
+  }
+};
+
+}  // namespace
+
+void contact_range_scalar(const ContactFrame& F, const float* points, const float* normals, uint32_t first,
+                          uint32_t count, ContactSums& S) {
+  const vs_voxmap& m = *F.map;
+  const Grid g{F.map, m.encoding == VS_ENCODING_F32};
+  const double h = m.voxel_size;
+  const uint64_t stride[3] = {1, m.dims[0], uint64_t(m.dims[0]) * m.dims[1]};
+  for (uint32_t i = first; i < first + count; ++i) {
+    const float* P = points + 3 * uint64_t(i);
+    const float* N = normals + 3 * uint64_t(i);
+    const double q[3] = {P[0] - F.c_local[0], P[1] - F.c_local[1], P[2] - F.c_local[2]};
+    const double nl[3] = {N[0], N[1], N[2]};
+    double u[3];
+    for (int a = 0; a < 3; ++a) u[a] = F.A[a][0] * q[0] + F.A[a][1] * q[1] + F.A[a][2] * q[2] + F.b[a];
+    double d;
+    if (F.trilinear) {
+      // Between voxel centres, clamped to the outermost centres; the far exterior outside the grid.
+      uint64_t base = 0, step[3];
+      double t[3];
+      bool in = true;
+      for (int a = 0; a < 3; ++a) {
+        if (!(u[a] >= 0.0 && u[a] <= double(m.dims[a]))) in = false;
+        const uint32_t n = m.dims[a];
+        double c = u[a] - 0.5;
+        c = c < 0 ? 0 : (c > double(n - 1) ? double(n - 1) : c);
+        uint32_t f = in ? uint32_t(c) : 0;
+        if (f + 1 >= n) f = n > 1 ? n - 2 : 0;
+        t[a] = c - double(f);
+        base += f * stride[a];
+        step[a] = n > 1 ? stride[a] : 0;
+      }
+      if (!in) continue;
+      const double v000 = g.value(base), v100 = g.value(base + step[0]), v010 = g.value(base + step[1]),
+                   v110 = g.value(base + step[0] + step[1]), v001 = g.value(base + step[2]),
+                   v101 = g.value(base + step[0] + step[2]), v011 = g.value(base + step[1] + step[2]),
+                   v111 = g.value(base + step[0] + step[1] + step[2]);
+      const double x00 = v000 + (v100 - v000) * t[0], x10 = v010 + (v110 - v010) * t[0];
+      const double x01 = v001 + (v101 - v001) * t[0], x11 = v011 + (v111 - v011) * t[0];
+      const double y0 = x00 + (x10 - x00) * t[1], y1 = x01 + (x11 - x01) * t[1];
+      d = y0 + (y1 - y0) * t[2];
+      if (!(d > F.far)) continue;
+    } else {
+      uint64_t index = 0;
+      uint32_t ijk[3];
+      bool in = true;
+      for (int a = 0; a < 3; ++a) {
+        if (!(u[a] >= 0 && u[a] < double(m.dims[a]))) {  // also false for NaN
+          in = false;
+          break;
+        }
+        ijk[a] = uint32_t(u[a]);
+        index += ijk[a] * stride[a];
+      }
+      if (!in) continue;
+      const float v = g.value(index);
+      if (!(v > F.far)) continue;
+      // Plane through the voxel centre with the point's normal: d = v + (c - p) . n, n = R N.
+      d = v;
+      for (int a = 0; a < 3; ++a) {
+        const double n = F.R[a][0] * nl[0] + F.R[a][1] * nl[1] + F.R[a][2] * nl[2];
+        d += (ijk[a] + 0.5 - u[a]) * h * n;
+      }
+    }
+    ++S.evaluated;
+    if (!(d > 0)) continue;
+    ++S.contacts;
+    if (d > S.max_depth) S.max_depth = d;
+    for (int a = 0; a < 3; ++a) S.dn[a] += d * nl[a];
+    S.dqn[0] += d * (q[1] * nl[2] - q[2] * nl[1]);
+    S.dqn[1] += d * (q[2] * nl[0] - q[0] * nl[2]);
+    S.dqn[2] += d * (q[0] * nl[1] - q[1] * nl[0]);
+  }
+}
+
+#if VOXSHELL_HAVE_AVX512_KERNEL
+namespace {
+
+#define VS_AVX512 __attribute__((target("avx512f,avx512dq")))
+
+// Lane i of coordinate comp of 16 interleaved xyz triples held in registers a (floats 0..15), b (16..31) and
+// c (32..47): a first permute picks from a and b, a second one from that and c.
+struct TransposeIndex {
+  int32_t first[3][16], second[3][16];
+};
+constexpr TransposeIndex make_transpose_index() {
+  TransposeIndex t{};
+  for (int comp = 0; comp < 3; ++comp)
+    for (int i = 0; i < 16; ++i) {
+      const int g = 3 * i + comp;
+      t.first[comp][i] = g < 32 ? g : 0;
+      t.second[comp][i] = g < 32 ? i : 16 + (g - 32);
+    }
+  return t;
+}
+alignas(64) constexpr TransposeIndex kTranspose = make_transpose_index();
+
+struct Transpose {
+  __m512i first[3], second[3];
+};
+VS_AVX512 inline Transpose load_transpose() {
+  Transpose t;
+  for (int comp = 0; comp < 3; ++comp) {
+    t.first[comp] = _mm512_loadu_si512(kTranspose.first[comp]);
+    t.second[comp] = _mm512_loadu_si512(kTranspose.second[comp]);
+  }
+  return t;
+}
+
+// The lowest min(k, 16) bits.
+inline __mmask16 first_bits(uint32_t k) {
+  return __mmask16(k >= 16 ? 0xFFFFu : (1u << k) - 1);
+}
+
+// 16 triples from p (n of them valid, the rest zero) as three registers.
+VS_AVX512 inline void load16(const float* p, uint32_t n, const Transpose& t, __m512& x, __m512& y,
+                             __m512& z) {
+  __m512 a, b, c;
+  if (n == 16) {
+    a = _mm512_loadu_ps(p), b = _mm512_loadu_ps(p + 16), c = _mm512_loadu_ps(p + 32);
+  } else {
+    const uint32_t f = 3 * n;  // floats present
+    a = _mm512_maskz_loadu_ps(first_bits(f), p),
+    b = _mm512_maskz_loadu_ps(first_bits(f > 16 ? f - 16 : 0), p + 16);
+    c = _mm512_maskz_loadu_ps(first_bits(f > 32 ? f - 32 : 0), p + 32);
+  }
+  x = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, t.first[0], b), t.second[0], c);
+  y = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, t.first[1], b), t.second[1], c);
+  z = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, t.first[2], b), t.second[2], c);
+}
+
+VS_AVX512 inline __m512 lerp(__m512 a0, __m512 a1, __m512 w) {
+  return _mm512_fmadd_ps(_mm512_sub_ps(a1, a0), w, a0);
+}
+
+VS_AVX512 inline double hsum(__m512 v) {
+  const __m512d lo = _mm512_cvtps_pd(_mm512_castps512_ps256(v));
+  const __m512d hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(v, 1));
+  return _mm512_reduce_add_pd(_mm512_add_pd(lo, hi));
+}
+
+// Stored values at idx (mask k): f32 directly; i16 as the upper half of the 32 bits at idx - 1 (so that no
+// read passes the end of the array), voxel 0 from `v0`.
+VS_AVX512 inline __m512 gather(const unsigned char* values, bool f32, float scale, float v0, __mmask16 k,
+                               __m512i idx) {
+  if (f32) return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), k, idx, values, 4);
+  const __mmask16 zero = _mm512_mask_cmpeq_epi32_mask(k, idx, _mm512_setzero_si512());
+  const __m512i raw = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), __mmask16(k & ~zero),
+                                                  _mm512_sub_epi32(idx, _mm512_set1_epi32(1)), values, 2);
+  const __m512 v = _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_srai_epi32(raw, 16)), _mm512_set1_ps(scale));
+  return _mm512_mask_mov_ps(v, zero, _mm512_set1_ps(v0));
+}
+
+VS_AVX512 void range_avx512(const ContactFrame& F, const float* points, const float* normals, uint32_t first,
+                            uint32_t count, ContactSums& S) {
+  const Transpose tr = load_transpose();
+  const vs_voxmap& m = *F.map;
+  const bool f32 = m.encoding == VS_ENCODING_F32;
+  const float scale = float(m.value_scale);
+  float v0;
+  if (f32) {
+    std::memcpy(&v0, m.values, 4);
+  } else {
+    int16_t s;
+    std::memcpy(&s, m.values, 2);
+    v0 = float(s * m.value_scale);
+  }
+  __m512 A[3][3], R[3][3], b[3], cl[3];
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c)
+      A[r][c] = _mm512_set1_ps(float(F.A[r][c])), R[r][c] = _mm512_set1_ps(float(F.R[r][c]));
+    b[r] = _mm512_set1_ps(float(F.b[r]));
+    cl[r] = _mm512_set1_ps(float(F.c_local[r]));
+  }
+  const __m512 dimf[3] = {_mm512_set1_ps(float(m.dims[0])), _mm512_set1_ps(float(m.dims[1])),
+                          _mm512_set1_ps(float(m.dims[2]))};
+  const __m512 dim_max[3] = {_mm512_set1_ps(float(m.dims[0] - 1)), _mm512_set1_ps(float(m.dims[1] - 1)),
+                             _mm512_set1_ps(float(m.dims[2] - 1))};
+  const __m512i floor_max[3] = {_mm512_set1_epi32(m.dims[0] > 1 ? int(m.dims[0]) - 2 : 0),
+                                _mm512_set1_epi32(m.dims[1] > 1 ? int(m.dims[1]) - 2 : 0),
+                                _mm512_set1_epi32(m.dims[2] > 1 ? int(m.dims[2]) - 2 : 0)};
+  const int32_t sy = int32_t(m.dims[0]), sz = int32_t(m.dims[0] * m.dims[1]);
+  const __m512i vsy = _mm512_set1_epi32(sy), vsz = _mm512_set1_epi32(sz);
+  const int32_t stx = m.dims[0] > 1 ? 1 : 0, sty = m.dims[1] > 1 ? sy : 0, stz = m.dims[2] > 1 ? sz : 0;
+  const __m512 h = _mm512_set1_ps(float(m.voxel_size)), half = _mm512_set1_ps(0.5f),
+               zero = _mm512_setzero_ps();
+  const __m512 far = _mm512_set1_ps(float(F.far));
+
+  __m512 acc_dn[3] = {zero, zero, zero}, acc_dq[3] = {zero, zero, zero}, maxd = zero;
+  uint32_t contacts = 0, evaluated = 0, since_flush = 0;
+  const uint32_t end = first + count;
+  for (uint32_t i = first; i < end; i += 16) {
+    const uint32_t n = end - i >= 16 ? 16 : end - i;
+    const __mmask16 valid = n == 16 ? __mmask16(0xFFFF) : __mmask16((1u << n) - 1);
+    __m512 px, py, pz, nx, ny, nz;
+    load16(points + 3 * uint64_t(i), n, tr, px, py, pz);
+    load16(normals + 3 * uint64_t(i), n, tr, nx, ny, nz);
+    const __m512 qx = _mm512_sub_ps(px, cl[0]), qy = _mm512_sub_ps(py, cl[1]), qz = _mm512_sub_ps(pz, cl[2]);
+    __m512 u[3];
+    for (int a = 0; a < 3; ++a)
+      u[a] = _mm512_fmadd_ps(A[a][0], qx, _mm512_fmadd_ps(A[a][1], qy, _mm512_fmadd_ps(A[a][2], qz, b[a])));
+    __m512 d;
+    __mmask16 ok;
+    if (F.trilinear) {
+      __mmask16 in = valid;
+      __m512i fi[3];
+      __m512 t[3];
+      for (int a = 0; a < 3; ++a) {
+        in &= _mm512_cmp_ps_mask(u[a], zero, _CMP_GE_OQ) & _mm512_cmp_ps_mask(u[a], dimf[a], _CMP_LE_OQ);
+        const __m512 c = _mm512_min_ps(_mm512_max_ps(_mm512_sub_ps(u[a], half), zero), dim_max[a]);
+        fi[a] = _mm512_min_epi32(_mm512_cvttps_epi32(c), floor_max[a]);
+        t[a] = _mm512_sub_ps(c, _mm512_cvtepi32_ps(fi[a]));
+      }
+      const __m512i base = _mm512_add_epi32(
+          fi[0], _mm512_add_epi32(_mm512_mullo_epi32(fi[1], vsy), _mm512_mullo_epi32(fi[2], vsz)));
+#define VS_AT(off) gather(m.values, f32, scale, v0, in, _mm512_add_epi32(base, _mm512_set1_epi32(off)))
+      const __m512 v000 = VS_AT(0), v100 = VS_AT(stx), v010 = VS_AT(sty), v110 = VS_AT(stx + sty),
+                   v001 = VS_AT(stz), v101 = VS_AT(stx + stz), v011 = VS_AT(sty + stz),
+                   v111 = VS_AT(stx + sty + stz);
+#undef VS_AT
+      const __m512 x00 = lerp(v000, v100, t[0]), x10 = lerp(v010, v110, t[0]);
+      const __m512 x01 = lerp(v001, v101, t[0]), x11 = lerp(v011, v111, t[0]);
+      d = lerp(lerp(x00, x10, t[1]), lerp(x01, x11, t[1]), t[2]);
+      ok = in & _mm512_cmp_ps_mask(d, far, _CMP_GT_OQ);
+    } else {
+      __mmask16 in = valid;
+      __m512i ii[3];
+      for (int a = 0; a < 3; ++a) {
+        in &= _mm512_cmp_ps_mask(u[a], zero, _CMP_GE_OQ) & _mm512_cmp_ps_mask(u[a], dimf[a], _CMP_LT_OQ);
+        ii[a] = _mm512_cvttps_epi32(u[a]);
+      }
+      const __m512i idx = _mm512_add_epi32(
+          ii[0], _mm512_add_epi32(_mm512_mullo_epi32(ii[1], vsy), _mm512_mullo_epi32(ii[2], vsz)));
+      const __m512 v = gather(m.values, f32, scale, v0, in, idx);
+      ok = in & _mm512_cmp_ps_mask(v, far, _CMP_GT_OQ);
+      // d = v + h sum_a ((i_a + 0.5) - u_a) (R N)_a
+      __m512 plane = zero;
+      for (int a = 0; a < 3; ++a) {
+        const __m512 na =
+            _mm512_fmadd_ps(R[a][0], nx, _mm512_fmadd_ps(R[a][1], ny, _mm512_mul_ps(R[a][2], nz)));
+        const __m512 off = _mm512_sub_ps(_mm512_add_ps(_mm512_cvtepi32_ps(ii[a]), half), u[a]);
+        plane = _mm512_fmadd_ps(off, na, plane);
+      }
+      d = _mm512_fmadd_ps(plane, h, v);
+    }
+    evaluated += uint32_t(__builtin_popcount(ok));
+    const __mmask16 hit = ok & _mm512_cmp_ps_mask(d, zero, _CMP_GT_OQ);
+    if (hit) {
+      contacts += uint32_t(__builtin_popcount(hit));
+      const __m512 dm = _mm512_maskz_mov_ps(hit, d);
+      maxd = _mm512_max_ps(maxd, dm);
+      acc_dn[0] = _mm512_fmadd_ps(dm, nx, acc_dn[0]);
+      acc_dn[1] = _mm512_fmadd_ps(dm, ny, acc_dn[1]);
+      acc_dn[2] = _mm512_fmadd_ps(dm, nz, acc_dn[2]);
+      // (P - C) x N
+      const __m512 cx = _mm512_fmsub_ps(qy, nz, _mm512_mul_ps(qz, ny));
+      const __m512 cy = _mm512_fmsub_ps(qz, nx, _mm512_mul_ps(qx, nz));
+      const __m512 cz = _mm512_fmsub_ps(qx, ny, _mm512_mul_ps(qy, nx));
+      acc_dq[0] = _mm512_fmadd_ps(dm, cx, acc_dq[0]);
+      acc_dq[1] = _mm512_fmadd_ps(dm, cy, acc_dq[1]);
+      acc_dq[2] = _mm512_fmadd_ps(dm, cz, acc_dq[2]);
+    }
+    if (++since_flush == 16 || i + 16 >= end) {
+      for (int a = 0; a < 3; ++a) {
+        S.dn[a] += hsum(acc_dn[a]), S.dqn[a] += hsum(acc_dq[a]);
+        acc_dn[a] = zero, acc_dq[a] = zero;
+      }
+      since_flush = 0;
+    }
+  }
+  S.contacts += contacts;
+  S.evaluated += evaluated;
+  const double md = _mm512_reduce_max_ps(maxd);
+  if (md > S.max_depth) S.max_depth = md;
+}
+
+}  // namespace
+
+ContactRangeFn contact_range_avx512() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return &range_avx512;
+  return nullptr;
+}
+#else
+ContactRangeFn contact_range_avx512() {
+  return nullptr;
+}
+#endif
+
+}  // namespace voxshell::detail

@@ -1,0 +1,41 @@
+// The per-point part of vs_contact_pair(): depths and force sums over a contiguous range of shell points, in
+// a portable scalar form (double) and an AVX-512 form (16 points at a time, float, gathers), chosen at
+// start-up from the CPU (vs_contact_set_kernel() overrides it).
+//
+// Sums are kept in the shell's local frame, so that a point costs no rotation of its force or lever arm:
+//   F = k R sum d_i N_i,   M = sum (p_i - C) x F_i = k R sum d_i (P_i - C_local) x N_i,
+// with P_i, N_i the local point and normal, R the shell's rotation and C_local its centre of mass.
+#pragma once
+#include <cstdint>
+
+#include "voxshell/voxmap.h"
+
+namespace voxshell::detail {
+
+struct ContactFrame {
+  const vs_voxmap* map;
+  double R[3][3];     // shell-local to voxmap rotation
+  double A[3][3];     // R / voxel_size
+  double b[3];        // grid coordinates (voxel units) of the centre of mass: u = A (P - C_local) + b
+  double c_local[3];  // the centre of mass, local
+  double far;  // value_min rounded to float, as values are read: values at or below it are the far exterior
+  bool trilinear;
+};
+
+struct ContactSums {
+  double dn[3] = {0, 0, 0};   // sum d_i N_i
+  double dqn[3] = {0, 0, 0};  // sum d_i (P_i - C_local) x N_i
+  double max_depth = 0;
+  uint32_t contacts = 0, evaluated = 0;
+};
+
+using ContactRangeFn = void (*)(const ContactFrame&, const float* points, const float* normals,
+                                uint32_t first, uint32_t count, ContactSums&);
+
+void contact_range_scalar(const ContactFrame&, const float* points, const float* normals, uint32_t first,
+                          uint32_t count, ContactSums&);
+// Null where the compiler or the CPU lacks AVX-512 (F and DQ). Grids of 2^31 voxels or more take the scalar
+// path.
+ContactRangeFn contact_range_avx512();
+
+}  // namespace voxshell::detail
