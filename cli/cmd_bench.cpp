@@ -1,12 +1,15 @@
-// voxshell bench runtime [--points N] [--grid G] [--repeats R] [--json]: nanoseconds per shell point per tick of
-// the runtime's contact kernel (voxshell/contact.h), on a synthetic scene built in memory: a G^3 box voxmap and
-// an N-point sphere shell sunk wholly inside it, so that every point is read and in contact. Medians of R ticks.
-#include <nlohmann/json.hpp>
-
+// voxshell bench runtime [--points N] [--grid G] [--threads T] [--kernel K] [--repeats R] [--sweep] [--json]:
+// nanoseconds per shell point per tick of the runtime's contact kernels (voxshell/contact.h), side by side,
+// on a synthetic scene built in memory: a box voxmap of about G^3 voxels and an N-point sphere shell sunk
+// wholly inside it, so that every point is read and in contact. Medians of R ticks; with T threads the
+// hierarchy's subtrees are shared out and a tick ends when the last thread is done.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
+#include <thread>
 #include <vector>
 
 #include "cli/common.h"
@@ -21,7 +24,8 @@ namespace {
 
 TriangleMesh box_mesh(double half) {
   TriangleMesh m;
-  for (int c = 0; c < 8; ++c) m.vertices.push_back({c & 1 ? half : -half, c & 2 ? half : -half, c & 4 ? half : -half});
+  for (int c = 0; c < 8; ++c)
+    m.vertices.push_back({c & 1 ? half : -half, c & 2 ? half : -half, c & 4 ? half : -half});
   const uint32_t f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
                              {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
   for (auto& t : f) m.triangles.push_back({t[0], t[1], t[2]});
@@ -52,81 +56,248 @@ TriangleMesh sphere_mesh(int level) {
   return m;
 }
 
-int run_bench(size_t points, int grid, int repeats, bool json) {
+struct Args {
+  std::string what;
+  size_t points = 100000;
+  int grid = 128, repeats = 200, threads = 1;
+  std::string kernel = "auto";
+  bool json = false, sweep = false;
+};
+
+// One scene: a box voxmap of about G^3 voxels and an N-point sphere shell sunk wholly inside it, so that
+// every point is read and in contact.
+struct BenchScene {
+  std::string map_bytes, shell_bytes;
+  std::vector<unsigned char> soa;
+  vs_voxmap map{};
+  vs_pointshell file_shell{}, soa_shell{};
+};
+
+Status make_scene(size_t points, int grid, BenchScene& sc) {
   VoxelizeOptions vo;
-  vo.resolution = grid;
+  vo.resolution = std::max(8, grid - 8);  // the margin brings the grid to about G
   vo.method = VS_METHOD_CHAMFER;
   auto map = voxelize(box_mesh(1.0), vo);
-  if (!map.ok()) return fail(map.status());
-  const std::string map_bytes = encode_voxmap(map.value(), VS_ENCODING_F32);
+  if (!map.ok()) return map.status();
+  sc.map_bytes = encode_voxmap(map.value(), VS_ENCODING_F32);
   PointShellOptions po;
+  po.method = VS_SAMPLING_VOXEL;  // fast to build at a million points; the kernel does not care
   po.points = points;
   po.mass = 1;
   auto shell = build_point_shell(sphere_mesh(std::clamp(int(std::log2(double(points)) / 2) - 1, 2, 9)), po);
-  if (!shell.ok()) return fail(shell.status());
-  // Sunk wholly inside the box: a sphere of radius 0.5 at the centre.
+  if (!shell.ok()) return shell.status();
   for (auto& p : shell->points)
-    for (float& c : p) c *= 0.5f;
+    for (float& c : p) c *= 0.5f;  // radius 0.5 at the centre of the box of half-size 1
   for (auto& n : shell->nodes) {
     for (float& c : n.centre) c *= 0.5f;
     n.radius *= 0.5f;
   }
-  const std::string shell_bytes = encode_pointshell(shell.value());
-  vs_voxmap m;
-  vs_pointshell s;
-  if (vs_voxmap_open(map_bytes.data(), map_bytes.size(), 0, &m) != VS_OK ||
-      vs_pointshell_open(shell_bytes.data(), shell_bytes.size(), 0, &s) != VS_OK)
-    return fail("bench: could not open the synthetic scene");
-  nlohmann::json j;
-  j["points"] = s.point_count;
-  j["grid"] = {m.dims[0], m.dims[1], m.dims[2]};
-  j["threads"] = 1;
-  for (vs_depth_mode mode : {VS_DEPTH_NEAREST, VS_DEPTH_TRILINEAR}) {
-    const vs_contact_params params{1000, uint32_t(mode), 0};
-    const vs_pose pose{{0.01, -0.02, 0.03}, {1, 0, 0, 0}};
-    vs_contact_result r{};
-    std::vector<double> t;
+  shell->bbox_min = shell->bbox_min * 0.5;
+  shell->bbox_max = shell->bbox_max * 0.5;
+  sc.shell_bytes = encode_pointshell(shell.value());
+  if (vs_voxmap_open(sc.map_bytes.data(), sc.map_bytes.size(), 0, &sc.map) != VS_OK ||
+      vs_pointshell_open(sc.shell_bytes.data(), sc.shell_bytes.size(), 0, &sc.file_shell) != VS_OK)
+    return Status{Code::kInvalidInput, "bench: could not open the synthetic scene"};
+  sc.soa_shell = sc.file_shell;
+  sc.soa.resize(vs_pointshell_soa_size(&sc.soa_shell));
+  vs_pointshell_attach_soa(&sc.soa_shell, sc.soa.data(), sc.soa.size());
+  return Status{};
+}
+
+// Subtrees of the hierarchy for T threads: the first breadth-first level with at least 8 T nodes (or the
+// leaves), dealt out round-robin.
+std::vector<std::vector<uint32_t>> share_subtrees(const vs_pointshell& s, int threads) {
+  std::vector<uint32_t> level{0};
+  while (level.size() < size_t(8 * threads)) {
+    std::vector<uint32_t> next;
+    for (uint32_t n : level) {
+      const vs_pointshell_node& nd = s.nodes[n];
+      if (nd.child_count == 0) {
+        next.push_back(n);
+        continue;
+      }
+      for (uint32_t c = 0; c < nd.child_count; ++c) next.push_back(nd.first_child + c);
+    }
+    if (next.size() == level.size()) break;
+    level = std::move(next);
+  }
+  std::vector<std::vector<uint32_t>> out(static_cast<size_t>(threads));
+  for (size_t i = 0; i < level.size(); ++i) out[i % size_t(threads)].push_back(level[i]);
+  return out;
+}
+
+struct Timing {
+  double ns_per_point, tick_us_median, tick_us_p99;
+  uint32_t contacts;
+};
+
+// Median over `repeats` ticks of one kernel, mode and thread count: every thread evaluates its subtrees, the
+// tick ends when the last one has.
+Timing time_ticks(const vs_voxmap& map, const vs_pointshell& shell, vs_depth_mode mode, int threads,
+                  int repeats) {
+  const vs_contact_params params{1000, uint32_t(mode), 0};
+  const vs_pose pose{{0.01, -0.02, 0.03}, {1, 0, 0, 0}};
+  const auto shares = share_subtrees(shell, threads);
+  std::vector<vs_contact_result> parts(static_cast<size_t>(threads));
+  std::vector<double> t;
+  vs_contact_result total{};
+  if (threads == 1) {
     for (int k = 0; k < repeats; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
-      vs_contact_pair(&m, &s, &pose, &params, &r);
+      vs_contact_pair(&map, &shell, &pose, &params, &total);
       t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
-    std::sort(t.begin(), t.end());
-    const double med = t[t.size() / 2], p99 = t[std::min(t.size() - 1, size_t(0.99 * double(t.size())))];
-    const char* name = mode == VS_DEPTH_NEAREST ? "nearest" : "trilinear";
-    j[name] = {{"ns_per_point", med * 1e9 / s.point_count}, {"tick_us_median", med * 1e6}, {"tick_us_p99", p99 * 1e6},
-               {"contacts", r.contacts}};
-    if (mode == VS_DEPTH_NEAREST) j["ns_per_point"] = med * 1e9 / s.point_count;
+  } else {
+    // Workers spin on a tick counter, as a haptic thread pool would: no sleeping inside a tick.
+    std::atomic<int> tick{0}, done{0};
+    std::atomic<bool> quit{false};
+    auto work = [&](int w) {
+      parts[size_t(w)] = {};
+      for (uint32_t n : shares[size_t(w)]) {
+        vs_contact_result r;
+        vs_contact_subtree(&map, &shell, n, &pose, &params, &r);
+        vs_contact_accumulate(&parts[size_t(w)], &r);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int w = 1; w < threads; ++w)
+      pool.emplace_back([&, w] {
+        int seen = 0;
+        while (true) {
+          int now;
+          while ((now = tick.load(std::memory_order_acquire)) == seen &&
+                 !quit.load(std::memory_order_relaxed)) {
+          }
+          if (quit.load()) return;
+          seen = now;
+          work(w);
+          done.fetch_add(1, std::memory_order_acq_rel);
+        }
+      });
+    for (int k = 0; k < repeats; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      done.store(0, std::memory_order_relaxed);
+      tick.fetch_add(1, std::memory_order_acq_rel);
+      work(0);
+      while (done.load(std::memory_order_acquire) < threads - 1) {
+      }
+      t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    quit.store(true);
+    tick.fetch_add(1);
+    for (auto& th : pool) th.join();
+    total = {};
+    for (const auto& p : parts) vs_contact_accumulate(&total, &p);
   }
-  if (json) {
-    std::printf("%s\n", j.dump(2).c_str());
-    return 0;
+  std::sort(t.begin(), t.end());
+  const double med = t[t.size() / 2], p99 = t[std::min(t.size() - 1, size_t(0.99 * double(t.size())))];
+  return {med * 1e9 / shell.point_count, med * 1e6, p99 * 1e6, total.contacts};
+}
+
+struct KernelChoice {
+  const char* name;
+  uint32_t kernel;
+  bool soa;
+};
+
+int run_bench(const Args& a) {
+  std::vector<KernelChoice> kernels;
+  const bool have_simd = vs_contact_set_kernel(VS_KERNEL_SIMD) == VS_KERNEL_SIMD;
+  vs_contact_set_kernel(VS_KERNEL_AUTO);
+  // auto: what vs_contact_pair() does by default (the widest kernel, the file's layout).
+  if (a.kernel == "auto")
+    kernels.push_back(have_simd ? KernelChoice{"simd", VS_KERNEL_SIMD, false}
+                                : KernelChoice{"scalar", VS_KERNEL_SCALAR, false});
+  for (const KernelChoice& k :
+       {KernelChoice{"scalar", VS_KERNEL_SCALAR, false}, KernelChoice{"simd", VS_KERNEL_SIMD, false},
+        KernelChoice{"simd_soa", VS_KERNEL_SIMD, true}})
+    if (a.kernel == "all" || a.kernel == k.name) kernels.push_back(k);
+  std::vector<size_t> point_counts{a.points};
+  std::vector<int> grids{a.grid}, thread_counts{a.threads};
+  if (a.sweep) {
+    point_counts = {1000, 10000, 100000, 1000000};
+    grids = {64, 128, 256, 512};
+    const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
+    thread_counts = hw > 1 ? std::vector<int>{1, hw} : std::vector<int>{1};
   }
-  std::printf("runtime contact kernel, one thread: %u points in contact, %ux%ux%u voxmap\n", s.point_count, m.dims[0],
-              m.dims[1], m.dims[2]);
-  for (const char* name : {"nearest", "trilinear"})
-    std::printf("  %-9s %6.2f ns/point  (tick median %.1f us, p99 %.1f us)\n", name, j[name]["ns_per_point"].get<double>(),
-                j[name]["tick_us_median"].get<double>(), j[name]["tick_us_p99"].get<double>());
+  nlohmann::json rows = nlohmann::json::array();
+  if (!a.json)
+    std::printf(
+        "| points | grid | threads | kernel | nearest ns/point | nearest tick us | trilinear ns/point | "
+        "trilinear tick us |\n"
+        "|---:|---|---:|---|---:|---:|---:|---:|\n");
+  for (int g : grids) {
+    for (size_t np : point_counts) {
+      BenchScene sc;
+      if (Status st = make_scene(np, g, sc); !st.ok()) return fail(st);
+      for (int th : thread_counts) {
+        for (const KernelChoice& k : kernels) {
+          if (k.kernel == VS_KERNEL_SIMD && !have_simd) continue;
+          vs_contact_set_kernel(k.kernel);
+          const vs_pointshell& shell = k.soa ? sc.soa_shell : sc.file_shell;
+          const Timing tn = time_ticks(sc.map, shell, VS_DEPTH_NEAREST, th, a.repeats);
+          const Timing tt = time_ticks(sc.map, shell, VS_DEPTH_TRILINEAR, th, a.repeats);
+          vs_contact_set_kernel(VS_KERNEL_AUTO);
+          nlohmann::json row{{"points", sc.file_shell.point_count},
+                             {"grid", {sc.map.dims[0], sc.map.dims[1], sc.map.dims[2]}},
+                             {"threads", th},
+                             {"kernel", k.name},
+                             {"ns_per_point", tn.ns_per_point},
+                             {"contacts", tn.contacts},
+                             {"nearest",
+                              {{"ns_per_point", tn.ns_per_point},
+                               {"tick_us_median", tn.tick_us_median},
+                               {"tick_us_p99", tn.tick_us_p99}}},
+                             {"trilinear",
+                              {{"ns_per_point", tt.ns_per_point},
+                               {"tick_us_median", tt.tick_us_median},
+                               {"tick_us_p99", tt.tick_us_p99}}}};
+          rows.push_back(row);
+          if (!a.json) {
+            std::printf("| %u | %ux%ux%u | %d | %s | %.2f | %.1f | %.2f | %.1f |\n",
+                        sc.file_shell.point_count, sc.map.dims[0], sc.map.dims[1], sc.map.dims[2], th, k.name,
+                        tn.ns_per_point, tn.tick_us_median, tt.ns_per_point, tt.tick_us_median);
+            std::fflush(stdout);
+          }
+        }
+      }
+    }
+  }
+  if (a.json) {
+    // One row: its fields at the top level (ns_per_point is the nearest mode's); several: {"rows": [...]}.
+    nlohmann::json out = rows.size() == 1 ? rows[0] : nlohmann::json{{"rows", rows}};
+    std::printf("%s\n", out.dump(2).c_str());
+  }
   return 0;
 }
 
 }  // namespace
 
 void add_bench(CLI::App& app, Runner& run) {
-  struct A {
-    std::string what;
-    size_t points = 100000;
-    int grid = 128, repeats = 200;
-    bool json = false;
-  };
-  auto a = std::make_shared<A>();
-  CLI::App* c = app.add_subcommand("bench", "Measure the runtime: ns per point per tick of the contact kernel");
+  auto a = std::make_shared<Args>();
+  CLI::App* c =
+      app.add_subcommand("bench", "Measure the runtime: ns per point per tick of the contact kernel");
   c->add_option("what", a->what, "What to measure: runtime")->required()->check(CLI::IsMember({"runtime"}));
-  c->add_option("--points", a->points, "Points in the shell")->capture_default_str()->check(CLI::Range(size_t(100), size_t(10000000)));
-  c->add_option("--grid", a->grid, "Voxels along each side of the voxmap")->capture_default_str()->check(CLI::Range(8, 1024));
-  c->add_option("--repeats", a->repeats, "Ticks to time (the median is reported)")->capture_default_str()->check(CLI::Range(1, 100000));
+  c->add_option("--points", a->points, "Points in the shell")
+      ->capture_default_str()
+      ->check(CLI::Range(size_t(100), size_t(10000000)));
+  c->add_option("--grid", a->grid, "Voxels along each side of the voxmap")
+      ->capture_default_str()
+      ->check(CLI::Range(16, 1024));
+  c->add_option("--threads", a->threads, "Threads sharing each tick's subtrees")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  c->add_option(
+       "--kernel", a->kernel,
+       "auto (the default kernel), scalar, simd (the file's layout), simd_soa (the attached layout) or all")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "all", "scalar", "simd", "simd_soa"}));
+  c->add_option("--repeats", a->repeats, "Ticks to time (the median is reported)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  c->add_flag("--sweep", a->sweep, "1k to 1M points against 64^3 to 512^3 grids, one thread and all threads");
   c->add_flag("--json", a->json, "Machine-readable output");
-  c->callback([a, &run] { run = [a] { return run_bench(a->points, a->grid, a->repeats, a->json); }; });
+  c->callback([a, &run] { run = [a] { return run_bench(*a); }; });
 }
 
 }  // namespace voxshell::cli

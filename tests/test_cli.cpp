@@ -1,12 +1,12 @@
 // The voxshell command, run as a user would: exit codes, one-line errors naming the file, nothing left at the
 // output path on failure, and the documented JSON.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "formats/atomic_file.h"
@@ -32,13 +32,15 @@ CliRun voxshell(const test::TempDir& tmp, const std::string& args) {
   return r;
 }
 
-int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+int lines(const std::string& s) {
+  return int(std::count(s.begin(), s.end(), '\n'));
+}
 
 TEST(Cli, HelpForEveryCommand) {
   test::TempDir tmp;
   EXPECT_EQ(voxshell(tmp, "--help").code, 0);
-  for (const char* c : {"check", "voxelize", "pointshell", "inspect", "query", "slice", "export", "force", "bench",
-                        "simulate"}) {
+  for (const char* c : {"check", "voxelize", "pointshell", "inspect", "query", "slice", "export", "force",
+                        "bench", "simulate"}) {
     const CliRun r = voxshell(tmp, std::string(c) + " --help");
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
@@ -65,9 +67,10 @@ TEST(Cli, BadInputGivesOneLineNamingTheFileAndLeavesNoOutput) {
   }
   // A corrupt voxmap, for every command that reads one.
   ASSERT_TRUE(write_file_atomic(tmp.file("bad.vxm"), "VOXSHVXM\1\0\0\0", 12).ok());
-  for (const std::string& cmd : {"inspect " + tmp.file("bad.vxm"), "query " + tmp.file("bad.vxm") + " --points -",
-                                 "slice " + tmp.file("bad.vxm") + " -o " + tmp.file("s.png"),
-                                 "export " + tmp.file("bad.vxm") + " --vdb " + tmp.file("s.vdb")}) {
+  for (const std::string& cmd :
+       {"inspect " + tmp.file("bad.vxm"), "query " + tmp.file("bad.vxm") + " --points -",
+        "slice " + tmp.file("bad.vxm") + " -o " + tmp.file("s.png"),
+        "export " + tmp.file("bad.vxm") + " --vdb " + tmp.file("s.vdb")}) {
     const CliRun r = voxshell(tmp, cmd);
     EXPECT_EQ(r.code, 1) << cmd;
     EXPECT_EQ(lines(r.err), 1) << r.err;
@@ -76,21 +79,27 @@ TEST(Cli, BadInputGivesOneLineNamingTheFileAndLeavesNoOutput) {
   EXPECT_FALSE(std::filesystem::exists(tmp.file("s.png")));
   EXPECT_FALSE(std::filesystem::exists(tmp.file("s.vdb")));
   // An output folder that does not exist: an error, and no temporary left behind.
-  const CliRun r = voxshell(tmp, "voxelize " + test::mesh_path("lever.stl") + " -o " + tmp.file("no/such/dir/x.vxm") +
-                                  " --resolution 16");
+  const CliRun r = voxshell(tmp, "voxelize " + test::mesh_path("lever.stl") + " -o " +
+                                     tmp.file("no/such/dir/x.vxm") + " --resolution 16");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("x.vxm"), std::string::npos) << r.err;
   // Usage errors.
   EXPECT_EQ(voxshell(tmp, "voxelize " + test::mesh_path("lever.stl") + " -o " + out).code, 2);
-  EXPECT_NE(voxshell(tmp, "voxelize " + test::mesh_path("lever.stl") + " -o " + out + " --resolution 8 --voxel-size 1").code, 0);
-  EXPECT_NE(voxshell(tmp, "voxelize " + test::mesh_path("lever.stl") + " -o " + out + " --resolution 8 --method fast").code, 0);
+  EXPECT_NE(voxshell(tmp, "voxelize " + test::mesh_path("lever.stl") + " -o " + out +
+                              " --resolution 8 --voxel-size 1")
+                .code,
+            0);
+  EXPECT_NE(voxshell(tmp, "voxelize " + test::mesh_path("lever.stl") + " -o " + out +
+                              " --resolution 8 --method fast")
+                .code,
+            0);
 }
 
 TEST(Cli, VoxelizeInspectQuerySliceExport) {
   test::TempDir tmp;
   const std::string vxm = tmp.file("spot.vxm");
   CliRun r = voxshell(tmp, "voxelize " + test::mesh_path("spot_triangulated.obj") + " -o " + vxm +
-                            " --resolution 32 --band-out 2 --encoding i16");
+                               " --resolution 32 --band-out 2 --encoding i16");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;  // a closed mesh: no warnings
   r = voxshell(tmp, "inspect " + vxm + " --json");
@@ -127,7 +136,8 @@ TEST(Cli, VoxelizeInspectQuerySliceExport) {
   ASSERT_TRUE(write_file_atomic(tmp.file("p.txt"), pts.str().data(), pts.str().size()).ok());
   for (const std::string& src : {tmp.file("p.txt"), std::string("- < ") + tmp.file("p.txt")}) {
     const std::string out = tmp.file("q.txt");
-    const int status = std::system((std::string(VOXSHELL_CLI) + " query " + vxm + " --points " + src + " > " + out).c_str());
+    const int status =
+        std::system((std::string(VOXSHELL_CLI) + " query " + vxm + " --points " + src + " > " + out).c_str());
     ASSERT_EQ(WEXITSTATUS(status), 0);
     std::istringstream in(read_file_bytes(out).value());
     double x, y, z, d;
@@ -167,7 +177,7 @@ TEST(Cli, PointshellInspectExport) {
   test::TempDir tmp;
   const std::string vps = tmp.file("spot.vps");
   CliRun r = voxshell(tmp, "pointshell " + test::mesh_path("spot_triangulated.obj") + " -o " + vps +
-                            " --points 4000 --method voxel --mass 2.5");
+                               " --points 4000 --method voxel --mass 2.5");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;  // closed, and the mass is given: no warnings
   EXPECT_NE(r.out.find("coverage"), std::string::npos);
@@ -204,14 +214,18 @@ TEST(Cli, PointshellInspectExport) {
   EXPECT_FALSE(std::filesystem::exists(tmp.file("m.vps")));
   EXPECT_NE(voxshell(tmp, "pointshell " + test::mesh_path("lever.stl") + " -o " + tmp.file("m.vps")).code, 0);
   EXPECT_NE(voxshell(tmp, "pointshell " + test::mesh_path("lever.stl") + " -o " + tmp.file("m.vps") +
-                              " --spacing 1 --points 10").code, 0);
-  r = voxshell(tmp, "pointshell " + test::mesh_path("lever.stl") + " -o " + tmp.file("m.vps") + " --spacing 1e-9");
+                              " --spacing 1 --points 10")
+                .code,
+            0);
+  r = voxshell(tmp,
+               "pointshell " + test::mesh_path("lever.stl") + " -o " + tmp.file("m.vps") + " --spacing 1e-9");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("lever.stl"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(tmp.file("m.vps")));
   const std::string bad = std::string("VOXSHVPS") + std::string(600, '\0');
   ASSERT_TRUE(write_file_atomic(tmp.file("bad.vps"), bad.data(), bad.size()).ok());
-  for (const std::string& cmd : {"inspect " + tmp.file("bad.vps"), "export " + tmp.file("bad.vps") + " --ply " + tmp.file("b.ply")}) {
+  for (const std::string& cmd :
+       {"inspect " + tmp.file("bad.vps"), "export " + tmp.file("bad.vps") + " --ply " + tmp.file("b.ply")}) {
     r = voxshell(tmp, cmd);
     EXPECT_EQ(r.code, 1) << cmd;
     EXPECT_EQ(lines(r.err), 1) << r.err;
@@ -226,12 +240,14 @@ TEST(Cli, ForceGivesTheDocumentedJson) {
   // The fandisk as the static object, spot as the dynamic one: they overlap around the origin.
   CliRun r = voxshell(tmp, "voxelize " + test::mesh_path("fandisk.off") + " -o " + vxm + " --resolution 48");
   ASSERT_EQ(r.code, 0) << r.err;
-  r = voxshell(tmp, "pointshell " + test::mesh_path("spot_triangulated.obj") + " -o " + vps + " --points 3000 --mass 1");
+  r = voxshell(tmp, "pointshell " + test::mesh_path("spot_triangulated.obj") + " -o " + vps +
+                        " --points 3000 --mass 1");
   ASSERT_EQ(r.code, 0) << r.err;
   r = voxshell(tmp, "force " + vxm + " " + vps + " --pose \"0 0 0 1 0 0 0\" --stiffness 100 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key : {"force", "torque", "contacts", "points", "max_depth"}) EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"force", "torque", "contacts", "points", "max_depth"})
+    EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["force"].size(), 3u);
   EXPECT_GT(j["contacts"].get<int>(), 0);  // spot and fandisk overlap around the origin
   auto shell = read_pointshell(vps);
@@ -249,15 +265,18 @@ TEST(Cli, ForceGivesTheDocumentedJson) {
   EXPECT_EQ(lines(r.err), 1);
   EXPECT_NE(r.err.find("ball.vps"), std::string::npos) << r.err;
   // The loop against the simulated hand: a CSV row per tick with the documented columns.
-  r = voxshell(tmp, "simulate " + vxm + " " + vps + " --push 0,0,-0.05 --duration 0.2 --rate 500 --csv " + tmp.file("s.csv"));
+  r = voxshell(tmp, "simulate " + vxm + " " + vps + " --push 0,0,-0.05 --duration 0.2 --rate 500 --csv " +
+                        tmp.file("s.csv"));
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = read_file_bytes(tmp.file("s.csv")).value();
   EXPECT_EQ(lines(csv), 101);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "t,handle_x,handle_y,handle_z,handle_qw,handle_qx,handle_qy,handle_qz,object_x,object_y,object_z,"
-            "object_qw,object_qx,object_qy,object_qz,force_x,force_y,force_z,torque_x,torque_y,torque_z,contacts,tick_us");
+            "object_qw,object_qx,object_qy,object_qz,force_x,force_y,force_z,torque_x,torque_y,torque_z,"
+            "contacts,tick_us");
   EXPECT_EQ(voxshell(tmp, "simulate " + vxm + " " + vps + " --push 1,2 --duration 0.1").code, 2);
-  r = voxshell(tmp, "simulate " + vxm + " " + vps + " --handle-path " + tmp.file("none.txt") + " --duration 0.1");
+  r = voxshell(tmp,
+               "simulate " + vxm + " " + vps + " --handle-path " + tmp.file("none.txt") + " --duration 0.1");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("none.txt"), std::string::npos);
   // The kernel benchmark: every point of the sunk shell is in contact.
@@ -265,13 +284,14 @@ TEST(Cli, ForceGivesTheDocumentedJson) {
   ASSERT_EQ(r.code, 0) << r.err;
   const auto b = nlohmann::json::parse(r.out);
   EXPECT_GT(b["ns_per_point"].get<double>(), 0);
-  EXPECT_EQ(b["nearest"]["contacts"], b["points"]);
+  EXPECT_EQ(b["contacts"], b["points"]);
+  EXPECT_GT(b["trilinear"]["ns_per_point"].get<double>(), 0);
 }
 
 TEST(Cli, OpenMeshWarnsOnStderr) {
   test::TempDir tmp;
-  const CliRun r = voxshell(tmp, "voxelize " + test::mesh_path("elephant-with-holes.off") + " -o " + tmp.file("e.vxm") +
-                                  " --resolution 64");
+  const CliRun r = voxshell(tmp, "voxelize " + test::mesh_path("elephant-with-holes.off") + " -o " +
+                                     tmp.file("e.vxm") + " --resolution 64");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.err.find("warning"), std::string::npos);
   EXPECT_NE(r.err.find("--sign winding"), std::string::npos);

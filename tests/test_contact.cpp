@@ -19,9 +19,12 @@ namespace {
 // A voxmap and a point shell kept as bytes, with views into them, as a driver would hold them.
 struct Scene {
   std::string map_bytes, shell_bytes;
+  std::vector<unsigned char> soa;  // the kernel's layout, when attached
   vs_voxmap map;
   vs_pointshell shell;
 };
+
+bool g_attach_soa = false;  // open_scene() attaches the structure-of-arrays layout
 
 std::string voxmap_bytes(const TriangleMesh& mesh, double h, vs_method method = VS_METHOD_EXACT,
                          double band_in = -1) {
@@ -55,6 +58,10 @@ void open_scene(Scene& sc) {
   ASSERT_EQ(vs_voxmap_open(sc.map_bytes.data(), sc.map_bytes.size(), VS_VERIFY_PAYLOAD, &sc.map), VS_OK);
   ASSERT_EQ(vs_pointshell_open(sc.shell_bytes.data(), sc.shell_bytes.size(), VS_VERIFY_PAYLOAD, &sc.shell),
             VS_OK);
+  if (g_attach_soa) {
+    sc.soa.resize(vs_pointshell_soa_size(&sc.shell));
+    ASSERT_EQ(vs_pointshell_attach_soa(&sc.shell, sc.soa.data(), sc.soa.size()), VS_OK);
+  }
 }
 
 vs_contact_result contact(const Scene& sc, vs_pose pose, double k, vs_depth_mode mode) {
@@ -66,17 +73,26 @@ vs_contact_result contact(const Scene& sc, vs_pose pose, double k, vs_depth_mode
 
 constexpr vs_pose kIdentity{{0, 0, 0}, {1, 0, 0, 0}};
 
-// Every contact test runs with both kernels: the portable scalar one (double) and the SIMD one (float, where
-// the CPU has it; elsewhere it is the scalar one again).
+// Every contact test runs with each kernel: the portable scalar one (double), and the SIMD one (float, where
+// the CPU has it; elsewhere it is the scalar one again) over the file's layout and over the attached one.
+constexpr uint32_t kSimdSoa = 3;  // the test's name for the SIMD kernel over the structure-of-arrays layout
 class Contact : public ::testing::TestWithParam<uint32_t> {
  protected:
-  void SetUp() override { vs_contact_set_kernel(GetParam()); }
-  void TearDown() override { vs_contact_set_kernel(VS_KERNEL_AUTO); }
+  void SetUp() override {
+    vs_contact_set_kernel(GetParam() == kSimdSoa ? uint32_t(VS_KERNEL_SIMD) : GetParam());
+    g_attach_soa = GetParam() == kSimdSoa;
+  }
+  void TearDown() override {
+    vs_contact_set_kernel(VS_KERNEL_AUTO);
+    g_attach_soa = false;
+  }
 };
 INSTANTIATE_TEST_SUITE_P(Kernels, Contact,
-                         ::testing::Values(uint32_t(VS_KERNEL_SCALAR), uint32_t(VS_KERNEL_SIMD)),
+                         ::testing::Values(uint32_t(VS_KERNEL_SCALAR), uint32_t(VS_KERNEL_SIMD), kSimdSoa),
                          [](const ::testing::TestParamInfo<uint32_t>& i) {
-                           return std::string(i.param == VS_KERNEL_SCALAR ? "scalar" : "simd");
+                           return std::string(i.param == VS_KERNEL_SCALAR ? "scalar"
+                                              : i.param == VS_KERNEL_SIMD ? "simd"
+                                                                          : "simd_soa");
                          });
 
 // Tolerance t for the double-precision kernel; float rounding (a few 1e-7 of the magnitude) for the SIMD one.
@@ -149,7 +165,7 @@ TEST_P(Contact, CubeShellPressedIntoAFace) {
   sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.04);
   PointShellOptions o;
   o.method = VS_SAMPLING_VOXEL;
-  o.spacing = 0.05;
+  o.spacing = 0.02;  // clusters big enough to be tested and skipped
   auto shell = build_point_shell(test::make_box({-0.3, -0.25, 0}, {0.3, 0.25, 0.4}), o);
   ASSERT_TRUE(shell.ok());
   sc.shell_bytes = encode_pointshell(shell.value());
@@ -279,6 +295,13 @@ TEST(ContactKernels, SimdAgreesWithScalar) {
     sc.map_bytes = encode_voxmap(vm.value(), enc);
     sc.shell_bytes = encode_pointshell(shell.value());
     open_scene(sc);
+    Scene soa;
+    soa.map_bytes = sc.map_bytes;
+    soa.shell_bytes = sc.shell_bytes;
+    g_attach_soa = true;
+    open_scene(soa);
+    g_attach_soa = false;
+    ASSERT_NE(soa.shell.soa, nullptr);
     uint64_t contacts = 0;
     for (int t = 0; t < 60; ++t) {
       const double s = std::sin(0.7 * t), c = std::cos(0.45 * t);
@@ -289,6 +312,13 @@ TEST(ContactKernels, SimdAgreesWithScalar) {
         vs_contact_set_kernel(VS_KERNEL_SIMD);
         const vs_contact_result b = contact(sc, pose, 7, mode);
         vs_contact_set_kernel(VS_KERNEL_AUTO);
+        // The attached layout gives the same per-point arithmetic but for q, q x N rounded once from double.
+        const vs_contact_result e = contact(soa, pose, 7, mode);
+        EXPECT_LE(std::abs(int(a.contacts) - int(e.contacts)), 1) << t;
+        for (int i = 0; i < 3; ++i) {
+          EXPECT_NEAR(a.force[i], e.force[i], 1e-5 * (7 * a.max_depth * double(a.contacts) + 1e-6)) << t;
+          EXPECT_NEAR(a.torque[i], e.torque[i], 1.5e-5 * (7 * a.max_depth * double(a.contacts) + 1e-6)) << t;
+        }
         contacts += a.contacts;
         EXPECT_LE(std::abs(int(a.contacts) - int(b.contacts)), 1) << t;
         EXPECT_LE(std::abs(int(a.evaluated) - int(b.evaluated)), 1) << t;

@@ -13,7 +13,7 @@
 namespace {
 
 // Clusters of at most this many points are evaluated without a culling test.
-constexpr uint32_t kUntestedPoints = 32;
+constexpr uint32_t kUntestedPoints = 64;
 
 struct Rotation {
   double m[3][3];
@@ -73,12 +73,14 @@ struct Map {
 // The kernel in use: the widest the CPU runs, unless vs_contact_set_kernel() chose. Set at load time (no
 // guard on the per-tick path), read with a relaxed atomic load.
 const voxshell::detail::ContactRangeFn g_simd = voxshell::detail::contact_range_avx512();
+const voxshell::detail::ContactRangeFn g_simd_soa = voxshell::detail::contact_range_avx512_soa();
 std::atomic<uint32_t> g_kernel{VS_KERNEL_AUTO};
 
-voxshell::detail::ContactRangeFn kernel_for(const vs_voxmap* map) {
+voxshell::detail::ContactRangeFn kernel_for(const vs_voxmap* map, const vs_pointshell* shell) {
   const uint32_t k = g_kernel.load(std::memory_order_relaxed);
   // The SIMD kernel indexes voxels with 32-bit integers.
-  if (k != VS_KERNEL_SCALAR && g_simd && map->voxel_count < (uint64_t(1) << 31)) return g_simd;
+  if (k != VS_KERNEL_SCALAR && g_simd && map->voxel_count < (uint64_t(1) << 31))
+    return shell->soa && shell->soa_stride >= shell->point_count ? g_simd_soa : g_simd;
   return &voxshell::detail::contact_range_scalar;
 }
 
@@ -86,10 +88,16 @@ voxshell::detail::ContactRangeFn kernel_for(const vs_voxmap* map) {
 
 extern "C" vs_status vs_contact_pair(const vs_voxmap* map, const vs_pointshell* shell, const vs_pose* pose,
                                      const vs_contact_params* params, vs_contact_result* out) {
+  return vs_contact_subtree(map, shell, 0, pose, params, out);
+}
+
+extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshell* shell, uint32_t node,
+                                        const vs_pose* pose, const vs_contact_params* params,
+                                        vs_contact_result* out) {
   if (!out) return VS_ERR_INVALID_ARGUMENT;
   std::memset(out, 0, sizeof *out);
   if (!map || !shell || !pose || !params || !map->values || !shell->points || !shell->normals ||
-      !shell->nodes)
+      !shell->nodes || node >= shell->node_count)
     return VS_ERR_INVALID_ARGUMENT;
   if (!std::isfinite(params->stiffness) || params->stiffness < 0 || params->depth_mode > VS_DEPTH_TRILINEAR)
     return VS_ERR_INVALID_ARGUMENT;
@@ -118,7 +126,7 @@ extern "C" vs_status vs_contact_pair(const vs_voxmap* map, const vs_pointshell* 
   const double lookup_slack = std::sqrt(3.0) * m.h + (exact ? 0.0 : 2.0 * m.h);
   const double relative_slack = exact ? 0.0 : 0.11;
 
-  const voxshell::detail::ContactRangeFn kernel = kernel_for(map);
+  const voxshell::detail::ContactRangeFn kernel = kernel_for(map, shell);
   voxshell::detail::ContactSums sums;
   uint32_t skipped = 0;
   // Points of the clusters that need them, in runs: sibling clusters hold adjacent ranges, which the kernel
@@ -129,8 +137,7 @@ extern "C" vs_status vs_contact_pair(const vs_voxmap* map, const vs_pointshell* 
       run_end += count;
       return;
     }
-    if (run_end > run_first)
-      kernel(frame, shell->points, shell->normals, run_first, run_end - run_first, sums);
+    if (run_end > run_first) kernel(frame, *shell, run_first, run_end - run_first, sums);
     run_first = first, run_end = first + count;
   };
   // A cluster is clear of the obstacle when its sphere misses the grid, or when the depth at its centre is
@@ -149,7 +156,7 @@ extern "C" vs_status vs_contact_pair(const vs_voxmap* map, const vs_pointshell* 
 
   uint32_t stack[64];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = node;
   while (top > 0) {
     const vs_pointshell_node& nd = shell->nodes[stack[--top]];
     // Small clusters are evaluated without a test: their points cost about what the test would.
@@ -185,4 +192,13 @@ extern "C" uint32_t vs_contact_set_kernel(uint32_t kernel) {
 extern "C" uint32_t vs_contact_kernel(void) {
   return g_kernel.load(std::memory_order_relaxed) != VS_KERNEL_SCALAR && g_simd ? VS_KERNEL_SIMD
                                                                                 : VS_KERNEL_SCALAR;
+}
+
+extern "C" void vs_contact_accumulate(vs_contact_result* sum, const vs_contact_result* part) {
+  if (!sum || !part) return;
+  for (int a = 0; a < 3; ++a) sum->force[a] += part->force[a], sum->torque[a] += part->torque[a];
+  if (part->max_depth > sum->max_depth) sum->max_depth = part->max_depth;
+  sum->contacts += part->contacts;
+  sum->evaluated += part->evaluated;
+  sum->skipped_clusters += part->skipped_clusters;
 }

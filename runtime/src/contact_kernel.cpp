@@ -35,8 +35,10 @@ struct Grid {
 
 }  // namespace
 
-void contact_range_scalar(const ContactFrame& F, const float* points, const float* normals, uint32_t first,
-                          uint32_t count, ContactSums& S) {
+void contact_range_scalar(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
+                          ContactSums& S) {
+  const float* points = shell.points;
+  const float* normals = shell.normals;
   const vs_voxmap& m = *F.map;
   const Grid g{F.map, m.encoding == VS_ENCODING_F32};
   const double h = m.voxel_size;
@@ -112,6 +114,7 @@ void contact_range_scalar(const ContactFrame& F, const float* points, const floa
 namespace {
 
 #define VS_AVX512 __attribute__((target("avx512f,avx512dq")))
+#define VS_INLINE inline __attribute__((always_inline))
 
 // Lane i of coordinate comp of 16 interleaved xyz triples held in registers a (floats 0..15), b (16..31) and
 // c (32..47): a first permute picks from a and b, a second one from that and c.
@@ -133,7 +136,7 @@ alignas(64) constexpr TransposeIndex kTranspose = make_transpose_index();
 struct Transpose {
   __m512i first[3], second[3];
 };
-VS_AVX512 inline Transpose load_transpose() {
+VS_AVX512 VS_INLINE Transpose load_transpose() {
   Transpose t;
   for (int comp = 0; comp < 3; ++comp) {
     t.first[comp] = _mm512_loadu_si512(kTranspose.first[comp]);
@@ -148,8 +151,8 @@ inline __mmask16 first_bits(uint32_t k) {
 }
 
 // 16 triples from p (n of them valid, the rest zero) as three registers.
-VS_AVX512 inline void load16(const float* p, uint32_t n, const Transpose& t, __m512& x, __m512& y,
-                             __m512& z) {
+VS_AVX512 VS_INLINE void load16(const float* p, uint32_t n, const Transpose& t, __m512& x, __m512& y,
+                                __m512& z) {
   __m512 a, b, c;
   if (n == 16) {
     a = _mm512_loadu_ps(p), b = _mm512_loadu_ps(p + 16), c = _mm512_loadu_ps(p + 32);
@@ -164,11 +167,11 @@ VS_AVX512 inline void load16(const float* p, uint32_t n, const Transpose& t, __m
   z = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, t.first[2], b), t.second[2], c);
 }
 
-VS_AVX512 inline __m512 lerp(__m512 a0, __m512 a1, __m512 w) {
+VS_AVX512 VS_INLINE __m512 lerp(__m512 a0, __m512 a1, __m512 w) {
   return _mm512_fmadd_ps(_mm512_sub_ps(a1, a0), w, a0);
 }
 
-VS_AVX512 inline double hsum(__m512 v) {
+VS_AVX512 VS_INLINE double hsum(__m512 v) {
   const __m512d lo = _mm512_cvtps_pd(_mm512_castps512_ps256(v));
   const __m512d hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(v, 1));
   return _mm512_reduce_add_pd(_mm512_add_pd(lo, hi));
@@ -176,8 +179,8 @@ VS_AVX512 inline double hsum(__m512 v) {
 
 // Stored values at idx (mask k): f32 directly; i16 as the upper half of the 32 bits at idx - 1 (so that no
 // read passes the end of the array), voxel 0 from `v0`.
-VS_AVX512 inline __m512 gather(const unsigned char* values, bool f32, float scale, float v0, __mmask16 k,
-                               __m512i idx) {
+VS_AVX512 VS_INLINE __m512 gather(const unsigned char* values, bool f32, float scale, float v0, __mmask16 k,
+                                  __m512i idx) {
   if (f32) return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), k, idx, values, 4);
   const __mmask16 zero = _mm512_mask_cmpeq_epi32_mask(k, idx, _mm512_setzero_si512());
   const __m512i raw = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), __mmask16(k & ~zero),
@@ -186,138 +189,232 @@ VS_AVX512 inline __m512 gather(const unsigned char* values, bool f32, float scal
   return _mm512_mask_mov_ps(v, zero, _mm512_set1_ps(v0));
 }
 
-VS_AVX512 void range_avx512(const ContactFrame& F, const float* points, const float* normals, uint32_t first,
-                            uint32_t count, ContactSums& S) {
-  const Transpose tr = load_transpose();
+// Everything a range needs that depends only on the frame and the voxmap, broadcast once.
+struct Consts {
+  const unsigned char* values;
+  bool f32, trilinear;
+  float scale, v0;
+  __m512 A[3][3], R[3][3], b[3], cl[3], dimf[3], dim_max[3], h, half, zero, far;
+  __m512i dimi[3], floor_max[3], vsy, vsz;
+  int32_t stx, sty, stz;
+};
+
+VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, Consts& c) {
   const vs_voxmap& m = *F.map;
-  const bool f32 = m.encoding == VS_ENCODING_F32;
-  const float scale = float(m.value_scale);
-  float v0;
-  if (f32) {
-    std::memcpy(&v0, m.values, 4);
+  c.values = m.values;
+  c.f32 = m.encoding == VS_ENCODING_F32;
+  c.trilinear = F.trilinear;
+  c.scale = float(m.value_scale);
+  if (c.f32) {
+    std::memcpy(&c.v0, m.values, 4);
   } else {
     int16_t s;
     std::memcpy(&s, m.values, 2);
-    v0 = float(s * m.value_scale);
+    c.v0 = float(s * m.value_scale);
   }
-  __m512 A[3][3], R[3][3], b[3], cl[3];
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c)
-      A[r][c] = _mm512_set1_ps(float(F.A[r][c])), R[r][c] = _mm512_set1_ps(float(F.R[r][c]));
-    b[r] = _mm512_set1_ps(float(F.b[r]));
-    cl[r] = _mm512_set1_ps(float(F.c_local[r]));
+    for (int k = 0; k < 3; ++k)
+      c.A[r][k] = _mm512_set1_ps(float(F.A[r][k])), c.R[r][k] = _mm512_set1_ps(float(F.R[r][k]));
+    c.b[r] = _mm512_set1_ps(float(F.b[r]));
+    c.cl[r] = _mm512_set1_ps(float(F.c_local[r]));
+    c.dimf[r] = _mm512_set1_ps(float(m.dims[r]));
+    c.dim_max[r] = _mm512_set1_ps(float(m.dims[r] - 1));
+    c.dimi[r] = _mm512_set1_epi32(int(m.dims[r]));
+    c.floor_max[r] = _mm512_set1_epi32(m.dims[r] > 1 ? int(m.dims[r]) - 2 : 0);
   }
-  const __m512 dimf[3] = {_mm512_set1_ps(float(m.dims[0])), _mm512_set1_ps(float(m.dims[1])),
-                          _mm512_set1_ps(float(m.dims[2]))};
-  const __m512 dim_max[3] = {_mm512_set1_ps(float(m.dims[0] - 1)), _mm512_set1_ps(float(m.dims[1] - 1)),
-                             _mm512_set1_ps(float(m.dims[2] - 1))};
-  const __m512i floor_max[3] = {_mm512_set1_epi32(m.dims[0] > 1 ? int(m.dims[0]) - 2 : 0),
-                                _mm512_set1_epi32(m.dims[1] > 1 ? int(m.dims[1]) - 2 : 0),
-                                _mm512_set1_epi32(m.dims[2] > 1 ? int(m.dims[2]) - 2 : 0)};
   const int32_t sy = int32_t(m.dims[0]), sz = int32_t(m.dims[0] * m.dims[1]);
-  const __m512i vsy = _mm512_set1_epi32(sy), vsz = _mm512_set1_epi32(sz);
-  const int32_t stx = m.dims[0] > 1 ? 1 : 0, sty = m.dims[1] > 1 ? sy : 0, stz = m.dims[2] > 1 ? sz : 0;
-  const __m512 h = _mm512_set1_ps(float(m.voxel_size)), half = _mm512_set1_ps(0.5f),
-               zero = _mm512_setzero_ps();
-  const __m512 far = _mm512_set1_ps(float(F.far));
+  c.vsy = _mm512_set1_epi32(sy), c.vsz = _mm512_set1_epi32(sz);
+  c.stx = m.dims[0] > 1 ? 1 : 0, c.sty = m.dims[1] > 1 ? sy : 0, c.stz = m.dims[2] > 1 ? sz : 0;
+  c.h = _mm512_set1_ps(float(m.voxel_size)), c.half = _mm512_set1_ps(0.5f), c.zero = _mm512_setzero_ps();
+  c.far = _mm512_set1_ps(float(F.far));
+}
 
-  __m512 acc_dn[3] = {zero, zero, zero}, acc_dq[3] = {zero, zero, zero}, maxd = zero;
-  uint32_t contacts = 0, evaluated = 0, since_flush = 0;
+// Depths of 16 points (q = P - C local, n the local normal) and which were read (ok).
+template <bool kTrilinear>
+VS_AVX512 VS_INLINE __m512 depth16(const Consts& c, const __m512 q[3], const __m512 n[3], __mmask16 valid,
+                                   __mmask16& ok) {
+  __m512 u[3];
+  for (int a = 0; a < 3; ++a)
+    u[a] = _mm512_fmadd_ps(c.A[a][0], q[0],
+                           _mm512_fmadd_ps(c.A[a][1], q[1], _mm512_fmadd_ps(c.A[a][2], q[2], c.b[a])));
+  __mmask16 in = valid;
+  if (kTrilinear) {
+    __m512i fi[3];
+    __m512 t[3];
+    for (int a = 0; a < 3; ++a) {
+      in &= _mm512_cmp_ps_mask(u[a], c.zero, _CMP_GE_OQ) & _mm512_cmp_ps_mask(u[a], c.dimf[a], _CMP_LE_OQ);
+      const __m512 cc = _mm512_min_ps(_mm512_max_ps(_mm512_sub_ps(u[a], c.half), c.zero), c.dim_max[a]);
+      fi[a] = _mm512_min_epi32(_mm512_cvttps_epi32(cc), c.floor_max[a]);
+      t[a] = _mm512_sub_ps(cc, _mm512_cvtepi32_ps(fi[a]));
+    }
+    const __m512i base = _mm512_add_epi32(
+        fi[0], _mm512_add_epi32(_mm512_mullo_epi32(fi[1], c.vsy), _mm512_mullo_epi32(fi[2], c.vsz)));
+#define VS_AT(off) gather(c.values, c.f32, c.scale, c.v0, in, _mm512_add_epi32(base, _mm512_set1_epi32(off)))
+    const __m512 v000 = VS_AT(0), v100 = VS_AT(c.stx), v010 = VS_AT(c.sty), v110 = VS_AT(c.stx + c.sty),
+                 v001 = VS_AT(c.stz), v101 = VS_AT(c.stx + c.stz), v011 = VS_AT(c.sty + c.stz),
+                 v111 = VS_AT(c.stx + c.sty + c.stz);
+#undef VS_AT
+    const __m512 x00 = lerp(v000, v100, t[0]), x10 = lerp(v010, v110, t[0]);
+    const __m512 x01 = lerp(v001, v101, t[0]), x11 = lerp(v011, v111, t[0]);
+    const __m512 d = lerp(lerp(x00, x10, t[1]), lerp(x01, x11, t[1]), t[2]);
+    ok = in & _mm512_cmp_ps_mask(d, c.far, _CMP_GT_OQ);
+    return d;
+  }
+  __m512i ii[3];
+  for (int a = 0; a < 3; ++a) {
+    // floor(u) as an unsigned index: negative, too large and NaN all fail the one compare.
+    ii[a] = _mm512_cvt_roundps_epi32(u[a], _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    in &= _mm512_cmplt_epu32_mask(ii[a], c.dimi[a]);
+  }
+  const __m512i idx = _mm512_add_epi32(
+      ii[0], _mm512_add_epi32(_mm512_mullo_epi32(ii[1], c.vsy), _mm512_mullo_epi32(ii[2], c.vsz)));
+  const __m512 v = gather(c.values, c.f32, c.scale, c.v0, in, idx);
+  ok = in & _mm512_cmp_ps_mask(v, c.far, _CMP_GT_OQ);
+  // d = v + h sum_a ((i_a + 0.5) - u_a) (R N)_a
+  __m512 plane = c.zero;
+  for (int a = 0; a < 3; ++a) {
+    const __m512 na =
+        _mm512_fmadd_ps(c.R[a][0], n[0], _mm512_fmadd_ps(c.R[a][1], n[1], _mm512_mul_ps(c.R[a][2], n[2])));
+    const __m512 off = _mm512_sub_ps(_mm512_add_ps(_mm512_cvtepi32_ps(ii[a]), c.half), u[a]);
+    plane = _mm512_fmadd_ps(off, na, plane);
+  }
+  return _mm512_fmadd_ps(plane, c.h, v);
+}
+
+// Float sums per lane, flushed into the double sums every 16 steps (256 points).
+struct Acc {
+  __m512 dn[3], dq[3], maxd;
+  uint32_t contacts = 0, evaluated = 0, steps = 0;
+};
+
+VS_AVX512 VS_INLINE void flush(Acc& acc, ContactSums& S) {
+  for (int a = 0; a < 3; ++a) {
+    S.dn[a] += hsum(acc.dn[a]), S.dqn[a] += hsum(acc.dq[a]);
+    acc.dn[a] = _mm512_setzero_ps(), acc.dq[a] = _mm512_setzero_ps();
+  }
+  acc.steps = 0;
+}
+
+VS_AVX512 VS_INLINE void start(Acc& acc) {
+  for (int a = 0; a < 3; ++a) acc.dn[a] = _mm512_setzero_ps(), acc.dq[a] = _mm512_setzero_ps();
+  acc.maxd = _mm512_setzero_ps();
+}
+
+VS_AVX512 VS_INLINE void finish(Acc& acc, ContactSums& S) {
+  flush(acc, S);
+  S.contacts += acc.contacts;
+  S.evaluated += acc.evaluated;
+  const double md = _mm512_reduce_max_ps(acc.maxd);
+  if (md > S.max_depth) S.max_depth = md;
+}
+
+// The points with depth > 0 add d N and d (q x N) (m, when the layout holds it, else computed).
+VS_AVX512 VS_INLINE void add16(Acc& acc, __m512 d, __mmask16 ok, const __m512 q[3], const __m512 n[3],
+                               const __m512* m) {
+  acc.evaluated += uint32_t(__builtin_popcount(ok));
+  const __mmask16 hit = ok & _mm512_cmp_ps_mask(d, _mm512_setzero_ps(), _CMP_GT_OQ);
+  if (!hit) return;
+  acc.contacts += uint32_t(__builtin_popcount(hit));
+  const __m512 dm = _mm512_maskz_mov_ps(hit, d);
+  acc.maxd = _mm512_max_ps(acc.maxd, dm);
+  for (int a = 0; a < 3; ++a) acc.dn[a] = _mm512_fmadd_ps(dm, n[a], acc.dn[a]);
+  if (m) {
+    for (int a = 0; a < 3; ++a) acc.dq[a] = _mm512_fmadd_ps(dm, m[a], acc.dq[a]);
+    return;
+  }
+  const __m512 cx = _mm512_fmsub_ps(q[1], n[2], _mm512_mul_ps(q[2], n[1]));
+  const __m512 cy = _mm512_fmsub_ps(q[2], n[0], _mm512_mul_ps(q[0], n[2]));
+  const __m512 cz = _mm512_fmsub_ps(q[0], n[1], _mm512_mul_ps(q[1], n[0]));
+  acc.dq[0] = _mm512_fmadd_ps(dm, cx, acc.dq[0]);
+  acc.dq[1] = _mm512_fmadd_ps(dm, cy, acc.dq[1]);
+  acc.dq[2] = _mm512_fmadd_ps(dm, cz, acc.dq[2]);
+}
+
+// The file's interleaved layout, transposed in registers.
+template <bool kTrilinear>
+VS_AVX512 void range_avx512_t(const ContactFrame& F, const vs_pointshell& shell, uint32_t first,
+                              uint32_t count, ContactSums& S) {
+  const Transpose tr = load_transpose();
+  Consts c;
+  make_consts(F, c);
+  Acc acc;
+  start(acc);
   const uint32_t end = first + count;
   for (uint32_t i = first; i < end; i += 16) {
     const uint32_t n = end - i >= 16 ? 16 : end - i;
-    const __mmask16 valid = n == 16 ? __mmask16(0xFFFF) : __mmask16((1u << n) - 1);
-    __m512 px, py, pz, nx, ny, nz;
-    load16(points + 3 * uint64_t(i), n, tr, px, py, pz);
-    load16(normals + 3 * uint64_t(i), n, tr, nx, ny, nz);
-    const __m512 qx = _mm512_sub_ps(px, cl[0]), qy = _mm512_sub_ps(py, cl[1]), qz = _mm512_sub_ps(pz, cl[2]);
-    __m512 u[3];
-    for (int a = 0; a < 3; ++a)
-      u[a] = _mm512_fmadd_ps(A[a][0], qx, _mm512_fmadd_ps(A[a][1], qy, _mm512_fmadd_ps(A[a][2], qz, b[a])));
-    __m512 d;
+    const __mmask16 valid = first_bits(n);
+    __m512 p[3], q[3], nv[3];
+    load16(shell.points + 3 * uint64_t(i), n, tr, p[0], p[1], p[2]);
+    load16(shell.normals + 3 * uint64_t(i), n, tr, nv[0], nv[1], nv[2]);
+    for (int a = 0; a < 3; ++a) q[a] = _mm512_sub_ps(p[a], c.cl[a]);
     __mmask16 ok;
-    if (F.trilinear) {
-      __mmask16 in = valid;
-      __m512i fi[3];
-      __m512 t[3];
-      for (int a = 0; a < 3; ++a) {
-        in &= _mm512_cmp_ps_mask(u[a], zero, _CMP_GE_OQ) & _mm512_cmp_ps_mask(u[a], dimf[a], _CMP_LE_OQ);
-        const __m512 c = _mm512_min_ps(_mm512_max_ps(_mm512_sub_ps(u[a], half), zero), dim_max[a]);
-        fi[a] = _mm512_min_epi32(_mm512_cvttps_epi32(c), floor_max[a]);
-        t[a] = _mm512_sub_ps(c, _mm512_cvtepi32_ps(fi[a]));
-      }
-      const __m512i base = _mm512_add_epi32(
-          fi[0], _mm512_add_epi32(_mm512_mullo_epi32(fi[1], vsy), _mm512_mullo_epi32(fi[2], vsz)));
-#define VS_AT(off) gather(m.values, f32, scale, v0, in, _mm512_add_epi32(base, _mm512_set1_epi32(off)))
-      const __m512 v000 = VS_AT(0), v100 = VS_AT(stx), v010 = VS_AT(sty), v110 = VS_AT(stx + sty),
-                   v001 = VS_AT(stz), v101 = VS_AT(stx + stz), v011 = VS_AT(sty + stz),
-                   v111 = VS_AT(stx + sty + stz);
-#undef VS_AT
-      const __m512 x00 = lerp(v000, v100, t[0]), x10 = lerp(v010, v110, t[0]);
-      const __m512 x01 = lerp(v001, v101, t[0]), x11 = lerp(v011, v111, t[0]);
-      d = lerp(lerp(x00, x10, t[1]), lerp(x01, x11, t[1]), t[2]);
-      ok = in & _mm512_cmp_ps_mask(d, far, _CMP_GT_OQ);
-    } else {
-      __mmask16 in = valid;
-      __m512i ii[3];
-      for (int a = 0; a < 3; ++a) {
-        in &= _mm512_cmp_ps_mask(u[a], zero, _CMP_GE_OQ) & _mm512_cmp_ps_mask(u[a], dimf[a], _CMP_LT_OQ);
-        ii[a] = _mm512_cvttps_epi32(u[a]);
-      }
-      const __m512i idx = _mm512_add_epi32(
-          ii[0], _mm512_add_epi32(_mm512_mullo_epi32(ii[1], vsy), _mm512_mullo_epi32(ii[2], vsz)));
-      const __m512 v = gather(m.values, f32, scale, v0, in, idx);
-      ok = in & _mm512_cmp_ps_mask(v, far, _CMP_GT_OQ);
-      // d = v + h sum_a ((i_a + 0.5) - u_a) (R N)_a
-      __m512 plane = zero;
-      for (int a = 0; a < 3; ++a) {
-        const __m512 na =
-            _mm512_fmadd_ps(R[a][0], nx, _mm512_fmadd_ps(R[a][1], ny, _mm512_mul_ps(R[a][2], nz)));
-        const __m512 off = _mm512_sub_ps(_mm512_add_ps(_mm512_cvtepi32_ps(ii[a]), half), u[a]);
-        plane = _mm512_fmadd_ps(off, na, plane);
-      }
-      d = _mm512_fmadd_ps(plane, h, v);
-    }
-    evaluated += uint32_t(__builtin_popcount(ok));
-    const __mmask16 hit = ok & _mm512_cmp_ps_mask(d, zero, _CMP_GT_OQ);
-    if (hit) {
-      contacts += uint32_t(__builtin_popcount(hit));
-      const __m512 dm = _mm512_maskz_mov_ps(hit, d);
-      maxd = _mm512_max_ps(maxd, dm);
-      acc_dn[0] = _mm512_fmadd_ps(dm, nx, acc_dn[0]);
-      acc_dn[1] = _mm512_fmadd_ps(dm, ny, acc_dn[1]);
-      acc_dn[2] = _mm512_fmadd_ps(dm, nz, acc_dn[2]);
-      // (P - C) x N
-      const __m512 cx = _mm512_fmsub_ps(qy, nz, _mm512_mul_ps(qz, ny));
-      const __m512 cy = _mm512_fmsub_ps(qz, nx, _mm512_mul_ps(qx, nz));
-      const __m512 cz = _mm512_fmsub_ps(qx, ny, _mm512_mul_ps(qy, nx));
-      acc_dq[0] = _mm512_fmadd_ps(dm, cx, acc_dq[0]);
-      acc_dq[1] = _mm512_fmadd_ps(dm, cy, acc_dq[1]);
-      acc_dq[2] = _mm512_fmadd_ps(dm, cz, acc_dq[2]);
-    }
-    if (++since_flush == 16 || i + 16 >= end) {
-      for (int a = 0; a < 3; ++a) {
-        S.dn[a] += hsum(acc_dn[a]), S.dqn[a] += hsum(acc_dq[a]);
-        acc_dn[a] = zero, acc_dq[a] = zero;
-      }
-      since_flush = 0;
-    }
+    const __m512 d = depth16<kTrilinear>(c, q, nv, valid, ok);
+    add16(acc, d, ok, q, nv, nullptr);
+    if (++acc.steps == 16) flush(acc, S);
   }
-  S.contacts += contacts;
-  S.evaluated += evaluated;
-  const double md = _mm512_reduce_max_ps(maxd);
-  if (md > S.max_depth) S.max_depth = md;
+  finish(acc, S);
+}
+
+// The attached structure-of-arrays layout (vs_pointshell_attach_soa): q, N and q x N, 16 aligned lanes a
+// load.
+template <bool kTrilinear>
+VS_AVX512 void range_avx512_soa_t(const ContactFrame& F, const vs_pointshell& shell, uint32_t first,
+                                  uint32_t count, ContactSums& S) {
+  Consts c;
+  make_consts(F, c);
+  Acc acc;
+  start(acc);
+  const float* arr[9];
+  for (int k = 0; k < 9; ++k) arr[k] = shell.soa + size_t(k) * shell.soa_stride;
+  const uint32_t end = first + count;
+  // Lanes before `first` in the first aligned step, and after `end` in the last, are masked off.
+  for (uint32_t i = first & ~15u; i < end; i += 16) {
+    __mmask16 valid = 0xFFFF;
+    if (i < first) valid &= __mmask16(~first_bits(first - i));
+    if (end - i < 16) valid &= first_bits(end - i);
+    __m512 q[3], nv[3], m[3];
+    for (int a = 0; a < 3; ++a) {
+      q[a] = _mm512_load_ps(arr[a] + i);
+      nv[a] = _mm512_load_ps(arr[3 + a] + i);
+      m[a] = _mm512_load_ps(arr[6 + a] + i);
+    }
+    __mmask16 ok;
+    const __m512 d = depth16<kTrilinear>(c, q, nv, valid, ok);
+    add16(acc, d, ok, q, nv, m);
+    if (++acc.steps == 16) flush(acc, S);
+  }
+  finish(acc, S);
+}
+
+VS_AVX512 void range_avx512(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
+                            ContactSums& S) {
+  F.trilinear ? range_avx512_t<true>(F, shell, first, count, S)
+              : range_avx512_t<false>(F, shell, first, count, S);
+}
+VS_AVX512 void range_avx512_soa(const ContactFrame& F, const vs_pointshell& shell, uint32_t first,
+                                uint32_t count, ContactSums& S) {
+  F.trilinear ? range_avx512_soa_t<true>(F, shell, first, count, S)
+              : range_avx512_soa_t<false>(F, shell, first, count, S);
+}
+
+bool have_avx512() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
 }
 
 }  // namespace
 
 ContactRangeFn contact_range_avx512() {
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return &range_avx512;
-  return nullptr;
+  return have_avx512() ? &range_avx512 : nullptr;
+}
+ContactRangeFn contact_range_avx512_soa() {
+  return have_avx512() ? &range_avx512_soa : nullptr;
 }
 #else
 ContactRangeFn contact_range_avx512() {
+  return nullptr;
+}
+ContactRangeFn contact_range_avx512_soa() {
   return nullptr;
 }
 #endif

@@ -8,7 +8,7 @@
 #pragma once
 #include <cstdint>
 
-#include "voxshell/voxmap.h"
+#include "voxshell/pointshell.h"
 
 namespace voxshell::detail {
 
@@ -29,13 +29,15 @@ struct ContactSums {
   uint32_t contacts = 0, evaluated = 0;
 };
 
-using ContactRangeFn = void (*)(const ContactFrame&, const float* points, const float* normals,
-                                uint32_t first, uint32_t count, ContactSums&);
+using ContactRangeFn = void (*)(const ContactFrame&, const vs_pointshell& shell, uint32_t first, uint32_t count,
+                                ContactSums&);
 
-void contact_range_scalar(const ContactFrame&, const float* points, const float* normals, uint32_t first,
-                          uint32_t count, ContactSums&);
+void contact_range_scalar(const ContactFrame&, const vs_pointshell& shell, uint32_t first, uint32_t count,
+                          ContactSums&);
 // Null where the compiler or the CPU lacks AVX-512 (F and DQ). Grids of 2^31 voxels or more take the scalar
 // path.
 ContactRangeFn contact_range_avx512();
+// The same over the shell's attached structure-of-arrays layout (shell.soa must be set).
+ContactRangeFn contact_range_avx512_soa();
 
 }  // namespace voxshell::detail

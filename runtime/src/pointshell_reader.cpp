@@ -1,6 +1,6 @@
-// Reader for the compact point-shell file (formats/VPS_SPEC.md). Every header field and every hierarchy index is
-// checked before a view is handed out, so that a truncated, corrupt or hostile file yields a status and never an
-// out-of-bounds read, a cycle or an infinite loop in a traversal.
+// Reader for the compact point-shell file (formats/VPS_SPEC.md). Every header field and every hierarchy index
+// is checked before a view is handed out, so that a truncated, corrupt or hostile file yields a status and
+// never an out-of-bounds read, a cycle or an infinite loop in a traversal.
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -39,7 +39,9 @@ bool section_ok(uint64_t offset, uint64_t bytes, uint32_t header_size, size_t si
 
 extern "C" {
 
-uint64_t vs_vps_header_hash(const unsigned char* header, uint32_t header_size) { return header_hash(header, header_size); }
+uint64_t vs_vps_header_hash(const unsigned char* header, uint32_t header_size) {
+  return header_hash(header, header_size);
+}
 
 vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_pointshell* out) {
   if (!out) return VS_ERR_INVALID_ARGUMENT;
@@ -55,7 +57,8 @@ vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_p
   const uint32_t header_size = rd_u32(b + VS_VPS_OFF_HEADER_SIZE);
   if (header_size < VS_VPS_FIXED_HEADER || header_size % VS_VPS_ALIGN) return fail(out, VS_ERR_BAD_HEADER);
   if (header_size > size) return fail(out, VS_ERR_TRUNCATED);
-  if (header_hash(b, header_size) != rd_u64(b + VS_VPS_OFF_HEADER_HASH)) return fail(out, VS_ERR_HEADER_CHECKSUM);
+  if (header_hash(b, header_size) != rd_u64(b + VS_VPS_OFF_HEADER_HASH))
+    return fail(out, VS_ERR_HEADER_CHECKSUM);
 
   vs_pointshell s;
   std::memset(&s, 0, sizeof s);
@@ -64,8 +67,9 @@ vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_p
   s.node_count = rd_u32(b + VS_VPS_OFF_NODE_COUNT);
   s.method = rd_u32(b + VS_VPS_OFF_METHOD);
   s.flags = rd_u32(b + VS_VPS_OFF_FLAGS);
-  if (s.point_count == 0 || s.point_count > VS_VPS_MAX_POINTS || s.node_count == 0 || s.node_count > s.point_count ||
-      s.method > VS_SAMPLING_POISSON || (s.flags & ~uint32_t(VS_VPS_FLAG_CLOSED_MESH)))
+  if (s.point_count == 0 || s.point_count > VS_VPS_MAX_POINTS || s.node_count == 0 ||
+      s.node_count > s.point_count || s.method > VS_SAMPLING_POISSON ||
+      (s.flags & ~uint32_t(VS_VPS_FLAG_CLOSED_MESH)))
     return fail(out, VS_ERR_BAD_HEADER);
   s.spacing = rd_f64(b + VS_VPS_OFF_SPACING);
   s.coverage = rd_f64(b + VS_VPS_OFF_COVERAGE);
@@ -74,15 +78,17 @@ vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_p
   s.volume = rd_f64(b + VS_VPS_OFF_VOLUME);
   s.density = rd_f64(b + VS_VPS_OFF_DENSITY);
   bool finite = std::isfinite(s.spacing) && s.spacing > 0 && std::isfinite(s.coverage) && s.coverage >= 0 &&
-                std::isfinite(s.surface_error) && s.surface_error >= 0 && std::isfinite(s.mass) && s.mass > 0 &&
-                std::isfinite(s.volume) && s.volume > 0 && std::isfinite(s.density) && s.density > 0;
+                std::isfinite(s.surface_error) && s.surface_error >= 0 && std::isfinite(s.mass) &&
+                s.mass > 0 && std::isfinite(s.volume) && s.volume > 0 && std::isfinite(s.density) &&
+                s.density > 0;
   for (int a = 0; a < 3; ++a) {
     s.bbox_min[a] = rd_f64(b + VS_VPS_OFF_BBOX_MIN + 8 * a);
     s.bbox_max[a] = rd_f64(b + VS_VPS_OFF_BBOX_MAX + 8 * a);
     s.center_of_mass[a] = rd_f64(b + VS_VPS_OFF_CENTER_OF_MASS + 8 * a);
     s.principal_moments[a] = rd_f64(b + VS_VPS_OFF_PRINCIPAL_MOMENTS + 8 * a);
-    finite = finite && std::isfinite(s.bbox_min[a]) && std::isfinite(s.bbox_max[a]) && s.bbox_min[a] <= s.bbox_max[a] &&
-             std::isfinite(s.center_of_mass[a]) && std::isfinite(s.principal_moments[a]) && s.principal_moments[a] >= 0;
+    finite = finite && std::isfinite(s.bbox_min[a]) && std::isfinite(s.bbox_max[a]) &&
+             s.bbox_min[a] <= s.bbox_max[a] && std::isfinite(s.center_of_mass[a]) &&
+             std::isfinite(s.principal_moments[a]) && s.principal_moments[a] >= 0;
     for (int c = 0; c < 3; ++c) {
       s.inertia[a][c] = rd_f64(b + VS_VPS_OFF_INERTIA + 8 * (3 * a + c));
       s.principal_axes[a][c] = rd_f64(b + VS_VPS_OFF_PRINCIPAL_AXES + 8 * (3 * a + c));
@@ -95,12 +101,16 @@ vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_p
   if (s.build_params_size > header_size - VS_VPS_FIXED_HEADER) return fail(out, VS_ERR_BAD_HEADER);
   s.build_params = reinterpret_cast<const char*>(b + VS_VPS_FIXED_HEADER);
 
-  const uint64_t vec_bytes = uint64_t(s.point_count) * 12, node_bytes = uint64_t(s.node_count) * VS_VPS_NODE_SIZE;
-  const uint64_t points_off = rd_u64(b + VS_VPS_OFF_POINTS_OFFSET), normals_off = rd_u64(b + VS_VPS_OFF_NORMALS_OFFSET),
+  const uint64_t vec_bytes = uint64_t(s.point_count) * 12,
+                 node_bytes = uint64_t(s.node_count) * VS_VPS_NODE_SIZE;
+  const uint64_t points_off = rd_u64(b + VS_VPS_OFF_POINTS_OFFSET),
+                 normals_off = rd_u64(b + VS_VPS_OFF_NORMALS_OFFSET),
                  nodes_off = rd_u64(b + VS_VPS_OFF_NODES_OFFSET);
   if (points_off < header_size || normals_off < points_off + vec_bytes || nodes_off < normals_off + vec_bytes)
-    return fail(out, points_off > size || normals_off > size || nodes_off > size ? VS_ERR_TRUNCATED : VS_ERR_BAD_HEADER);
-  if (!section_ok(points_off, vec_bytes, header_size, size) || !section_ok(normals_off, vec_bytes, header_size, size) ||
+    return fail(out, points_off > size || normals_off > size || nodes_off > size ? VS_ERR_TRUNCATED
+                                                                                 : VS_ERR_BAD_HEADER);
+  if (!section_ok(points_off, vec_bytes, header_size, size) ||
+      !section_ok(normals_off, vec_bytes, header_size, size) ||
       !section_ok(nodes_off, node_bytes, header_size, size))
     return fail(out, nodes_off + node_bytes > size ? VS_ERR_TRUNCATED : VS_ERR_BAD_HEADER);
   s.points = reinterpret_cast<const float*>(b + points_off);
@@ -108,14 +118,14 @@ vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_p
   s.nodes = reinterpret_cast<const vs_pointshell_node*>(b + nodes_off);
 
   // The hierarchy: the root covers every point; children come after their parent and tile its range in order;
-  // parents claim their children in node order, each the next unclaimed run (breadth-first layout), so every node
-  // but the root is exactly one node's child and a traversal visits each node once.
+  // parents claim their children in node order, each the next unclaimed run (breadth-first layout), so every
+  // node but the root is exactly one node's child and a traversal visits each node once.
   uint64_t next_unclaimed = 1;
   for (uint32_t i = 0; i < s.node_count; ++i) {
     vs_pointshell_node n;
     std::memcpy(&n, b + nodes_off + uint64_t(i) * VS_VPS_NODE_SIZE, sizeof n);
-    const bool sphere_ok = std::isfinite(n.centre[0]) && std::isfinite(n.centre[1]) && std::isfinite(n.centre[2]) &&
-                           std::isfinite(n.radius) && n.radius >= 0;
+    const bool sphere_ok = std::isfinite(n.centre[0]) && std::isfinite(n.centre[1]) &&
+                           std::isfinite(n.centre[2]) && std::isfinite(n.radius) && n.radius >= 0;
     if (!sphere_ok || n.count == 0 || n.first > s.point_count || n.count > s.point_count - n.first ||
         n.representative < n.first || n.representative - n.first >= n.count ||
         n.reserved[0] | n.reserved[1] | n.reserved[2])
@@ -148,3 +158,34 @@ vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_p
 }
 
 }  // extern "C"
+
+extern "C" size_t vs_pointshell_soa_size(const vs_pointshell* shell) {
+  if (!shell) return 0;
+  const size_t stride = (size_t(shell->point_count) + 15) / 16 * 16;
+  return 9 * stride * sizeof(float) + 64;
+}
+
+extern "C" vs_status vs_pointshell_attach_soa(vs_pointshell* shell, void* memory, size_t size) {
+  if (!shell || !memory || !shell->points || !shell->normals || size < vs_pointshell_soa_size(shell))
+    return VS_ERR_INVALID_ARGUMENT;
+  const uint32_t stride = (shell->point_count + 15) / 16 * 16;
+  float* base = reinterpret_cast<float*>((reinterpret_cast<uintptr_t>(memory) + 63) / 64 * 64);
+  float* a[9];
+  for (int k = 0; k < 9; ++k) a[k] = base + size_t(k) * stride;
+  for (uint32_t i = 0; i < stride; ++i) {
+    if (i >= shell->point_count) {
+      for (int k = 0; k < 9; ++k) a[k][i] = 0;
+      continue;
+    }
+    const float* P = shell->points + 3 * size_t(i);
+    const float* N = shell->normals + 3 * size_t(i);
+    const double q[3] = {P[0] - shell->center_of_mass[0], P[1] - shell->center_of_mass[1],
+                         P[2] - shell->center_of_mass[2]};
+    const double n[3] = {N[0], N[1], N[2]};
+    const double m[3] = {q[1] * n[2] - q[2] * n[1], q[2] * n[0] - q[0] * n[2], q[0] * n[1] - q[1] * n[0]};
+    for (int c = 0; c < 3; ++c) a[c][i] = float(q[c]), a[3 + c][i] = N[c], a[6 + c][i] = float(m[c]);
+  }
+  shell->soa = base;
+  shell->soa_stride = stride;
+  return VS_OK;
+}

@@ -1,21 +1,22 @@
 /* voxshell runtime: Voxmap-PointShell contact forces between one point shell and one voxmap.
  *
- * The force on one point (McNeely, Puterbaugh & Troy 1999; lecture "The Force Acting on one Point"): the shell
- * point P_i with inward normal n_i is carried by the shell's pose into the voxmap's frame; the voxel that holds it
- * gives the depth of its centre c (positive inside the obstacle), and the depth of the point itself is
- *     d_i = depth(c) + (c - P_i) . n_i     (nearest mode: deeper along -n_i means more depth)
- *     d_i = trilinear depth at P_i          (trilinear mode: continuous in P_i)
- * A point with d_i > 0 is in contact and contributes F_i = k d_i n_i, and the torque (P_i - C) x F_i about the
- * shell's centre of mass C (in the voxmap's frame). Depth saturates at the voxmap's stored band: it never grows
- * past what the file holds. Points outside the grid, and in the far exterior, contribute nothing.
+ * The force on one point (McNeely, Puterbaugh & Troy 1999; lecture "The Force Acting on one Point"): the
+ * shell point P_i with inward normal n_i is carried by the shell's pose into the voxmap's frame; the voxel
+ * that holds it gives the depth of its centre c (positive inside the obstacle), and the depth of the point
+ * itself is d_i = depth(c) + (c - P_i) . n_i     (nearest mode: deeper along -n_i means more depth) d_i =
+ * trilinear depth at P_i          (trilinear mode: continuous in P_i) A point with d_i > 0 is in contact and
+ * contributes F_i = k d_i n_i, and the torque (P_i - C) x F_i about the shell's centre of mass C (in the
+ * voxmap's frame). Depth saturates at the voxmap's stored band: it never grows past what the file holds.
+ * Points outside the grid, and in the far exterior, contribute nothing.
  *
  * Contracts
  * - Units: SI when the files are (metres, newtons, N/m for k); frames: the result is in the voxmap's frame.
  * - A pose maps the shell's local frame into the voxmap's: x_map = R(q) x_local + p, q = (w, x, y, z) a unit
  *   quaternion (normalised here; a zero or non-finite pose is VS_ERR_INVALID_ARGUMENT).
  * - Clusters of the shell's hierarchy whose bounding sphere stays clear of the obstacle are skipped whole.
- * - Kernels: the points are evaluated 16 at a time with AVX-512 where the CPU has it (float arithmetic, depths
- *   within about 1e-5 voxel of the double-precision scalar kernel), else by the portable scalar kernel (double).
+ * - Kernels: the points are evaluated 16 at a time with AVX-512 where the CPU has it (float arithmetic,
+ * depths within about 1e-5 voxel of the double-precision scalar kernel), else by the portable scalar kernel
+ * (double).
  * - No allocation, locking, exceptions or logging; reentrant; the voxmap and shell views are only read.
  */
 #ifndef VOXSHELL_CONTACT_H
@@ -54,10 +55,20 @@ typedef struct vs_contact_result {
 } vs_contact_result;
 
 /* The contact wrench of `shell` at pose `shell_in_map` against `map`. Returns VS_OK, or
- * VS_ERR_INVALID_ARGUMENT (null pointers, a non-finite or zero pose, non-finite or negative stiffness, an unknown
- * depth mode), with *out zeroed. */
+ * VS_ERR_INVALID_ARGUMENT (null pointers, a non-finite or zero pose, non-finite or negative stiffness, an
+ * unknown depth mode), with *out zeroed. */
 vs_status vs_contact_pair(const vs_voxmap* map, const vs_pointshell* shell, const vs_pose* shell_in_map,
                           const vs_contact_params* params, vs_contact_result* out);
+
+/* The same for the cluster `node` of the shell's hierarchy and everything under it: disjoint subtrees (say
+ * the nodes of one level, shared out among threads) together give vs_contact_pair()'s result, summed with
+ * vs_contact_accumulate(). Reentrant: threads may evaluate different subtrees of one shell at once. */
+vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshell* shell, uint32_t node,
+                             const vs_pose* shell_in_map, const vs_contact_params* params,
+                             vs_contact_result* out);
+
+/* sum += part: forces, torques and counts added, max_depth the larger. */
+void vs_contact_accumulate(vs_contact_result* sum, const vs_contact_result* part);
 
 typedef enum vs_contact_kernel_kind {
   VS_KERNEL_AUTO = 0,   /* the widest the CPU runs (the default) */

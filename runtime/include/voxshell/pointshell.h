@@ -2,22 +2,24 @@
  *
  * The point shell is the dynamic half of the Voxmap-PointShell method (McNeely, Puterbaugh & Troy, SIGGRAPH
  * 1999): points on the surface of the object the user holds, each with the inward unit normal along which a
- * penetrating point is pushed (F_i = k * d_i * n_i), the object's mass properties for rigid-body dynamics, and a
- * hierarchy of bounding spheres over the points.
+ * penetrating point is pushed (F_i = k * d_i * n_i), the object's mass properties for rigid-body dynamics,
+ * and a hierarchy of bounding spheres over the points.
  *
  * Contracts
- * - Frame and units: points, normals, the centre of mass and the inertia tensor are in the object's local frame,
- *   the coordinates of the source mesh, in its units (SI metres and kilograms when the mesh was in metres and the
- *   density in kg/m^3). The inertia tensor is about the centre of mass: I = integral of (|r|^2 E - r r^T) dm.
+ * - Frame and units: points, normals, the centre of mass and the inertia tensor are in the object's local
+ * frame, the coordinates of the source mesh, in its units (SI metres and kilograms when the mesh was in
+ * metres and the density in kg/m^3). The inertia tensor is about the centre of mass: I = integral of (|r|^2 E
+ * - r r^T) dm.
  * - Normals point into the object. A point on a sharp edge or corner carries the normal of the face it was
  *   sampled from, never an average, so its force cannot flip direction as the object moves.
- * - Hierarchy: nodes[0] is the root; the children of a node are nodes[first_child .. first_child + child_count),
- *   always after it, so the array runs coarse to fine. A node's points are points[first .. first + count); its
- *   sphere contains them; `representative` is the point nearest the cluster's centroid, which may stand in for
- *   the whole cluster (weighted by count) under a point budget. A leaf has child_count 0.
- * - Memory: the caller owns the file bytes (read or memory-mapped, at least 4-byte aligned, on a little-endian
- *   host) and keeps them alive and unchanged while the vs_pointshell that views them is used. Nothing here
- *   allocates, locks, throws or logs; one vs_pointshell may be read from any number of threads at once.
+ * - Hierarchy: nodes[0] is the root; the children of a node are nodes[first_child .. first_child +
+ * child_count), always after it, so the array runs coarse to fine. A node's points are points[first .. first
+ * + count); its sphere contains them; `representative` is the point nearest the cluster's centroid, which may
+ * stand in for the whole cluster (weighted by count) under a point budget. A leaf has child_count 0.
+ * - Memory: the caller owns the file bytes (read or memory-mapped, at least 4-byte aligned, on a
+ * little-endian host) and keeps them alive and unchanged while the vs_pointshell that views them is used.
+ * Nothing here allocates, locks, throws or logs; one vs_pointshell may be read from any number of threads at
+ * once.
  * - The file format is specified in formats/VPS_SPEC.md.
  */
 #ifndef VOXSHELL_POINTSHELL_H
@@ -38,40 +40,54 @@ typedef enum vs_sampling { VS_SAMPLING_VOXEL = 0, VS_SAMPLING_POISSON = 1 } vs_s
 typedef struct vs_pointshell_node {
   float centre[3];
   float radius;
-  uint32_t first, count;              /* points[first .. first + count) */
-  uint32_t first_child, child_count;  /* nodes[first_child .. first_child + child_count); 0 children: a leaf */
-  uint32_t representative;            /* a point index in [first, first + count) */
-  uint32_t reserved[3];               /* 0 */
+  uint32_t first, count;             /* points[first .. first + count) */
+  uint32_t first_child, child_count; /* nodes[first_child .. first_child + child_count); 0 children: a leaf */
+  uint32_t representative;           /* a point index in [first, first + count) */
+  uint32_t reserved[3];              /* 0 */
 } vs_pointshell_node;
 
 typedef struct vs_pointshell {
   uint32_t version;
   uint32_t point_count;
   uint32_t node_count;
-  uint32_t method;           /* vs_sampling */
-  uint32_t flags;            /* VS_VPS_FLAG_CLOSED_MESH (vps_layout.h): mass properties from the closed mesh */
-  double spacing;            /* every surface point has a shell point within this distance */
-  double coverage;           /* the largest gap measured when building (<= spacing) */
-  double surface_error;      /* the largest distance from a stored point to the mesh, measured */
+  uint32_t method;      /* vs_sampling */
+  uint32_t flags;       /* VS_VPS_FLAG_CLOSED_MESH (vps_layout.h): mass properties from the closed mesh */
+  double spacing;       /* every surface point has a shell point within this distance */
+  double coverage;      /* the largest gap measured when building (<= spacing) */
+  double surface_error; /* the largest distance from a stored point to the mesh, measured */
   double bbox_min[3], bbox_max[3]; /* of the points */
   double mass, volume, density;
   double center_of_mass[3];
-  double inertia[3][3];          /* about the centre of mass */
-  double principal_moments[3];   /* ascending */
-  double principal_axes[3][3];   /* row r: the unit axis of principal_moments[r]; right-handed */
-  uint64_t source_hash;          /* XXH64 of the source mesh file's bytes */
-  const char* build_params;      /* JSON text, build_params_size bytes, not NUL-terminated */
+  double inertia[3][3];        /* about the centre of mass */
+  double principal_moments[3]; /* ascending */
+  double principal_axes[3][3]; /* row r: the unit axis of principal_moments[r]; right-handed */
+  uint64_t source_hash;        /* XXH64 of the source mesh file's bytes */
+  const char* build_params;    /* JSON text, build_params_size bytes, not NUL-terminated */
   uint32_t build_params_size;
-  const float* points;           /* 3 floats per point */
-  const float* normals;          /* 3 floats per point, unit, inward */
+  const float* points;  /* 3 floats per point */
+  const float* normals; /* 3 floats per point, unit, inward */
   const vs_pointshell_node* nodes;
+  /* Optional, set by vs_pointshell_attach_soa(): the kernel's layout (null after vs_pointshell_open). */
+  const float* soa;
+  uint32_t soa_stride; /* floats per array: point_count rounded up to a multiple of 16 */
+  uint32_t reserved;
 } vs_pointshell;
 
-/* Validate a point shell held in data[0..size) and fill *out with a view into it. The header and the hierarchy
- * (every index in range, children after their parent and covering its points) are always checked, O(nodes);
- * VS_VERIFY_PAYLOAD also checks the payload checksum and that every point and normal is finite. Returns VS_OK or
- * the first problem found; *out is then zeroed. */
+/* Validate a point shell held in data[0..size) and fill *out with a view into it. The header and the
+ * hierarchy (every index in range, children after their parent and covering its points) are always checked,
+ * O(nodes); VS_VERIFY_PAYLOAD also checks the payload checksum and that every point and normal is finite.
+ * Returns VS_OK or the first problem found; *out is then zeroed. */
 vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_pointshell* out);
+
+/* The SIMD contact kernel's layout of a shell, built once in caller-owned memory: nine float arrays of
+ * soa_stride entries, 64-byte aligned, holding for every point q = P - C (C the centre of mass), its normal N
+ * and the lever-arm product q x N, each computed in double and rounded once. With it, vs_contact_pair() reads
+ * 16 points per step without transposing them and needs no cross product per point. Not needed for
+ * correctness. vs_pointshell_soa_size() gives the bytes to provide (alignment slack included);
+ * vs_pointshell_attach_soa() fills `memory` and points shell->soa into it. The memory must outlive every use
+ * of the shell. */
+size_t vs_pointshell_soa_size(const vs_pointshell* shell);
+vs_status vs_pointshell_attach_soa(vs_pointshell* shell, void* memory, size_t size);
 
 #ifdef __cplusplus
 }
