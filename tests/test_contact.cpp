@@ -270,6 +270,47 @@ TEST_P(Contact, BadArgumentsAreRefused) {
 }
 
 }  // namespace
+// Under a point budget the walk stops at the deepest level that fits: at most about `budget` point reads, the
+// rest stood in for by representatives; a budget that covers everything changes nothing; the force stays
+// close to the full one and improves as the budget grows.
+TEST_P(Contact, PointBudgetGoesCoarseToFine) {
+  Scene sc;
+  sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.04);
+  PointShellOptions o;
+  o.points = 20000;
+  auto shell = build_point_shell(test::make_icosphere({0, 0, 0}, 0.3, 4), o);
+  ASSERT_TRUE(shell.ok());
+  sc.shell_bytes = encode_pointshell(shell.value());
+  open_scene(sc);
+  // The ball half sunk through the top face: about half its points in contact.
+  const vs_pose pose{{0.05, -0.02, 1.0}, {1, 0, 0, 0}};
+  auto run = [&](uint32_t budget) {
+    const vs_contact_params params{100, uint32_t(VS_DEPTH_NEAREST), budget};
+    vs_contact_result r;
+    EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &pose, &params, &r), VS_OK);
+    return r;
+  };
+  const vs_contact_result full = run(0);
+  ASSERT_GT(full.contacts, 5000u);
+  EXPECT_EQ(full.represented, 0u);
+  const vs_contact_result ample = run(uint32_t(shell->points.size()));
+  EXPECT_EQ(ample.represented, 0u);
+  EXPECT_EQ(ample.contacts, full.contacts);
+  EXPECT_EQ(ample.force[2], full.force[2]);
+  double last_error = HUGE_VAL;
+  for (uint32_t budget : {64u, 512u, 4096u}) {
+    const vs_contact_result r = run(budget);
+    EXPECT_GT(r.represented, 0u) << budget;
+    EXPECT_LE(r.evaluated, budget) << budget;
+    // The representatives stand for the points they replace: the force's size and direction hold.
+    const double err = std::fabs(r.force[2] - full.force[2]) / full.force[2];
+    EXPECT_LT(err, budget >= 512 ? 0.1 : 0.3) << budget;
+    EXPECT_LT(std::fabs(r.force[0]), 0.1 * full.force[2]) << budget;
+    EXPECT_LE(err, last_error + 0.02) << budget;
+    last_error = err;
+  }
+}
+
 // The SIMD kernel against the double-precision scalar one over many poses of a real scene: float and int16
 // voxmaps, both depth modes, a shell whose point count is no multiple of 16. Per point the two agree to float
 // rounding, so a contact decision may differ only for a point within rounding of a voxel face or of zero

@@ -22,8 +22,8 @@ inline double rd_f64(const unsigned char* p) {
   return d;
 }
 
-// XXH64 of [0, hash_offset) seeded with XXH64 of what follows the 8-byte hash field up to header_size, so a reader
-// needs no scratch copy of the header.
+// XXH64 of [0, hash_offset) seeded with XXH64 of what follows the 8-byte hash field up to header_size, so a
+// reader needs no scratch copy of the header.
 inline uint64_t header_hash(const unsigned char* b, uint32_t header_size, uint32_t hash_offset) {
   const uint32_t after = hash_offset + 8;
   const uint64_t tail = vs_xxh64(b + after, header_size - after, 0);

@@ -154,22 +154,62 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
     return -v * (1 - relative_slack) >= double(nd.radius) + lookup_slack;
   };
 
-  uint32_t stack[64];
-  int top = 0;
-  stack[top++] = node;
-  while (top > 0) {
-    const vs_pointshell_node& nd = shell->nodes[stack[--top]];
-    // Small clusters are evaluated without a test: their points cost about what the test would.
-    if ((nd.count > kUntestedPoints || top == 0) && clear(nd)) {
-      ++skipped;
-      continue;
+  // The walk, depth first. Pass 0 with a budget only counts what each cut depth would cost; the evaluating
+  // pass represents every cluster reached at depth `cut` by its representative point, weighted by its count.
+  struct Entry {
+    uint32_t node, depth;
+  };
+  constexpr int kStack = 64;
+  uint32_t nodes_at[kStack] = {}, run_points_at[kStack] = {};
+  uint32_t cut = kStack;  // no cut
+  uint32_t represented = 0;
+  const uint32_t budget = params->point_budget;
+  for (int pass = budget ? 0 : 1; pass < 2; ++pass) {
+    Entry stack[kStack];
+    int top = 0;
+    stack[top++] = {node, 0};
+    while (top > 0) {
+      const Entry e = stack[--top];
+      const vs_pointshell_node& nd = shell->nodes[e.node];
+      // Small clusters are evaluated without a test: their points cost about what the test would.
+      if ((nd.count > kUntestedPoints || top == 0) && clear(nd)) {
+        skipped += pass == 1;
+        continue;
+      }
+      // A small cluster or a leaf, or a hierarchy deeper than the stack (a hostile file): all its points.
+      const bool run = nd.child_count == 0 || nd.count <= kUntestedPoints ||
+                       top + int(nd.child_count) > kStack || e.depth + 1 >= uint32_t(kStack);
+      if (pass == 0) {
+        ++nodes_at[e.depth];
+        if (run) {
+          run_points_at[e.depth] += nd.count;
+          continue;
+        }
+      } else if (e.depth == cut) {
+        voxshell::detail::contact_point_weighted(frame, *shell, nd.representative, double(nd.count), sums);
+        represented += nd.count;
+        continue;
+      } else if (run) {
+        take(nd.first, nd.count);
+        continue;
+      }
+      for (uint32_t c = nd.child_count; c-- > 0;) stack[top++] = {nd.first_child + c, e.depth + 1};
     }
-    // A small cluster or a leaf, or a hierarchy deeper than the stack (a hostile file): all its points.
-    if (nd.child_count == 0 || nd.count <= kUntestedPoints || top + int(nd.child_count) > 64) {
-      take(nd.first, nd.count);
-      continue;
+    if (pass == 0) {
+      // The deepest cut whose clusters and shallower runs fit the budget; none if everything fits.
+      uint64_t full = 0;
+      for (int d = 0; d < kStack; ++d) full += run_points_at[d];
+      if (full > budget) {
+        cut = 0;
+        uint64_t runs_above = 0;
+        for (uint32_t d = 0; d < uint32_t(kStack); ++d) {
+          if (nodes_at[d] == 0) break;
+          if (runs_above + nodes_at[d] > budget) break;
+          cut = d;
+          runs_above += run_points_at[d];
+        }
+      }
     }
-    for (uint32_t c = nd.child_count; c-- > 0;) stack[top++] = nd.first_child + c;
   }
   take(0, 0);  // the last run
 
@@ -181,6 +221,7 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
   out->contacts = sums.contacts;
   out->evaluated = sums.evaluated;
   out->skipped_clusters = skipped;
+  out->represented = represented;
   return VS_OK;
 }
 
@@ -201,4 +242,5 @@ extern "C" void vs_contact_accumulate(vs_contact_result* sum, const vs_contact_r
   sum->contacts += part->contacts;
   sum->evaluated += part->evaluated;
   sum->skipped_clusters += part->skipped_clusters;
+  sum->represented += part->represented;
 }

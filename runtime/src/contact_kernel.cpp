@@ -110,6 +110,16 @@ void contact_range_scalar(const ContactFrame& F, const vs_pointshell& shell, uin
   }
 }
 
+void contact_point_weighted(const ContactFrame& F, const vs_pointshell& shell, uint32_t i, double weight,
+                            ContactSums& S) {
+  ContactSums one;
+  contact_range_scalar(F, shell, i, 1, one);
+  for (int a = 0; a < 3; ++a) S.dn[a] += weight * one.dn[a], S.dqn[a] += weight * one.dqn[a];
+  if (one.max_depth > S.max_depth) S.max_depth = one.max_depth;
+  S.contacts += one.contacts ? uint32_t(weight) : 0;
+  S.evaluated += one.evaluated;
+}
+
 #if VOXSHELL_HAVE_AVX512_KERNEL
 namespace {
 

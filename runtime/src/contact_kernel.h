@@ -29,11 +29,14 @@ struct ContactSums {
   uint32_t contacts = 0, evaluated = 0;
 };
 
-using ContactRangeFn = void (*)(const ContactFrame&, const vs_pointshell& shell, uint32_t first, uint32_t count,
-                                ContactSums&);
+using ContactRangeFn = void (*)(const ContactFrame&, const vs_pointshell& shell, uint32_t first,
+                                uint32_t count, ContactSums&);
 
 void contact_range_scalar(const ContactFrame&, const vs_pointshell& shell, uint32_t first, uint32_t count,
                           ContactSums&);
+// One point (index i) whose contribution counts `weight` times: a representative under a point budget.
+void contact_point_weighted(const ContactFrame&, const vs_pointshell& shell, uint32_t i, double weight,
+                            ContactSums&);
 // Null where the compiler or the CPU lacks AVX-512 (F and DQ). Grids of 2^31 voxels or more take the scalar
 // path.
 ContactRangeFn contact_range_avx512();

@@ -9,15 +9,21 @@
 namespace {
 
 using voxshell::detail::qmul;
-bool normalise(double q[4]) { return voxshell::detail::qunit(q, q); }
-void rotation(const double q[4], double R[3][3]) { voxshell::detail::qmatrix(q, R); }
+bool normalise(double q[4]) {
+  return voxshell::detail::qunit(q, q);
+}
+void rotation(const double q[4], double R[3][3]) {
+  voxshell::detail::qmatrix(q, R);
+}
 
 bool finite(const double* v, int n) {
   for (int i = 0; i < n; ++i)
     if (!std::isfinite(v[i])) return false;
   return true;
 }
-double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double dot3(const double a[3], const double b[3]) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 void cross3(const double a[3], const double b[3], double out[3]) {
   const double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2], z = a[0] * b[1] - a[1] * b[0];
   out[0] = x, out[1] = y, out[2] = z;
@@ -49,7 +55,8 @@ bool invert(const double m[3][3], double inv[3][3]) {
 // Solves A x = b for a general 3x3 A (Cramer's rule); false when A is singular.
 bool solve(const double A[3][3], const double b[3], double x[3]) {
   auto det3 = [](const double m[3][3]) {
-    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+           m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
            m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
   };
   const double d = det3(A);
@@ -65,19 +72,22 @@ bool solve(const double A[3][3], const double b[3], double x[3]) {
 
 // A usable body: positive mass, finite positive-definite inertia; its inverse inertia.
 bool body_ok(const vs_body* b, double inv[3][3]) {
-  return b && b->mass > 0 && std::isfinite(b->mass) && finite(&b->inertia[0][0], 9) && invert(b->inertia, inv);
+  return b && b->mass > 0 && std::isfinite(b->mass) && finite(&b->inertia[0][0], 9) &&
+         invert(b->inertia, inv);
 }
 // Smallest eigenvalue of a symmetric 3x3 matrix (trigonometric closed form).
 double smallest_eigenvalue(const double a[3][3]) {
   const double p1 = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
   const double tr = (a[0][0] + a[1][1] + a[2][2]) / 3;
   if (p1 == 0) return std::fmin(a[0][0], std::fmin(a[1][1], a[2][2]));
-  const double p2 = (a[0][0] - tr) * (a[0][0] - tr) + (a[1][1] - tr) * (a[1][1] - tr) + (a[2][2] - tr) * (a[2][2] - tr) + 2 * p1;
+  const double p2 = (a[0][0] - tr) * (a[0][0] - tr) + (a[1][1] - tr) * (a[1][1] - tr) +
+                    (a[2][2] - tr) * (a[2][2] - tr) + 2 * p1;
   const double p = std::sqrt(p2 / 6);
   double b[3][3];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) b[i][j] = (a[i][j] - (i == j ? tr : 0)) / p;
-  const double det = b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1]) - b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0]) +
+  const double det = b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1]) -
+                     b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0]) +
                      b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0]);
   const double r = std::fmax(-1.0, std::fmin(1.0, det / 2));
   const double phi = std::acos(r) / 3;
@@ -88,14 +98,15 @@ double smallest_eigenvalue(const double a[3][3]) {
 
 extern "C" {
 
-vs_status vs_coupling_wrench(const vs_coupling* c, const vs_body_state* h, const vs_body_state* o, double force[3],
-                             double torque[3]) {
+vs_status vs_coupling_wrench(const vs_coupling* c, const vs_body_state* h, const vs_body_state* o,
+                             double force[3], double torque[3]) {
   if (!c || !h || !o || !force || !torque) return VS_ERR_INVALID_ARGUMENT;
   for (int a = 0; a < 3; ++a) force[a] = 0, torque[a] = 0;
   if (!finite(&c->k_t, 4) || !finite(h->p, 3) || !finite(h->q, 4) || !finite(h->v, 3) || !finite(h->w, 3) ||
       !finite(o->p, 3) || !finite(o->q, 4) || !finite(o->v, 3) || !finite(o->w, 3))
     return VS_ERR_INVALID_ARGUMENT;
-  // Translation: spring along d, damping of the relative velocity's component along d, towards the handle only.
+  // Translation: spring along d, damping of the relative velocity's component along d, towards the handle
+  // only.
   double d[3], v[3];
   for (int a = 0; a < 3; ++a) d[a] = h->p[a] - o->p[a], v[a] = o->v[a] - h->v[a];
   const double d2 = dot3(d, d), vd = dot3(v, d);
@@ -133,7 +144,8 @@ vs_status vs_coupling_defaults(const vs_body* body, double max_stiffness, vs_cou
   if (!out) return VS_ERR_INVALID_ARGUMENT;
   std::memset(out, 0, sizeof *out);
   double inv[3][3];
-  if (!body_ok(body, inv) || !(max_stiffness > 0) || !std::isfinite(max_stiffness)) return VS_ERR_INVALID_ARGUMENT;
+  if (!body_ok(body, inv) || !(max_stiffness > 0) || !std::isfinite(max_stiffness))
+    return VS_ERR_INVALID_ARGUMENT;
   const double j = smallest_eigenvalue(body->inertia);
   if (!(j > 0)) return VS_ERR_INVALID_ARGUMENT;
   const double omega = std::sqrt(max_stiffness / body->mass);
@@ -144,10 +156,12 @@ vs_status vs_coupling_defaults(const vs_body* body, double max_stiffness, vs_cou
   return VS_OK;
 }
 
-vs_status vs_body_step(const vs_body* body, vs_body_state* s, const double force[3], const double torque[3], double dt) {
+vs_status vs_body_step(const vs_body* body, vs_body_state* s, const double force[3], const double torque[3],
+                       double dt) {
   double J_inv[3][3];
-  if (!body_ok(body, J_inv) || !s || !force || !torque || !(dt > 0) || !std::isfinite(dt) || !finite(force, 3) ||
-      !finite(torque, 3) || !finite(s->p, 3) || !finite(s->q, 4) || !finite(s->v, 3) || !finite(s->w, 3))
+  if (!body_ok(body, J_inv) || !s || !force || !torque || !(dt > 0) || !std::isfinite(dt) ||
+      !finite(force, 3) || !finite(torque, 3) || !finite(s->p, 3) || !finite(s->q, 4) || !finite(s->v, 3) ||
+      !finite(s->w, 3))
     return VS_ERR_INVALID_ARGUMENT;
   double q[4];
   std::memcpy(q, s->q, sizeof q);
@@ -159,8 +173,8 @@ vs_status vs_body_step(const vs_body* body, vs_body_state* s, const double force
   for (int a = 0; a < 3; ++a) v[a] = s->v[a] + dt * force[a] / body->mass;
   for (int a = 0; a < 3; ++a) p[a] = s->p[a] + dt * v[a];
   // Euler's equations in the body frame, J dw/dt = M - w x J w: the torque explicitly, the gyroscopic term
-  // implicitly with one Newton step (E. Catto, "Numerical Methods", GDC 2015): the explicit gyroscopic term gains
-  // energy on a tumbling body, the implicit one does not.
+  // implicitly with one Newton step (E. Catto, "Numerical Methods", GDC 2015): the explicit gyroscopic term
+  // gains energy on a tumbling body, the implicit one does not.
   double wb[3], mb[3], dw[3];
   mul_t(R, s->w, wb);
   mul_t(R, torque, mb);

@@ -36,11 +36,14 @@ void run(vs_loop* L) {
   for (uint64_t k = 0; L->running.load(std::memory_order_acquire); ++k) {
     std::this_thread::sleep_until(start + L->period * k);
     const clock::time_point t0 = clock::now();
-    if (k) raise_max(L->max_period_ns, uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(t0 - previous).count()));
+    if (k)
+      raise_max(L->max_period_ns,
+                uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(t0 - previous).count()));
     previous = t0;
     if (L->scene.take()) {
       const vs_scene_update& u = L->scene.read_slot();
-      for (uint32_t i = 0; i < u.count && i < VS_SIM_MAX_VOXMAPS; ++i) vs_sim_set_voxmap(L->sim, i, &u.poses[i], u.active[i]);
+      for (uint32_t i = 0; i < u.count && i < VS_SIM_MAX_VOXMAPS; ++i)
+        vs_sim_set_voxmap(L->sim, i, &u.poses[i], u.active[i]);
       L->updates.fetch_add(1, std::memory_order_relaxed);
     }
     vs_body_state handle;
@@ -120,7 +123,8 @@ vs_loop_stats vs_loop_get_stats(const vs_loop* L) {
   s.updates = L->updates.load(std::memory_order_relaxed);
   s.read_failures = L->read_failures.load(std::memory_order_relaxed);
   s.max_tick_us = double(L->max_tick_ns.load(std::memory_order_relaxed)) / 1000;
-  s.mean_tick_us = s.ticks ? double(L->sum_tick_ns.load(std::memory_order_relaxed)) / 1000 / double(s.ticks) : 0;
+  s.mean_tick_us =
+      s.ticks ? double(L->sum_tick_ns.load(std::memory_order_relaxed)) / 1000 / double(s.ticks) : 0;
   s.max_period_us = double(L->max_period_ns.load(std::memory_order_relaxed)) / 1000;
   return s;
 }

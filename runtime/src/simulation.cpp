@@ -47,10 +47,12 @@ extern "C" {
 vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell, vs_sim** out) {
   if (!out) return VS_ERR_INVALID_ARGUMENT;
   *out = nullptr;
-  if (!config || !shell || !(config->dt > 0) || !std::isfinite(config->dt) || !(config->contact_stiffness >= 0) ||
-      !std::isfinite(config->contact_stiffness) || config->depth_mode > VS_DEPTH_TRILINEAR ||
-      !finite(&config->limits.max_force, 4) || !(config->limits.max_force > 0) || !(config->limits.max_torque > 0) ||
-      !(config->limits.max_stiffness > 0) || config->limits.max_force_rate < 0 || !finite(&config->coupling.k_t, 4))
+  if (!config || !shell || !(config->dt > 0) || !std::isfinite(config->dt) ||
+      !(config->contact_stiffness >= 0) || !std::isfinite(config->contact_stiffness) ||
+      config->depth_mode > VS_DEPTH_TRILINEAR || !finite(&config->limits.max_force, 4) ||
+      !(config->limits.max_force > 0) || !(config->limits.max_torque > 0) ||
+      !(config->limits.max_stiffness > 0) || config->limits.max_force_rate < 0 ||
+      !finite(&config->coupling.k_t, 4))
     return VS_ERR_INVALID_ARGUMENT;
   vs_sim* s = new (std::nothrow) vs_sim();
   if (!s) return VS_ERR_INVALID_ARGUMENT;
@@ -73,12 +75,17 @@ vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell,
   return VS_OK;
 }
 
-void vs_sim_destroy(vs_sim* sim) { delete sim; }
+void vs_sim_destroy(vs_sim* sim) {
+  delete sim;
+}
 
-vs_coupling vs_sim_coupling(const vs_sim* sim) { return sim ? sim->coupling : vs_coupling{}; }
+vs_coupling vs_sim_coupling(const vs_sim* sim) {
+  return sim ? sim->coupling : vs_coupling{};
+}
 
 vs_status vs_sim_add_voxmap(vs_sim* sim, const vs_voxmap* map, const vs_pose* pose) {
-  if (!sim || !map || !pose || sim->map_count >= VS_SIM_MAX_VOXMAPS || !finite(pose->p, 3)) return VS_ERR_INVALID_ARGUMENT;
+  if (!sim || !map || !pose || sim->map_count >= VS_SIM_MAX_VOXMAPS || !finite(pose->p, 3))
+    return VS_ERR_INVALID_ARGUMENT;
   vs_pose p = *pose;
   if (!unit(pose->q, p.q)) return VS_ERR_INVALID_ARGUMENT;
   sim->maps[sim->map_count] = map;
@@ -127,7 +134,8 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
     out->object = sim->state;
     return VS_OK;  // zero output until reset
   }
-  if (!finite(handle->p, 3) || !finite(handle->q, 4) || !finite(handle->v, 3) || !finite(handle->w, 3)) return fail();
+  if (!finite(handle->p, 3) || !finite(handle->q, 4) || !finite(handle->v, 3) || !finite(handle->w, 3))
+    return fail();
   vs_body_state& st = sim->state;
 
   // 1. Contacts, shell frame at the object's pose, in every voxmap.
@@ -135,7 +143,8 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
   rotate(st.q, sim->shell->center_of_mass, c);
   for (int a = 0; a < 3; ++a) shell_t[a] = st.p[a] - c[a];
   double fc[3] = {0, 0, 0}, mc[3] = {0, 0, 0};
-  const vs_contact_params params{sim->config.contact_stiffness, sim->config.depth_mode, 0};
+  const vs_contact_params params{sim->config.contact_stiffness, sim->config.depth_mode,
+                                 sim->config.point_budget};
   for (uint32_t i = 0; i < sim->map_count; ++i) {
     if (!sim->map_active[i]) continue;
     const vs_pose& mp = sim->map_poses[i];
@@ -151,6 +160,7 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
     rotate(mp.q, r.torque, m);
     for (int a = 0; a < 3; ++a) fc[a] += f[a], mc[a] += m[a];
     out->contacts += r.contacts;
+    out->represented += r.represented;
     if (r.max_depth > out->max_depth) out->max_depth = r.max_depth;
   }
   const double inv_n = 1.0 / double(sim->shell->point_count);
@@ -172,14 +182,16 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
   limited |= clamp(m_dev, sim->config.limits.max_torque);
   if (sim->config.limits.max_force_rate > 0) {
     const double step = sim->config.limits.max_force_rate * sim->config.dt;
-    double df[3] = {f_dev[0] - sim->last_force[0], f_dev[1] - sim->last_force[1], f_dev[2] - sim->last_force[2]};
+    double df[3] = {f_dev[0] - sim->last_force[0], f_dev[1] - sim->last_force[1],
+                    f_dev[2] - sim->last_force[2]};
     if (clamp(df, step)) {
       limited = true;
       for (int a = 0; a < 3; ++a) f_dev[a] = sim->last_force[a] + df[a];
     }
     // Torque rate: the same limit relative to the torque range.
     const double tstep = step * sim->config.limits.max_torque / sim->config.limits.max_force;
-    double dm[3] = {m_dev[0] - sim->last_torque[0], m_dev[1] - sim->last_torque[1], m_dev[2] - sim->last_torque[2]};
+    double dm[3] = {m_dev[0] - sim->last_torque[0], m_dev[1] - sim->last_torque[1],
+                    m_dev[2] - sim->last_torque[2]};
     if (clamp(dm, tstep)) {
       limited = true;
       for (int a = 0; a < 3; ++a) m_dev[a] = sim->last_torque[a] + dm[a];

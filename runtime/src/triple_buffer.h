@@ -1,6 +1,6 @@
-// A single-producer, single-consumer triple buffer: the producer writes a whole value into its private slot and
-// publishes it with one atomic exchange; the consumer takes the newest published value with another. Neither
-// waits, neither sees a value half-written, and old values are simply overwritten.
+// A single-producer, single-consumer triple buffer: the producer writes a whole value into its private slot
+// and publishes it with one atomic exchange; the consumer takes the newest published value with another.
+// Neither waits, neither sees a value half-written, and old values are simply overwritten.
 #pragma once
 #include <atomic>
 #include <cstdint>

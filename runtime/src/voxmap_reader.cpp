@@ -1,5 +1,5 @@
-// Reader for the compact voxmap file (formats/VXM_SPEC.md). Validates every header field before exposing a view,
-// so that a truncated or corrupt file yields a status and never an out-of-bounds read.
+// Reader for the compact voxmap file (formats/VXM_SPEC.md). Validates every header field before exposing a
+// view, so that a truncated or corrupt file yields a status and never an out-of-bounds read.
 #include <cmath>
 #include <cstring>
 
@@ -21,7 +21,9 @@ vs_status fail(vs_voxmap* out, vs_status s) {
   return s;
 }
 
-bool is_finite(double v) { return std::isfinite(v); }
+bool is_finite(double v) {
+  return std::isfinite(v);
+}
 
 }  // namespace
 
@@ -29,25 +31,36 @@ extern "C" {
 
 const char* vs_status_message(vs_status status) {
   switch (status) {
-    case VS_OK: return "ok";
-    case VS_ERR_TRUNCATED: return "the file is truncated (shorter than its header says)";
-    case VS_ERR_BAD_MAGIC: return "not a voxshell file of this kind (bad magic bytes)";
-    case VS_ERR_UNSUPPORTED_VERSION: return "written by an unsupported format version";
-    case VS_ERR_BAD_HEADER: return "the header or the file's structure is inconsistent or out of range";
-    case VS_ERR_HEADER_CHECKSUM: return "the header is corrupt (checksum mismatch)";
-    case VS_ERR_PAYLOAD_CHECKSUM: return "the data is corrupt (checksum mismatch)";
-    case VS_ERR_INVALID_ARGUMENT: return "invalid argument (a null, misaligned or non-finite input)";
+    case VS_OK:
+      return "ok";
+    case VS_ERR_TRUNCATED:
+      return "the file is truncated (shorter than its header says)";
+    case VS_ERR_BAD_MAGIC:
+      return "not a voxshell file of this kind (bad magic bytes)";
+    case VS_ERR_UNSUPPORTED_VERSION:
+      return "written by an unsupported format version";
+    case VS_ERR_BAD_HEADER:
+      return "the header or the file's structure is inconsistent or out of range";
+    case VS_ERR_HEADER_CHECKSUM:
+      return "the header is corrupt (checksum mismatch)";
+    case VS_ERR_PAYLOAD_CHECKSUM:
+      return "the data is corrupt (checksum mismatch)";
+    case VS_ERR_INVALID_ARGUMENT:
+      return "invalid argument (a null, misaligned or non-finite input)";
   }
   return "unknown status";
 }
 
-uint64_t vs_vxm_header_hash(const unsigned char* header, uint32_t header_size) { return header_hash(header, header_size); }
+uint64_t vs_vxm_header_hash(const unsigned char* header, uint32_t header_size) {
+  return header_hash(header, header_size);
+}
 
 vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxmap* out) {
   if (!out) return VS_ERR_INVALID_ARGUMENT;
   if (!data) return fail(out, VS_ERR_INVALID_ARGUMENT);
   const unsigned char* b = static_cast<const unsigned char*>(data);
-  if (size < 8 || std::memcmp(b, VS_VXM_MAGIC, 8) != 0) return fail(out, size < 8 ? VS_ERR_TRUNCATED : VS_ERR_BAD_MAGIC);
+  if (size < 8 || std::memcmp(b, VS_VXM_MAGIC, 8) != 0)
+    return fail(out, size < 8 ? VS_ERR_TRUNCATED : VS_ERR_BAD_MAGIC);
   if (size < VS_VXM_FIXED_HEADER) return fail(out, VS_ERR_TRUNCATED);
   const uint32_t version = rd_u32(b + VS_VXM_OFF_VERSION);
   if (version == 0) return fail(out, VS_ERR_BAD_HEADER);
@@ -55,7 +68,8 @@ vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxma
   const uint32_t header_size = rd_u32(b + VS_VXM_OFF_HEADER_SIZE);
   if (header_size < VS_VXM_FIXED_HEADER || header_size % VS_VXM_ALIGN) return fail(out, VS_ERR_BAD_HEADER);
   if (header_size > size) return fail(out, VS_ERR_TRUNCATED);
-  if (header_hash(b, header_size) != rd_u64(b + VS_VXM_OFF_HEADER_HASH)) return fail(out, VS_ERR_HEADER_CHECKSUM);
+  if (header_hash(b, header_size) != rd_u64(b + VS_VXM_OFF_HEADER_HASH))
+    return fail(out, VS_ERR_HEADER_CHECKSUM);
 
   vs_voxmap m;
   std::memset(&m, 0, sizeof m);
@@ -111,7 +125,8 @@ vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxma
   m.classes = b + classes_offset;
   if (flags & VS_VERIFY_PAYLOAD) {
     const uint64_t payload_end = classes_offset + classes_size;
-    if (vs_xxh64(b + values_offset, size_t(payload_end - values_offset), 0) != rd_u64(b + VS_VXM_OFF_PAYLOAD_HASH))
+    if (vs_xxh64(b + values_offset, size_t(payload_end - values_offset), 0) !=
+        rd_u64(b + VS_VXM_OFF_PAYLOAD_HASH))
       return fail(out, VS_ERR_PAYLOAD_CHECKSUM);
   }
   *out = m;

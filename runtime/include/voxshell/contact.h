@@ -14,6 +14,12 @@
  * - A pose maps the shell's local frame into the voxmap's: x_map = R(q) x_local + p, q = (w, x, y, z) a unit
  *   quaternion (normalised here; a zero or non-finite pose is VS_ERR_INVALID_ARGUMENT).
  * - Clusters of the shell's hierarchy whose bounding sphere stays clear of the obstacle are skipped whole.
+ * - Point budget (time-critical evaluation): when the clusters near the obstacle hold more points than
+ *   params->point_budget, evaluation stops at the deepest level of the hierarchy that fits: each cluster
+ * reached there is represented by its representative point with weight count (F = count k d n), and the
+ * points above it that are evaluated one by one are the small clusters met on the way. The hierarchy is
+ * coarse to fine, so a larger budget refines the answer; `represented` says how many points were stood in
+ * for. The counting pass costs one more culling walk (no point reads).
  * - Kernels: the points are evaluated 16 at a time with AVX-512 where the CPU has it (float arithmetic,
  * depths within about 1e-5 voxel of the double-precision scalar kernel), else by the portable scalar kernel
  * (double).
@@ -39,9 +45,9 @@ typedef struct vs_pose {
 } vs_pose;
 
 typedef struct vs_contact_params {
-  double stiffness;    /* k, force per unit depth per point (N/m) */
-  uint32_t depth_mode; /* vs_depth_mode */
-  uint32_t reserved;   /* 0 */
+  double stiffness;      /* k, force per unit depth per point (N/m) */
+  uint32_t depth_mode;   /* vs_depth_mode */
+  uint32_t point_budget; /* 0: every point; else at most about this many point reads (see below) */
 } vs_contact_params;
 
 typedef struct vs_contact_result {
@@ -51,7 +57,8 @@ typedef struct vs_contact_result {
   uint32_t contacts;         /* points with d_i > 0 */
   uint32_t evaluated;        /* points whose depth was read */
   uint32_t skipped_clusters; /* hierarchy clusters skipped as clear of the obstacle */
-  uint32_t reserved;
+  uint32_t represented;      /* points not read one by one under the budget: their clusters' representatives
+                                stood in for them (weighted by the clusters' point counts) */
 } vs_contact_result;
 
 /* The contact wrench of `shell` at pose `shell_in_map` against `map`. Returns VS_OK, or

@@ -1,18 +1,19 @@
-/* voxshell runtime: the haptic loop, a thread that runs vs_sim_tick() at a fixed rate (default 1000 Hz) between a
- * device's read and write (lecture: the 1 kHz rule; "intermediate representation" between the application and the
- * haptic thread).
+/* voxshell runtime: the haptic loop, a thread that runs vs_sim_tick() at a fixed rate (default 1000 Hz)
+ * between a device's read and write (lecture: the 1 kHz rule; "intermediate representation" between the
+ * application and the haptic thread).
  *
- * - Timing: ticks are scheduled on a steady clock at multiples of the period from the start (no drift); a tick
- *   that ends after its deadline (the next tick's start) counts as a miss. Periods and tick times are measured.
- * - Scene changes: the application publishes voxmap poses and active flags with vs_loop_publish(); the loop picks
- *   up the latest complete set at the start of a tick through a lock-free triple buffer: neither side ever waits
- *   for the other, and a tick never sees half an update.
- * - Device (impedance style): read gives the handle's state (pose and velocities, SI, world frame), write takes
- *   the wrench to render. The callbacks run on the loop's thread, must not block, and get the user pointer.
- *   A read that fails (returns non-zero) renders zero for that tick.
- * - The per-tick path does not allocate, lock, throw or log. vs_loop_create allocates; start, stop and destroy
- *   are for the application thread; vs_loop_publish and vs_loop_stats may be called from any one application
- *   thread while the loop runs.
+ * - Timing: ticks are scheduled on a steady clock at multiples of the period from the start (no drift); a
+ * tick that ends after its deadline (the next tick's start) counts as a miss. Periods and tick times are
+ * measured.
+ * - Scene changes: the application publishes voxmap poses and active flags with vs_loop_publish(); the loop
+ * picks up the latest complete set at the start of a tick through a lock-free triple buffer: neither side
+ * ever waits for the other, and a tick never sees half an update.
+ * - Device (impedance style): read gives the handle's state (pose and velocities, SI, world frame), write
+ * takes the wrench to render. The callbacks run on the loop's thread, must not block, and get the user
+ * pointer. A read that fails (returns non-zero) renders zero for that tick.
+ * - The per-tick path does not allocate, lock, throw or log. vs_loop_create allocates; start, stop and
+ * destroy are for the application thread; vs_loop_publish and vs_loop_stats may be called from any one
+ * application thread while the loop runs.
  */
 #ifndef VOXSHELL_HAPTIC_LOOP_H
 #define VOXSHELL_HAPTIC_LOOP_H
@@ -27,34 +28,34 @@ extern "C" {
 
 typedef struct vs_device {
   void* user;
-  int (*read)(void* user, vs_body_state* handle);                       /* 0: ok */
+  int (*read)(void* user, vs_body_state* handle);                           /* 0: ok */
   void (*write)(void* user, const double force[3], const double torque[3]); /* the wrench to render */
 } vs_device;
 
 /* What the application changes while the loop runs: per voxmap of the simulation (in the order added). */
 typedef struct vs_scene_update {
-  uint32_t count;                       /* voxmaps described, <= VS_SIM_MAX_VOXMAPS */
-  uint32_t active[VS_SIM_MAX_VOXMAPS];  /* 0: ignored this tick */
+  uint32_t count;                      /* voxmaps described, <= VS_SIM_MAX_VOXMAPS */
+  uint32_t active[VS_SIM_MAX_VOXMAPS]; /* 0: ignored this tick */
   vs_pose poses[VS_SIM_MAX_VOXMAPS];
 } vs_scene_update;
 
 typedef struct vs_loop_stats {
   uint64_t ticks;
-  uint64_t misses;           /* ticks that ended after their deadline */
-  uint64_t updates;          /* scene updates taken */
+  uint64_t misses;  /* ticks that ended after their deadline */
+  uint64_t updates; /* scene updates taken */
   uint64_t read_failures;
-  double max_tick_us;        /* compute time of the slowest tick */
+  double max_tick_us; /* compute time of the slowest tick */
   double mean_tick_us;
-  double max_period_us;      /* largest time between two tick starts */
+  double max_period_us; /* largest time between two tick starts */
 } vs_loop_stats;
 
 typedef struct vs_loop vs_loop;
 
 /* sim and device must outlive the loop; rate_hz in (0, 100000]. */
 vs_status vs_loop_create(vs_sim* sim, const vs_device* device, double rate_hz, vs_loop** out);
-vs_status vs_loop_start(vs_loop* loop);  /* starts the thread; VS_ERR_INVALID_ARGUMENT if it runs already */
-void vs_loop_stop(vs_loop* loop);        /* stops and joins the thread; the device gets a zero wrench last */
-void vs_loop_destroy(vs_loop* loop);     /* stops first if needed */
+vs_status vs_loop_start(vs_loop* loop); /* starts the thread; VS_ERR_INVALID_ARGUMENT if it runs already */
+void vs_loop_stop(vs_loop* loop);       /* stops and joins the thread; the device gets a zero wrench last */
+void vs_loop_destroy(vs_loop* loop);    /* stops first if needed */
 vs_status vs_loop_publish(vs_loop* loop, const vs_scene_update* update);
 vs_loop_stats vs_loop_get_stats(const vs_loop* loop);
 /* The latest simulation output (copied at the end of each tick through the same kind of triple buffer). */

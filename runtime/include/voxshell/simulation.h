@@ -1,20 +1,20 @@
-/* voxshell runtime: one haptic tick of the Voxmap-PointShell method (lecture "Overall Algorithm"): contacts of the
- * held object's point shell against the static voxmaps, the object's motion under contact and coupling, and the
- * wrench the device should render.
+/* voxshell runtime: one haptic tick of the Voxmap-PointShell method (lecture "Overall Algorithm"): contacts
+ * of the held object's point shell against the static voxmaps, the object's motion under contact and
+ * coupling, and the wrench the device should render.
  *
  * Per tick (dt fixed):
  *   1. contacts: for every static voxmap, vs_contact_pair() of the shell at the object's pose;
  *   2. total wrench on the object: F = F_coupling + (1/N) sum F_i, N the shell's point count (torques alike),
  *      so the contact stiffness k_v is that of the whole shell pressed in;
  *   3. the object moves one step (vs_body_step);
- *   4. the coupling to the handle is evaluated at the new state; the device output is its negation, clamped to the
- *      device's force and torque limits and rate-limited (at most max_force_rate N/s of change).
- * Any non-finite input or state zeroes the output and sets the error flag until vs_sim_reset(); the device never
+ *   4. the coupling to the handle is evaluated at the new state; the device output is its negation, clamped
+ * to the device's force and torque limits and rate-limited (at most max_force_rate N/s of change). Any
+ * non-finite input or state zeroes the output and sets the error flag until vs_sim_reset(); the device never
  * gets a NaN or a force above its limit.
  *
- * Contracts: SI units; the world frame is the voxmaps' common frame (each voxmap has a pose in it). vs_sim_create
- * allocates; vs_sim_tick does not allocate, lock, throw or log. One vs_sim is used by one thread at a time; the
- * voxmaps and the shell it views must outlive it.
+ * Contracts: SI units; the world frame is the voxmaps' common frame (each voxmap has a pose in it).
+ * vs_sim_create allocates; vs_sim_tick does not allocate, lock, throw or log. One vs_sim is used by one
+ * thread at a time; the voxmaps and the shell it views must outlive it.
  */
 #ifndef VOXSHELL_SIMULATION_H
 #define VOXSHELL_SIMULATION_H
@@ -38,23 +38,23 @@ typedef struct vs_device_limits {
 } vs_device_limits;
 
 typedef struct vs_sim_config {
-  double dt;               /* s, e.g. 0.001 */
+  double dt;                /* s, e.g. 0.001 */
   double contact_stiffness; /* k_v, N/m for the whole shell (see the 1/N above) */
-  uint32_t depth_mode;     /* vs_depth_mode */
-  uint32_t reserved;
+  uint32_t depth_mode;      /* vs_depth_mode */
+  uint32_t point_budget;    /* per voxmap per tick, vs_contact_params.point_budget (0: every point) */
   vs_device_limits limits;
-  vs_coupling coupling;    /* all zero: vs_coupling_defaults() from the limits and the body */
+  vs_coupling coupling; /* all zero: vs_coupling_defaults() from the limits and the body */
 } vs_sim_config;
 
 typedef struct vs_sim_output {
-  double force[3], torque[3];     /* to render on the handle, world frame, clamped */
-  double contact_force[3];        /* (1/N) sum F_i on the object */
+  double force[3], torque[3]; /* to render on the handle, world frame, clamped */
+  double contact_force[3];    /* (1/N) sum F_i on the object */
   double contact_torque[3];
-  vs_body_state object;           /* after the step */
-  uint32_t contacts;              /* shell points in contact, over all voxmaps */
-  uint32_t clamped;               /* 1 if the output was limited this tick */
-  uint32_t error;                 /* 1 once a non-finite value was seen (output zero until reset) */
-  uint32_t reserved;
+  vs_body_state object; /* after the step */
+  uint32_t contacts;    /* shell points in contact, over all voxmaps */
+  uint32_t clamped;     /* 1 if the output was limited this tick */
+  uint32_t error;       /* 1 once a non-finite value was seen (output zero until reset) */
+  uint32_t represented; /* points stood in for by representatives under the point budget */
   double max_depth;
 } vs_sim_output;
 

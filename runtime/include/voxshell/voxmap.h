@@ -7,10 +7,11 @@
  * - Sign: positive inside the solid (penetration depth), negative outside, in the units of the source mesh
  *   (SI metres when the mesh was in metres). Values beyond the bands are clamped: inside to +band_in voxels,
  *   outside to -band_out voxels; a point outside the grid reads as value_min (the far exterior).
- * - Geometry: voxel (i,j,k) spans origin + [i,i+1]x[j,j+1]x[k,k+1] * voxel_size; its value is the signed distance
- *   at its centre origin + (i+0.5, j+0.5, k+0.5) * voxel_size. Values are stored x fastest, then y, then z.
- * - Memory: the caller owns the file bytes (read or memory-mapped) and keeps them alive and unchanged while the
- *   vs_voxmap that views them is used. Nothing here allocates, locks, throws or logs; all functions are
+ * - Geometry: voxel (i,j,k) spans origin + [i,i+1]x[j,j+1]x[k,k+1] * voxel_size; its value is the signed
+ * distance at its centre origin + (i+0.5, j+0.5, k+0.5) * voxel_size. Values are stored x fastest, then y,
+ * then z.
+ * - Memory: the caller owns the file bytes (read or memory-mapped) and keeps them alive and unchanged while
+ * the vs_voxmap that views them is used. Nothing here allocates, locks, throws or logs; all functions are
  *   reentrant, and one vs_voxmap may be read from any number of threads at once.
  * - The file format is specified in formats/VXM_SPEC.md.
  */
@@ -39,9 +40,18 @@ typedef enum vs_status {
 const char* vs_status_message(vs_status status);
 
 typedef enum vs_encoding { VS_ENCODING_F32 = 0, VS_ENCODING_I16 = 1 } vs_encoding;
-typedef enum vs_method { VS_METHOD_EXACT = 0, VS_METHOD_CHAMFER = 1, VS_METHOD_CHAMFER5 = 2, VS_METHOD_EDT = 3 } vs_method;
+typedef enum vs_method {
+  VS_METHOD_EXACT = 0,
+  VS_METHOD_CHAMFER = 1,
+  VS_METHOD_CHAMFER5 = 2,
+  VS_METHOD_EDT = 3
+} vs_method;
 typedef enum vs_sign_mode { VS_SIGN_FLOOD = 0, VS_SIGN_WINDING = 1 } vs_sign_mode;
-typedef enum vs_voxel_class { VS_VOXEL_EXTERIOR = 0, VS_VOXEL_SURFACE = 1, VS_VOXEL_INTERIOR = 2 } vs_voxel_class;
+typedef enum vs_voxel_class {
+  VS_VOXEL_EXTERIOR = 0,
+  VS_VOXEL_SURFACE = 1,
+  VS_VOXEL_INTERIOR = 2
+} vs_voxel_class;
 
 /* vs_voxmap_open flags */
 #define VS_VERIFY_PAYLOAD 1u /* also hash the values and classes (linear in the file size) */
@@ -49,20 +59,20 @@ typedef enum vs_voxel_class { VS_VOXEL_EXTERIOR = 0, VS_VOXEL_SURFACE = 1, VS_VO
 typedef struct vs_voxmap {
   uint32_t version;
   uint32_t dims[3];
-  double origin[3];   /* minimum corner of voxel (0,0,0) */
-  double voxel_size;  /* edge length, mesh units */
-  uint32_t encoding;  /* vs_encoding */
-  uint32_t method;    /* vs_method */
-  uint32_t sign_mode; /* vs_sign_mode */
-  double band_in;     /* voxels; negative: the whole interior is stored */
-  double band_out;    /* voxels */
-  double value_scale; /* i16: value = stored * value_scale; f32: 1 */
-  double value_min;   /* the most negative value stored (far exterior), mesh units */
-  double value_max;   /* the largest value stored, mesh units */
-  uint64_t source_hash;       /* XXH64 of the source mesh file's bytes */
-  uint64_t counts[3];         /* voxels per vs_voxel_class */
-  uint64_t voxel_count;       /* dims[0]*dims[1]*dims[2] */
-  const char* build_params;   /* JSON text, build_params_size bytes, not NUL-terminated */
+  double origin[3];         /* minimum corner of voxel (0,0,0) */
+  double voxel_size;        /* edge length, mesh units */
+  uint32_t encoding;        /* vs_encoding */
+  uint32_t method;          /* vs_method */
+  uint32_t sign_mode;       /* vs_sign_mode */
+  double band_in;           /* voxels; negative: the whole interior is stored */
+  double band_out;          /* voxels */
+  double value_scale;       /* i16: value = stored * value_scale; f32: 1 */
+  double value_min;         /* the most negative value stored (far exterior), mesh units */
+  double value_max;         /* the largest value stored, mesh units */
+  uint64_t source_hash;     /* XXH64 of the source mesh file's bytes */
+  uint64_t counts[3];       /* voxels per vs_voxel_class */
+  uint64_t voxel_count;     /* dims[0]*dims[1]*dims[2] */
+  const char* build_params; /* JSON text, build_params_size bytes, not NUL-terminated */
   uint32_t build_params_size;
   const unsigned char* values;  /* voxel_count values of the encoding, little-endian */
   const unsigned char* classes; /* 2 bits per voxel (vs_voxel_class), voxel v at bits 2*(v%4) of byte v/4 */
@@ -81,8 +91,8 @@ vs_voxel_class vs_voxmap_class(const vs_voxmap* map, uint32_t i, uint32_t j, uin
 /* Value of the voxel that contains p (mesh units); value_min outside the grid or for a non-finite p. */
 float vs_voxmap_sample_nearest(const vs_voxmap* map, const double p[3]);
 
-/* Trilinear interpolation between voxel centres (clamped to the outermost centres); value_min outside the grid
- * or for a non-finite p. */
+/* Trilinear interpolation between voxel centres (clamped to the outermost centres); value_min outside the
+ * grid or for a non-finite p. */
 float vs_voxmap_sample_trilinear(const vs_voxmap* map, const double p[3]);
 
 /* XXH64 (Collet), as used for the file's checksums. */
