@@ -13,6 +13,7 @@ add_library(voxshell_runtime
   src/pointshell_reader.cpp
   src/contact.cpp
   src/contact_kernel.cpp
+  src/contact_scene.cpp
   src/dynamics.cpp
   src/simulation.cpp
   src/haptic_loop.cpp

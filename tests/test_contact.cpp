@@ -311,6 +311,52 @@ TEST_P(Contact, PointBudgetGoesCoarseToFine) {
   }
 }
 
+// A scene of two voxmaps and two shells posed in the world: each shell's wrench is the sum over voxmaps of
+// its pairs in the world frame; a moved voxmap moves the answer with it; far pairs are culled before any
+// point read.
+TEST_P(Contact, SceneSumsPosedPairsAndCullsFarOnes) {
+  Scene box, ball;
+  box.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.05);
+  PointShellOptions o;
+  o.points = 2000;
+  auto shell = build_point_shell(test::make_icosphere({0, 0, 0}, 0.3, 3), o);
+  ASSERT_TRUE(shell.ok());
+  box.shell_bytes = ball.shell_bytes = encode_pointshell(shell.value());
+  ball.map_bytes = box.map_bytes;
+  open_scene(box);
+  open_scene(ball);
+  const double s = std::sqrt(0.5);
+  // Voxmap 0 at the origin; voxmap 1 turned a quarter about z and moved far along x.
+  const vs_voxmap* maps[2] = {&box.map, &box.map};
+  const vs_pose map_poses[2] = {{{0, 0, 0}, {1, 0, 0, 0}}, {{10, 0, 0}, {s, 0, 0, s}}};
+  // Shell 0 sunk into the top of voxmap 0; shell 1 sunk into the +y face of voxmap 1 (its local +x face).
+  const vs_pointshell* shells[2] = {&box.shell, &ball.shell};
+  const vs_pose shell_poses[2] = {{{0.1, 0, 1.1}, {1, 0, 0, 0}}, {{10.05, 1.1, 0.02}, {1, 0, 0, 0}}};
+  const vs_contact_params params{50, VS_DEPTH_NEAREST, 0};
+  vs_contact_result res[2];
+  uint32_t culled = 99;
+  ASSERT_EQ(vs_contact_scene(maps, map_poses, 2, shells, shell_poses, 2, &params, res, &culled), VS_OK);
+  EXPECT_EQ(culled, 2u);  // shell 0 is 10 away from voxmap 1, shell 1 from voxmap 0
+  // Shell 0 against voxmap 0 alone, as a plain pair (identity map pose).
+  const vs_contact_result a = contact(box, shell_poses[0], 50, VS_DEPTH_NEAREST);
+  EXPECT_EQ(res[0].contacts, a.contacts);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(res[0].force[i], a.force[i], 1e-9 * (1 + std::fabs(a.force[i])));
+  EXPECT_GT(res[0].force[2], 0);
+  // Shell 1 is pushed out along +y in the world: the rotated voxmap's face.
+  ASSERT_GT(res[1].contacts, 0u);
+  EXPECT_GT(res[1].force[1], 0);
+  EXPECT_NEAR(res[1].force[0], 0, 0.05 * res[1].force[1]);
+  EXPECT_NEAR(res[1].force[2], 0, 0.05 * res[1].force[1]);
+  // The same pair expressed with the voxmap at the origin (the shell's pose brought into its frame) agrees.
+  const vs_pose local{{1.1, 10 - 10.05, 0.02}, {s, 0, 0, -s}};
+  const vs_contact_result b = contact(ball, local, 50, VS_DEPTH_NEAREST);
+  EXPECT_EQ(b.contacts, res[1].contacts);
+  EXPECT_NEAR(b.force[0], res[1].force[1], tol(1e-9, b.force[0]) + 1e-6 * std::fabs(b.force[0]));
+  // Bad input is refused.
+  EXPECT_EQ(vs_contact_scene(maps, map_poses, 2, shells, shell_poses, 2, &params, nullptr, nullptr),
+            VS_ERR_INVALID_ARGUMENT);
+}
+
 // The SIMD kernel against the double-precision scalar one over many poses of a real scene: float and int16
 // voxmaps, both depth modes, a shell whose point count is no multiple of 16. Per point the two agree to float
 // rounding, so a contact decision may differ only for a point within rounding of a voxel face or of zero

@@ -23,7 +23,6 @@ struct vs_sim {
 
 namespace {
 
-using voxshell::detail::qmul;
 constexpr auto rotate = voxshell::detail::qrotate;
 constexpr auto unit = voxshell::detail::qunit;
 
@@ -147,18 +146,13 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
                                  sim->config.point_budget};
   for (uint32_t i = 0; i < sim->map_count; ++i) {
     if (!sim->map_active[i]) continue;
-    const vs_pose& mp = sim->map_poses[i];
-    const double mq_conj[4] = {mp.q[0], -mp.q[1], -mp.q[2], -mp.q[3]};
-    vs_pose rel;
-    qmul(mq_conj, st.q, rel.q);
-    const double dt_[3] = {shell_t[0] - mp.p[0], shell_t[1] - mp.p[1], shell_t[2] - mp.p[2]};
-    rotate(mq_conj, dt_, rel.p);
+    vs_pose shell_pose;
+    std::memcpy(shell_pose.p, shell_t, sizeof shell_pose.p);
+    std::memcpy(shell_pose.q, st.q, sizeof shell_pose.q);
     vs_contact_result r;
-    if (vs_contact_pair(sim->maps[i], sim->shell, &rel, &params, &r) != VS_OK) return fail();
-    double f[3], m[3];
-    rotate(mp.q, r.force, f);
-    rotate(mp.q, r.torque, m);
-    for (int a = 0; a < 3; ++a) fc[a] += f[a], mc[a] += m[a];
+    if (vs_contact_posed(sim->maps[i], &sim->map_poses[i], sim->shell, &shell_pose, &params, &r) != VS_OK)
+      return fail();
+    for (int a = 0; a < 3; ++a) fc[a] += r.force[a], mc[a] += r.torque[a];
     out->contacts += r.contacts;
     out->represented += r.represented;
     if (r.max_depth > out->max_depth) out->max_depth = r.max_depth;

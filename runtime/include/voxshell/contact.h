@@ -77,6 +77,23 @@ vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshell* shell, u
 /* sum += part: forces, torques and counts added, max_depth the larger. */
 void vs_contact_accumulate(vs_contact_result* sum, const vs_contact_result* part);
 
+/* One pair with both objects posed in a common world frame: the shell's frame at shell_pose, the voxmap's at
+ * map_pose. Force and torque (about the shell's centre of mass) in the world frame. */
+vs_status vs_contact_posed(const vs_voxmap* map, const vs_pose* map_pose, const vs_pointshell* shell,
+                           const vs_pose* shell_pose, const vs_contact_params* params,
+                           vs_contact_result* out);
+
+/* A scene: every shell against every voxmap, all posed in the world. per_shell[s] (shell_count entries,
+ * caller owned) receives the sum over voxmaps of the wrench on shell s, world frame, torque about its centre
+ * of mass. A pair whose shell's bounding sphere misses the voxmap's grid box is culled before any point is
+ * read, and counted in *culled_pairs (may be null). A dynamic object that is both a shell and a voxmap must
+ * not be paired with itself: give it as a shell and leave its own voxmap out of that call. Allocation-free,
+ * reentrant. */
+vs_status vs_contact_scene(const vs_voxmap* const* maps, const vs_pose* map_poses, uint32_t map_count,
+                           const vs_pointshell* const* shells, const vs_pose* shell_poses,
+                           uint32_t shell_count, const vs_contact_params* params,
+                           vs_contact_result* per_shell, uint32_t* culled_pairs);
+
 typedef enum vs_contact_kernel_kind {
   VS_KERNEL_AUTO = 0,   /* the widest the CPU runs (the default) */
   VS_KERNEL_SCALAR = 1, /* portable, double precision */
