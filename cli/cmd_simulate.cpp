@@ -41,7 +41,7 @@ int run_simulate(const Args& a) {
   }
   vs_sim_config cfg{};
   cfg.dt = 1.0 / a.rate;
-  cfg.limits = {a.max_force, a.max_torque, a.max_stiffness, a.max_force_rate};
+  cfg.limits = {a.max_force, a.max_torque, a.max_stiffness, a.max_force_rate, 0, {0, 0, 0}};
   // Default contact stiffness: ten times the device's. The lecture's 1/N makes it the stiffness of the whole shell
   // pressed in, and a contact involves a fraction of the points; the coupling filters it for the device.
   cfg.contact_stiffness = a.stiffness > 0 ? a.stiffness : 10 * a.max_stiffness;

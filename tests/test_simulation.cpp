@@ -1,17 +1,17 @@
 // The haptic tick (runtime/include/voxshell/simulation.h): a cube pushed onto a table comes to rest on it and
-// pushes the hand back, within the device's limits; free motion follows the handle; bad input gives zero output;
-// and a tick allocates nothing (this test binary counts every allocation).
+// pushes the hand back, within the device's limits; free motion follows the handle; bad input gives zero
+// output; and a tick allocates nothing (this test binary counts every allocation).
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
 #include <atomic>
 #include <chrono>
-#include <thread>
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
 #include <memory>
 #include <new>
+#include <thread>
 
 #include "formats/pointshell_file.h"
 #include "formats/voxmap_file.h"
@@ -41,28 +41,64 @@ void* operator new(std::size_t n) {
   if (void* p = counted(n)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted(n); }
+void* operator new[](std::size_t n) {
+  return operator new(n);
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  return counted(n);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  return counted(n);
+}
 void* operator new(std::size_t n, std::align_val_t a) {
   if (void* p = counted(n, std::size_t(a))) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
-void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return counted(n, std::size_t(a)); }
-void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return counted(n, std::size_t(a)); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+void* operator new[](std::size_t n, std::align_val_t a) {
+  return operator new(n, a);
+}
+void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return counted(n, std::size_t(a));
+}
+void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return counted(n, std::size_t(a));
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
 
 namespace voxshell {
 namespace {
@@ -80,7 +116,8 @@ struct Table {
     po.method = VS_SAMPLING_VOXEL;
     po.spacing = 0.002;
     po.density = 1000;
-    auto s = build_point_shell(test::make_box({-0.02, -0.02, 0}, {0.02, 0.02, 0.04}), po);  // a 4 cm cube, 64 g
+    auto s =
+        build_point_shell(test::make_box({-0.02, -0.02, 0}, {0.02, 0.02, 0.04}), po);  // a 4 cm cube, 64 g
     shell_bytes = encode_pointshell(s.value());
     vs_voxmap_open(map_bytes.data(), map_bytes.size(), 0, &map);
     vs_pointshell_open(shell_bytes.data(), shell_bytes.size(), 0, &shell);
@@ -91,11 +128,13 @@ vs_sim_config config() {
   vs_sim_config c{};
   c.dt = 1e-3;
   c.contact_stiffness = 20000;
-  c.limits = {8, 0.5, 2000, 4000};
+  c.limits = {8, 0.5, 2000, 4000, 0, {0, 0, 0}};
   return c;
 }
 
-double norm3(const double v[3]) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+double norm3(const double v[3]) {
+  return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
 
 TEST(Simulation, CubePushedOntoATableRestsOnItAndPushesBack) {
   Table t;
@@ -126,9 +165,9 @@ TEST(Simulation, CubePushedOntoATableRestsOnItAndPushesBack) {
   sink = ::operator new(8);  // the counter itself works
   ::operator delete(sink);
   EXPECT_EQ(g_allocations.load(), before + 1);
-  // At rest on the table where the coupling spring (k_t, pulling 1 cm down) balances the contact: the lecture's
-  // (1/N) sum k_v d n over the bottom face's share f of the points is a spring k_v f, so the depth is
-  // k_t 0.01 / (k_t + k_v f).
+  // At rest on the table where the coupling spring (k_t, pulling 1 cm down) balances the contact: the
+  // lecture's (1/N) sum k_v d n over the bottom face's share f of the points is a spring k_v f, so the depth
+  // is k_t 0.01 / (k_t + k_v f).
   uint32_t bottom = 0;
   for (uint32_t i = 0; i < t.shell.point_count; ++i) bottom += t.shell.normals[3 * i + 2] == 1.0f;
   const double k_t = vs_sim_coupling(sim).k_t, k_c = cfg.contact_stiffness * bottom / t.shell.point_count;
@@ -150,7 +189,7 @@ TEST(Simulation, FreeMotionFollowsTheHandle) {
   const vs_pose start{{0, 0, 0.5}, {1, 0, 0, 0}};
   ASSERT_EQ(vs_sim_reset(sim, &start), VS_OK);
   vs_body_state handle{};
-  handle.p[0] = 0.01, handle.p[2] = 0.52;  // 1 cm to the side of the centre of mass
+  handle.p[0] = 0.01, handle.p[2] = 0.52;                    // 1 cm to the side of the centre of mass
   handle.q[0] = std::cos(0.1), handle.q[3] = std::sin(0.1);  // and turned by 0.2 rad
   vs_sim_output o{};
   for (int k = 0; k < 1000; ++k) ASSERT_EQ(vs_sim_tick(sim, &handle, &o), VS_OK);
@@ -231,7 +270,10 @@ TEST(HapticLoop, RunsAtItsRateTakesSceneUpdatesAndNeverAllocates) {
   StillHand hand;
   hand.handle.q[0] = 1;
   hand.handle.p[2] = 0.015;  // 5 mm below resting: the cube presses on the table
-  const vs_device device{&hand, &StillHand::read, &StillHand::write};
+  vs_device device{};
+  device.user = &hand;
+  device.read = &StillHand::read;
+  device.write = &StillHand::write;
   vs_loop* loop = nullptr;
   ASSERT_EQ(vs_loop_create(sim, &device, 1000, &loop), VS_OK);
   ASSERT_EQ(vs_loop_start(loop), VS_OK);
@@ -267,6 +309,154 @@ TEST(HapticLoop, RunsAtItsRateTakesSceneUpdatesAndNeverAllocates) {
   EXPECT_GT(seen_free, 0u);
   EXPECT_GT(st.max_period_us, 0);
   EXPECT_EQ(st.read_failures, 0u);
+  // Percentiles from the tick-time histogram: ordered, and within the range of the ticks seen.
+  EXPECT_GT(st.p50_tick_us, 0);
+  EXPECT_LE(st.p50_tick_us, st.p99_tick_us);
+  EXPECT_LE(st.p99_tick_us, st.p999_tick_us);
+  EXPECT_LE(st.p999_tick_us, st.max_tick_us * (1 + 1e-12));
+  vs_loop_destroy(loop);
+  vs_sim_destroy(sim);
+}
+
+// Admittance style: the user pushes the handle down with a constant force; the virtual handle, the coupling
+// and the cube settle with the cube resting on the table and the contact carrying the user's push (and the
+// handle's and cube's weights are not modelled: no gravity). The device is commanded to the handle's state.
+TEST(Simulation, AdmittanceHandlePushedOntoTheTableComesToRestBalanced) {
+  Table t;
+  vs_sim_config cfg = config();
+  cfg.handle = {0.2, 1e-3, 20, 0.02};
+  cfg.limits.max_force_rate = 0;
+  cfg.depth_mode = VS_DEPTH_TRILINEAR;  // continuous contact forces: the pair can come to rest
+  vs_sim* sim = nullptr;
+  ASSERT_EQ(vs_sim_create(&cfg, &t.shell, &sim), VS_OK);
+  const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}}, start{{0, 0, 0.003}, {1, 0, 0, 0}};
+  ASSERT_EQ(vs_sim_add_voxmap(sim, &t.map, &identity), VS_OK);
+  ASSERT_EQ(vs_sim_reset(sim, &start), VS_OK);
+  const double push[3] = {0, 0, -2}, none[3] = {0, 0, 0};
+  vs_sim_output o{};
+  const uint64_t before = g_allocations.load();
+  for (int k = 0; k < 4000; ++k) {
+    ASSERT_EQ(vs_sim_tick_admittance(sim, push, none, &o), VS_OK);
+    ASSERT_EQ(o.error, 0u);
+  }
+  EXPECT_EQ(g_allocations.load(), before);
+  // At rest vertically (a frictionless table lets the pair glide sideways under the side points' small
+  // asymmetric pushes, against the handle's damping): the handle felt the user's push returned...
+  EXPECT_LT(std::fabs(o.handle.v[2]), 1e-4);
+  EXPECT_LT(std::fabs(o.object.v[2]), 1e-4);
+  EXPECT_LT(norm3(o.object.v), 0.05);
+  EXPECT_NEAR(o.force[2], 2, 0.02);
+  // ... and the contact on the cube carries it (within the coupling's stretch: the cube sits on the table).
+  EXPECT_NEAR(o.contact_force[2], 2, 0.02);
+  EXPECT_GT(o.contacts, 0u);
+  EXPECT_NEAR(o.object.p[2], 0.02, 0.002);
+  // A non-finite user force: zero output and the error state, until reset.
+  const double bad[3] = {NAN, 0, 0};
+  EXPECT_NE(vs_sim_tick_admittance(sim, bad, none, &o), VS_OK);
+  EXPECT_EQ(o.error, 1u);
+  EXPECT_EQ(norm3(o.force), 0);
+  ASSERT_EQ(vs_sim_tick_admittance(sim, push, none, &o), VS_OK);
+  EXPECT_EQ(o.error, 1u);
+  // Without config.handle (or with damping too strong for the step) there is no admittance tick.
+  vs_sim_config plain = config();
+  vs_sim* s2 = nullptr;
+  ASSERT_EQ(vs_sim_create(&plain, &t.shell, &s2), VS_OK);
+  EXPECT_EQ(vs_sim_tick_admittance(s2, push, none, &o), VS_ERR_INVALID_ARGUMENT);
+  vs_sim_destroy(s2);
+  plain.handle = {0.2, 1e-3, 500, 0};  // 500 * 1e-3 > 2 * 0.2
+  ASSERT_EQ(vs_sim_create(&plain, &t.shell, &s2), VS_OK);
+  EXPECT_EQ(vs_sim_tick_admittance(s2, push, none, &o), VS_ERR_INVALID_ARGUMENT);
+  vs_sim_destroy(s2);
+  vs_sim_destroy(sim);
+}
+
+// The workspace: a sphere the handle cannot leave. An admittance handle pushed outwards in free space stops
+// on its surface; an impedance handle reported outside is held to it (and the tick says so).
+TEST(Simulation, TheHandleStaysInTheWorkspace) {
+  Table t;
+  vs_sim_config cfg = config();
+  cfg.handle = {0.2, 1e-3, 20, 0.02};
+  cfg.limits.workspace_radius = 0.1;
+  cfg.limits.workspace_centre[2] = 0.5;  // far above the table: free space
+  vs_sim* sim = nullptr;
+  ASSERT_EQ(vs_sim_create(&cfg, &t.shell, &sim), VS_OK);
+  const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}},
+      start{{0, 0, 0.48}, {1, 0, 0, 0}};  // centre of mass at 0.5
+  ASSERT_EQ(vs_sim_add_voxmap(sim, &t.map, &identity), VS_OK);
+  ASSERT_EQ(vs_sim_reset(sim, &start), VS_OK);
+  const double push[3] = {1, 0, 0}, none[3] = {0, 0, 0};
+  vs_sim_output o{};
+  double farthest = 0;
+  for (int k = 0; k < 3000; ++k) {
+    ASSERT_EQ(vs_sim_tick_admittance(sim, push, none, &o), VS_OK);
+    const double d[3] = {o.handle.p[0], o.handle.p[1], o.handle.p[2] - 0.5};
+    farthest = std::max(farthest, norm3(d));
+  }
+  EXPECT_LE(farthest, 0.1 * (1 + 1e-12));
+  EXPECT_NEAR(o.handle.p[0], 0.1, 1e-6);  // resting against the boundary
+  EXPECT_EQ(o.clamped, 1u);
+  // Impedance: a handle reported 0.3 from the centre is used at 0.1.
+  vs_body_state h{};
+  h.q[0] = 1;
+  h.p[0] = 0.3, h.p[2] = 0.5;
+  ASSERT_EQ(vs_sim_tick(sim, &h, &o), VS_OK);
+  EXPECT_NEAR(o.handle.p[0], 0.1, 1e-12);
+  EXPECT_EQ(o.clamped, 1u);
+  vs_sim_destroy(sim);
+}
+
+// The loop drives an admittance device: it reads the user's wrench and writes the handle's state every tick.
+struct PushingUser {
+  std::atomic<uint64_t> reads{0}, writes{0};
+  std::atomic<double> last_z{0};
+  static int read_wrench(void* u, double f[3], double m[3]) {
+    auto* self = static_cast<PushingUser*>(u);
+    self->reads.fetch_add(1);
+    f[0] = 0, f[1] = 0, f[2] = -1;
+    m[0] = m[1] = m[2] = 0;
+    return 0;
+  }
+  static void write_pose(void* u, const vs_body_state* h) {
+    auto* self = static_cast<PushingUser*>(u);
+    self->writes.fetch_add(1);
+    self->last_z.store(h->p[2]);
+  }
+};
+
+TEST(HapticLoop, DrivesAnAdmittanceDevice) {
+  std::unique_ptr<tbb::global_control> serial =
+      std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, 1);
+  Table t;
+  serial.reset();
+  vs_sim_config cfg = config();
+  cfg.handle = {0.2, 1e-3, 20, 0.02};
+  vs_sim* sim = nullptr;
+  ASSERT_EQ(vs_sim_create(&cfg, &t.shell, &sim), VS_OK);
+  const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}}, start{{0, 0, 0.01}, {1, 0, 0, 0}};
+  ASSERT_EQ(vs_sim_add_voxmap(sim, &t.map, &identity), VS_OK);
+  ASSERT_EQ(vs_sim_reset(sim, &start), VS_OK);
+  PushingUser user;
+  vs_device device{};
+  device.user = &user;
+  device.style = VS_DEVICE_ADMITTANCE;
+  device.read_wrench = &PushingUser::read_wrench;
+  device.write_pose = &PushingUser::write_pose;
+  vs_loop* loop = nullptr;
+  ASSERT_EQ(vs_loop_create(sim, &device, 1000, &loop), VS_OK);
+  device.write_pose = nullptr;
+  vs_loop* bad = nullptr;
+  EXPECT_EQ(vs_loop_create(sim, &device, 1000, &bad), VS_ERR_INVALID_ARGUMENT);  // a callback is missing
+  ASSERT_EQ(vs_loop_start(loop), VS_OK);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  vs_loop_stop(loop);
+  const vs_loop_stats st = vs_loop_get_stats(loop);
+  EXPECT_GT(st.ticks, 50u);
+  EXPECT_EQ(user.reads.load(), st.ticks);
+  EXPECT_EQ(user.writes.load(), st.ticks);
+  // Pushed down from 1 cm above the table's contact height: the handle went down and stopped above the table.
+  const double z = user.last_z.load();
+  EXPECT_LT(z, 0.02 + 0.01 - 1e-4);
+  EXPECT_GT(z, 0.0);
   vs_loop_destroy(loop);
   vs_sim_destroy(sim);
 }
@@ -289,7 +479,8 @@ TEST(Simulation, TheCppLayerOwnsAndForwards) {
   EXPECT_FALSE(sim);
   EXPECT_TRUE(moved);
   vs_status st;
-  const vs_contact_result r = rt::contact(t.map, t.shell, vs_pose{{0, 0, -0.001}, {1, 0, 0, 0}}, 100, VS_DEPTH_NEAREST, &st);
+  const vs_contact_result r =
+      rt::contact(t.map, t.shell, vs_pose{{0, 0, -0.001}, {1, 0, 0, 0}}, 100, VS_DEPTH_NEAREST, &st);
   EXPECT_EQ(st, VS_OK);
   EXPECT_GT(r.force[2], 0);
 }

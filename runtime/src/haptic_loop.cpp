@@ -1,8 +1,10 @@
 // The fixed-rate haptic loop thread (voxshell/haptic_loop.h).
 #include "voxshell/haptic_loop.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <new>
 #include <thread>
@@ -19,9 +21,26 @@ struct vs_loop {
   voxshell::TripleBuffer<vs_sim_output> latest;
   std::atomic<uint64_t> ticks{0}, misses{0}, updates{0}, read_failures{0}, max_tick_ns{0}, sum_tick_ns{0},
       max_period_ns{0};
+  // Tick times in log-spaced bins (32 per octave of nanoseconds, about 2 % wide): percentiles without storing
+  // every tick, written only by the loop's thread.
+  static constexpr int kSub = 32, kBins = 64 * kSub;
+  std::atomic<uint64_t> tick_hist[kBins] = {};
 };
 
 namespace {
+
+int bin_of(uint64_t ns) {
+  if (ns < uint64_t(vs_loop::kSub)) return int(ns);
+  const int msb = 63 - __builtin_clzll(ns);
+  const int sub = int((ns >> (msb - 5)) & (vs_loop::kSub - 1));  // the 5 bits after the leading one
+  return (msb - 4) * vs_loop::kSub + sub;
+}
+// The upper edge of bin b, in ns.
+double bin_top(int b) {
+  if (b < vs_loop::kSub) return double(b + 1);
+  const int msb = b / vs_loop::kSub + 4, sub = b % vs_loop::kSub;
+  return std::ldexp(double(vs_loop::kSub + sub + 1), msb - 5);
+}
 
 void raise_max(std::atomic<uint64_t>& a, uint64_t v) {
   uint64_t cur = a.load(std::memory_order_relaxed);
@@ -46,25 +65,40 @@ void run(vs_loop* L) {
         vs_sim_set_voxmap(L->sim, i, &u.poses[i], u.active[i]);
       L->updates.fetch_add(1, std::memory_order_relaxed);
     }
-    vs_body_state handle;
     vs_sim_output& out = L->latest.write_slot();
-    if (L->device.read(L->device.user, &handle) == 0) {
-      vs_sim_tick(L->sim, &handle, &out);  // an error zeroes the output
+    if (L->device.style == VS_DEVICE_ADMITTANCE) {
+      double f[3], m[3];
+      if (L->device.read_wrench(L->device.user, f, m) == 0) {
+        vs_sim_tick_admittance(L->sim, f, m, &out);  // an error holds the handle and zeroes the output
+      } else {
+        const double zero[3] = {0, 0, 0};
+        vs_sim_tick_admittance(L->sim, zero, zero, &out);  // no reading: the user lets go for this tick
+        L->read_failures.fetch_add(1, std::memory_order_relaxed);
+      }
+      L->device.write_pose(L->device.user, &out.handle);
     } else {
-      std::memset(&out, 0, sizeof out);
-      L->read_failures.fetch_add(1, std::memory_order_relaxed);
+      vs_body_state handle;
+      if (L->device.read(L->device.user, &handle) == 0) {
+        vs_sim_tick(L->sim, &handle, &out);  // an error zeroes the output
+      } else {
+        std::memset(&out, 0, sizeof out);
+        L->read_failures.fetch_add(1, std::memory_order_relaxed);
+      }
+      L->device.write(L->device.user, out.force, out.torque);
     }
-    L->device.write(L->device.user, out.force, out.torque);
     L->latest.publish();
     const clock::time_point t1 = clock::now();
     const uint64_t ns = uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
     L->sum_tick_ns.fetch_add(ns, std::memory_order_relaxed);
     raise_max(L->max_tick_ns, ns);
+    L->tick_hist[bin_of(ns)].fetch_add(1, std::memory_order_relaxed);
     if (t1 > start + L->period * (k + 1)) L->misses.fetch_add(1, std::memory_order_relaxed);
     L->ticks.fetch_add(1, std::memory_order_release);
   }
-  const double zero[3] = {0, 0, 0};
-  L->device.write(L->device.user, zero, zero);
+  if (L->device.style != VS_DEVICE_ADMITTANCE) {
+    const double zero[3] = {0, 0, 0};
+    L->device.write(L->device.user, zero, zero);
+  }
 }
 
 }  // namespace
@@ -74,7 +108,10 @@ extern "C" {
 vs_status vs_loop_create(vs_sim* sim, const vs_device* device, double rate_hz, vs_loop** out) {
   if (!out) return VS_ERR_INVALID_ARGUMENT;
   *out = nullptr;
-  if (!sim || !device || !device->read || !device->write || !(rate_hz > 0) || !(rate_hz <= 100000))
+  if (!sim || !device || !(rate_hz > 0) || !(rate_hz <= 100000)) return VS_ERR_INVALID_ARGUMENT;
+  if (device->style == VS_DEVICE_IMPEDANCE    ? !device->read || !device->write
+      : device->style == VS_DEVICE_ADMITTANCE ? !device->read_wrench || !device->write_pose
+                                              : true)
     return VS_ERR_INVALID_ARGUMENT;
   vs_loop* L = new (std::nothrow) vs_loop();
   if (!L) return VS_ERR_INVALID_ARGUMENT;
@@ -126,6 +163,22 @@ vs_loop_stats vs_loop_get_stats(const vs_loop* L) {
   s.mean_tick_us =
       s.ticks ? double(L->sum_tick_ns.load(std::memory_order_relaxed)) / 1000 / double(s.ticks) : 0;
   s.max_period_us = double(L->max_period_ns.load(std::memory_order_relaxed)) / 1000;
+  uint64_t total = 0;
+  for (const auto& h : L->tick_hist) total += h.load(std::memory_order_relaxed);
+  double* const pct[3] = {&s.p50_tick_us, &s.p99_tick_us, &s.p999_tick_us};
+  const double q[3] = {0.5, 0.99, 0.999};
+  for (int i = 0; i < 3 && total; ++i) {
+    // The smallest bin edge below which at least the fraction q of the ticks fall.
+    const uint64_t need = uint64_t(std::ceil(q[i] * double(total)));
+    uint64_t run = 0;
+    for (int b = 0; b < vs_loop::kBins; ++b) {
+      run += L->tick_hist[b].load(std::memory_order_relaxed);
+      if (run >= need) {
+        *pct[i] = std::min(bin_top(b), double(L->max_tick_ns.load(std::memory_order_relaxed))) / 1000;
+        break;
+      }
+    }
+  }
   return s;
 }
 

@@ -17,6 +17,7 @@ struct vs_sim {
   uint32_t map_active[VS_SIM_MAX_VOXMAPS];
   uint32_t map_count;
   vs_body_state state;
+  vs_body_state handle;  // admittance style: the virtual handle
   double last_force[3], last_torque[3];
   uint32_t error;
 };
@@ -36,6 +37,23 @@ bool clamp(double v[3], double limit) {
   const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   if (!(limit > 0) || n <= limit) return false;
   for (int a = 0; a < 3; ++a) v[a] *= limit / n;
+  return true;
+}
+
+// Brings a handle outside the workspace sphere back to its surface and drops its outward velocity; true if it
+// did.
+bool hold_in_workspace(const vs_device_limits& lim, vs_body_state& h) {
+  if (!(lim.workspace_radius > 0)) return false;
+  double d[3], r2 = 0;
+  for (int a = 0; a < 3; ++a) d[a] = h.p[a] - lim.workspace_centre[a], r2 += d[a] * d[a];
+  const double r = std::sqrt(r2);
+  if (r <= lim.workspace_radius) return false;
+  const double u[3] = {d[0] / r, d[1] / r, d[2] / r};
+  const double vout = h.v[0] * u[0] + h.v[1] * u[1] + h.v[2] * u[2];
+  for (int a = 0; a < 3; ++a) {
+    h.p[a] = lim.workspace_centre[a] + u[a] * lim.workspace_radius;
+    if (vout > 0) h.v[a] -= vout * u[a];
+  }
   return true;
 }
 
@@ -113,6 +131,7 @@ vs_status vs_sim_reset(vs_sim* sim, const vs_pose* shell_pose) {
   for (int a = 0; a < 3; ++a) st.p[a] = shell_pose->p[a] + c[a];
   std::memset(sim->last_force, 0, sizeof sim->last_force);
   std::memset(sim->last_torque, 0, sizeof sim->last_torque);
+  sim->handle = st;  // an admittance handle starts where the object is, at rest: no coupling force
   sim->error = 0;
   return VS_OK;
 }
@@ -136,6 +155,8 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
   if (!finite(handle->p, 3) || !finite(handle->q, 4) || !finite(handle->v, 3) || !finite(handle->w, 3))
     return fail();
   vs_body_state& st = sim->state;
+  vs_body_state h = *handle;
+  const bool outside = hold_in_workspace(sim->config.limits, h);
 
   // 1. Contacts, shell frame at the object's pose, in every voxmap.
   double shell_t[3], c[3];
@@ -162,14 +183,14 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
 
   // 2, 3. The object moves under coupling and contact.
   double fs[3], ms[3];
-  if (vs_coupling_wrench(&sim->coupling, handle, &st, fs, ms) != VS_OK) return fail();
+  if (vs_coupling_wrench(&sim->coupling, &h, &st, fs, ms) != VS_OK) return fail();
   double f_total[3], m_total[3];
   for (int a = 0; a < 3; ++a) f_total[a] = fs[a] + fc[a], m_total[a] = ms[a] + mc[a];
   vs_body_state next = st;
   if (vs_body_step(&sim->body, &next, f_total, m_total, sim->config.dt) != VS_OK) return fail();
 
   // 4. The handle feels the coupling's reaction at the new state, limited.
-  if (vs_coupling_wrench(&sim->coupling, handle, &next, fs, ms) != VS_OK) return fail();
+  if (vs_coupling_wrench(&sim->coupling, &h, &next, fs, ms) != VS_OK) return fail();
   double f_dev[3] = {-fs[0], -fs[1], -fs[2]}, m_dev[3] = {-ms[0], -ms[1], -ms[2]};
   if (!finite(f_dev, 3) || !finite(m_dev, 3)) return fail();
   bool limited = clamp(f_dev, sim->config.limits.max_force);
@@ -198,9 +219,43 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
     out->contact_force[a] = fc[a];
     out->contact_torque[a] = mc[a];
   }
-  out->clamped = limited;
+  out->clamped = limited || outside;
   out->object = st;
+  out->handle = h;
   return VS_OK;
+}
+
+vs_status vs_sim_tick_admittance(vs_sim* sim, const double user_force[3], const double user_torque[3],
+                                 vs_sim_output* out) {
+  if (!sim || !user_force || !user_torque || !out) return VS_ERR_INVALID_ARGUMENT;
+  const vs_handle_body& hb = sim->config.handle;
+  const double dt = sim->config.dt;
+  if (!(hb.mass > 0) || !(hb.inertia > 0) || !(hb.damping >= 0) || !(hb.angular_damping >= 0) ||
+      !(hb.damping * dt < 2 * hb.mass) || !(hb.angular_damping * dt < 2 * hb.inertia))
+    return VS_ERR_INVALID_ARGUMENT;
+  if (sim->error) return vs_sim_tick(sim, &sim->handle, out);  // zero output until reset
+  if (!finite(user_force, 3) || !finite(user_torque, 3)) {
+    const vs_body_state bad = {{NAN, NAN, NAN}, {1, 0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    return vs_sim_tick(sim, &bad, out);  // the tick's own error path: zero output, error state
+  }
+  // The handle feels the user and last tick's reaction (already limited as a device output would be).
+  vs_body body{hb.mass, {{hb.inertia, 0, 0}, {0, hb.inertia, 0}, {0, 0, hb.inertia}}};
+  double f[3], m[3];
+  const vs_body_state& h0 = sim->handle;
+  for (int a = 0; a < 3; ++a) {
+    f[a] = user_force[a] + sim->last_force[a] - hb.damping * h0.v[a];
+    m[a] = user_torque[a] + sim->last_torque[a] - hb.angular_damping * h0.w[a];
+  }
+  vs_body_state next = sim->handle;
+  if (vs_body_step(&body, &next, f, m, dt) != VS_OK) {
+    const vs_body_state bad = {{NAN, NAN, NAN}, {1, 0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    return vs_sim_tick(sim, &bad, out);
+  }
+  const bool held = hold_in_workspace(sim->config.limits, next);
+  sim->handle = next;
+  const vs_status st = vs_sim_tick(sim, &sim->handle, out);
+  if (held) out->clamped = 1;
+  return st;
 }
 
 }  // extern "C"

@@ -8,9 +8,11 @@
  * - Scene changes: the application publishes voxmap poses and active flags with vs_loop_publish(); the loop
  * picks up the latest complete set at the start of a tick through a lock-free triple buffer: neither side
  * ever waits for the other, and a tick never sees half an update.
- * - Device (impedance style): read gives the handle's state (pose and velocities, SI, world frame), write
- * takes the wrench to render. The callbacks run on the loop's thread, must not block, and get the user
- * pointer. A read that fails (returns non-zero) renders zero for that tick.
+ * - Device, impedance style: read gives the handle's state (pose and velocities, SI, world frame), write
+ * takes the wrench to render; a read that fails (returns non-zero) renders zero for that tick. Admittance
+ * style: read_wrench gives the user's force and torque on the handle, write_pose takes the state to command
+ * the device to (the sim's virtual handle, config.handle). The callbacks run on the loop's thread, must not
+ *   block, and get the user pointer. Limits (force, torque, stiffness, force rate, workspace) are the sim's.
  * - The per-tick path does not allocate, lock, throw or log. vs_loop_create allocates; start, stop and
  * destroy are for the application thread; vs_loop_publish and vs_loop_stats may be called from any one
  * application thread while the loop runs.
@@ -26,10 +28,22 @@
 extern "C" {
 #endif
 
+typedef enum vs_device_style {
+  VS_DEVICE_IMPEDANCE = 0, /* the device reports the handle's pose and velocities, renders a wrench */
+  VS_DEVICE_ADMITTANCE = 1 /* the device reports the user's wrench, is commanded to a pose */
+} vs_device_style;
+
 typedef struct vs_device {
   void* user;
+  /* Impedance style. */
   int (*read)(void* user, vs_body_state* handle);                           /* 0: ok */
   void (*write)(void* user, const double force[3], const double torque[3]); /* the wrench to render */
+  uint32_t style;                                                           /* vs_device_style */
+  uint32_t reserved;
+  /* Admittance style (vs_sim_tick_admittance): the user's force and torque on the handle in (0: ok; else the
+   * user lets go this tick), the handle's state to command the device to out. */
+  int (*read_wrench)(void* user, double force[3], double torque[3]);
+  void (*write_pose)(void* user, const vs_body_state* handle);
 } vs_device;
 
 /* What the application changes while the loop runs: per voxmap of the simulation (in the order added). */
@@ -46,7 +60,8 @@ typedef struct vs_loop_stats {
   uint64_t read_failures;
   double max_tick_us; /* compute time of the slowest tick */
   double mean_tick_us;
-  double max_period_us; /* largest time between two tick starts */
+  double max_period_us;                          /* largest time between two tick starts */
+  double p50_tick_us, p99_tick_us, p999_tick_us; /* tick compute time percentiles (bins about 2 % wide) */
 } vs_loop_stats;
 
 typedef struct vs_loop vs_loop;

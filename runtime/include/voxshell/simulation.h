@@ -35,7 +35,23 @@ typedef struct vs_device_limits {
   double max_torque;     /* N m */
   double max_stiffness;  /* N/m: the largest spring the device renders stably at its rate */
   double max_force_rate; /* N/s: the largest change of the output per second (0: unlimited) */
+  /* Workspace (as CHAI3D's cGenericHapticDevice describes one): a sphere of this radius (m) about
+   * workspace_centre in the world; 0: unbounded. A handle outside it is brought back to its surface
+   * (flagged). */
+  double workspace_radius;
+  double workspace_centre[3];
 } vs_device_limits;
+
+/* Admittance-style devices (the device measures the user's wrench and is commanded to a pose): the handle is
+ * a virtual rigid body, M a + B v = F_user + F_reaction (rotation alike), that the user's wrench and the
+ * coupling's reaction move. B damps the handle against the world: without it a handle pushed onto a
+ * frictionless obstacle would bounce and drift forever. Explicit in B: B dt / mass < 2 (checked). */
+typedef struct vs_handle_body {
+  double mass;            /* kg, > 0 */
+  double inertia;         /* kg m^2, > 0: about every axis */
+  double damping;         /* N s/m, >= 0 */
+  double angular_damping; /* N m s/rad, >= 0 */
+} vs_handle_body;
 
 typedef struct vs_sim_config {
   double dt;                /* s, e.g. 0.001 */
@@ -43,7 +59,8 @@ typedef struct vs_sim_config {
   uint32_t depth_mode;      /* vs_depth_mode */
   uint32_t point_budget;    /* per voxmap per tick, vs_contact_params.point_budget (0: every point) */
   vs_device_limits limits;
-  vs_coupling coupling; /* all zero: vs_coupling_defaults() from the limits and the body */
+  vs_coupling coupling;  /* all zero: vs_coupling_defaults() from the limits and the body */
+  vs_handle_body handle; /* admittance style only (vs_sim_tick_admittance); zero otherwise */
 } vs_sim_config;
 
 typedef struct vs_sim_output {
@@ -51,6 +68,7 @@ typedef struct vs_sim_output {
   double contact_force[3];    /* (1/N) sum F_i on the object */
   double contact_torque[3];
   vs_body_state object; /* after the step */
+  vs_body_state handle; /* the handle this tick used (admittance: the pose to command the device to) */
   uint32_t contacts;    /* shell points in contact, over all voxmaps */
   uint32_t clamped;     /* 1 if the output was limited this tick */
   uint32_t error;       /* 1 once a non-finite value was seen (output zero until reset) */
@@ -77,6 +95,13 @@ vs_status vs_sim_reset(vs_sim* sim, const vs_pose* shell_pose);
 /* One tick: the handle's state (pose of the shell frame the user holds, and its velocities) in, the wrench to
  * render out. */
 vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* out);
+
+/* One tick for an admittance-style device: the user's force and torque on the handle (world frame, SI) in;
+ * the virtual handle moves under them and the coupling's reaction (one semi-implicit step, kept inside the
+ * workspace), then the tick runs as vs_sim_tick() with that handle. out->handle is the pose and velocity to
+ * command the device to; out->force and out->torque are the reaction the handle felt. Needs config.handle. */
+vs_status vs_sim_tick_admittance(vs_sim* sim, const double user_force[3], const double user_torque[3],
+                                 vs_sim_output* out);
 
 /* The coupling in use (defaults resolved). */
 vs_coupling vs_sim_coupling(const vs_sim* sim);
