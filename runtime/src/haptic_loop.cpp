@@ -9,9 +9,17 @@
 #include <new>
 #include <thread>
 
+#if defined(__linux__)
+#include <pthread.h>
+#include <sched.h>
+#include <sys/prctl.h>
+#endif
+
 #include "triple_buffer.h"
 
 struct vs_loop {
+  vs_loop_options options{0, 200, -1};
+  std::atomic<uint32_t> realtime{0};
   vs_sim* sim;
   vs_device device;
   std::chrono::nanoseconds period;
@@ -48,12 +56,43 @@ void raise_max(std::atomic<uint64_t>& a, uint64_t v) {
   }
 }
 
+// The loop thread's scheduling, as asked: a real-time priority, a CPU, no timer slack. Linux only; elsewhere
+// (or without the privilege) the thread runs as created and stats.realtime says so.
+void set_up_thread(vs_loop* L) {
+#if defined(__linux__)
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  if (L->options.cpu >= 0 && L->options.cpu < CPU_SETSIZE) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(L->options.cpu, &set);
+    pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+  }
+  if (L->options.priority > 0) {
+    sched_param p{};
+    p.sched_priority = L->options.priority;
+    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0) L->realtime.store(1);
+  }
+#else
+  (void)L;
+#endif
+}
+
 void run(vs_loop* L) {
   using clock = std::chrono::steady_clock;
+  set_up_thread(L);
+  const std::chrono::microseconds spin(L->options.spin_us);
   const clock::time_point start = clock::now();
   clock::time_point previous = start;
   for (uint64_t k = 0; L->running.load(std::memory_order_acquire); ++k) {
-    std::this_thread::sleep_until(start + L->period * k);
+    // Sleep to shortly before the tick, then spin to it: a sleep alone wakes tens of microseconds late.
+    const clock::time_point due = start + L->period * k;
+    if (spin.count() > 0) {
+      std::this_thread::sleep_until(due - spin);
+      while (clock::now() < due) {
+      }
+    } else {
+      std::this_thread::sleep_until(due);
+    }
     const clock::time_point t0 = clock::now();
     if (k)
       raise_max(L->max_period_ns,
@@ -122,6 +161,13 @@ vs_status vs_loop_create(vs_sim* sim, const vs_device* device, double rate_hz, v
   return VS_OK;
 }
 
+vs_status vs_loop_set_options(vs_loop* L, const vs_loop_options* o) {
+  if (!L || !o || L->running.load() || o->priority < 0 || o->priority > 99 || o->spin_us > 100000)
+    return VS_ERR_INVALID_ARGUMENT;
+  L->options = *o;
+  return VS_OK;
+}
+
 vs_status vs_loop_start(vs_loop* L) {
   if (!L || L->running.load()) return VS_ERR_INVALID_ARGUMENT;
   L->running.store(true, std::memory_order_release);
@@ -156,6 +202,7 @@ vs_loop_stats vs_loop_get_stats(const vs_loop* L) {
   vs_loop_stats s{};
   if (!L) return s;
   s.ticks = L->ticks.load(std::memory_order_acquire);
+  s.realtime = L->realtime.load();
   s.misses = L->misses.load(std::memory_order_relaxed);
   s.updates = L->updates.load(std::memory_order_relaxed);
   s.read_failures = L->read_failures.load(std::memory_order_relaxed);

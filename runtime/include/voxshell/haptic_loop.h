@@ -55,6 +55,8 @@ typedef struct vs_scene_update {
 
 typedef struct vs_loop_stats {
   uint64_t ticks;
+  uint32_t realtime; /* 1: the thread got the real-time priority asked for */
+  uint32_t reserved;
   uint64_t misses;  /* ticks that ended after their deadline */
   uint64_t updates; /* scene updates taken */
   uint64_t read_failures;
@@ -64,10 +66,21 @@ typedef struct vs_loop_stats {
   double p50_tick_us, p99_tick_us, p999_tick_us; /* tick compute time percentiles (bins about 2 % wide) */
 } vs_loop_stats;
 
+/* How the loop's thread is scheduled (set before vs_loop_start). Haptic loops usually run at a real-time
+ * priority, pinned to a core, and spin the last stretch to each tick: a plain sleep wakes tens of
+ * microseconds late, and a time-shared thread can be held off for milliseconds. */
+typedef struct vs_loop_options {
+  int32_t
+      priority; /* 1..99: SCHED_FIFO at this priority (Linux, needs CAP_SYS_NICE); 0: as created (default) */
+  uint32_t spin_us; /* wake this long before each tick and spin to its start (default 200; 0: sleep only) */
+  int32_t cpu;      /* >= 0: pin the thread to this CPU; -1: any (default) */
+} vs_loop_options;
+
 typedef struct vs_loop vs_loop;
 
 /* sim and device must outlive the loop; rate_hz in (0, 100000]. */
 vs_status vs_loop_create(vs_sim* sim, const vs_device* device, double rate_hz, vs_loop** out);
+vs_status vs_loop_set_options(vs_loop* loop, const vs_loop_options* options);
 vs_status vs_loop_start(vs_loop* loop); /* starts the thread; VS_ERR_INVALID_ARGUMENT if it runs already */
 void vs_loop_stop(vs_loop* loop);       /* stops and joins the thread; the device gets a zero wrench last */
 void vs_loop_destroy(vs_loop* loop);    /* stops first if needed */
