@@ -62,6 +62,7 @@ struct Args {
   int grid = 128, repeats = 200, threads = 1;
   std::string kernel = "auto";
   bool json = false, sweep = false;
+  double duration = 10;
 };
 
 // One scene: a box voxmap of about G^3 voxels and an N-point sphere shell sunk wholly inside it, so that
@@ -200,7 +201,34 @@ struct KernelChoice {
   bool soa;
 };
 
+// How long this machine holds a spinning thread off the CPU: the largest gap between two readings of the clock
+// in a busy loop, and how many gaps pass 100 us and 1 ms. A haptic loop can do no better than this.
+int run_stalls(const Args& a) {
+  using clock = std::chrono::steady_clock;
+  const clock::time_point t0 = clock::now();
+  const clock::time_point end = t0 + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(a.duration));
+  auto last = t0;
+  double max_gap = 0;
+  uint64_t over_100us = 0, over_1ms = 0, readings = 0;
+  for (auto t = clock::now(); t < end; t = clock::now(), ++readings) {
+    const double g = std::chrono::duration<double>(t - last).count();
+    max_gap = std::max(max_gap, g);
+    over_100us += g > 100e-6;
+    over_1ms += g > 1e-3;
+    last = t;
+  }
+  nlohmann::json j{{"duration_s", a.duration}, {"max_gap_us", max_gap * 1e6}, {"gaps_over_100us", over_100us},
+                   {"gaps_over_1ms", over_1ms}, {"readings", readings}};
+  if (a.json)
+    std::printf("%s\n", j.dump(2).c_str());
+  else
+    std::printf("a spinning thread for %.1f s: largest stall %.1f us, %llu stalls over 100 us, %llu over 1 ms\n",
+                a.duration, max_gap * 1e6, (unsigned long long)over_100us, (unsigned long long)over_1ms);
+  return 0;
+}
+
 int run_bench(const Args& a) {
+  if (a.what == "stalls") return run_stalls(a);
   std::vector<KernelChoice> kernels;
   const bool have_simd = vs_contact_set_kernel(VS_KERNEL_SIMD) == VS_KERNEL_SIMD;
   vs_contact_set_kernel(VS_KERNEL_AUTO);
@@ -277,7 +305,10 @@ void add_bench(CLI::App& app, Runner& run) {
   auto a = std::make_shared<Args>();
   CLI::App* c =
       app.add_subcommand("bench", "Measure the runtime: ns per point per tick of the contact kernel");
-  c->add_option("what", a->what, "What to measure: runtime")->required()->check(CLI::IsMember({"runtime"}));
+  c->add_option("what", a->what, "What to measure: runtime (the contact kernels) or stalls (the machine's own)")
+      ->required()
+      ->check(CLI::IsMember({"runtime", "stalls"}));
+  c->add_option("--duration", a->duration, "stalls: seconds to watch")->capture_default_str()->check(CLI::Range(0.01, 3600.0));
   c->add_option("--points", a->points, "Points in the shell")
       ->capture_default_str()
       ->check(CLI::Range(size_t(100), size_t(10000000)));

@@ -288,6 +288,30 @@ TEST(Cli, ForceGivesTheDocumentedJson) {
   EXPECT_GT(b["trilinear"]["ns_per_point"].get<double>(), 0);
 }
 
+TEST(Cli, SimulateAdmittanceDeviceAndTheRealTimeLoop) {
+  test::TempDir tmp;
+  const std::string vxm = tmp.file("f.vxm"), vps = tmp.file("s.vps");
+  ASSERT_EQ(voxshell(tmp, "voxelize " + test::mesh_path("fandisk.off") + " -o " + vxm + " --resolution 40").code, 0);
+  ASSERT_EQ(voxshell(tmp, "pointshell " + test::mesh_path("spot_triangulated.obj") + " -o " + vps + " --points 2000 --mass 1").code, 0);
+  // Admittance in simulated time: the CSV has a row per tick and the force never passes the limit.
+  CliRun r = voxshell(tmp, "simulate " + vxm + " " + vps + " --device admittance --push 0,0,-0.05 --duration 0.2 --csv " +
+                               tmp.file("a.csv") + " --max-force 4");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = read_file_bytes(tmp.file("a.csv")).value();
+  EXPECT_EQ(lines(csv), 201);
+  // The real-time loop for a fifth of a second: its statistics as JSON.
+  r = voxshell(tmp, "simulate " + vxm + " " + vps + " --realtime --duration 0.2 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["ticks"].get<int>(), 100);
+  for (const char* k : {"p50", "p99", "p999", "max"}) EXPECT_GT(j["tick_us"][k].get<double>(), 0) << k;
+  EXPECT_LE(j["tick_us"]["p99"].get<double>(), j["tick_us"]["max"].get<double>());
+  EXPECT_TRUE(j.contains("misses"));
+  // --csv records simulated time only; an unstable handle damping is refused.
+  EXPECT_EQ(voxshell(tmp, "simulate " + vxm + " " + vps + " --realtime --duration 0.1 --csv " + tmp.file("x.csv")).code, 2);
+  EXPECT_EQ(voxshell(tmp, "simulate " + vxm + " " + vps + " --device admittance --handle-damping 1000 --duration 0.1").code, 2);
+}
+
 TEST(Cli, OpenMeshWarnsOnStderr) {
   test::TempDir tmp;
   const CliRun r = voxshell(tmp, "voxelize " + test::mesh_path("elephant-with-holes.off") + " -o " +
