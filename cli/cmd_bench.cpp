@@ -201,12 +201,13 @@ struct KernelChoice {
   bool soa;
 };
 
-// How long this machine holds a spinning thread off the CPU: the largest gap between two readings of the clock
-// in a busy loop, and how many gaps pass 100 us and 1 ms. A haptic loop can do no better than this.
+// How long this machine holds a spinning thread off the CPU: the largest gap between two readings of the
+// clock in a busy loop, and how many gaps pass 100 us and 1 ms. A haptic loop can do no better than this.
 int run_stalls(const Args& a) {
   using clock = std::chrono::steady_clock;
   const clock::time_point t0 = clock::now();
-  const clock::time_point end = t0 + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(a.duration));
+  const clock::time_point end =
+      t0 + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(a.duration));
   auto last = t0;
   double max_gap = 0;
   uint64_t over_100us = 0, over_1ms = 0, readings = 0;
@@ -217,13 +218,17 @@ int run_stalls(const Args& a) {
     over_1ms += g > 1e-3;
     last = t;
   }
-  nlohmann::json j{{"duration_s", a.duration}, {"max_gap_us", max_gap * 1e6}, {"gaps_over_100us", over_100us},
-                   {"gaps_over_1ms", over_1ms}, {"readings", readings}};
+  nlohmann::json j{{"duration_s", a.duration},
+                   {"max_gap_us", max_gap * 1e6},
+                   {"gaps_over_100us", over_100us},
+                   {"gaps_over_1ms", over_1ms},
+                   {"readings", readings}};
   if (a.json)
     std::printf("%s\n", j.dump(2).c_str());
   else
-    std::printf("a spinning thread for %.1f s: largest stall %.1f us, %llu stalls over 100 us, %llu over 1 ms\n",
-                a.duration, max_gap * 1e6, (unsigned long long)over_100us, (unsigned long long)over_1ms);
+    std::printf(
+        "a spinning thread for %.1f s: largest stall %.1f us, %llu stalls over 100 us, %llu over 1 ms\n",
+        a.duration, max_gap * 1e6, (unsigned long long)over_100us, (unsigned long long)over_1ms);
   return 0;
 }
 
@@ -305,10 +310,13 @@ void add_bench(CLI::App& app, Runner& run) {
   auto a = std::make_shared<Args>();
   CLI::App* c =
       app.add_subcommand("bench", "Measure the runtime: ns per point per tick of the contact kernel");
-  c->add_option("what", a->what, "What to measure: runtime (the contact kernels) or stalls (the machine's own)")
+  c->add_option("what", a->what,
+                "What to measure: runtime (the contact kernels) or stalls (the machine's own)")
       ->required()
       ->check(CLI::IsMember({"runtime", "stalls"}));
-  c->add_option("--duration", a->duration, "stalls: seconds to watch")->capture_default_str()->check(CLI::Range(0.01, 3600.0));
+  c->add_option("--duration", a->duration, "stalls: seconds to watch")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 3600.0));
   c->add_option("--points", a->points, "Points in the shell")
       ->capture_default_str()
       ->check(CLI::Range(size_t(100), size_t(10000000)));

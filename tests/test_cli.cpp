@@ -291,10 +291,16 @@ TEST(Cli, ForceGivesTheDocumentedJson) {
 TEST(Cli, SimulateAdmittanceDeviceAndTheRealTimeLoop) {
   test::TempDir tmp;
   const std::string vxm = tmp.file("f.vxm"), vps = tmp.file("s.vps");
-  ASSERT_EQ(voxshell(tmp, "voxelize " + test::mesh_path("fandisk.off") + " -o " + vxm + " --resolution 40").code, 0);
-  ASSERT_EQ(voxshell(tmp, "pointshell " + test::mesh_path("spot_triangulated.obj") + " -o " + vps + " --points 2000 --mass 1").code, 0);
+  ASSERT_EQ(
+      voxshell(tmp, "voxelize " + test::mesh_path("fandisk.off") + " -o " + vxm + " --resolution 40").code,
+      0);
+  ASSERT_EQ(voxshell(tmp, "pointshell " + test::mesh_path("spot_triangulated.obj") + " -o " + vps +
+                              " --points 2000 --mass 1")
+                .code,
+            0);
   // Admittance in simulated time: the CSV has a row per tick and the force never passes the limit.
-  CliRun r = voxshell(tmp, "simulate " + vxm + " " + vps + " --device admittance --push 0,0,-0.05 --duration 0.2 --csv " +
+  CliRun r = voxshell(tmp, "simulate " + vxm + " " + vps +
+                               " --device admittance --push 0,0,-0.05 --duration 0.2 --csv " +
                                tmp.file("a.csv") + " --max-force 4");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = read_file_bytes(tmp.file("a.csv")).value();
@@ -308,8 +314,14 @@ TEST(Cli, SimulateAdmittanceDeviceAndTheRealTimeLoop) {
   EXPECT_LE(j["tick_us"]["p99"].get<double>(), j["tick_us"]["max"].get<double>());
   EXPECT_TRUE(j.contains("misses"));
   // --csv records simulated time only; an unstable handle damping is refused.
-  EXPECT_EQ(voxshell(tmp, "simulate " + vxm + " " + vps + " --realtime --duration 0.1 --csv " + tmp.file("x.csv")).code, 2);
-  EXPECT_EQ(voxshell(tmp, "simulate " + vxm + " " + vps + " --device admittance --handle-damping 1000 --duration 0.1").code, 2);
+  EXPECT_EQ(
+      voxshell(tmp, "simulate " + vxm + " " + vps + " --realtime --duration 0.1 --csv " + tmp.file("x.csv"))
+          .code,
+      2);
+  EXPECT_EQ(voxshell(tmp, "simulate " + vxm + " " + vps +
+                              " --device admittance --handle-damping 1000 --duration 0.1")
+                .code,
+            2);
 }
 
 TEST(Cli, OpenMeshWarnsOnStderr) {
