@@ -3,11 +3,16 @@
 // on a synthetic scene built in memory: a box voxmap of about G^3 voxels and an N-point sphere shell sunk
 // wholly inside it, so that every point is read and in contact. Medians of R ticks; with T threads the
 // hierarchy's subtrees are shared out and a tick ends when the last thread is done.
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
@@ -67,8 +72,24 @@ struct Args {
 
 // One scene: a box voxmap of about G^3 voxels and an N-point sphere shell sunk wholly inside it, so that
 // every point is read and in contact.
+// A copy in 2 MiB-aligned memory offered to the kernel as transparent huge pages: a large voxmap read at
+// random then costs far fewer TLB misses (what a driver should do with a voxmap of more than a few tens of
+// MB).
+char* huge_copy(const std::string& bytes) {
+  const size_t huge = size_t(2) << 20, rounded = (bytes.size() + huge - 1) / huge * huge;
+  char* p = static_cast<char*>(std::aligned_alloc(huge, rounded));
+  if (!p) throw std::bad_alloc();
+#if defined(MADV_HUGEPAGE)
+  madvise(p, rounded, MADV_HUGEPAGE);
+#endif
+  std::memcpy(p, bytes.data(), bytes.size());
+  return p;
+}
+
 struct BenchScene {
-  std::string map_bytes, shell_bytes;
+  std::unique_ptr<char, void (*)(void*)> map_bytes{nullptr, &std::free};
+  size_t map_size = 0;
+  std::string shell_bytes;
   std::vector<unsigned char> soa;
   vs_voxmap map{};
   vs_pointshell file_shell{}, soa_shell{};
@@ -80,7 +101,11 @@ Status make_scene(size_t points, int grid, BenchScene& sc) {
   vo.method = VS_METHOD_CHAMFER;
   auto map = voxelize(box_mesh(1.0), vo);
   if (!map.ok()) return map.status();
-  sc.map_bytes = encode_voxmap(map.value(), VS_ENCODING_F32);
+  {
+    const std::string bytes = encode_voxmap(map.value(), VS_ENCODING_F32);
+    sc.map_bytes = std::unique_ptr<char, void (*)(void*)>(huge_copy(bytes), &std::free);
+    sc.map_size = bytes.size();
+  }
   PointShellOptions po;
   po.method = VS_SAMPLING_VOXEL;  // fast to build at a million points; the kernel does not care
   po.points = points;
@@ -96,7 +121,7 @@ Status make_scene(size_t points, int grid, BenchScene& sc) {
   shell->bbox_min = shell->bbox_min * 0.5;
   shell->bbox_max = shell->bbox_max * 0.5;
   sc.shell_bytes = encode_pointshell(shell.value());
-  if (vs_voxmap_open(sc.map_bytes.data(), sc.map_bytes.size(), 0, &sc.map) != VS_OK ||
+  if (vs_voxmap_open(sc.map_bytes.get(), sc.map_size, 0, &sc.map) != VS_OK ||
       vs_pointshell_open(sc.shell_bytes.data(), sc.shell_bytes.size(), 0, &sc.file_shell) != VS_OK)
     return Status{Code::kInvalidInput, "bench: could not open the synthetic scene"};
   sc.soa_shell = sc.file_shell;

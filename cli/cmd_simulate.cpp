@@ -34,6 +34,7 @@ struct Args {
   double handle_mass = 0.2, handle_damping = 20;
   bool realtime = false, json = false;
   int priority = 80;
+  unsigned threads = 1;
 };
 
 struct Waypoint {
@@ -54,6 +55,7 @@ int run_simulate(const Args& a) {
   }
   vs_sim_config cfg{};
   cfg.dt = 1.0 / a.rate;
+  cfg.threads = a.threads;
   if (a.device == "admittance") {
     cfg.handle = {a.handle_mass, a.handle_mass * 1e-3, a.handle_damping, a.handle_damping * 1e-3};
     if (!(a.handle_damping * cfg.dt < 2 * a.handle_mass))
@@ -336,6 +338,10 @@ void add_simulate(CLI::App& app, Runner& run) {
   c->add_flag("--realtime", a->realtime,
               "Run the haptic loop thread for --duration of wall-clock time; report its tick statistics");
   c->add_flag("--json", a->json, "With --realtime: the statistics as JSON");
+  c->add_option("--threads", a->threads,
+                "Threads for each tick's contacts (the extra ones spin between ticks)")
+      ->capture_default_str()
+      ->check(CLI::Range(1u, 64u));
   c->add_option("--priority", a->priority,
                 "With --realtime: SCHED_FIFO priority of the loop thread (0: none)")
       ->capture_default_str()

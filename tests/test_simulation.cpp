@@ -461,6 +461,52 @@ TEST(HapticLoop, DrivesAnAdmittanceDevice) {
   vs_sim_destroy(sim);
 }
 
+// Contacts shared among threads give the tick of one thread (to float rounding of the sums), with no
+// allocation per tick; the pool's threads come and go with the sim.
+TEST(Simulation, ThreadedContactsEqualOneThread) {
+  Table t;
+  vs_sim_config one = config(), four = config();
+  four.threads = 4;
+  vs_sim *a = nullptr, *b = nullptr;
+  ASSERT_EQ(vs_sim_create(&one, &t.shell, &a), VS_OK);
+  ASSERT_EQ(vs_sim_create(&four, &t.shell, &b), VS_OK);
+  const double s = std::sqrt(0.5);
+  const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}}, turned{{0.001, 0, 0}, {s, 0, 0, s}},
+      start{{0.003, -0.002, 0.001}, {1, 0, 0, 0}};
+  for (vs_sim* sim : {a, b}) {
+    ASSERT_EQ(vs_sim_add_voxmap(sim, &t.map, &identity), VS_OK);
+    ASSERT_EQ(vs_sim_add_voxmap(sim, &t.map, &turned), VS_OK);  // two voxmaps: both shared out
+    ASSERT_EQ(vs_sim_reset(sim, &start), VS_OK);
+  }
+  vs_body_state handle{};
+  handle.q[0] = 1;
+  vs_sim_output oa{}, ob{};
+  const uint64_t before = g_allocations.load();
+  uint64_t contacts = 0;
+  for (int k = 0; k < 300; ++k) {
+    // Both from the same state each tick: the cube pressed in by up to 3 mm, tilted, and shifted.
+    const double c = std::cos(0.05 * k), sn = std::sin(0.05 * k);
+    const vs_pose pose{{0.004 * c, 0.004 * sn, -0.003 * (0.5 + 0.5 * sn)},
+                       {1, 0.03 * sn, -0.02 * c, 0.1 * sn}};
+    ASSERT_EQ(vs_sim_reset(a, &pose), VS_OK);
+    ASSERT_EQ(vs_sim_reset(b, &pose), VS_OK);
+    handle.p[2] = 0.02 + pose.p[2];
+    ASSERT_EQ(vs_sim_tick(a, &handle, &oa), VS_OK);
+    ASSERT_EQ(vs_sim_tick(b, &handle, &ob), VS_OK);
+    ASSERT_EQ(oa.contacts, ob.contacts) << k;
+    contacts += oa.contacts;
+    for (int i = 0; i < 3; ++i) {
+      // The SIMD kernel sums in float per run of points; other runs round differently (about 1e-5).
+      ASSERT_NEAR(oa.contact_force[i], ob.contact_force[i], 1e-4 * (1 + norm3(oa.contact_force))) << k;
+      ASSERT_NEAR(oa.contact_torque[i], ob.contact_torque[i], 1e-4 * (1e-3 + norm3(oa.contact_torque))) << k;
+    }
+  }
+  EXPECT_EQ(g_allocations.load(), before) << "a threaded tick allocated";
+  EXPECT_GT(contacts, 1000u);
+  vs_sim_destroy(a);
+  vs_sim_destroy(b);
+}
+
 TEST(Simulation, TheCppLayerOwnsAndForwards) {
   Table t;
   rt::Sim sim;

@@ -1,9 +1,12 @@
 // One haptic tick: contacts, motion, coupling, safe output (voxshell/simulation.h).
 #include "voxshell/simulation.h"
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <new>
+#include <thread>
+#include <vector>
 
 #include "quaternion.h"
 
@@ -20,9 +23,74 @@ struct vs_sim {
   vs_body_state handle;  // admittance style: the virtual handle
   double last_force[3], last_torque[3];
   uint32_t error;
+  // The contact pool: worker w evaluates the subtrees share[w] for every active voxmap of the posted tick.
+  struct Pool {
+    std::vector<std::thread> workers;
+    std::vector<std::vector<uint32_t>> share;  // [thread] -> subtree roots
+    std::vector<vs_contact_result> parts;      // [thread * VS_SIM_MAX_VOXMAPS + map]
+    vs_pose rel[VS_SIM_MAX_VOXMAPS];           // the posted tick: the shell in each voxmap's frame
+    uint32_t active[VS_SIM_MAX_VOXMAPS];
+    vs_contact_params params;
+    std::atomic<uint64_t> epoch{0};
+    std::atomic<uint32_t> done{0};
+    std::atomic<bool> quit{false};
+  } pool;
 };
 
 namespace {
+
+// Thread w's share of the posted tick.
+void pool_work(vs_sim* sim, size_t w) {
+  vs_sim::Pool& P = sim->pool;
+  for (uint32_t m = 0; m < sim->map_count; ++m) {
+    vs_contact_result& sum = P.parts[w * VS_SIM_MAX_VOXMAPS + m];
+    std::memset(&sum, 0, sizeof sum);
+    if (!P.active[m]) continue;
+    for (uint32_t node : P.share[w]) {
+      vs_contact_result r;
+      if (vs_contact_subtree(sim->maps[m], sim->shell, node, &P.rel[m], &P.params, &r) == VS_OK)
+        vs_contact_accumulate(&sum, &r);
+    }
+  }
+}
+
+void pool_worker(vs_sim* sim, size_t w) {
+  vs_sim::Pool& P = sim->pool;
+  uint64_t seen = 0;
+  while (true) {
+    uint64_t now;
+    while ((now = P.epoch.load(std::memory_order_acquire)) == seen) {
+      if (P.quit.load(std::memory_order_relaxed)) return;
+      std::this_thread::yield();
+    }
+    if (P.quit.load(std::memory_order_relaxed)) return;
+    seen = now;
+    pool_work(sim, w);
+    P.done.fetch_add(1, std::memory_order_acq_rel);
+  }
+}
+
+// Subtree roots for T threads: the first breadth-first level with at least 8 T clusters, dealt out
+// round-robin.
+std::vector<std::vector<uint32_t>> share_subtrees(const vs_pointshell& s, uint32_t threads) {
+  std::vector<uint32_t> level{0};
+  while (level.size() < size_t(8) * threads) {
+    std::vector<uint32_t> next;
+    for (uint32_t n : level) {
+      const vs_pointshell_node& nd = s.nodes[n];
+      if (nd.child_count == 0) {
+        next.push_back(n);
+        continue;
+      }
+      for (uint32_t c = 0; c < nd.child_count; ++c) next.push_back(nd.first_child + c);
+    }
+    if (next.size() == level.size()) break;
+    level = std::move(next);
+  }
+  std::vector<std::vector<uint32_t>> out(threads);
+  for (size_t i = 0; i < level.size(); ++i) out[i % threads].push_back(level[i]);
+  return out;
+}
 
 constexpr auto rotate = voxshell::detail::qrotate;
 constexpr auto unit = voxshell::detail::qunit;
@@ -88,11 +156,26 @@ vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell,
   }
   const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}};
   vs_sim_reset(s, &identity);
+  if (config->threads > 1 && config->threads <= 256) {
+    try {
+      s->pool.share = share_subtrees(*shell, config->threads);
+      s->pool.parts.resize(size_t(config->threads) * VS_SIM_MAX_VOXMAPS);
+      for (size_t w = 1; w < config->threads; ++w) s->pool.workers.emplace_back(pool_worker, s, w);
+    } catch (...) {
+      vs_sim_destroy(s);
+      return VS_ERR_INVALID_ARGUMENT;
+    }
+  }
   *out = s;
   return VS_OK;
 }
 
 void vs_sim_destroy(vs_sim* sim) {
+  if (sim) {
+    sim->pool.quit.store(true, std::memory_order_relaxed);
+    sim->pool.epoch.fetch_add(1, std::memory_order_release);
+    for (auto& t : sim->pool.workers) t.join();
+  }
   delete sim;
 }
 
@@ -165,18 +248,50 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
   double fc[3] = {0, 0, 0}, mc[3] = {0, 0, 0};
   const vs_contact_params params{sim->config.contact_stiffness, sim->config.depth_mode,
                                  sim->config.point_budget};
-  for (uint32_t i = 0; i < sim->map_count; ++i) {
-    if (!sim->map_active[i]) continue;
-    vs_pose shell_pose;
-    std::memcpy(shell_pose.p, shell_t, sizeof shell_pose.p);
-    std::memcpy(shell_pose.q, st.q, sizeof shell_pose.q);
-    vs_contact_result r;
-    if (vs_contact_posed(sim->maps[i], &sim->map_poses[i], sim->shell, &shell_pose, &params, &r) != VS_OK)
-      return fail();
-    for (int a = 0; a < 3; ++a) fc[a] += r.force[a], mc[a] += r.torque[a];
-    out->contacts += r.contacts;
-    out->represented += r.represented;
-    if (r.max_depth > out->max_depth) out->max_depth = r.max_depth;
+  vs_pose shell_pose;
+  std::memcpy(shell_pose.p, shell_t, sizeof shell_pose.p);
+  std::memcpy(shell_pose.q, st.q, sizeof shell_pose.q);
+  vs_sim::Pool& P = sim->pool;
+  if (!P.workers.empty() && params.point_budget == 0) {
+    // Post the tick (each voxmap's relative pose), take share 0, wait for the others: atomics only.
+    P.params = params;
+    for (uint32_t i = 0; i < sim->map_count; ++i) {
+      P.active[i] = sim->map_active[i];
+      if (!P.active[i]) continue;
+      const vs_pose& mp = sim->map_poses[i];
+      const double conj[4] = {mp.q[0], -mp.q[1], -mp.q[2], -mp.q[3]};
+      voxshell::detail::qmul(conj, st.q, P.rel[i].q);
+      const double d[3] = {shell_t[0] - mp.p[0], shell_t[1] - mp.p[1], shell_t[2] - mp.p[2]};
+      rotate(conj, d, P.rel[i].p);
+    }
+    P.done.store(0, std::memory_order_relaxed);
+    P.epoch.fetch_add(1, std::memory_order_acq_rel);
+    pool_work(sim, 0);
+    const uint32_t others = uint32_t(P.workers.size());
+    while (P.done.load(std::memory_order_acquire) < others) {
+    }
+    for (uint32_t i = 0; i < sim->map_count; ++i) {
+      if (!P.active[i]) continue;
+      vs_contact_result r{};
+      for (size_t w = 0; w <= others; ++w) vs_contact_accumulate(&r, &P.parts[w * VS_SIM_MAX_VOXMAPS + i]);
+      double f[3], m[3];
+      rotate(sim->map_poses[i].q, r.force, f);
+      rotate(sim->map_poses[i].q, r.torque, m);
+      for (int a = 0; a < 3; ++a) fc[a] += f[a], mc[a] += m[a];
+      out->contacts += r.contacts;
+      if (r.max_depth > out->max_depth) out->max_depth = r.max_depth;
+    }
+  } else {
+    for (uint32_t i = 0; i < sim->map_count; ++i) {
+      if (!sim->map_active[i]) continue;
+      vs_contact_result r;
+      if (vs_contact_posed(sim->maps[i], &sim->map_poses[i], sim->shell, &shell_pose, &params, &r) != VS_OK)
+        return fail();
+      for (int a = 0; a < 3; ++a) fc[a] += r.force[a], mc[a] += r.torque[a];
+      out->contacts += r.contacts;
+      out->represented += r.represented;
+      if (r.max_depth > out->max_depth) out->max_depth = r.max_depth;
+    }
   }
   const double inv_n = 1.0 / double(sim->shell->point_count);
   for (int a = 0; a < 3; ++a) fc[a] *= inv_n, mc[a] *= inv_n;

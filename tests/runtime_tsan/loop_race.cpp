@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
     cfg.contact_stiffness = 2000;
     cfg.limits = {5, 0.5, 1000, 5000, 0, {0, 0, 0}};
     cfg.handle = {0.2, 1e-3, 10, 0.01};
+    cfg.threads = style == VS_DEVICE_IMPEDANCE ? 2 : 1;  // the contact pool's hand-offs too
     vs_sim* sim = nullptr;
     const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}};
     if (vs_sim_create(&cfg, &shell, &sim) != VS_OK || vs_sim_add_voxmap(sim, &map, &identity) != VS_OK ||

@@ -61,6 +61,11 @@ typedef struct vs_sim_config {
   vs_device_limits limits;
   vs_coupling coupling;  /* all zero: vs_coupling_defaults() from the limits and the body */
   vs_handle_body handle; /* admittance style only (vs_sim_tick_admittance); zero otherwise */
+  /* Threads for the contacts of one tick, the ticking thread included (0 or 1: that thread alone). The others
+   * are created with the sim and spin between ticks (no sleeping, no locks): give them cores of their own.
+   * With a point budget the contacts run on the ticking thread alone. */
+  uint32_t threads;
+  uint32_t reserved;
 } vs_sim_config;
 
 typedef struct vs_sim_output {
