@@ -75,13 +75,17 @@ struct Args {
 // A copy in 2 MiB-aligned memory offered to the kernel as transparent huge pages: a large voxmap read at
 // random then costs far fewer TLB misses (what a driver should do with a voxmap of more than a few tens of
 // MB).
-char* huge_copy(const std::string& bytes) {
-  const size_t huge = size_t(2) << 20, rounded = (bytes.size() + huge - 1) / huge * huge;
+char* huge_alloc(size_t size) {
+  const size_t huge = size_t(2) << 20, rounded = (size + huge - 1) / huge * huge;
   char* p = static_cast<char*>(std::aligned_alloc(huge, rounded));
   if (!p) throw std::bad_alloc();
 #if defined(MADV_HUGEPAGE)
   madvise(p, rounded, MADV_HUGEPAGE);
 #endif
+  return p;
+}
+char* huge_copy(const std::string& bytes) {
+  char* p = huge_alloc(bytes.size());
   std::memcpy(p, bytes.data(), bytes.size());
   return p;
 }
@@ -91,7 +95,8 @@ struct BenchScene {
   size_t map_size = 0;
   std::string shell_bytes;
   std::vector<unsigned char> soa;
-  vs_voxmap map{};
+  vs_voxmap map{}, bricked_map{};
+  std::unique_ptr<char, void (*)(void*)> bricks{nullptr, &std::free};
   vs_pointshell file_shell{}, soa_shell{};
 };
 
@@ -127,6 +132,10 @@ Status make_scene(size_t points, int grid, BenchScene& sc) {
   sc.soa_shell = sc.file_shell;
   sc.soa.resize(vs_pointshell_soa_size(&sc.soa_shell));
   vs_pointshell_attach_soa(&sc.soa_shell, sc.soa.data(), sc.soa.size());
+  sc.bricked_map = sc.map;
+  const size_t bricks_size = vs_voxmap_bricks_size(&sc.map);
+  sc.bricks.reset(huge_alloc(bricks_size));
+  vs_voxmap_attach_bricks(&sc.bricked_map, sc.bricks.get(), bricks_size);
   return Status{};
 }
 
@@ -223,7 +232,7 @@ Timing time_ticks(const vs_voxmap& map, const vs_pointshell& shell, vs_depth_mod
 struct KernelChoice {
   const char* name;
   uint32_t kernel;
-  bool soa;
+  bool soa, bricks;
 };
 
 // How long this machine holds a spinning thread off the CPU: the largest gap between two readings of the
@@ -264,11 +273,12 @@ int run_bench(const Args& a) {
   vs_contact_set_kernel(VS_KERNEL_AUTO);
   // auto: what vs_contact_pair() does by default (the widest kernel, the file's layout).
   if (a.kernel == "auto")
-    kernels.push_back(have_simd ? KernelChoice{"simd", VS_KERNEL_SIMD, false}
-                                : KernelChoice{"scalar", VS_KERNEL_SCALAR, false});
-  for (const KernelChoice& k :
-       {KernelChoice{"scalar", VS_KERNEL_SCALAR, false}, KernelChoice{"simd", VS_KERNEL_SIMD, false},
-        KernelChoice{"simd_soa", VS_KERNEL_SIMD, true}})
+    kernels.push_back(have_simd ? KernelChoice{"simd", VS_KERNEL_SIMD, false, false}
+                                : KernelChoice{"scalar", VS_KERNEL_SCALAR, false, false});
+  for (const KernelChoice& k : {KernelChoice{"scalar", VS_KERNEL_SCALAR, false, false},
+                                KernelChoice{"simd", VS_KERNEL_SIMD, false, false},
+                                KernelChoice{"simd_soa", VS_KERNEL_SIMD, true, false},
+                                KernelChoice{"simd_bricks", VS_KERNEL_SIMD, false, true}})
     if (a.kernel == "all" || a.kernel == k.name) kernels.push_back(k);
   std::vector<size_t> point_counts{a.points};
   std::vector<int> grids{a.grid}, thread_counts{a.threads};
@@ -293,8 +303,9 @@ int run_bench(const Args& a) {
           if (k.kernel == VS_KERNEL_SIMD && !have_simd) continue;
           vs_contact_set_kernel(k.kernel);
           const vs_pointshell& shell = k.soa ? sc.soa_shell : sc.file_shell;
-          const Timing tn = time_ticks(sc.map, shell, VS_DEPTH_NEAREST, th, a.repeats);
-          const Timing tt = time_ticks(sc.map, shell, VS_DEPTH_TRILINEAR, th, a.repeats);
+          const vs_voxmap& vm = k.bricks ? sc.bricked_map : sc.map;
+          const Timing tn = time_ticks(vm, shell, VS_DEPTH_NEAREST, th, a.repeats);
+          const Timing tt = time_ticks(vm, shell, VS_DEPTH_TRILINEAR, th, a.repeats);
           vs_contact_set_kernel(VS_KERNEL_AUTO);
           nlohmann::json row{{"points", sc.file_shell.point_count},
                              {"grid", {sc.map.dims[0], sc.map.dims[1], sc.map.dims[2]}},
@@ -351,11 +362,11 @@ void add_bench(CLI::App& app, Runner& run) {
   c->add_option("--threads", a->threads, "Threads sharing each tick's subtrees")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
-  c->add_option(
-       "--kernel", a->kernel,
-       "auto (the default kernel), scalar, simd (the file's layout), simd_soa (the attached layout) or all")
+  c->add_option("--kernel", a->kernel,
+                "auto (the default kernel), scalar, simd (the file's layouts), simd_soa (the shell's "
+                "attached layout), simd_bricks (the voxmap's bricks) or all")
       ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "all", "scalar", "simd", "simd_soa"}));
+      ->check(CLI::IsMember({"auto", "all", "scalar", "simd", "simd_soa", "simd_bricks"}));
   c->add_option("--repeats", a->repeats, "Ticks to time (the median is reported)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));

@@ -19,12 +19,14 @@ namespace {
 // A voxmap and a point shell kept as bytes, with views into them, as a driver would hold them.
 struct Scene {
   std::string map_bytes, shell_bytes;
-  std::vector<unsigned char> soa;  // the kernel's layout, when attached
+  std::vector<unsigned char> soa;     // the kernel's layout of the shell, when attached
+  std::vector<unsigned char> bricks;  // and of the voxmap
   vs_voxmap map;
   vs_pointshell shell;
 };
 
-bool g_attach_soa = false;  // open_scene() attaches the structure-of-arrays layout
+bool g_attach_soa = false;     // open_scene() attaches the structure-of-arrays layout
+bool g_attach_bricks = false;  // and the voxmap's bricks
 
 std::string voxmap_bytes(const TriangleMesh& mesh, double h, vs_method method = VS_METHOD_EXACT,
                          double band_in = -1) {
@@ -62,6 +64,10 @@ void open_scene(Scene& sc) {
     sc.soa.resize(vs_pointshell_soa_size(&sc.shell));
     ASSERT_EQ(vs_pointshell_attach_soa(&sc.shell, sc.soa.data(), sc.soa.size()), VS_OK);
   }
+  if (g_attach_bricks) {
+    sc.bricks.resize(vs_voxmap_bricks_size(&sc.map));
+    ASSERT_EQ(vs_voxmap_attach_bricks(&sc.map, sc.bricks.data(), sc.bricks.size()), VS_OK);
+  }
 }
 
 vs_contact_result contact(const Scene& sc, vs_pose pose, double k, vs_depth_mode mode) {
@@ -76,23 +82,28 @@ constexpr vs_pose kIdentity{{0, 0, 0}, {1, 0, 0, 0}};
 // Every contact test runs with each kernel: the portable scalar one (double), and the SIMD one (float, where
 // the CPU has it; elsewhere it is the scalar one again) over the file's layout and over the attached one.
 constexpr uint32_t kSimdSoa = 3;  // the test's name for the SIMD kernel over the structure-of-arrays layout
+constexpr uint32_t kSimdBricks = 4;  // and over the voxmap's bricks
 class Contact : public ::testing::TestWithParam<uint32_t> {
  protected:
   void SetUp() override {
-    vs_contact_set_kernel(GetParam() == kSimdSoa ? uint32_t(VS_KERNEL_SIMD) : GetParam());
+    vs_contact_set_kernel(GetParam() >= kSimdSoa ? uint32_t(VS_KERNEL_SIMD) : GetParam());
     g_attach_soa = GetParam() == kSimdSoa;
+    g_attach_bricks = GetParam() == kSimdBricks;
   }
   void TearDown() override {
     vs_contact_set_kernel(VS_KERNEL_AUTO);
     g_attach_soa = false;
+    g_attach_bricks = false;
   }
 };
 INSTANTIATE_TEST_SUITE_P(Kernels, Contact,
-                         ::testing::Values(uint32_t(VS_KERNEL_SCALAR), uint32_t(VS_KERNEL_SIMD), kSimdSoa),
+                         ::testing::Values(uint32_t(VS_KERNEL_SCALAR), uint32_t(VS_KERNEL_SIMD), kSimdSoa,
+                                           kSimdBricks),
                          [](const ::testing::TestParamInfo<uint32_t>& i) {
                            return std::string(i.param == VS_KERNEL_SCALAR ? "scalar"
                                               : i.param == VS_KERNEL_SIMD ? "simd"
-                                                                          : "simd_soa");
+                                              : i.param == kSimdSoa       ? "simd_soa"
+                                                                          : "simd_bricks");
                          });
 
 // Tolerance t for the double-precision kernel; float rounding (a few 1e-7 of the magnitude) for the SIMD one.
@@ -389,6 +400,13 @@ TEST(ContactKernels, SimdAgreesWithScalar) {
     open_scene(soa);
     g_attach_soa = false;
     ASSERT_NE(soa.shell.soa, nullptr);
+    Scene bricked;
+    bricked.map_bytes = sc.map_bytes;
+    bricked.shell_bytes = sc.shell_bytes;
+    g_attach_bricks = true;
+    open_scene(bricked);
+    g_attach_bricks = false;
+    ASSERT_NE(bricked.map.bricks, nullptr);
     uint64_t contacts = 0;
     for (int t = 0; t < 60; ++t) {
       const double s = std::sin(0.7 * t), c = std::cos(0.45 * t);
@@ -401,6 +419,11 @@ TEST(ContactKernels, SimdAgreesWithScalar) {
         vs_contact_set_kernel(VS_KERNEL_AUTO);
         // The attached layout gives the same per-point arithmetic but for q, q x N rounded once from double.
         const vs_contact_result e = contact(soa, pose, 7, mode);
+        // The bricks hold the same values (int16 ones as float): the same sums as the file's layout.
+        const vs_contact_result g = contact(bricked, pose, 7, mode);
+        EXPECT_LE(std::abs(int(b.contacts) - int(g.contacts)), 1) << t;
+        for (int i = 0; i < 3; ++i)
+          EXPECT_NEAR(b.force[i], g.force[i], 1e-5 * (7 * a.max_depth * double(a.contacts) + 1e-6));
         EXPECT_LE(std::abs(int(a.contacts) - int(e.contacts)), 1) << t;
         for (int i = 0; i < 3; ++i) {
           EXPECT_NEAR(a.force[i], e.force[i], 1e-5 * (7 * a.max_depth * double(a.contacts) + 1e-6)) << t;

@@ -79,7 +79,8 @@ std::atomic<uint32_t> g_kernel{VS_KERNEL_AUTO};
 voxshell::detail::ContactRangeFn kernel_for(const vs_voxmap* map, const vs_pointshell* shell) {
   const uint32_t k = g_kernel.load(std::memory_order_relaxed);
   // The SIMD kernel indexes voxels with 32-bit integers.
-  if (k != VS_KERNEL_SCALAR && g_simd && map->voxel_count < (uint64_t(1) << 31))
+  if (k != VS_KERNEL_SCALAR && g_simd && map->voxel_count < (uint64_t(1) << 31) &&
+      (!map->bricks || vs_voxmap_bricks_size(map) / 4 < (uint64_t(1) << 31)))
     return shell->soa && shell->soa_stride >= shell->point_count ? g_simd_soa : g_simd;
   return &voxshell::detail::contact_range_scalar;
 }

@@ -205,8 +205,9 @@ struct Consts {
   bool f32, trilinear;
   float scale, v0;
   __m512 A[3][3], R[3][3], b[3], cl[3], dimf[3], dim_max[3], h, half, zero, far;
-  __m512i dimi[3], floor_max[3], vsy, vsz;
+  __m512i dimi[3], dim_last[3], floor_max[3], vsy, vsz, bsy, bsz;
   int32_t stx, sty, stz;
+  const float* bricks;
 };
 
 VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, Consts& c) {
@@ -237,10 +238,26 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, Consts& c) {
   c.stx = m.dims[0] > 1 ? 1 : 0, c.sty = m.dims[1] > 1 ? sy : 0, c.stz = m.dims[2] > 1 ? sz : 0;
   c.h = _mm512_set1_ps(float(m.voxel_size)), c.half = _mm512_set1_ps(0.5f), c.zero = _mm512_setzero_ps();
   c.far = _mm512_set1_ps(float(F.far));
+  c.bricks = m.bricks;
+  const int32_t bx = int32_t((m.dims[0] + 3) / 4), by = int32_t((m.dims[1] + 1) / 2);
+  c.bsy = _mm512_set1_epi32(bx), c.bsz = _mm512_set1_epi32(bx * by);
+  for (int r = 0; r < 3; ++r) c.dim_last[r] = _mm512_set1_epi32(int(m.dims[r]) - 1);
+}
+
+// Index of voxel (i, j, k) in the brick layout (vs_voxmap_attach_bricks): brick * 16 + place in the brick.
+VS_AVX512 VS_INLINE __m512i brick_index(const Consts& c, __m512i i, __m512i j, __m512i k) {
+  const __m512i b = _mm512_add_epi32(_mm512_srli_epi32(i, 2),
+                                     _mm512_add_epi32(_mm512_mullo_epi32(_mm512_srli_epi32(j, 1), c.bsy),
+                                                      _mm512_mullo_epi32(_mm512_srli_epi32(k, 1), c.bsz)));
+  const __m512i one = _mm512_set1_epi32(1);
+  const __m512i off = _mm512_or_si512(_mm512_and_si512(i, _mm512_set1_epi32(3)),
+                                      _mm512_or_si512(_mm512_slli_epi32(_mm512_and_si512(j, one), 2),
+                                                      _mm512_slli_epi32(_mm512_and_si512(k, one), 3)));
+  return _mm512_or_si512(_mm512_slli_epi32(b, 4), off);
 }
 
 // Depths of 16 points (q = P - C local, n the local normal) and which were read (ok).
-template <bool kTrilinear>
+template <bool kTrilinear, bool kBricks>
 VS_AVX512 VS_INLINE __m512 depth16(const Consts& c, const __m512 q[3], const __m512 n[3], __mmask16 valid,
                                    __mmask16& ok) {
   __m512 u[3];
@@ -257,13 +274,26 @@ VS_AVX512 VS_INLINE __m512 depth16(const Consts& c, const __m512 q[3], const __m
       fi[a] = _mm512_min_epi32(_mm512_cvttps_epi32(cc), c.floor_max[a]);
       t[a] = _mm512_sub_ps(cc, _mm512_cvtepi32_ps(fi[a]));
     }
-    const __m512i base = _mm512_add_epi32(
-        fi[0], _mm512_add_epi32(_mm512_mullo_epi32(fi[1], c.vsy), _mm512_mullo_epi32(fi[2], c.vsz)));
+    __m512 v000, v100, v010, v110, v001, v101, v011, v111;
+    if (kBricks) {
+      __m512i hi[3];
+      for (int a = 0; a < 3; ++a)
+        hi[a] = _mm512_min_epi32(_mm512_add_epi32(fi[a], _mm512_set1_epi32(1)), c.dim_last[a]);
+#define VS_BR(x, y, z) _mm512_mask_i32gather_ps(c.zero, in, brick_index(c, x, y, z), c.bricks, 4)
+      v000 = VS_BR(fi[0], fi[1], fi[2]), v100 = VS_BR(hi[0], fi[1], fi[2]);
+      v010 = VS_BR(fi[0], hi[1], fi[2]), v110 = VS_BR(hi[0], hi[1], fi[2]);
+      v001 = VS_BR(fi[0], fi[1], hi[2]), v101 = VS_BR(hi[0], fi[1], hi[2]);
+      v011 = VS_BR(fi[0], hi[1], hi[2]), v111 = VS_BR(hi[0], hi[1], hi[2]);
+#undef VS_BR
+    } else {
+      const __m512i base = _mm512_add_epi32(
+          fi[0], _mm512_add_epi32(_mm512_mullo_epi32(fi[1], c.vsy), _mm512_mullo_epi32(fi[2], c.vsz)));
 #define VS_AT(off) gather(c.values, c.f32, c.scale, c.v0, in, _mm512_add_epi32(base, _mm512_set1_epi32(off)))
-    const __m512 v000 = VS_AT(0), v100 = VS_AT(c.stx), v010 = VS_AT(c.sty), v110 = VS_AT(c.stx + c.sty),
-                 v001 = VS_AT(c.stz), v101 = VS_AT(c.stx + c.stz), v011 = VS_AT(c.sty + c.stz),
-                 v111 = VS_AT(c.stx + c.sty + c.stz);
+      v000 = VS_AT(0), v100 = VS_AT(c.stx), v010 = VS_AT(c.sty), v110 = VS_AT(c.stx + c.sty);
+      v001 = VS_AT(c.stz), v101 = VS_AT(c.stx + c.stz), v011 = VS_AT(c.sty + c.stz);
+      v111 = VS_AT(c.stx + c.sty + c.stz);
 #undef VS_AT
+    }
     const __m512 x00 = lerp(v000, v100, t[0]), x10 = lerp(v010, v110, t[0]);
     const __m512 x01 = lerp(v001, v101, t[0]), x11 = lerp(v011, v111, t[0]);
     const __m512 d = lerp(lerp(x00, x10, t[1]), lerp(x01, x11, t[1]), t[2]);
@@ -276,9 +306,14 @@ VS_AVX512 VS_INLINE __m512 depth16(const Consts& c, const __m512 q[3], const __m
     ii[a] = _mm512_cvt_roundps_epi32(u[a], _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
     in &= _mm512_cmplt_epu32_mask(ii[a], c.dimi[a]);
   }
-  const __m512i idx = _mm512_add_epi32(
-      ii[0], _mm512_add_epi32(_mm512_mullo_epi32(ii[1], c.vsy), _mm512_mullo_epi32(ii[2], c.vsz)));
-  const __m512 v = gather(c.values, c.f32, c.scale, c.v0, in, idx);
+  __m512 v;
+  if (kBricks) {
+    v = _mm512_mask_i32gather_ps(c.zero, in, brick_index(c, ii[0], ii[1], ii[2]), c.bricks, 4);
+  } else {
+    const __m512i idx = _mm512_add_epi32(
+        ii[0], _mm512_add_epi32(_mm512_mullo_epi32(ii[1], c.vsy), _mm512_mullo_epi32(ii[2], c.vsz)));
+    v = gather(c.values, c.f32, c.scale, c.v0, in, idx);
+  }
   ok = in & _mm512_cmp_ps_mask(v, c.far, _CMP_GT_OQ);
   // d = v + h sum_a ((i_a + 0.5) - u_a) (R N)_a
   __m512 plane = c.zero;
@@ -341,7 +376,7 @@ VS_AVX512 VS_INLINE void add16(Acc& acc, __m512 d, __mmask16 ok, const __m512 q[
 }
 
 // The file's interleaved layout, transposed in registers.
-template <bool kTrilinear>
+template <bool kTrilinear, bool kBricks>
 VS_AVX512 void range_avx512_t(const ContactFrame& F, const vs_pointshell& shell, uint32_t first,
                               uint32_t count, ContactSums& S) {
   const Transpose tr = load_transpose();
@@ -358,7 +393,7 @@ VS_AVX512 void range_avx512_t(const ContactFrame& F, const vs_pointshell& shell,
     load16(shell.normals + 3 * uint64_t(i), n, tr, nv[0], nv[1], nv[2]);
     for (int a = 0; a < 3; ++a) q[a] = _mm512_sub_ps(p[a], c.cl[a]);
     __mmask16 ok;
-    const __m512 d = depth16<kTrilinear>(c, q, nv, valid, ok);
+    const __m512 d = depth16<kTrilinear, kBricks>(c, q, nv, valid, ok);
     add16(acc, d, ok, q, nv, nullptr);
     if (++acc.steps == 16) flush(acc, S);
   }
@@ -367,7 +402,7 @@ VS_AVX512 void range_avx512_t(const ContactFrame& F, const vs_pointshell& shell,
 
 // The attached structure-of-arrays layout (vs_pointshell_attach_soa): q, N and q x N, 16 aligned lanes a
 // load.
-template <bool kTrilinear>
+template <bool kTrilinear, bool kBricks>
 VS_AVX512 void range_avx512_soa_t(const ContactFrame& F, const vs_pointshell& shell, uint32_t first,
                                   uint32_t count, ContactSums& S) {
   Consts c;
@@ -389,7 +424,7 @@ VS_AVX512 void range_avx512_soa_t(const ContactFrame& F, const vs_pointshell& sh
       m[a] = _mm512_load_ps(arr[6 + a] + i);
     }
     __mmask16 ok;
-    const __m512 d = depth16<kTrilinear>(c, q, nv, valid, ok);
+    const __m512 d = depth16<kTrilinear, kBricks>(c, q, nv, valid, ok);
     add16(acc, d, ok, q, nv, m);
     if (++acc.steps == 16) flush(acc, S);
   }
@@ -398,13 +433,21 @@ VS_AVX512 void range_avx512_soa_t(const ContactFrame& F, const vs_pointshell& sh
 
 VS_AVX512 void range_avx512(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
                             ContactSums& S) {
-  F.trilinear ? range_avx512_t<true>(F, shell, first, count, S)
-              : range_avx512_t<false>(F, shell, first, count, S);
+  if (F.map->bricks)
+    F.trilinear ? range_avx512_t<true, true>(F, shell, first, count, S)
+                : range_avx512_t<false, true>(F, shell, first, count, S);
+  else
+    F.trilinear ? range_avx512_t<true, false>(F, shell, first, count, S)
+                : range_avx512_t<false, false>(F, shell, first, count, S);
 }
 VS_AVX512 void range_avx512_soa(const ContactFrame& F, const vs_pointshell& shell, uint32_t first,
                                 uint32_t count, ContactSums& S) {
-  F.trilinear ? range_avx512_soa_t<true>(F, shell, first, count, S)
-              : range_avx512_soa_t<false>(F, shell, first, count, S);
+  if (F.map->bricks)
+    F.trilinear ? range_avx512_soa_t<true, true>(F, shell, first, count, S)
+                : range_avx512_soa_t<false, true>(F, shell, first, count, S);
+  else
+    F.trilinear ? range_avx512_soa_t<true, false>(F, shell, first, count, S)
+                : range_avx512_soa_t<false, false>(F, shell, first, count, S);
 }
 
 bool have_avx512() {

@@ -1,6 +1,7 @@
 // Reader for the compact voxmap file (formats/VXM_SPEC.md). Validates every header field before exposing a
 // view, so that a truncated or corrupt file yields a status and never an out-of-bounds read.
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "byte_order.h"
@@ -195,3 +196,27 @@ float vs_voxmap_sample_trilinear(const vs_voxmap* m, const double p[3]) {
 }
 
 }  // extern "C"
+
+extern "C" size_t vs_voxmap_bricks_size(const vs_voxmap* map) {
+  if (!map) return 0;
+  const uint64_t bx = (uint64_t(map->dims[0]) + 3) / 4, by = (uint64_t(map->dims[1]) + 1) / 2,
+                 bz = (uint64_t(map->dims[2]) + 1) / 2;
+  return size_t(bx * by * bz * 64 + 64);
+}
+
+extern "C" vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t size) {
+  if (!map || !memory || !map->values || size < vs_voxmap_bricks_size(map)) return VS_ERR_INVALID_ARGUMENT;
+  const uint32_t nx = map->dims[0], ny = map->dims[1], nz = map->dims[2];
+  const uint64_t bx = (uint64_t(nx) + 3) / 4, by = (uint64_t(ny) + 1) / 2, bz = (uint64_t(nz) + 1) / 2;
+  float* base = reinterpret_cast<float*>((reinterpret_cast<uintptr_t>(memory) + 63) / 64 * 64);
+  const float far = float(map->value_min);
+  for (uint64_t i = 0; i < bx * by * bz * 16; ++i) base[i] = far;
+  for (uint32_t k = 0; k < nz; ++k)
+    for (uint32_t j = 0; j < ny; ++j)
+      for (uint32_t i = 0; i < nx; ++i) {
+        const uint64_t b = (uint64_t(k >> 1) * by + (j >> 1)) * bx + (i >> 2);
+        base[b * 16 + ((i & 3) | ((j & 1) << 2) | ((k & 1) << 3))] = vs_voxmap_value(map, i, j, k);
+      }
+  map->bricks = base;
+  return VS_OK;
+}
