@@ -447,10 +447,13 @@ TEST(HapticLoop, DrivesAnAdmittanceDevice) {
   vs_loop* bad = nullptr;
   EXPECT_EQ(vs_loop_create(sim, &device, 1000, &bad), VS_ERR_INVALID_ARGUMENT);  // a callback is missing
   ASSERT_EQ(vs_loop_start(loop), VS_OK);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Until 100 ticks have run, however slow the machine (a sanitizer build, a loaded host).
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (vs_loop_get_stats(loop).ticks < 100 && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   vs_loop_stop(loop);
   const vs_loop_stats st = vs_loop_get_stats(loop);
-  EXPECT_GT(st.ticks, 50u);
+  EXPECT_GE(st.ticks, 100u);
   EXPECT_EQ(user.reads.load(), st.ticks);
   EXPECT_EQ(user.writes.load(), st.ticks);
   // Pushed down from 1 cm above the table's contact height: the handle went down and stopped above the table.

@@ -87,20 +87,20 @@ int main(int argc, char** argv) {
     vs_scene_update u{};
     u.count = 1;
     vs_sim_output out;
-    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(400);
-    for (int k = 0; std::chrono::steady_clock::now() < end; ++k) {
+    // Until the loop has run 300 ticks (however slowly the sanitizer lets it), or a minute has passed.
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    for (int k = 0; vs_loop_get_stats(loop).ticks < 300 && std::chrono::steady_clock::now() < give_up; ++k) {
       u.active[0] = (k / 200) % 2 == 0;
       u.poses[0] = identity;
       u.poses[0].p[0] = 1e-4 * (k % 10);
       vs_loop_publish(loop, &u);
       vs_loop_latest(loop, &out);
-      (void)vs_loop_get_stats(loop);
     }
     vs_loop_stop(loop);
     const vs_loop_stats st = vs_loop_get_stats(loop);
     vs_loop_destroy(loop);
     vs_sim_destroy(sim);
-    if (st.ticks < 50 || hand.calls.load() < 2 * st.ticks - 2) {
+    if (st.ticks < 300 || hand.calls.load() < 2 * st.ticks - 2) {
       std::fprintf(stderr, "loop_race: the loop did not run (%llu ticks)\n", (unsigned long long)st.ticks);
       return 1;
     }
