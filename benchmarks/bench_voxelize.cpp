@@ -1,10 +1,9 @@
-// Voxelize time per method and resolution on shared meshes, against OpenVDB's meshToSignedDistanceField on the
-// same mesh and grid (full interior, the same exterior band) in the same run, and each method's error against
-// exact distance. Medians of --repeats runs; ratios are measured side by side. Output: a Markdown table.
+// Voxelize time per method and resolution on shared meshes, against OpenVDB's meshToSignedDistanceField on
+// the same mesh and grid (full interior, the same exterior band) in the same run, and each method's error
+// against exact distance. Medians of --repeats runs; ratios are measured side by side. Output: a Markdown
+// table.
 //
 //   bench_voxelize [--meshes a.off,b.off] [--resolutions 64,128,256] [--repeats 3] [--band-out 3] [--stages]
-#include <openvdb/openvdb.h>
-#include <openvdb/tools/MeshToVolume.h>
 
 #include <algorithm>
 #include <cfloat>
@@ -16,6 +15,7 @@
 #include <vector>
 
 #include "formats/mesh.h"
+#include "voxelizer/openvdb_reference.h"
 #include "voxelizer/voxelize.h"
 
 using namespace voxshell;
@@ -83,16 +83,21 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--stages") stages = true;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--meshes") meshes = split(v);
+    if (a == "--meshes")
+      meshes = split(v);
     else if (a == "--resolutions") {
       resolutions.clear();
       for (auto& r : split(v)) resolutions.push_back(std::stoi(r));
-    } else if (a == "--repeats") repeats = std::stoi(v);
-    else if (a == "--band-out") band_out = std::stod(v);
-    else if (a == "--mesh-dir") mesh_dir = v;
+    } else if (a == "--repeats")
+      repeats = std::stoi(v);
+    else if (a == "--band-out")
+      band_out = std::stod(v);
+    else if (a == "--mesh-dir")
+      mesh_dir = v;
   }
-  openvdb::initialize();
-  std::printf("| mesh | N | grid | method | median s | Mvoxels/s | vs exact | max err (vox) | mean err (vox) | wrong side |\n");
+  std::printf(
+      "| mesh | N | grid | method | median s | Mvoxels/s | vs exact | max err (vox) | mean err (vox) | wrong "
+      "side |\n");
   std::printf("|---|---:|---|---|---:|---:|---:|---:|---:|---:|\n");
   for (const std::string& name : meshes) {
     const std::string path = name.find('/') == std::string::npos ? mesh_dir + "/" + name : name;
@@ -119,7 +124,8 @@ int main(int argc, char** argv) {
         if (stages) {
           // Stage times of the last run, to see where a method's time goes (stderr: the table stays clean).
           std::fprintf(stderr, "%s N=%d %s:", name.c_str(), res, method_name(m));
-          for (const auto& [stage, sec] : rep.stage_seconds) std::fprintf(stderr, " %s %.3f;", stage.c_str(), sec);
+          for (const auto& [stage, sec] : rep.stage_seconds)
+            std::fprintf(stderr, " %s %.3f;", stage.c_str(), sec);
           std::fprintf(stderr, "\n");
         }
         times.emplace_back(m, t);
@@ -127,39 +133,31 @@ int main(int argc, char** argv) {
       }
       const VoxmapData& ex = maps[0].second;
       // OpenVDB on the same grid: index (i,j,k) at our voxel centre, full interior, the same exterior band.
-      auto xform = openvdb::math::Transform::createLinearTransform(ex.voxel_size);
-      xform->postTranslate(openvdb::Vec3d(ex.origin.x + 0.5 * ex.voxel_size, ex.origin.y + 0.5 * ex.voxel_size,
-                                          ex.origin.z + 0.5 * ex.voxel_size));
-      std::vector<openvdb::Vec3s> pts;
-      for (const auto& p : mesh->vertices) pts.emplace_back(float(p.x), float(p.y), float(p.z));
-      std::vector<openvdb::Vec3I> tris;
-      for (const auto& t : mesh->triangles) tris.emplace_back(t[0], t[1], t[2]);
-      std::vector<openvdb::Vec4I> quads;
-      openvdb::FloatGrid::Ptr vdb;
-      const double tv = time_median(repeats, [&] {
-        vdb = openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(*xform, pts, tris, quads,
-                                                                             float(band_out), FLT_MAX);
-      });
-      GridVector<float> vdb_values(ex.count());
-      auto acc = vdb->getConstAccessor();
-      size_t v = 0;
-      for (uint32_t k = 0; k < ex.dims[2]; ++k)
-        for (uint32_t j = 0; j < ex.dims[1]; ++j)
-          for (uint32_t i = 0; i < ex.dims[0]; ++i, ++v)
-            vdb_values[v] = -acc.getValue(openvdb::Coord(int(i), int(j), int(k)));
+      // (conversion only: the copy into our grid is not timed).
+      GridVector<float> vdb_values;
+      std::vector<double> tvs;
+      for (int r = 0; r < repeats; ++r) {
+        double t = 0;
+        vdb_values = openvdb_signed_distance(mesh.value(), ex, band_out, &t);
+        tvs.push_back(t);
+      }
+      std::sort(tvs.begin(), tvs.end());
+      const double tv = tvs[tvs.size() / 2];
       char grid[64];
       std::snprintf(grid, sizeof grid, "%ux%ux%u", ex.dims[0], ex.dims[1], ex.dims[2]);
       const double voxels = double(ex.count());
       const double t_exact = times[0].second;
       for (size_t m = 0; m < times.size(); ++m) {
         const ErrorStats e = compare(ex, maps[m].second.values);
-        std::printf("| %s | %d | %s | %s | %.3f | %.1f | %.2fx | %.4f | %.4f | %.3f%% |\n", name.c_str(), res, grid,
-                    method_name(times[m].first), times[m].second, voxels / times[m].second / 1e6,
+        std::printf("| %s | %d | %s | %s | %.3f | %.1f | %.2fx | %.4f | %.4f | %.3f%% |\n", name.c_str(), res,
+                    grid, method_name(times[m].first), times[m].second, voxels / times[m].second / 1e6,
                     t_exact / times[m].second, e.max, e.mean, 100 * e.wrong_side);
       }
       const ErrorStats e = compare(ex, vdb_values);
-      std::printf("| %s | %d | %s | OpenVDB meshToSignedDistanceField | %.3f | %.1f | %.2fx | %.4f | %.4f | %.3f%% |\n",
-                  name.c_str(), res, grid, tv, voxels / tv / 1e6, t_exact / tv, e.max, e.mean, 100 * e.wrong_side);
+      std::printf(
+          "| %s | %d | %s | OpenVDB meshToSignedDistanceField | %.3f | %.1f | %.2fx | %.4f | %.4f | %.3f%% "
+          "|\n",
+          name.c_str(), res, grid, tv, voxels / tv / 1e6, t_exact / tv, e.max, e.mean, 100 * e.wrong_side);
       std::fflush(stdout);
     }
   }

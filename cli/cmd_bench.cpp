@@ -14,9 +14,11 @@
 #include <cstring>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 #include <vector>
 
+#include "cli/bench_accuracy.h"
 #include "cli/common.h"
 #include "formats/pointshell_file.h"
 #include "formats/voxmap_file.h"
@@ -66,9 +68,22 @@ struct Args {
   size_t points = 100000;
   int grid = 128, repeats = 200, threads = 1;
   std::string kernel = "auto";
-  bool json = false, sweep = false;
+  bool json = false, sweep = false, csv = false, check = false;
   double duration = 10;
+  bool repeats_given = false;
+  std::vector<std::string> meshes;  // accuracy
+  std::string resolutions = "32,64,128,256", methods = "exact,edt,chamfer,chamfer5,openvdb";
+  size_t samples = 100000;
 };
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
 
 // One scene: a box voxmap of about G^3 voxels and an N-point sphere shell sunk wholly inside it, so that
 // every point is read and in contact.
@@ -268,6 +283,24 @@ int run_stalls(const Args& a) {
 
 int run_bench(const Args& a) {
   if (a.what == "stalls") return run_stalls(a);
+  if (a.what == "accuracy") {
+    if (a.meshes.empty()) return fail("bench accuracy: give one or more meshes", 2);
+    AccuracyArgs acc;
+    acc.meshes = a.meshes;
+    acc.resolutions.clear();
+    for (const std::string& r : split_list(a.resolutions)) {
+      char* end = nullptr;
+      const long v = std::strtol(r.c_str(), &end, 10);
+      if (*end || v < 8 || v > 2048)
+        return fail("bench accuracy: --resolutions takes numbers 8..2048, got \"" + r + "\"", 2);
+      acc.resolutions.push_back(int(v));
+    }
+    acc.methods = split_list(a.methods);
+    acc.repeats = a.repeats_given ? a.repeats : 3;
+    acc.samples = a.samples;
+    acc.json = a.json, acc.csv = a.csv, acc.check = a.check;
+    return run_bench_accuracy(acc);
+  }
   std::vector<KernelChoice> kernels;
   const bool have_simd = vs_contact_set_kernel(VS_KERNEL_SIMD) == VS_KERNEL_SIMD;
   vs_contact_set_kernel(VS_KERNEL_AUTO);
@@ -346,10 +379,21 @@ void add_bench(CLI::App& app, Runner& run) {
   auto a = std::make_shared<Args>();
   CLI::App* c =
       app.add_subcommand("bench", "Measure the runtime: ns per point per tick of the contact kernel");
-  c->add_option("what", a->what,
-                "What to measure: runtime (the contact kernels) or stalls (the machine's own)")
+  c->add_option(
+       "what", a->what,
+       "What to measure: runtime (the contact kernels), stalls (the machine's own) or accuracy (each "
+       "distance method against exact distance)")
       ->required()
-      ->check(CLI::IsMember({"runtime", "stalls"}));
+      ->check(CLI::IsMember({"runtime", "stalls", "accuracy"}));
+  c->add_option("meshes", a->meshes, "accuracy: the meshes");
+  c->add_option("--resolutions", a->resolutions, "accuracy: grid resolutions")->capture_default_str();
+  c->add_option("--methods", a->methods, "accuracy: methods (exact, edt, chamfer, chamfer5, openvdb)")
+      ->capture_default_str();
+  c->add_option("--samples", a->samples, "accuracy: random voxel centres and points per grid")
+      ->capture_default_str()
+      ->check(CLI::Range(size_t(100), size_t(100000000)));
+  c->add_flag("--csv", a->csv, "accuracy: CSV output");
+  c->add_flag("--check", a->check, "accuracy: exit 1 if a method leaves its stated error envelope");
   c->add_option("--duration", a->duration, "stalls: seconds to watch")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 3600.0));
@@ -372,7 +416,10 @@ void add_bench(CLI::App& app, Runner& run) {
       ->check(CLI::Range(1, 100000));
   c->add_flag("--sweep", a->sweep, "1k to 1M points against 64^3 to 512^3 grids, one thread and all threads");
   c->add_flag("--json", a->json, "Machine-readable output");
-  c->callback([a, &run] { run = [a] { return run_bench(*a); }; });
+  c->callback([a, c, &run] {
+    a->repeats_given = c->count("--repeats") > 0;
+    run = [a] { return run_bench(*a); };
+  });
 }
 
 }  // namespace voxshell::cli

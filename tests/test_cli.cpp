@@ -324,6 +324,43 @@ TEST(Cli, SimulateAdmittanceDeviceAndTheRealTimeLoop) {
             2);
 }
 
+// The accuracy benchmark: the documented JSON rows, exact within 1e-4 voxel of the distance to the triangles,
+// the approximate methods inside their envelopes, OpenVDB as a row of the same table.
+TEST(Cli, BenchAccuracyGivesTheDocumentedRows) {
+  test::TempDir tmp;
+  CliRun r = voxshell(tmp, "bench accuracy " + test::mesh_path("fandisk.off") +
+                               " --resolutions 24,40 --methods exact,edt,chamfer,chamfer5,openvdb --samples "
+                               "4000 --repeats 1 --json --check");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["rows"].size(), 10u);
+  for (const auto& row : j["rows"]) {
+    for (const char* k : {"mesh", "method", "resolution", "seconds", "peak_memory_bytes", "max_error_voxels",
+                          "rms_error_voxels", "p99_error_voxels", "wrong_side_fraction", "nearest",
+                          "trilinear", "error_by_depth"})
+      EXPECT_TRUE(row.contains(k)) << k;
+    const std::string m = row["method"];
+    const double mx = row["max_error_voxels"];
+    EXPECT_LE(row["p99_error_voxels"].get<double>(), mx);
+    EXPECT_LE(row["rms_error_voxels"].get<double>(), mx);
+    EXPECT_TRUE(m != "exact" || mx < 1e-4) << mx;
+    EXPECT_TRUE(m != "edt" || mx <= std::sqrt(3.0)) << mx;
+    EXPECT_TRUE((m != "chamfer" && m != "chamfer5") || mx < 2.0) << m << " " << mx;
+    EXPECT_TRUE(m == "openvdb" || row["wrong_side_fraction"].get<double>() == 0.0) << m;
+    // A lookup between voxel centres errs by up to half a voxel diagonal more than the centres do.
+    EXPECT_LE(row["nearest"]["max_error_voxels"].get<double>(), mx + 0.87 + 1e-6) << m;
+    EXPECT_GT(row["seconds"].get<double>(), 0);
+    EXPECT_TRUE(m == "openvdb" || row["envelope_violations"].get<int>() == 0) << m;
+  }
+  r = voxshell(tmp, "bench accuracy " + test::mesh_path("fandisk.off") +
+                        " --resolutions 24 --methods exact --samples 500 --csv");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find(',')), "mesh");
+  EXPECT_EQ(lines(r.out), 2);
+  EXPECT_EQ(voxshell(tmp, "bench accuracy " + test::mesh_path("fandisk.off") + " --methods nope").code, 2);
+  EXPECT_EQ(voxshell(tmp, "bench accuracy").code, 2);
+}
+
 TEST(Cli, OpenMeshWarnsOnStderr) {
   test::TempDir tmp;
   const CliRun r = voxshell(tmp, "voxelize " + test::mesh_path("elephant-with-holes.off") + " -o " +

@@ -15,7 +15,8 @@ add_library(voxshell_voxelizer STATIC
   voxelize.cpp
   mesh_check.cpp
   self_intersections.cpp
+  openvdb_reference.cpp
 )
 target_include_directories(voxshell_voxelizer PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(voxshell_voxelizer PUBLIC voxshell_formats TBB::tbb PRIVATE CGAL::CGAL)
+target_link_libraries(voxshell_voxelizer PUBLIC voxshell_formats TBB::tbb PRIVATE CGAL::CGAL OpenVDB::openvdb)
 voxshell_warnings(voxshell_voxelizer)
