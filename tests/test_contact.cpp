@@ -368,6 +368,44 @@ TEST_P(Contact, SceneSumsPosedPairsAndCullsFarOnes) {
             VS_ERR_INVALID_ARGUMENT);
 }
 
+// The subtrees threads share: disjoint, together every point once, as many as asked where the hierarchy has
+// them; their contacts sum to the whole shell's.
+TEST(ContactKernels, SubtreesPartitionTheShellAndSumToThePair) {
+  Scene sc;
+  sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.05);
+  PointShellOptions o;
+  o.points = 5000;
+  auto shell = build_point_shell(test::make_icosphere({0, 0, 0}, 0.4, 3), o);
+  ASSERT_TRUE(shell.ok());
+  sc.shell_bytes = encode_pointshell(shell.value());
+  open_scene(sc);
+  for (uint32_t want : {1u, 4u, 16u, 64u, 1000000u}) {
+    const uint32_t n = vs_pointshell_subtrees(&sc.shell, want, nullptr, 0);
+    std::vector<uint32_t> nodes(n);
+    ASSERT_EQ(vs_pointshell_subtrees(&sc.shell, want, nodes.data(), n), n);
+    EXPECT_TRUE(n >= want || want > sc.shell.node_count) << want;
+    std::vector<int> seen(sc.shell.point_count, 0);
+    for (uint32_t node : nodes) {
+      const vs_pointshell_node& nd = sc.shell.nodes[node];
+      for (uint32_t i = nd.first; i < nd.first + nd.count; ++i) ++seen[i];
+    }
+    for (uint32_t i = 0; i < sc.shell.point_count; ++i)
+      ASSERT_EQ(seen[i], 1) << "point " << i << ", " << want;
+    const vs_pose pose{{0.05, 0.02, 0.8}, {1, 0, 0, 0}};
+    const vs_contact_params params{10, VS_DEPTH_NEAREST, 0};
+    vs_contact_result whole, sum{};
+    ASSERT_EQ(vs_contact_pair(&sc.map, &sc.shell, &pose, &params, &whole), VS_OK);
+    for (uint32_t node : nodes) {
+      vs_contact_result r;
+      ASSERT_EQ(vs_contact_subtree(&sc.map, &sc.shell, node, &pose, &params, &r), VS_OK);
+      vs_contact_accumulate(&sum, &r);
+    }
+    EXPECT_EQ(sum.contacts, whole.contacts);
+    EXPECT_GT(whole.contacts, 0u);
+    EXPECT_NEAR(sum.force[2], whole.force[2], 1e-4 * std::fabs(whole.force[2]));
+  }
+}
+
 // The SIMD kernel against the double-precision scalar one over many poses of a real scene: float and int16
 // voxmaps, both depth modes, a shell whose point count is no multiple of 16. Per point the two agree to float
 // rounding, so a contact decision may differ only for a point within rounding of a voxel face or of zero

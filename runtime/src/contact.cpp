@@ -36,16 +36,7 @@ struct Map {
   const vs_voxmap* v;
   bool f32;
   double inv_h, h;
-  float value(uint64_t index) const {
-    if (f32) {
-      float f;
-      std::memcpy(&f, v->values + 4 * index, 4);
-      return f;
-    }
-    int16_t s;
-    std::memcpy(&s, v->values + 2 * index, 2);
-    return float(s * v->value_scale);
-  }
+  float value(uint64_t index) const { return voxshell::detail::stored_value(*v, index); }
   // Voxel holding p; false outside the grid.
   bool voxel(const double p[3], uint32_t ijk[3]) const {
     for (int a = 0; a < 3; ++a) {

@@ -16,31 +16,13 @@
 #endif
 
 namespace voxshell::detail {
-namespace {
-
-struct Grid {
-  const vs_voxmap* v;
-  bool f32;
-  float value(uint64_t index) const {
-    if (f32) {
-      float f;
-      std::memcpy(&f, v->values + 4 * index, 4);
-      return f;
-    }
-    int16_t s;
-    std::memcpy(&s, v->values + 2 * index, 2);
-    return float(s * v->value_scale);
-  }
-};
-
-}  // namespace
 
 void contact_range_scalar(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
                           ContactSums& S) {
   const float* points = shell.points;
   const float* normals = shell.normals;
   const vs_voxmap& m = *F.map;
-  const Grid g{F.map, m.encoding == VS_ENCODING_F32};
+
   const double h = m.voxel_size;
   const uint64_t stride[3] = {1, m.dims[0], uint64_t(m.dims[0]) * m.dims[1]};
   for (uint32_t i = first; i < first + count; ++i) {
@@ -68,10 +50,11 @@ void contact_range_scalar(const ContactFrame& F, const vs_pointshell& shell, uin
         step[a] = n > 1 ? stride[a] : 0;
       }
       if (!in) continue;
-      const double v000 = g.value(base), v100 = g.value(base + step[0]), v010 = g.value(base + step[1]),
-                   v110 = g.value(base + step[0] + step[1]), v001 = g.value(base + step[2]),
-                   v101 = g.value(base + step[0] + step[2]), v011 = g.value(base + step[1] + step[2]),
-                   v111 = g.value(base + step[0] + step[1] + step[2]);
+      const double v000 = stored_value(m, base), v100 = stored_value(m, base + step[0]),
+                   v010 = stored_value(m, base + step[1]), v110 = stored_value(m, base + step[0] + step[1]),
+                   v001 = stored_value(m, base + step[2]), v101 = stored_value(m, base + step[0] + step[2]),
+                   v011 = stored_value(m, base + step[1] + step[2]),
+                   v111 = stored_value(m, base + step[0] + step[1] + step[2]);
       const double x00 = v000 + (v100 - v000) * t[0], x10 = v010 + (v110 - v010) * t[0];
       const double x01 = v001 + (v101 - v001) * t[0], x11 = v011 + (v111 - v011) * t[0];
       const double y0 = x00 + (x10 - x00) * t[1], y1 = x01 + (x11 - x01) * t[1];
@@ -90,7 +73,7 @@ void contact_range_scalar(const ContactFrame& F, const vs_pointshell& shell, uin
         index += ijk[a] * stride[a];
       }
       if (!in) continue;
-      const float v = g.value(index);
+      const float v = stored_value(m, index);
       if (!(v > F.far)) continue;
       // Plane through the voxel centre with the point's normal: d = v + (c - p) . n, n = R N.
       d = v;
@@ -216,13 +199,7 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, Consts& c) {
   c.f32 = m.encoding == VS_ENCODING_F32;
   c.trilinear = F.trilinear;
   c.scale = float(m.value_scale);
-  if (c.f32) {
-    std::memcpy(&c.v0, m.values, 4);
-  } else {
-    int16_t s;
-    std::memcpy(&s, m.values, 2);
-    c.v0 = float(s * m.value_scale);
-  }
+  c.v0 = stored_value(m, 0);
   for (int r = 0; r < 3; ++r) {
     for (int k = 0; k < 3; ++k)
       c.A[r][k] = _mm512_set1_ps(float(F.A[r][k])), c.R[r][k] = _mm512_set1_ps(float(F.R[r][k]));

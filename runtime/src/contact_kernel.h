@@ -7,10 +7,23 @@
 // with P_i, N_i the local point and normal, R the shell's rotation and C_local its centre of mass.
 #pragma once
 #include <cstdint>
+#include <cstring>
 
 #include "voxshell/pointshell.h"
 
 namespace voxshell::detail {
+
+// The stored value of voxel `index`, mesh units, read in place (little-endian host).
+inline float stored_value(const vs_voxmap& m, uint64_t index) {
+  if (m.encoding == VS_ENCODING_F32) {
+    float f;
+    std::memcpy(&f, m.values + 4 * index, 4);
+    return f;
+  }
+  int16_t s;
+  std::memcpy(&s, m.values + 2 * index, 2);
+  return float(s * m.value_scale);
+}
 
 struct ContactFrame {
   const vs_voxmap* map;

@@ -189,3 +189,50 @@ extern "C" vs_status vs_pointshell_attach_soa(vs_pointshell* shell, void* memory
   shell->soa_stride = stride;
   return VS_OK;
 }
+
+extern "C" uint32_t vs_pointshell_subtrees(const vs_pointshell* shell, uint32_t at_least, uint32_t* nodes,
+                                           uint32_t capacity) {
+  if (!shell || !shell->nodes || shell->node_count == 0) return 0;
+  constexpr int kDepths = 64;
+  // Per depth: the clusters there, and the leaves there (members of every deeper cut).
+  uint64_t at[kDepths] = {}, leaves[kDepths] = {};
+  struct Entry {
+    uint32_t node, depth;
+  };
+  auto walk = [&](auto&& visit) {
+    Entry stack[kDepths * 4 + 4];
+    int top = 0;
+    stack[top++] = {0, 0};
+    while (top > 0) {
+      const Entry e = stack[--top];
+      const vs_pointshell_node& nd = shell->nodes[e.node];
+      const bool leaf = nd.child_count == 0 || e.depth + 1 >= uint32_t(kDepths) ||
+                        top + int(nd.child_count) > int(sizeof stack / sizeof stack[0]);
+      if (!visit(e.node, e.depth, leaf) || leaf) continue;
+      for (uint32_t c = nd.child_count; c-- > 0;) stack[top++] = {nd.first_child + c, e.depth + 1};
+    }
+  };
+  walk([&](uint32_t, uint32_t d, bool leaf) {
+    ++at[d];
+    leaves[d] += leaf;
+    return true;
+  });
+  uint32_t cut = 0;
+  uint64_t above = 0, members = 1;
+  for (uint32_t d = 0; d < uint32_t(kDepths) && at[d]; ++d) {
+    cut = d;
+    members = at[d] + above;
+    if (members >= at_least) break;
+    above += leaves[d];
+  }
+  uint32_t n = 0;
+  walk([&](uint32_t node, uint32_t d, bool leaf) {
+    if (d == cut || leaf) {
+      if (n < capacity) nodes[n] = node;
+      ++n;
+      return false;  // a member: not below it
+    }
+    return true;
+  });
+  return n;
+}

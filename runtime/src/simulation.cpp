@@ -70,23 +70,10 @@ void pool_worker(vs_sim* sim, size_t w) {
   }
 }
 
-// Subtree roots for T threads: the first breadth-first level with at least 8 T clusters, dealt out
-// round-robin.
+// Subtree roots for T threads: at least 8 T of them where the hierarchy has that many, dealt out round-robin.
 std::vector<std::vector<uint32_t>> share_subtrees(const vs_pointshell& s, uint32_t threads) {
-  std::vector<uint32_t> level{0};
-  while (level.size() < size_t(8) * threads) {
-    std::vector<uint32_t> next;
-    for (uint32_t n : level) {
-      const vs_pointshell_node& nd = s.nodes[n];
-      if (nd.child_count == 0) {
-        next.push_back(n);
-        continue;
-      }
-      for (uint32_t c = 0; c < nd.child_count; ++c) next.push_back(nd.first_child + c);
-    }
-    if (next.size() == level.size()) break;
-    level = std::move(next);
-  }
+  std::vector<uint32_t> level(vs_pointshell_subtrees(&s, 8 * threads, nullptr, 0));
+  vs_pointshell_subtrees(&s, 8 * threads, level.data(), uint32_t(level.size()));
   std::vector<std::vector<uint32_t>> out(threads);
   for (size_t i = 0; i < level.size(); ++i) out[i % threads].push_back(level[i]);
   return out;

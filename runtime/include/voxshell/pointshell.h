@@ -79,6 +79,13 @@ typedef struct vs_pointshell {
  * Returns VS_OK or the first problem found; *out is then zeroed. */
 vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_pointshell* out);
 
+/* Disjoint subtrees of the hierarchy that together hold every point, to share out among threads
+ * (vs_contact_subtree): the clusters of the shallowest depth that has at least `at_least` of them, with the
+ * leaves above that depth (or the deepest depth, if none has enough). Writes up to `capacity` node indices to
+ * `nodes` and returns how many there are; capacity 0 only counts. O(nodes), no allocation. */
+uint32_t vs_pointshell_subtrees(const vs_pointshell* shell, uint32_t at_least, uint32_t* nodes,
+                                uint32_t capacity);
+
 /* The SIMD contact kernel's layout of a shell, built once in caller-owned memory: nine float arrays of
  * soa_stride entries, 64-byte aligned, holding for every point q = P - C (C the centre of mass), its normal N
  * and the lever-arm product q x N, each computed in double and rounded once. With it, vs_contact_pair() reads
