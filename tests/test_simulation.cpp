@@ -363,10 +363,9 @@ TEST(Simulation, AdmittanceHandlePushedOntoTheTableComesToRestBalanced) {
   ASSERT_EQ(vs_sim_create(&plain, &t.shell, &s2), VS_OK);
   EXPECT_EQ(vs_sim_tick_admittance(s2, push, none, &o), VS_ERR_INVALID_ARGUMENT);
   vs_sim_destroy(s2);
-  plain.handle = {0.2, 1e-3, 500, 0};  // 500 * 1e-3 > 2 * 0.2
-  ASSERT_EQ(vs_sim_create(&plain, &t.shell, &s2), VS_OK);
-  EXPECT_EQ(vs_sim_tick_admittance(s2, push, none, &o), VS_ERR_INVALID_ARGUMENT);
-  vs_sim_destroy(s2);
+  plain.handle = {0.2, 1e-3, 500, 0};  // 500 * 1e-3 > 2 * 0.2: refused when the sim is made
+  EXPECT_EQ(vs_sim_create(&plain, &t.shell, &s2), VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(s2, nullptr);
   vs_sim_destroy(sim);
 }
 

@@ -64,7 +64,6 @@ struct Map {
 // The kernel in use: the widest the CPU runs, unless vs_contact_set_kernel() chose. Set at load time (no
 // guard on the per-tick path), read with a relaxed atomic load.
 const voxshell::detail::ContactRangeFn g_simd = voxshell::detail::contact_range_avx512();
-const voxshell::detail::ContactRangeFn g_simd_soa = voxshell::detail::contact_range_avx512_soa();
 std::atomic<uint32_t> g_kernel{VS_KERNEL_AUTO};
 
 voxshell::detail::ContactRangeFn kernel_for(const vs_voxmap* map, const vs_pointshell* shell) {
@@ -72,7 +71,7 @@ voxshell::detail::ContactRangeFn kernel_for(const vs_voxmap* map, const vs_point
   // The SIMD kernel indexes voxels with 32-bit integers.
   if (k != VS_KERNEL_SCALAR && g_simd && map->voxel_count < (uint64_t(1) << 31) &&
       (!map->bricks || vs_voxmap_bricks_size(map) / 4 < (uint64_t(1) << 31)))
-    return shell->soa && shell->soa_stride >= shell->point_count ? g_simd_soa : g_simd;
+    return g_simd;
   return &voxshell::detail::contact_range_scalar;
 }
 

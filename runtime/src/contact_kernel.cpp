@@ -185,7 +185,7 @@ VS_AVX512 VS_INLINE __m512 gather(const unsigned char* values, bool f32, float s
 // Everything a range needs that depends only on the frame and the voxmap, broadcast once.
 struct Consts {
   const unsigned char* values;
-  bool f32, trilinear;
+  bool f32;
   float scale, v0;
   __m512 A[3][3], R[3][3], b[3], cl[3], dimf[3], dim_max[3], h, half, zero, far;
   __m512i dimi[3], dim_last[3], floor_max[3], vsy, vsz, bsy, bsz;
@@ -197,7 +197,6 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, Consts& c) {
   const vs_voxmap& m = *F.map;
   c.values = m.values;
   c.f32 = m.encoding == VS_ENCODING_F32;
-  c.trilinear = F.trilinear;
   c.scale = float(m.value_scale);
   c.v0 = stored_value(m, 0);
   for (int r = 0; r < 3; ++r) {
@@ -352,79 +351,63 @@ VS_AVX512 VS_INLINE void add16(Acc& acc, __m512 d, __mmask16 ok, const __m512 q[
   acc.dq[2] = _mm512_fmadd_ps(dm, cz, acc.dq[2]);
 }
 
-// The file's interleaved layout, transposed in registers.
-template <bool kTrilinear, bool kBricks>
-VS_AVX512 void range_avx512_t(const ContactFrame& F, const vs_pointshell& shell, uint32_t first,
-                              uint32_t count, ContactSums& S) {
+// One range in steps of 16 points: from the file's interleaved layout, transposed in registers, or (kSoa)
+// from the attached structure-of-arrays layout (vs_pointshell_attach_soa: q, N and q x N, 16 aligned lanes a
+// load, the lanes outside [first, first + count) masked off).
+template <bool kTrilinear, bool kBricks, bool kSoa>
+VS_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
+                       ContactSums& S) {
   const Transpose tr = load_transpose();
   Consts c;
   make_consts(F, c);
   Acc acc;
   start(acc);
+  const float* arr[9] = {};
+  if (kSoa)
+    for (int k = 0; k < 9; ++k) arr[k] = shell.soa + size_t(k) * shell.soa_stride;
   const uint32_t end = first + count;
-  for (uint32_t i = first; i < end; i += 16) {
-    const uint32_t n = end - i >= 16 ? 16 : end - i;
-    const __mmask16 valid = first_bits(n);
-    __m512 p[3], q[3], nv[3];
-    load16(shell.points + 3 * uint64_t(i), n, tr, p[0], p[1], p[2]);
-    load16(shell.normals + 3 * uint64_t(i), n, tr, nv[0], nv[1], nv[2]);
-    for (int a = 0; a < 3; ++a) q[a] = _mm512_sub_ps(p[a], c.cl[a]);
-    __mmask16 ok;
-    const __m512 d = depth16<kTrilinear, kBricks>(c, q, nv, valid, ok);
-    add16(acc, d, ok, q, nv, nullptr);
-    if (++acc.steps == 16) flush(acc, S);
-  }
-  finish(acc, S);
-}
-
-// The attached structure-of-arrays layout (vs_pointshell_attach_soa): q, N and q x N, 16 aligned lanes a
-// load.
-template <bool kTrilinear, bool kBricks>
-VS_AVX512 void range_avx512_soa_t(const ContactFrame& F, const vs_pointshell& shell, uint32_t first,
-                                  uint32_t count, ContactSums& S) {
-  Consts c;
-  make_consts(F, c);
-  Acc acc;
-  start(acc);
-  const float* arr[9];
-  for (int k = 0; k < 9; ++k) arr[k] = shell.soa + size_t(k) * shell.soa_stride;
-  const uint32_t end = first + count;
-  // Lanes before `first` in the first aligned step, and after `end` in the last, are masked off.
-  for (uint32_t i = first & ~15u; i < end; i += 16) {
-    __mmask16 valid = 0xFFFF;
-    if (i < first) valid &= __mmask16(~first_bits(first - i));
-    if (end - i < 16) valid &= first_bits(end - i);
+  for (uint32_t i = kSoa ? first & ~15u : first; i < end; i += 16) {
+    __mmask16 valid = end - i >= 16 ? __mmask16(0xFFFF) : first_bits(end - i);
+    if (kSoa && i < first) valid &= __mmask16(~first_bits(first - i));
     __m512 q[3], nv[3], m[3];
-    for (int a = 0; a < 3; ++a) {
-      q[a] = _mm512_load_ps(arr[a] + i);
-      nv[a] = _mm512_load_ps(arr[3 + a] + i);
-      m[a] = _mm512_load_ps(arr[6 + a] + i);
+    if (kSoa) {
+      for (int a = 0; a < 3; ++a) {
+        q[a] = _mm512_load_ps(arr[a] + i);
+        nv[a] = _mm512_load_ps(arr[3 + a] + i);
+        m[a] = _mm512_load_ps(arr[6 + a] + i);
+      }
+    } else {
+      const uint32_t n = end - i >= 16 ? 16 : end - i;
+      load16(shell.points + 3 * uint64_t(i), n, tr, q[0], q[1], q[2]);
+      load16(shell.normals + 3 * uint64_t(i), n, tr, nv[0], nv[1], nv[2]);
+      for (int a = 0; a < 3; ++a) q[a] = _mm512_sub_ps(q[a], c.cl[a]);
     }
     __mmask16 ok;
     const __m512 d = depth16<kTrilinear, kBricks>(c, q, nv, valid, ok);
-    add16(acc, d, ok, q, nv, m);
+    add16(acc, d, ok, q, nv, kSoa ? m : nullptr);
     if (++acc.steps == 16) flush(acc, S);
   }
   finish(acc, S);
 }
 
-VS_AVX512 void range_avx512(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
+template <bool kSoa>
+VS_AVX512 void range_layout(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
                             ContactSums& S) {
   if (F.map->bricks)
-    F.trilinear ? range_avx512_t<true, true>(F, shell, first, count, S)
-                : range_avx512_t<false, true>(F, shell, first, count, S);
+    F.trilinear ? range_t<true, true, kSoa>(F, shell, first, count, S)
+                : range_t<false, true, kSoa>(F, shell, first, count, S);
   else
-    F.trilinear ? range_avx512_t<true, false>(F, shell, first, count, S)
-                : range_avx512_t<false, false>(F, shell, first, count, S);
+    F.trilinear ? range_t<true, false, kSoa>(F, shell, first, count, S)
+                : range_t<false, false, kSoa>(F, shell, first, count, S);
 }
-VS_AVX512 void range_avx512_soa(const ContactFrame& F, const vs_pointshell& shell, uint32_t first,
-                                uint32_t count, ContactSums& S) {
-  if (F.map->bricks)
-    F.trilinear ? range_avx512_soa_t<true, true>(F, shell, first, count, S)
-                : range_avx512_soa_t<false, true>(F, shell, first, count, S);
+
+// The layouts attached to the shell and the voxmap pick the instance.
+VS_AVX512 void range_avx512(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
+                            ContactSums& S) {
+  if (shell.soa && shell.soa_stride >= shell.point_count)
+    range_layout<true>(F, shell, first, count, S);
   else
-    F.trilinear ? range_avx512_soa_t<true, false>(F, shell, first, count, S)
-                : range_avx512_soa_t<false, false>(F, shell, first, count, S);
+    range_layout<false>(F, shell, first, count, S);
 }
 
 bool have_avx512() {
@@ -437,14 +420,8 @@ bool have_avx512() {
 ContactRangeFn contact_range_avx512() {
   return have_avx512() ? &range_avx512 : nullptr;
 }
-ContactRangeFn contact_range_avx512_soa() {
-  return have_avx512() ? &range_avx512_soa : nullptr;
-}
 #else
 ContactRangeFn contact_range_avx512() {
-  return nullptr;
-}
-ContactRangeFn contact_range_avx512_soa() {
   return nullptr;
 }
 #endif

@@ -9,21 +9,10 @@
 #include <cstdint>
 #include <cstring>
 
+#include "voxel_value.h"
 #include "voxshell/pointshell.h"
 
 namespace voxshell::detail {
-
-// The stored value of voxel `index`, mesh units, read in place (little-endian host).
-inline float stored_value(const vs_voxmap& m, uint64_t index) {
-  if (m.encoding == VS_ENCODING_F32) {
-    float f;
-    std::memcpy(&f, m.values + 4 * index, 4);
-    return f;
-  }
-  int16_t s;
-  std::memcpy(&s, m.values + 2 * index, 2);
-  return float(s * m.value_scale);
-}
 
 struct ContactFrame {
   const vs_voxmap* map;
@@ -50,10 +39,9 @@ void contact_range_scalar(const ContactFrame&, const vs_pointshell& shell, uint3
 // One point (index i) whose contribution counts `weight` times: a representative under a point budget.
 void contact_point_weighted(const ContactFrame&, const vs_pointshell& shell, uint32_t i, double weight,
                             ContactSums&);
-// Null where the compiler or the CPU lacks AVX-512 (F and DQ). Grids of 2^31 voxels or more take the scalar
+// Null where the compiler or the CPU lacks AVX-512 (F and DQ). It reads the shell's attached layout when
+// shell.soa is set and the voxmap's bricks when map->bricks is. Grids of 2^31 voxels or more take the scalar
 // path.
 ContactRangeFn contact_range_avx512();
-// The same over the shell's attached structure-of-arrays layout (shell.soa must be set).
-ContactRangeFn contact_range_avx512_soa();
 
 }  // namespace voxshell::detail

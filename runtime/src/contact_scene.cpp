@@ -9,7 +9,6 @@
 
 namespace {
 
-using voxshell::detail::qmul;
 using voxshell::detail::qrotate;
 using voxshell::detail::qunit;
 
@@ -22,11 +21,7 @@ bool relative(const vs_pose& map_pose, const vs_pose& shell_pose, vs_pose& rel, 
   double qs[4];
   if (!finite3(map_pose.p) || !finite3(shell_pose.p) || !qunit(map_pose.q, qm) || !qunit(shell_pose.q, qs))
     return false;
-  const double conj[4] = {qm[0], -qm[1], -qm[2], -qm[3]};
-  qmul(conj, qs, rel.q);
-  const double d[3] = {shell_pose.p[0] - map_pose.p[0], shell_pose.p[1] - map_pose.p[1],
-                       shell_pose.p[2] - map_pose.p[2]};
-  qrotate(conj, d, rel.p);
+  voxshell::detail::pose_in_frame(map_pose.p, qm, shell_pose.p, qs, rel.p, rel.q);
   return true;
 }
 

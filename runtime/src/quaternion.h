@@ -38,4 +38,14 @@ inline void qrotate(const double q[4], const double v[3], double out[3]) {
   out[0] = x, out[1] = y, out[2] = z;
 }
 
+// The pose (p, q) of a body placed at (ps, qs) in the world, seen from a frame placed at (pm, unit qm):
+// q = conj(qm) qs, p = conj(qm) (ps - pm). Forces found in that frame go back to the world by qrotate(qm, .).
+inline void pose_in_frame(const double pm[3], const double qm[4], const double ps[3], const double qs[4],
+                          double p[3], double q[4]) {
+  const double conj[4] = {qm[0], -qm[1], -qm[2], -qm[3]};
+  qmul(conj, qs, q);
+  const double d[3] = {ps[0] - pm[0], ps[1] - pm[1], ps[2] - pm[2]};
+  qrotate(conj, d, p);
+}
+
 }  // namespace voxshell::detail

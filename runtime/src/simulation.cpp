@@ -21,6 +21,8 @@ struct vs_sim {
   uint32_t map_count;
   vs_body_state state;
   vs_body_state handle;  // admittance style: the virtual handle
+  vs_body handle_body;   // and its mass and inertia (config.handle, checked at create)
+  bool admittance;       // config.handle was given
   double last_force[3], last_torque[3];
   uint32_t error;
   // The contact pool: worker w evaluates the subtrees share[w] for every active voxmap of the posted tick.
@@ -30,6 +32,7 @@ struct vs_sim {
     std::vector<vs_contact_result> parts;      // [thread * VS_SIM_MAX_VOXMAPS + map]
     vs_pose rel[VS_SIM_MAX_VOXMAPS];           // the posted tick: the shell in each voxmap's frame
     uint32_t active[VS_SIM_MAX_VOXMAPS];
+    std::vector<uint8_t> failed;  // [thread]: a subtree call of the posted tick failed
     vs_contact_params params;
     std::atomic<uint64_t> epoch{0};
     std::atomic<uint32_t> done{0};
@@ -42,14 +45,16 @@ namespace {
 // Thread w's share of the posted tick.
 void pool_work(vs_sim* sim, size_t w) {
   vs_sim::Pool& P = sim->pool;
+  P.failed[w] = 0;
   for (uint32_t m = 0; m < sim->map_count; ++m) {
     vs_contact_result& sum = P.parts[w * VS_SIM_MAX_VOXMAPS + m];
     std::memset(&sum, 0, sizeof sum);
     if (!P.active[m]) continue;
     for (uint32_t node : P.share[w]) {
       vs_contact_result r;
-      if (vs_contact_subtree(sim->maps[m], sim->shell, node, &P.rel[m], &P.params, &r) == VS_OK)
-        vs_contact_accumulate(&sum, &r);
+      if (vs_contact_subtree(sim->maps[m], sim->shell, node, &P.rel[m], &P.params, &r) != VS_OK)
+        P.failed[w] = 1;
+      vs_contact_accumulate(&sum, &r);
     }
   }
 }
@@ -112,6 +117,16 @@ bool hold_in_workspace(const vs_device_limits& lim, vs_body_state& h) {
   return true;
 }
 
+// The error state: zero output (and no remembered output for the rate limit) until vs_sim_reset().
+vs_status enter_error(vs_sim* sim, vs_sim_output* out) {
+  sim->error = 1;
+  std::memset(sim->last_force, 0, sizeof sim->last_force);
+  std::memset(sim->last_torque, 0, sizeof sim->last_torque);
+  out->error = 1;
+  out->object = sim->state;
+  return VS_ERR_INVALID_ARGUMENT;
+}
+
 }  // namespace
 
 extern "C" {
@@ -126,10 +141,19 @@ vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell,
       !(config->limits.max_stiffness > 0) || config->limits.max_force_rate < 0 ||
       !finite(&config->coupling.k_t, 4))
     return VS_ERR_INVALID_ARGUMENT;
+  // An admittance handle, if given, must be a body whose explicit damping is stable at this step.
+  const vs_handle_body& hb = config->handle;
+  const bool admittance = hb.mass != 0 || hb.inertia != 0 || hb.damping != 0 || hb.angular_damping != 0;
+  if (admittance &&
+      (!(hb.mass > 0) || !(hb.inertia > 0) || !(hb.damping >= 0) || !(hb.angular_damping >= 0) ||
+       !(hb.damping * config->dt < 2 * hb.mass) || !(hb.angular_damping * config->dt < 2 * hb.inertia)))
+    return VS_ERR_INVALID_ARGUMENT;
   vs_sim* s = new (std::nothrow) vs_sim();
   if (!s) return VS_ERR_INVALID_ARGUMENT;
   s->config = *config;
   s->shell = shell;
+  s->admittance = admittance;
+  s->handle_body = vs_body{hb.mass, {{hb.inertia, 0, 0}, {0, hb.inertia, 0}, {0, 0, hb.inertia}}};
   s->body.mass = shell->mass;
   std::memcpy(s->body.inertia, shell->inertia, sizeof s->body.inertia);
   const vs_coupling& c = config->coupling;
@@ -147,6 +171,7 @@ vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell,
     try {
       s->pool.share = share_subtrees(*shell, config->threads);
       s->pool.parts.resize(size_t(config->threads) * VS_SIM_MAX_VOXMAPS);
+      s->pool.failed.assign(config->threads, 0);
       for (size_t w = 1; w < config->threads; ++w) s->pool.workers.emplace_back(pool_worker, s, w);
     } catch (...) {
       vs_sim_destroy(s);
@@ -209,14 +234,7 @@ vs_status vs_sim_reset(vs_sim* sim, const vs_pose* shell_pose) {
 vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* out) {
   if (!sim || !handle || !out) return VS_ERR_INVALID_ARGUMENT;
   std::memset(out, 0, sizeof *out);
-  auto fail = [&] {
-    sim->error = 1;
-    std::memset(sim->last_force, 0, sizeof sim->last_force);
-    std::memset(sim->last_torque, 0, sizeof sim->last_torque);
-    out->error = 1;
-    out->object = sim->state;
-    return VS_ERR_INVALID_ARGUMENT;
-  };
+  auto fail = [&] { return enter_error(sim, out); };
   if (sim->error) {
     out->error = 1;
     out->object = sim->state;
@@ -245,11 +263,8 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
     for (uint32_t i = 0; i < sim->map_count; ++i) {
       P.active[i] = sim->map_active[i];
       if (!P.active[i]) continue;
-      const vs_pose& mp = sim->map_poses[i];
-      const double conj[4] = {mp.q[0], -mp.q[1], -mp.q[2], -mp.q[3]};
-      voxshell::detail::qmul(conj, st.q, P.rel[i].q);
-      const double d[3] = {shell_t[0] - mp.p[0], shell_t[1] - mp.p[1], shell_t[2] - mp.p[2]};
-      rotate(conj, d, P.rel[i].p);
+      const vs_pose& mp = sim->map_poses[i];  // its q is unit (vs_sim_add_voxmap, vs_sim_set_voxmap)
+      voxshell::detail::pose_in_frame(mp.p, mp.q, shell_t, st.q, P.rel[i].p, P.rel[i].q);
     }
     P.done.store(0, std::memory_order_relaxed);
     P.epoch.fetch_add(1, std::memory_order_acq_rel);
@@ -257,6 +272,8 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
     const uint32_t others = uint32_t(P.workers.size());
     while (P.done.load(std::memory_order_acquire) < others) {
     }
+    for (uint8_t f : P.failed)
+      if (f) return fail();
     for (uint32_t i = 0; i < sim->map_count; ++i) {
       if (!P.active[i]) continue;
       vs_contact_result r{};
@@ -329,30 +346,20 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
 
 vs_status vs_sim_tick_admittance(vs_sim* sim, const double user_force[3], const double user_torque[3],
                                  vs_sim_output* out) {
-  if (!sim || !user_force || !user_torque || !out) return VS_ERR_INVALID_ARGUMENT;
-  const vs_handle_body& hb = sim->config.handle;
-  const double dt = sim->config.dt;
-  if (!(hb.mass > 0) || !(hb.inertia > 0) || !(hb.damping >= 0) || !(hb.angular_damping >= 0) ||
-      !(hb.damping * dt < 2 * hb.mass) || !(hb.angular_damping * dt < 2 * hb.inertia))
-    return VS_ERR_INVALID_ARGUMENT;
+  if (!sim || !user_force || !user_torque || !out || !sim->admittance) return VS_ERR_INVALID_ARGUMENT;
   if (sim->error) return vs_sim_tick(sim, &sim->handle, out);  // zero output until reset
-  if (!finite(user_force, 3) || !finite(user_torque, 3)) {
-    const vs_body_state bad = {{NAN, NAN, NAN}, {1, 0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-    return vs_sim_tick(sim, &bad, out);  // the tick's own error path: zero output, error state
-  }
+  std::memset(out, 0, sizeof *out);
+  if (!finite(user_force, 3) || !finite(user_torque, 3)) return enter_error(sim, out);
   // The handle feels the user and last tick's reaction (already limited as a device output would be).
-  vs_body body{hb.mass, {{hb.inertia, 0, 0}, {0, hb.inertia, 0}, {0, 0, hb.inertia}}};
-  double f[3], m[3];
+  const vs_handle_body& hb = sim->config.handle;
   const vs_body_state& h0 = sim->handle;
+  double f[3], m[3];
   for (int a = 0; a < 3; ++a) {
     f[a] = user_force[a] + sim->last_force[a] - hb.damping * h0.v[a];
     m[a] = user_torque[a] + sim->last_torque[a] - hb.angular_damping * h0.w[a];
   }
   vs_body_state next = sim->handle;
-  if (vs_body_step(&body, &next, f, m, dt) != VS_OK) {
-    const vs_body_state bad = {{NAN, NAN, NAN}, {1, 0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-    return vs_sim_tick(sim, &bad, out);
-  }
+  if (vs_body_step(&sim->handle_body, &next, f, m, sim->config.dt) != VS_OK) return enter_error(sim, out);
   const bool held = hold_in_workspace(sim->config.limits, next);
   sim->handle = next;
   const vs_status st = vs_sim_tick(sim, &sim->handle, out);

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "byte_order.h"
+#include "voxel_value.h"
 #include "voxshell/voxmap.h"
 #include "voxshell/vxm_layout.h"
 
@@ -134,21 +135,8 @@ vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxma
   return VS_OK;
 }
 
-static inline float value_at(const vs_voxmap* m, uint64_t v) {
-  if (m->encoding == VS_ENCODING_F32) {
-    const unsigned char* p = m->values + 4 * v;
-    uint32_t bits = rd_u32(p);
-    float f;
-    std::memcpy(&f, &bits, sizeof f);
-    return f;
-  }
-  const unsigned char* p = m->values + 2 * v;
-  int16_t q = int16_t(uint16_t(p[0]) | uint16_t(p[1]) << 8);
-  return float(double(q) * m->value_scale);
-}
-
 float vs_voxmap_value(const vs_voxmap* m, uint32_t i, uint32_t j, uint32_t k) {
-  return value_at(m, i + uint64_t(m->dims[0]) * (j + uint64_t(m->dims[1]) * k));
+  return voxshell::detail::stored_value(*m, i + uint64_t(m->dims[0]) * (j + uint64_t(m->dims[1]) * k));
 }
 
 vs_voxel_class vs_voxmap_class(const vs_voxmap* m, uint32_t i, uint32_t j, uint32_t k) {

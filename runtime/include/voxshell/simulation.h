@@ -104,7 +104,9 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
 /* One tick for an admittance-style device: the user's force and torque on the handle (world frame, SI) in;
  * the virtual handle moves under them and the coupling's reaction (one semi-implicit step, kept inside the
  * workspace), then the tick runs as vs_sim_tick() with that handle. out->handle is the pose and velocity to
- * command the device to; out->force and out->torque are the reaction the handle felt. Needs config.handle. */
+ * command the device to; out->force and out->torque are the reaction the handle felt. Needs config.handle
+ * (VS_ERR_INVALID_ARGUMENT without it; vs_sim_create refuses a handle that is not a valid, stably damped
+ * body). */
 vs_status vs_sim_tick_admittance(vs_sim* sim, const double user_force[3], const double user_torque[3],
                                  vs_sim_output* out);
 
