@@ -106,8 +106,8 @@ struct Row {
   std::string mesh, method;
   int resolution;
   uint32_t dims[3];
-  double seconds;
-  uint64_t peak;
+  double seconds = 0;
+  uint64_t peak = 0;
   double h;
   Stats centre, nearest, trilinear;
   double wrong_side;
@@ -197,7 +197,7 @@ int run_bench_accuracy(const AccuracyArgs& a) {
           times.push_back(convert >= 0
                               ? convert
                               : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-          row.peak = std::max<uint64_t>(r ? row.peak : 0, peak_bytes(base));
+          row.peak = std::max(row.peak, peak_bytes(base));
         }
         std::sort(times.begin(), times.end());
         row.seconds = times[times.size() / 2];
