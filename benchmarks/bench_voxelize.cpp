@@ -4,6 +4,7 @@
 // table.
 //
 //   bench_voxelize [--meshes a.off,b.off] [--resolutions 64,128,256] [--repeats 3] [--band-out 3] [--stages]
+//                  [--methods chamfer,chamfer5,edt,openvdb]   (exact always runs: it is the reference)
 
 #include <algorithm>
 #include <cfloat>
@@ -36,14 +37,10 @@ double median(std::vector<double> v) {
 }
 
 template <class F>
-double time_median(int repeats, F&& f) {
-  std::vector<double> t;
-  for (int r = 0; r < repeats; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  return median(t);
+double time_once(F&& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 struct ErrorStats {
@@ -79,6 +76,7 @@ int main(int argc, char** argv) {
   int repeats = 3;
   double band_out = 3;
   bool stages = false;
+  std::vector<std::string> methods;  // empty: all, and OpenVDB
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--stages") stages = true;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -92,6 +90,8 @@ int main(int argc, char** argv) {
       repeats = std::stoi(v);
     else if (a == "--band-out")
       band_out = std::stod(v);
+    else if (a == "--methods")
+      methods = split(v);
     else if (a == "--mesh-dir")
       mesh_dir = v;
   }
@@ -110,49 +110,52 @@ int main(int argc, char** argv) {
       VoxelizeOptions opt;
       opt.resolution = res;
       opt.band_out = band_out;
-      VoxmapData exact;
-      std::vector<std::pair<vs_method, double>> times;
-      std::vector<std::pair<vs_method, VoxmapData>> maps;
-      for (vs_method m : {VS_METHOD_EXACT, VS_METHOD_CHAMFER, VS_METHOD_CHAMFER5, VS_METHOD_EDT}) {
-        opt.method = m;
-        VoxmapData out;
-        VoxelizeReport rep;
-        const double t = time_median(repeats, [&] {
-          rep = {};
-          out = std::move(voxelize(mesh.value(), opt, &rep)).value();
-        });
-        if (stages) {
-          // Stage times of the last run, to see where a method's time goes (stderr: the table stays clean).
-          std::fprintf(stderr, "%s N=%d %s:", name.c_str(), res, method_name(m));
-          for (const auto& [stage, sec] : rep.stage_seconds)
-            std::fprintf(stderr, " %s %.3f;", stage.c_str(), sec);
-          std::fprintf(stderr, "\n");
+      // Round robin: every repeat runs each method once, so that a slow spell of the machine falls on all of
+      // them alike and the ratios stay fair; each time is the median over the repeats.
+      std::vector<vs_method> ms = {VS_METHOD_EXACT};
+      for (vs_method m : {VS_METHOD_CHAMFER, VS_METHOD_CHAMFER5, VS_METHOD_EDT})
+        if (methods.empty() || std::count(methods.begin(), methods.end(), method_name(m))) ms.push_back(m);
+      const bool with_vdb = methods.empty() || std::count(methods.begin(), methods.end(), "openvdb");
+      std::vector<std::vector<double>> t(ms.size() + 1);
+      std::vector<std::pair<vs_method, VoxmapData>> maps(ms.size());
+      GridVector<float> vdb_values;
+      for (int r = 0; r < repeats; ++r) {
+        for (size_t m = 0; m < ms.size(); ++m) {
+          opt.method = ms[m];
+          VoxmapData out;
+          VoxelizeReport rep;
+          t[m].push_back(time_once([&] { out = std::move(voxelize(mesh.value(), opt, &rep)).value(); }));
+          if (stages && r + 1 == repeats) {
+            // Stage times of the last run, to see where a method's time goes (stderr: the table stays clean).
+            std::fprintf(stderr, "%s N=%d %s:", name.c_str(), res, method_name(ms[m]));
+            for (const auto& [stage, sec] : rep.stage_seconds)
+              std::fprintf(stderr, " %s %.3f;", stage.c_str(), sec);
+            std::fprintf(stderr, "\n");
+          }
+          maps[m] = {ms[m], std::move(out)};
         }
-        times.emplace_back(m, t);
-        maps.emplace_back(m, std::move(out));
+        // OpenVDB on the same grid: index (i,j,k) at our voxel centre, full interior, the same exterior band
+        // (conversion only: the copy into our grid is not timed).
+        if (with_vdb) {
+          double tv = 0;
+          vdb_values = openvdb_signed_distance(mesh.value(), maps[0].second, band_out, &tv);
+          t[ms.size()].push_back(tv);
+        }
       }
       const VoxmapData& ex = maps[0].second;
-      // OpenVDB on the same grid: index (i,j,k) at our voxel centre, full interior, the same exterior band.
-      // (conversion only: the copy into our grid is not timed).
-      GridVector<float> vdb_values;
-      std::vector<double> tvs;
-      for (int r = 0; r < repeats; ++r) {
-        double t = 0;
-        vdb_values = openvdb_signed_distance(mesh.value(), ex, band_out, &t);
-        tvs.push_back(t);
-      }
-      std::sort(tvs.begin(), tvs.end());
-      const double tv = tvs[tvs.size() / 2];
       char grid[64];
       std::snprintf(grid, sizeof grid, "%ux%ux%u", ex.dims[0], ex.dims[1], ex.dims[2]);
       const double voxels = double(ex.count());
-      const double t_exact = times[0].second;
-      for (size_t m = 0; m < times.size(); ++m) {
+      const double t_exact = median(t[0]);
+      for (size_t m = 0; m < ms.size(); ++m) {
+        const double tm = median(t[m]);
         const ErrorStats e = compare(ex, maps[m].second.values);
         std::printf("| %s | %d | %s | %s | %.3f | %.1f | %.2fx | %.4f | %.4f | %.3f%% |\n", name.c_str(), res,
-                    grid, method_name(times[m].first), times[m].second, voxels / times[m].second / 1e6,
-                    t_exact / times[m].second, e.max, e.mean, 100 * e.wrong_side);
+                    grid, method_name(ms[m]), tm, voxels / tm / 1e6, t_exact / tm, e.max, e.mean,
+                    100 * e.wrong_side);
       }
+      if (!with_vdb) continue;
+      const double tv = median(t[ms.size()]);
       const ErrorStats e = compare(ex, vdb_values);
       std::printf(
           "| %s | %d | %s | OpenVDB meshToSignedDistanceField | %.3f | %.1f | %.2fx | %.4f | %.4f | %.3f%% "

@@ -198,7 +198,8 @@ std::pair<uint32_t, double> brute_nearest(const std::vector<Triangle>& tris, Vec
 }
 
 // The block query must give exactly the brute-force distance (and the lowest-index triangle among equals) for
-// every active lane, including where candidate lists overflow into the scalar fallback.
+// every active lane, including where candidate lists overflow into the scalar fallback: with the widest kernel
+// this CPU has and with the eight-lane kernel of other CPUs.
 TEST(TriangleBvh, BlockQueryEqualsBruteForce) {
   std::vector<Triangle> tris = hard_triangles();
   const TriangleBvh bvh(std::move(tris));
@@ -208,31 +209,36 @@ TEST(TriangleBvh, BlockQueryEqualsBruteForce) {
   std::uniform_int_distribution<int> coin(0, 3);
   int checked = 0;
   for (int q = 0; q < 3000; ++q) {
-    // A 2x2x2 block of voxel centres; every fifth block sits at the sphere's centre, every seventh on the prism's
+    // A 4x2x2 block of voxel centres; every fifth block sits at the sphere's centre, every seventh on the prism's
     // axis.
     Vec3 base{std::floor(u(rng)) + 0.5, std::floor(u(rng)) + 0.5, std::floor(u(rng)) + 0.5};
     if (q % 5 == 0) base = {39.5, 61.5, 34.5};
-    if (q % 7 == 0) base = {25.5, 25.5, 24.5};
-    Vec3 p[8];
-    double lim2[8];
+    if (q % 7 == 0) base = {25.5, 25.5, 17.5};
+    Vec3 p[16];
+    double lim2[16];
     uint32_t active = 0;
-    for (int l = 0; l < 8; ++l) {
-      p[l] = base + (q % 7 == 0 ? Vec3{0, 0, double(l)} : Vec3{double(l & 1), double(l >> 1 & 1), double(l >> 2)});
+    for (int l = 0; l < 16; ++l) {
+      const Vec3 cube{double((l & 1) + 2 * (l >> 3)), double(l >> 1 & 1), double(l >> 2 & 1)};
+      p[l] = base + (q % 7 == 0 ? Vec3{0, 0, double(l)} : cube);
       lim2[l] = coin(rng) == 0 ? 9.0 : HUGE_VAL;  // some lanes have a band limit of 3
       if (coin(rng) != 0) active |= 1u << l;
     }
+    if (q % 11 == 0) active &= 0xFFu;  // half a block, as at the end of a row
     const uint32_t hints[2] = {uint32_t(q % sorted.size()), 7};
-    TriangleBvh::Hit out[8];
-    bvh.nearest_block(p, active, lim2, hints, q % 3, out);
-    for (int l = 0; l < 8; ++l) {
-      if (!(active >> l & 1)) continue;
-      const auto [best_t, best] = brute_nearest(sorted, p[l], lim2[l]);
-      ASSERT_EQ(out[l].triangle, best_t) << "block " << q << " lane " << l;
-      ASSERT_EQ(out[l].dist2, best);
-      ++checked;
+    for (int lanes : {0, 8}) {
+      TriangleBvh::Hit out[16];
+      bvh.nearest_block(p, active, lim2, hints, q % 3, out, lanes);
+      for (int l = 0; l < 16; ++l) {
+        if (!(active >> l & 1)) continue;
+        const auto [best_t, best] = brute_nearest(sorted, p[l], lim2[l]);
+        ASSERT_EQ(out[l].triangle, best_t) << "block " << q << " lane " << l << " kernel " << lanes;
+        ASSERT_EQ(out[l].dist2, best);
+        ++checked;
+      }
     }
   }
-  EXPECT_GT(checked, 10000);
+  EXPECT_GT(checked, 40000);
+  if (!TriangleBvh::block_avx512()) GTEST_LOG_(INFO) << "no AVX-512 here: both runs used the eight-lane kernel";
 }
 
 // Scattering triangles over the surface voxels gives, for every surface voxel from scan conversion, exactly the

@@ -38,13 +38,18 @@ class TriangleBvh {
   // ones. hint (or kNone) is tried first.
   Hit nearest(Vec3 p, double limit2, uint32_t hint = kNone) const;
 
-  // The nearest triangles for up to eight points at once (bit l of active says whether p[l] counts), such as the
-  // centres of a 2x2x2 block of voxels, in one traversal with float SIMD distances confirmed in double:
+  // The nearest triangles for up to sixteen points at once (bit l of active says whether p[l] counts), such as
+  // the centres of a 4x2x2 block of voxels, in one traversal with float SIMD distances confirmed in double:
   // out[l] has the distance that nearest(p[l], limit2[l]) returns and, among equidistant triangles, the one with
   // the lowest index. hints (triangles near the block, e.g. the previous block's) are tried first. Coordinates
-  // must be below 1e18 in magnitude (float squares).
+  // must be below 1e18 in magnitude (float squares). lanes: 0 picks the widest kernel the CPU has (sixteen lanes
+  // with AVX-512); 8 makes two traversals of eight lanes each (points 0-7 and 8-15), the kernel of other CPUs.
   void nearest_block(const Vec3* p, uint32_t active, const double* limit2, const uint32_t* hints, int hint_count,
-                     Hit* out) const;
+                     Hit* out, int lanes = 0) const;
+  // Whether nearest_block() has its sixteen-lane kernel on this CPU.
+  static bool block_avx512();
+  // The private parts that nearest_block()'s kernels read (defined with them, in closest_triangle_block.cpp).
+  struct BlockAccess;
 
   const std::vector<Triangle>& triangles() const { return tris_; }
 
@@ -79,6 +84,10 @@ class TriangleBvh {
     float v[3][3], e[3][3], m[3][3], n[3], il2[3], centre[3], radius, inside_off;
   };
   void prepare_block_data();
+  void nearest_lanes8(const Vec3* p, uint32_t active, const double* limit2, const uint32_t* hints, int hint_count,
+                      Hit* out) const;
+  void nearest_lanes16(const Vec3* p, uint32_t active, const double* limit2, const uint32_t* hints,
+                       int hint_count, Hit* out) const;
   std::vector<TriF> tri_f_;
 
   std::vector<Triangle> tris_;

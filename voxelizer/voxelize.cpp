@@ -190,7 +190,7 @@ struct BlockHints {
   }
 };
 
-// Calls fn(i0, j0, k0, hints) for every 2x2x2 block of voxels (the last ones cut by the grid) that meets the
+// Calls fn(i0, j0, k0, hints) for every 4x2x2 block of voxels (the last ones cut by the grid) that meets the
 // spans of its rows, in parallel over rows of blocks along x, each row in order so that hints carry from one
 // block to the next.
 template <class Fn>
@@ -206,7 +206,7 @@ void for_each_block(const GridSpec& g, const std::vector<RowSpan>& spans, Progre
           if (sp.lo < sp.hi) lo = std::min(lo, sp.lo), hi = std::max(hi, sp.hi);
         }
       BlockHints hints;
-      for (uint32_t i0 = uint32_t(lo) & ~1u; int(i0) < hi; i0 += 2) fn(i0, j0, k0, hints);
+      for (uint32_t i0 = uint32_t(lo) & ~3u; int(i0) < hi; i0 += 4) fn(i0, j0, k0, hints);
       if (!progress.advance(1)) return;
     }
   });
@@ -472,12 +472,13 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     clock.lap("exterior band");
     progress.stage("exact distance", block_rows);
     for_each_block(g, spans, progress, [&](uint32_t i0, uint32_t j0, uint32_t k0, BlockHints& hints) {
-      Vec3 p[8];
-      double lim2[8];
-      size_t idx[8];
+      // Lanes 0-7 and 8-15 are 2x2x2 cubes side by side: the halves that a CPU without AVX-512 traverses apart.
+      Vec3 p[16];
+      double lim2[16];
+      size_t idx[16];
       uint32_t active = 0;
-      for (int l = 0; l < 8; ++l) {
-        const uint32_t i = i0 + (l & 1), j = j0 + (l >> 1 & 1), k = k0 + (l >> 2);
+      for (int l = 0; l < 16; ++l) {
+        const uint32_t i = i0 + (l & 1) + 2 * (l >> 3), j = j0 + (l >> 1 & 1), k = k0 + (l >> 2 & 1);
         if (i >= g.nx || j >= g.ny || k >= g.nz) continue;
         const size_t v = g.index(i, j, k);
         const uint8_t st = state[v];
@@ -489,10 +490,10 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         active |= 1u << l;
       }
       if (!active) return;
-      TriangleBvh::Hit res[8];
+      TriangleBvh::Hit res[16];
       bvh_ptr->nearest_block(p, active, lim2, hints.tri, hints.count, res);
       hints.count = 0;
-      for (int l = 0; l < 8; ++l) {
+      for (int l = 0; l < 16; ++l) {
         if (!(active >> l & 1)) continue;
         const size_t v = idx[l];
         const uint8_t st = state[v];
