@@ -60,6 +60,8 @@ int run_voxelize(const Args& a) {
     if (report.leak_samples)
       std::fprintf(stderr, "  leak check: %llu of %llu sampled voxels disagree with the winding number\n",
                    (unsigned long long)report.leak_mismatches, (unsigned long long)report.leak_samples);
+    if (report.leak_check_skipped)
+      std::fprintf(stderr, "  leak check: not needed, the surface is closed (every edge has an even number of faces)\n");
     if (report.union_used)
       std::fprintf(stderr, "  union: %llu buried surface voxels, %llu contested triangles, %llu fragments\n",
                    (unsigned long long)report.buried_surface_voxels, (unsigned long long)report.contested_triangles,

@@ -77,6 +77,9 @@ TEST(SharedMeshes, TheSameMeshInTwoFormatsGivesTheSameVoxmap) {
   EXPECT_EQ(a.classes, b.classes);
 }
 
+// On a closed mesh the flood fill cannot leak, so the winding-number check is skipped (and its tree not built).
+// The claim is checked here against the winding number itself: no voxel that the flood fill calls exterior is
+// inside by winding number.
 TEST(SharedMeshes, ClosedMeshesGiveNoLeakWarning) {
   for (const char* f : {"armadillo.off", "spot_triangulated.obj", "fandisk.off", "lever.stl", "hinge.stl"}) {
     auto m = load_mesh(mesh_path(f));
@@ -84,10 +87,21 @@ TEST(SharedMeshes, ClosedMeshesGiveNoLeakWarning) {
     VoxelizeOptions opt;
     opt.resolution = 40;
     VoxelizeReport rep;
-    voxelize_ok(m.value(), opt, &rep);
+    const VoxmapData flood = voxelize_ok(m.value(), opt, &rep);
     EXPECT_TRUE(rep.warnings.empty()) << f << ": " << (rep.warnings.empty() ? "" : rep.warnings[0]);
     EXPECT_GT(rep.counts[2], 0u) << f;
-    EXPECT_EQ(rep.leak_mismatches, 0u) << f;
+    EXPECT_TRUE(rep.leak_check_skipped) << f;
+    EXPECT_EQ(rep.leak_samples, 0u) << f;
+    opt.sign = SignMode::kWinding;
+    const VoxmapData wind = voxelize_ok(m.value(), opt);
+    ASSERT_EQ(flood.count(), wind.count());
+    size_t leaked = 0, interior = 0;
+    for (size_t v = 0; v < flood.count(); ++v) {
+      leaked += flood.classes[v] == VS_VOXEL_EXTERIOR && wind.classes[v] == VS_VOXEL_INTERIOR;
+      interior += wind.classes[v] == VS_VOXEL_INTERIOR;
+    }
+    EXPECT_GT(interior, 100u) << f;
+    EXPECT_EQ(leaked, 0u) << f;
   }
 }
 

@@ -42,9 +42,11 @@ PseudonormalSign::PseudonormalSign(const std::vector<Vec3>& v, const std::vector
     for (uint32_t a = start[lo]; a < start[lo + 1]; ++a) {
       Vec3 sum{0, 0, 0};
       const uint32_t hi = other_end(half[a]);
+      uint32_t faces = 0;
       for (uint32_t b = start[lo]; b < start[lo + 1]; ++b)
-        if (other_end(half[b]) == hi) sum += face_n_[half[b] / 3];
+        if (other_end(half[b]) == hi) sum += face_n_[half[b] / 3], ++faces;
       edge_n_[half[a]] = sum;
+      if (hi != lo && faces % 2) closed_ = false;
     }
 }
 

@@ -18,10 +18,14 @@ class PseudonormalSign {
   PseudonormalSign(const std::vector<Vec3>& vertices, const std::vector<std::array<uint32_t, 3>>& triangles);
   // True if p lies inside, given the closest point on mesh triangle `triangle` and the feature that holds it.
   bool inside(Vec3 p, Vec3 closest, uint32_t triangle, TriFeature feature) const;
+  // True if every edge (two distinct vertex indices) is shared by an even number of triangles: the surface has
+  // no boundary, even counted mod 2 (non-manifold edges of four faces count as closed).
+  bool closed() const { return closed_; }
 
  private:
   const std::vector<std::array<uint32_t, 3>>& tris_;
   std::vector<Vec3> face_n_, vertex_n_, edge_n_;  // edge_n_[3*t + e], e = AB, BC, CA
+  bool closed_ = true;
 };
 
 }  // namespace voxshell

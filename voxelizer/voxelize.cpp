@@ -302,11 +302,21 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       }
     }
   } wait_on_exit{side};
-  side.run([&] { fwn = std::make_unique<FastWindingNumber>(lv, mesh.triangles); });
+  // The winding number classifies in winding mode and in union mode, and checks the flood fill for leaks. A
+  // surface without boundary (every edge shared by an even number of faces) cannot leak: a face-adjacent step
+  // between voxel centres that crosses it crosses it inside one of the two closed voxel boxes, which scan
+  // conversion has therefore marked as surface. So on a closed mesh in flood mode, neither the tree nor the
+  // check is needed.
+  const auto build_fwn = [&] { fwn = std::make_unique<FastWindingNumber>(lv, mesh.triangles); };
+  if (use_union || opt.sign != SignMode::kFlood) side.run(build_fwn);
   if (!use_union) {
     // chamfer and edt seed only the surface voxels, which surface_voxel_distance() finds without a tree.
     if (opt.method == VS_METHOD_EXACT) side.run([&] { bvh_ptr = std::make_unique<TriangleBvh>(tris); });
-    if (opt.sign == SignMode::kFlood) side.run([&] { pseudo = std::make_unique<PseudonormalSign>(lv, mesh.triangles); });
+    if (opt.sign == SignMode::kFlood)
+      side.run([&] {
+        pseudo = std::make_unique<PseudonormalSign>(lv, mesh.triangles);
+        if (!pseudo->closed()) build_fwn();
+      });
   }
 
   VoxelStates state(n);
@@ -376,16 +386,18 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   if (bvh_ptr) tris = {};
   // The triangles distances are measured to: the tree's when there is one (the union's boundary in union mode).
   const std::vector<Triangle>& prims = bvh_ptr ? bvh_ptr->triangles() : tris;
-  const FastWindingNumber& winding = *fwn;
+  const FastWindingNumber* winding = fwn.get();
 
-  if (opt.sign == SignMode::kFlood) {
+  if (opt.sign == SignMode::kFlood && !winding) {
+    rep.leak_check_skipped = true;  // a closed surface: see above
+  } else if (opt.sign == SignMode::kFlood) {
     // Leak check: the flood fill leaks through holes; compare it with the winding number on a sample.
     const size_t stride = std::max<size_t>(1, n / 4000);
     std::vector<size_t> sample;
     for (size_t v = stride / 2; v < n; v += stride)
       if (state[v] != kSurface) sample.push_back(v);
     std::atomic<uint64_t> mismatches{0};
-    const FastWindingNumber& w = winding;
+    const FastWindingNumber& w = *winding;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, sample.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t s = r.begin(); s != r.end(); ++s) {
         const size_t v = sample[s];
@@ -410,7 +422,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     }
     clock.lap("leak check");
   } else {
-    const FastWindingNumber& w = winding;
+    const FastWindingNumber& w = *winding;
     progress.stage("winding numbers", g.nz);
     tbb::parallel_for(tbb::blocked_range<uint32_t>(0, g.nz), [&](const tbb::blocked_range<uint32_t>& r) {
       for (uint32_t k = r.begin(); k != r.end(); ++k) {
@@ -428,7 +440,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   }
 
   // Surface voxels: which side of the surface their centre is on.
-  const FastWindingNumber* wsign = pseudo || parts ? nullptr : &winding;
+  const FastWindingNumber* wsign = pseudo || parts ? nullptr : winding;
   auto surface_inside = [&](Vec3 p, const TriangleBvh::Hit& hit) {
     if (hit.dist2 == 0) return true;
     if (pseudo) return pseudo->inside(p, hit.point, prims[hit.triangle].source, hit.feature);
