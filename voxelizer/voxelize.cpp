@@ -461,10 +461,42 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   out.source_hash = mesh.source_hash;
   GridVector<float>& values = out.values;
   values.resize(n);
-  const float far_value = opt.method == VS_METHOD_EXACT ? float(-band_out * g.voxel_size) : HUGE_VALF;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
-    std::fill(values.begin() + ptrdiff_t(r.begin()), values.begin() + ptrdiff_t(r.end()), far_value);
-  });
+  out.classes.resize(n);
+  const float far_exterior = float(-band_out * g.voxel_size);
+  // Chamfer and EDT: the region that needs values, every row's stretch within Chebyshev distance band_out + 2
+  // of the solid. A chamfer value within the exterior band comes from a path that stays within band_out of its
+  // seed, so the band is as if the whole grid were swept; the rest of the exterior is clamped to -band_out
+  // anyway. The propagation reads up to two voxels beyond a row's span, in the rows up to two away: `reach` is
+  // that neighbourhood. Values start unknown (infinite) in the reach and at the far exterior value elsewhere,
+  // so that each voxel outside the reach is written once.
+  std::atomic<uint64_t> counts[3] = {0, 0, 0};  // voxel classes
+  std::vector<RowSpan> spans, reach;
+  if (opt.method == VS_METHOD_EXACT) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
+      std::fill(values.begin() + ptrdiff_t(r.begin()), values.begin() + ptrdiff_t(r.end()), far_exterior);
+    });
+  } else {
+    spans = solid_row_spans(g, state, int(std::ceil(band_out)) + 2);
+    reach.resize(rows);
+    constexpr int kReadReach = 2;  // the 5x5x5 mask's reach
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t row = r.begin(); row != r.end(); ++row) {
+        const int j = int(row % g.ny), k = int(row / g.ny);
+        int lo = int(g.nx), hi = 0;
+        for (int kk = std::max(0, k - kReadReach); kk <= std::min(int(g.nz) - 1, k + kReadReach); ++kk)
+          for (int jj = std::max(0, j - kReadReach); jj <= std::min(int(g.ny) - 1, j + kReadReach); ++jj) {
+            const RowSpan& o = spans[size_t(jj) + size_t(kk) * g.ny];
+            if (o.lo < o.hi) lo = std::min(lo, o.lo), hi = std::max(hi, o.hi);
+          }
+        reach[row] = lo < hi ? RowSpan{std::max(0, lo - kReadReach), std::min(int(g.nx), hi + kReadReach)}
+                             : RowSpan{0, 0};
+        float* v = values.data() + row * g.nx;
+        std::fill(v, v + reach[row].lo, far_exterior);
+        std::fill(v + reach[row].lo, v + reach[row].hi, HUGE_VALF);
+        std::fill(v + reach[row].hi, v + g.nx, far_exterior);
+      }
+    });
+  }
   const double h = g.voxel_size;
   auto store = [&](size_t v, double d_voxels, bool inside) {
     values[v] = float(inside ? std::min(d_voxels, in_clamp) * h : -std::min(d_voxels, band_out) * h);
@@ -480,7 +512,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     // centre is within band_out + 1/2 in every coordinate: index offsets of at most floor(band_out + 1/2).
     dilate_chebyshev(g, band, int(std::floor(band_out + 0.5)));
     // Every voxel the blocks must see (surface, interior, band) is within the band's reach of a solid voxel.
-    const std::vector<RowSpan> spans = solid_row_spans(g, state, int(std::floor(band_out + 0.5)) + 1);
+    spans = solid_row_spans(g, state, int(std::floor(band_out + 0.5)) + 1);
     clock.lap("exterior band");
     progress.stage("exact distance", block_rows);
     for_each_block(g, spans, progress, [&](uint32_t i0, uint32_t j0, uint32_t k0, BlockHints& hints) {
@@ -540,10 +572,6 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       }
     });
     clock.lap("surface signs");
-    // The region that needs values: every row's stretch within Chebyshev distance band_out + 2 of the solid.
-    // A chamfer value within the exterior band comes from a path that stays within band_out of its seed, so the
-    // band is as if the whole grid were swept; the rest of the exterior is clamped to -band_out anyway.
-    const std::vector<RowSpan> spans = solid_row_spans(g, state, int(std::ceil(band_out)) + 2);
     std::vector<uint32_t> seed_of;
     if (opt.method == VS_METHOD_EDT) {
       seed_of.assign(n, kNoSeed);
@@ -575,29 +603,35 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
                         &spans);
       clock.lap("chamfer");
     }
-    // Unsigned voxel distances to signed, clamped mesh units; outside the spans, the far exterior value.
-    const float far_exterior = float(-band_out * g.voxel_size);
+    // Unsigned voxel distances to signed, clamped mesh units; in the reach beyond the spans, the far exterior
+    // value. The voxel classes, row by row alongside.
     tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 16), [&](const tbb::blocked_range<size_t>& r) {
+      uint64_t local[3] = {0, 0, 0};
       for (size_t row = r.begin(); row != r.end(); ++row) {
         const size_t base = row * g.nx;
-        const int lo = std::min(spans[row].lo, int(g.nx)), hi = std::max(spans[row].hi, lo);
-        std::fill(values.begin() + ptrdiff_t(base), values.begin() + ptrdiff_t(base + size_t(lo)), far_exterior);
-        for (size_t v = base + size_t(lo); v < base + size_t(hi); ++v)
-          if (state[v] != kSurface) store(v, values[v], state[v] == kOpen);
-        std::fill(values.begin() + ptrdiff_t(base + size_t(hi)), values.begin() + ptrdiff_t(base + g.nx), far_exterior);
+        const int lo = std::max(spans[row].lo, reach[row].lo), hi = std::max(std::min(spans[row].hi, reach[row].hi), lo);
+        float* v = values.data() + base;
+        std::fill(v + reach[row].lo, v + lo, far_exterior);
+        for (size_t q = base + size_t(lo); q < base + size_t(hi); ++q)
+          if (state[q] != kSurface) store(q, values[q], state[q] == kOpen);
+        std::fill(v + hi, v + std::max(hi, reach[row].hi), far_exterior);
+        uint64_t c[3];
+        classify(state.data() + base, out.classes.data() + base, g.nx, c);
+        for (int q = 0; q < 3; ++q) local[q] += c[q];
       }
+      for (int q = 0; q < 3; ++q) counts[q].fetch_add(local[q], std::memory_order_relaxed);
     });
     for (size_t s = 0; s < seeds.size(); ++s) store(seeds[s], seed_d[s], seed_inside[s]);
     clock.lap("signs");
   }
 
-  out.classes.resize(n);
-  std::atomic<uint64_t> counts[3] = {0, 0, 0};
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
-    uint64_t local[3];
-    classify(state.data() + r.begin(), out.classes.data() + r.begin(), r.size(), local);
-    for (int c = 0; c < 3; ++c) counts[c].fetch_add(local[c], std::memory_order_relaxed);
-  });
+  if (opt.method == VS_METHOD_EXACT) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
+      uint64_t local[3];
+      classify(state.data() + r.begin(), out.classes.data() + r.begin(), r.size(), local);
+      for (int c = 0; c < 3; ++c) counts[c].fetch_add(local[c], std::memory_order_relaxed);
+    });
+  }
   for (int c = 0; c < 3; ++c) rep.counts[c] = counts[c].load();
   char params[512];
   std::snprintf(params, sizeof params,
