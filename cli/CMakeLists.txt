@@ -11,6 +11,7 @@ add_executable(voxshell
   cmd_force.cpp
   cmd_bench.cpp
   bench_accuracy.cpp
+  bench_stability.cpp
   cmd_simulate.cpp
 )
 target_link_libraries(voxshell PRIVATE voxshell_pointshell voxshell_voxelizer voxshell_formats CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cli/bench_accuracy.h"
+#include "cli/bench_stability.h"
 #include "cli/common.h"
 #include "formats/pointshell_file.h"
 #include "formats/voxmap_file.h"
@@ -271,6 +272,12 @@ int run_stalls(const Args& a) {
 
 int run_bench(const Args& a) {
   if (a.what == "stalls") return run_stalls(a);
+  if (a.what == "stability") {
+    StabilityArgs st;
+    st.json = a.json;
+    st.check = a.check;
+    return run_bench_stability(st);
+  }
   if (a.what == "accuracy") {
     if (a.meshes.empty()) return fail("bench accuracy: give one or more meshes", 2);
     AccuracyArgs acc;
@@ -369,10 +376,10 @@ void add_bench(CLI::App& app, Runner& run) {
       app.add_subcommand("bench", "Measure the runtime: ns per point per tick of the contact kernel");
   c->add_option(
        "what", a->what,
-       "What to measure: runtime (the contact kernels), stalls (the machine's own) or accuracy (each "
-       "distance method against exact distance)")
+       "What to measure: runtime (the contact kernels), stalls (the machine's own), accuracy (each "
+       "distance method against exact distance) or stability (the numerical extremes, each case checked)")
       ->required()
-      ->check(CLI::IsMember({"runtime", "stalls", "accuracy"}));
+      ->check(CLI::IsMember({"runtime", "stalls", "accuracy", "stability"}));
   c->add_option("meshes", a->meshes, "accuracy: the meshes");
   c->add_option("--resolutions", a->resolutions, "accuracy: grid resolutions")->capture_default_str();
   c->add_option("--methods", a->methods, "accuracy: methods (exact, edt, chamfer, chamfer5, openvdb)")
@@ -381,7 +388,7 @@ void add_bench(CLI::App& app, Runner& run) {
       ->capture_default_str()
       ->check(CLI::Range(size_t(100), size_t(100000000)));
   c->add_flag("--csv", a->csv, "accuracy: CSV output");
-  c->add_flag("--check", a->check, "accuracy: exit 1 if a method leaves its stated error envelope");
+  c->add_flag("--check", a->check, "accuracy: exit 1 if a method leaves its stated error envelope; stability: if a case misses its expectation");
   c->add_option("--duration", a->duration, "stalls: seconds to watch")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 3600.0));

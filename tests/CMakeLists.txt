@@ -28,3 +28,6 @@ target_link_libraries(voxshell_sim_tests PRIVATE voxshell_pointshell voxshell_vo
 target_compile_definitions(voxshell_sim_tests PRIVATE VOXSHELL_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
 voxshell_warnings(voxshell_sim_tests)
 gtest_discover_tests(voxshell_sim_tests DISCOVERY_TIMEOUT 60)
+
+# The numerical extremes (issue 5): every case of `voxshell bench stability` must meet its stated expectation.
+add_test(NAME BenchStability.EveryCaseMeetsItsExpectation COMMAND voxshell bench stability --check)

@@ -182,5 +182,38 @@ TEST(Dynamics, NonFiniteInputLeavesTheStateAndGivesAnError) {
   EXPECT_EQ(m[2], 0);
 }
 
+// vs_coupling_stable() states the integrator's own stability bound: a spring-damper stepped with
+// vs_body_step() just inside the bound stays bounded, and just outside it grows, for light and heavy damping.
+TEST(Dynamics, StabilityBoundMatchesTheIntegrator) {
+  const vs_body body = box_body(2, 1, 1, 1);
+  const double dt = 1e-3, m = body.mass;
+  for (double a : {0.0, 0.5, 1.5}) {  // c dt / m
+    const double c = a * m / dt, k_edge = (4 - 2 * a) * m / (dt * dt);
+    for (double factor : {0.98, 1.02}) {
+      const double k = k_edge * factor;
+      const vs_coupling coupling{k, c, 1, 0.001};
+      EXPECT_EQ(vs_coupling_stable(&body, &coupling, 0, 0, dt), factor < 1 ? VS_OK : VS_ERR_UNSTABLE)
+          << "a " << a << " factor " << factor;
+      vs_body_state s = at(0.001, 0, 0);
+      double peak = 0;
+      for (int i = 0; i < 20000 && peak < 1; ++i) {
+        const double f[3] = {-k * s.p[0] - c * s.v[0], 0, 0}, zero[3] = {0, 0, 0};
+        ASSERT_EQ(vs_body_step(&body, &s, f, zero, dt), VS_OK);
+        peak = std::max(peak, std::fabs(s.p[0]));
+      }
+      if (factor < 1)
+        EXPECT_LT(peak, 0.01) << "a " << a;  // bounded (10x the start at most)
+      else
+        EXPECT_GE(peak, 1) << "a " << a;  // grew a thousandfold
+    }
+  }
+  // Extra stiffness counts, and rotation is checked against the smallest moment.
+  const vs_coupling soft{10, 1, 0.01, 0.001};
+  EXPECT_EQ(vs_coupling_stable(&body, &soft, 0, 0, dt), VS_OK);
+  EXPECT_EQ(vs_coupling_stable(&body, &soft, 1e7, 0, dt), VS_ERR_UNSTABLE);
+  EXPECT_EQ(vs_coupling_stable(&body, &soft, 0, 1e7, dt), VS_ERR_UNSTABLE);
+  EXPECT_EQ(vs_coupling_stable(&body, &soft, -1, 0, dt), VS_ERR_INVALID_ARGUMENT);
+}
+
 }  // namespace
 }  // namespace voxshell

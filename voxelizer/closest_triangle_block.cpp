@@ -8,10 +8,11 @@
 // Float pass: for each point, the triangle distances are evaluated in float and the best is tracked; every
 // triangle whose float distance is within 2M of the point's best so far is kept as a candidate. M is 2^-16 of
 // the largest coordinate magnitude, at least 16 times the float error (below 2^-20 of it: coordinates are
-// rounded to float once, every later operation works on differences, and near the border of a Voronoi region
-// of the triangle the two formulas it chooses between agree to that error). The truly nearest triangle is
-// always kept: its float distance is at most its true distance + M, which is at most the best float distance
-// + 2M. Double pass: the candidates that are still within 2M of the final best are evaluated with
+// rounded to float once, and every later operation works on differences; the plane formula is used only at least
+// 2^-19 of it inside every edge, and where the two formulas meet they agree to that). Every float distance is
+// thus within M of the true one, on slivers too (aspect ratio 1e8: without the 2^-19, a point on the line of a
+// sliver's two long edges, far beyond it, would read as inside). The truly nearest triangle is always kept: its
+// float distance is at most its true distance + M, which is at most the best float distance + 2M. Double pass: the candidates that are still within 2M of the final best are evaluated with
 // closest_on_triangle() in double, so results are bit-identical to a brute-force search in double. A point
 // with too many candidates (many triangles at nearly the same distance, as at the centre of a sphere) falls
 // back to the scalar query.
@@ -125,7 +126,7 @@ struct Ops {
   static VOXSHELL_INLINE F max(const F& a, const F& b) { return a > b ? a : b; }
   static VOXSHELL_INLINE M le(const F& a, const F& b) { return a <= b; }
   static VOXSHELL_INLINE M lt(const F& a, const F& b) { return a < b; }
-  static VOXSHELL_INLINE M ge0(const F& a) { return a >= 0; }
+  static VOXSHELL_INLINE M ge(const F& a, const F& b) { return a >= b; }
   static VOXSHELL_INLINE M both(const M& a, const M& b) { return a & b; }
   static VOXSHELL_INLINE bool any(const M& m) {
     uint64_t w[4];
@@ -157,7 +158,7 @@ struct Ops {
   static VOXSHELL_INLINE F max(const F& a, const F& b) { return _mm512_max_ps(a, b); }
   static VOXSHELL_INLINE M le(const F& a, const F& b) { return _mm512_cmp_ps_mask(a, b, _CMP_LE_OQ); }
   static VOXSHELL_INLINE M lt(const F& a, const F& b) { return _mm512_cmp_ps_mask(a, b, _CMP_LT_OQ); }
-  static VOXSHELL_INLINE M ge0(const F& a) { return _mm512_cmp_ps_mask(a, _mm512_setzero_ps(), _CMP_GE_OQ); }
+  static VOXSHELL_INLINE M ge(const F& a, const F& b) { return _mm512_cmp_ps_mask(a, b, _CMP_GE_OQ); }
   static VOXSHELL_INLINE M both(M a, M b) { return M(a & b); }
   static VOXSHELL_INLINE bool any(M m) { return m != 0; }
   static VOXSHELL_INLINE bool lane(M m, int l) { return (m >> l) & 1; }

@@ -42,6 +42,12 @@ VOXSHELL_INLINE void nearest_lanes(const TriangleBvh& bvh, const Vec3* p, uint32
   // M bounds the float error of any distance or bound below (a few ulps of the largest coordinate, as
   // coordinates are rounded to float once and every later operation works on differences of similar size).
   const float m2 = float(2.0 * std::ldexp(scale, -16));
+  // The face region is taken only at least tau inside every edge: a sliver's two long edges are nearly the same
+  // line, and a point on that line far beyond the sliver is within rounding of both, so a plain sign test would
+  // call it inside and give it the (far smaller) plane distance. tau is several times the float error of an
+  // edge test (a few ulps of the largest coordinate); a point inside but within tau of an edge gets its edge
+  // distance instead, which is larger by at most tau, well inside the margin 2M.
+  const F tau = Ops::splat(m2 * (1.0f / 16));
 
   alignas(64) float px_[W], py_[W], pz_[W], best2_[W], bestd_[W], thr_[W];
   float plo[3] = {FLT_MAX, FLT_MAX, FLT_MAX}, phi[3] = {-FLT_MAX, -FLT_MAX, -FLT_MAX};
@@ -100,7 +106,7 @@ VOXSHELL_INLINE void nearest_lanes(const TriangleBvh& bvh, const Vec3* p, uint32
                  Ops::splat(t.inside_off);
     const F s1 = bx * Ops::splat(t.m[1][0]) + by * Ops::splat(t.m[1][1]) + bz * Ops::splat(t.m[1][2]);
     const F s2 = cx * Ops::splat(t.m[2][0]) + cy * Ops::splat(t.m[2][1]) + cz * Ops::splat(t.m[2][2]);
-    const M inside = Ops::both(Ops::both(Ops::ge0(s0), Ops::ge0(s1)), Ops::ge0(s2));
+    const M inside = Ops::both(Ops::both(Ops::ge(s0, tau), Ops::ge(s1, tau)), Ops::ge(s2, tau));
     const F edges = Ops::min(Ops::min(segment_d2<Ops>(ax, ay, az, t.e[0], t.il2[0]),
                                       segment_d2<Ops>(bx, by, bz, t.e[1], t.il2[1])),
                              segment_d2<Ops>(cx, cy, cz, t.e[2], t.il2[2]));

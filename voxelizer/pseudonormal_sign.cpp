@@ -5,7 +5,8 @@
 
 namespace voxshell {
 
-PseudonormalSign::PseudonormalSign(const std::vector<Vec3>& v, const std::vector<std::array<uint32_t, 3>>& tris)
+PseudonormalSign::PseudonormalSign(const std::vector<Vec3>& v, const std::vector<std::array<uint32_t, 3>>& tris,
+                                   const std::vector<uint8_t>* flipped)
     : tris_(tris), face_n_(tris.size()), vertex_n_(v.size()), edge_n_(3 * tris.size()) {
   // Edges are matched through their lower vertex: every half-edge is listed under min(a, b) (counting sort), and
   // the few half-edges under one vertex are compared by their other end.
@@ -26,7 +27,7 @@ PseudonormalSign::PseudonormalSign(const std::vector<Vec3>& v, const std::vector
     const auto& tri = tris[t];
     const Vec3 n = cross(v[tri[1]] - v[tri[0]], v[tri[2]] - v[tri[0]]);
     const double len = norm(n);
-    const Vec3 u = len > 0 ? n / len : Vec3{0, 0, 0};
+    const Vec3 u = len > 0 ? n / (flipped && (*flipped)[t] ? -len : len) : Vec3{0, 0, 0};
     face_n_[t] = u;
     for (int c = 0; c < 3; ++c) {
       const Vec3 e1 = v[tri[(c + 1) % 3]] - v[tri[c]], e2 = v[tri[(c + 2) % 3]] - v[tri[c]];

@@ -15,7 +15,9 @@ namespace voxshell {
 
 class PseudonormalSign {
  public:
-  PseudonormalSign(const std::vector<Vec3>& vertices, const std::vector<std::array<uint32_t, 3>>& triangles);
+  // flipped (optional, per triangle, e.g. from orient_faces()): faces whose normal is taken reversed.
+  PseudonormalSign(const std::vector<Vec3>& vertices, const std::vector<std::array<uint32_t, 3>>& triangles,
+                   const std::vector<uint8_t>* flipped = nullptr);
   // True if p lies inside, given the closest point on mesh triangle `triangle` and the feature that holds it.
   bool inside(Vec3 p, Vec3 closest, uint32_t triangle, TriFeature feature) const;
   // True if every edge (two distinct vertex indices) is shared by an even number of triangles: the surface has

@@ -18,6 +18,7 @@
 #include "voxelizer/fast_winding_number.h"
 #include "voxelizer/flood_fill.h"
 #include "voxelizer/grid.h"
+#include "voxelizer/orient_faces.h"
 #include "voxelizer/pseudonormal_sign.h"
 #include "voxelizer/scan_convert.h"
 #include "voxelizer/surface_voxel_distance.h"
@@ -307,14 +308,32 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   // between voxel centres that crosses it crosses it inside one of the two closed voxel boxes, which scan
   // conversion has therefore marked as surface. So on a closed mesh in flood mode, neither the tree nor the
   // check is needed.
-  const auto build_fwn = [&] { fwn = std::make_unique<FastWindingNumber>(lv, mesh.triangles); };
-  if (use_union || opt.sign != SignMode::kFlood) side.run(build_fwn);
+  // Both sign tests assume one orientation: faces that disagree with their neighbours are taken reversed
+  // (orient_faces()), in the winding number's copy of the triangles and in the pseudonormals.
+  FaceOrientation orientation;
+  std::vector<std::array<uint32_t, 3>> oriented;
+  const auto orient = [&] {
+    orientation = orient_faces(lv, mesh.triangles);
+    if (!orientation.flips) return;
+    oriented = mesh.triangles;
+    for (size_t t = 0; t < oriented.size(); ++t)
+      if (orientation.flipped[t]) std::swap(oriented[t][1], oriented[t][2]);
+  };
+  const auto build_fwn = [&] {
+    fwn = std::make_unique<FastWindingNumber>(lv, orientation.flips ? oriented : mesh.triangles);
+  };
+  if (use_union || opt.sign != SignMode::kFlood)
+    side.run([&] {
+      orient();
+      build_fwn();
+    });
   if (!use_union) {
     // chamfer and edt seed only the surface voxels, which surface_voxel_distance() finds without a tree.
     if (opt.method == VS_METHOD_EXACT) side.run([&] { bvh_ptr = std::make_unique<TriangleBvh>(tris); });
     if (opt.sign == SignMode::kFlood)
       side.run([&] {
-        pseudo = std::make_unique<PseudonormalSign>(lv, mesh.triangles);
+        orient();
+        pseudo = std::make_unique<PseudonormalSign>(lv, mesh.triangles, &orientation.flipped);
         if (!pseudo->closed()) build_fwn();
       });
   }
@@ -364,6 +383,14 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   }
   side.wait();
   clock.lap("trees (built alongside)");
+  rep.reoriented_faces = orientation.flips;
+  if (orientation.flips) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "%zu of %zu faces are oriented against their neighbours; the signs take them reversed",
+                  orientation.flips, mesh.triangles.size());
+    rep.warnings.push_back(buf);
+  }
 
   std::unique_ptr<PartWinding> parts;
   if (use_union) {

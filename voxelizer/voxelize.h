@@ -39,6 +39,7 @@ struct VoxelizeReport {
   bool union_used = false;
   uint64_t buried_surface_voxels = 0, contested_triangles = 0, union_fragments = 0;
   uint64_t leak_samples = 0, leak_mismatches = 0;  // flood fill against the winding number
+  size_t reoriented_faces = 0;  // faces the sign tests take reversed (orient_faces())
   bool leak_check_skipped = false;  // the mesh is closed (no boundary edge, mod 2): the flood fill cannot leak
   uint64_t memory_estimate = 0;
   std::vector<std::pair<std::string, double>> stage_seconds;

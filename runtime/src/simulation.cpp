@@ -1,6 +1,7 @@
 // One haptic tick: contacts, motion, coupling, safe output (voxshell/simulation.h).
 #include "voxshell/simulation.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -158,12 +159,31 @@ vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell,
   std::memcpy(s->body.inertia, shell->inertia, sizeof s->body.inertia);
   const vs_coupling& c = config->coupling;
   if (c.k_t == 0 && c.c_t == 0 && c.k_r == 0 && c.c_r == 0) {
-    if (vs_coupling_defaults(&s->body, config->limits.max_stiffness, &s->coupling) != VS_OK) {
+    // The device's stiffness, but no stiffer than a natural frequency of 1/(2 dt) allows: the default stays
+    // well inside the integrator's stable range at any time step.
+    const double k = std::min(config->limits.max_stiffness, s->body.mass * 0.25 / (config->dt * config->dt));
+    if (vs_coupling_defaults(&s->body, k, &s->coupling) != VS_OK) {
       delete s;
       return VS_ERR_INVALID_ARGUMENT;
     }
   } else {
     s->coupling = c;
+  }
+  // The contacts at their stiffest must not make the step unstable either: with every point pushing, point i
+  // adds at most k_v / N to the translational stiffness and k_v |r_i|^2 / N to the rotational one (r_i from the
+  // centre of mass), so k_v and k_v mean(|r|^2) bound them.
+  double r2 = 0;
+  for (uint32_t i = 0; i < shell->point_count; ++i)
+    for (int a = 0; a < 3; ++a) {
+      const double d = double(shell->points[3 * i + a]) - shell->center_of_mass[a];
+      r2 += d * d;
+    }
+  if (shell->point_count) r2 /= shell->point_count;
+  const vs_status stable = vs_coupling_stable(&s->body, &s->coupling, config->contact_stiffness,
+                                              config->contact_stiffness * r2, config->dt);
+  if (stable != VS_OK) {
+    delete s;
+    return stable;
   }
   const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}};
   vs_sim_reset(s, &identity);

@@ -49,6 +49,9 @@ const char* vs_status_message(vs_status status) {
       return "the data is corrupt (checksum mismatch)";
     case VS_ERR_INVALID_ARGUMENT:
       return "invalid argument (a null, misaligned or non-finite input)";
+    case VS_ERR_UNSTABLE:
+      return "the coupling and contact stiffness cannot be integrated stably at this time step for this body: "
+             "lower the stiffness or the time step";
   }
   return "unknown status";
 }

@@ -33,7 +33,8 @@ typedef enum vs_status {
   VS_ERR_BAD_HEADER = 4,          /* a field is out of range or inconsistent */
   VS_ERR_HEADER_CHECKSUM = 5,     /* header bytes do not match their checksum */
   VS_ERR_PAYLOAD_CHECKSUM = 6,    /* values or classes do not match their checksum */
-  VS_ERR_INVALID_ARGUMENT = 7     /* a null pointer where one is not allowed */
+  VS_ERR_INVALID_ARGUMENT = 7,    /* a null pointer where one is not allowed */
+  VS_ERR_UNSTABLE = 8             /* the stiffness cannot be integrated stably at this time step (dynamics.h) */
 } vs_status;
 
 /* A static English sentence for a status (never null). */
