@@ -8,6 +8,7 @@
 #include "voxelizer/closest_triangle_bvh.h"
 #include "voxelizer/fast_winding_number.h"
 #include "voxelizer/flood_fill.h"
+#include "voxelizer/orient_faces.h"
 #include "voxelizer/voxel_state.h"
 #include "voxelizer/point_triangle_distance.h"
 #include "voxelizer/scan_convert.h"
@@ -366,6 +367,52 @@ TEST(FloodFill, EqualsBreadthFirstSearch) {
     ASSERT_EQ(state, expect) << "trial " << trial;
     EXPECT_EQ(filled, uint64_t(std::count(expect.begin(), expect.end(), uint8_t(kExterior))));
   }
+}
+
+// orient_faces(): the faces that disagree with their neighbours, and a closed component turned outward.
+TEST(OrientFaces, FlipsTheMinorityAndTurnsClosedMeshesOutward) {
+  const TriangleMesh cube = test::make_box({0, 0, 0}, {1, 1, 1});
+  auto flips_of = [](const TriangleMesh& m) { return orient_faces(m.vertices, m.triangles); };
+  auto flipped = [](TriangleMesh m, std::initializer_list<size_t> faces) {
+    for (size_t t : faces) std::swap(m.triangles[t][1], m.triangles[t][2]);
+    return m;
+  };
+  EXPECT_EQ(flips_of(cube).flips, 0u);  // consistent and outward: untouched
+  // Half the faces reversed: exactly those are flipped back (outward wins over the tie).
+  const TriangleMesh half = flipped(cube, {1, 3, 5, 7, 9, 11});
+  const FaceOrientation h = flips_of(half);
+  EXPECT_EQ(h.flips, 6u);
+  for (size_t t = 0; t < 12; ++t) EXPECT_EQ(h.flipped[t], t % 2) << t;
+  // All reversed (inward): closed, so turned outward whole.
+  EXPECT_EQ(flips_of(flipped(cube, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11})).flips, 12u);
+  // Open (no top) with one face reversed: the majority decides.
+  TriangleMesh open = cube;
+  open.triangles.erase(open.triangles.begin() + 2, open.triangles.begin() + 4);
+  const FaceOrientation o = flips_of(flipped(open, {6}));
+  EXPECT_EQ(o.flips, 1u);
+  EXPECT_EQ(o.flipped[6], 1);
+  // Two cubes, one inward: each component on its own.
+  TriangleMesh two = cube;
+  test::append(two, flipped(test::make_box({2, 0, 0}, {3, 1, 1}), {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11}));
+  const FaceOrientation t2 = flips_of(two);
+  EXPECT_EQ(t2.flips, 12u);
+  for (size_t t = 12; t < 24; ++t) EXPECT_EQ(t2.flipped[t], 1) << t;
+  EXPECT_EQ(t2.non_orientable, 0u);
+  // A hollow cube: the cavity's faces point into it (negative volume, inside the outer cube), and an inner part
+  // pointing outward: both are left as they are; the cavity with one face reversed is mended to inward.
+  TriangleMesh hollow = cube;
+  const TriangleMesh cavity =
+      flipped(test::make_box({0.25, 0.25, 0.25}, {0.75, 0.75, 0.75}), {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
+  test::append(hollow, cavity);
+  EXPECT_EQ(flips_of(hollow).flips, 0u);
+  TriangleMesh assembly = cube;
+  test::append(assembly, test::make_box({0.25, 0.25, 0.25}, {0.75, 0.75, 0.75}));
+  EXPECT_EQ(flips_of(assembly).flips, 0u);
+  TriangleMesh dented = cube;
+  test::append(dented, flipped(cavity, {4}));
+  const FaceOrientation dn = flips_of(dented);
+  EXPECT_EQ(dn.flips, 1u);
+  EXPECT_EQ(dn.flipped[12 + 4], 1);
 }
 
 }  // namespace

@@ -39,21 +39,29 @@ FaceOrientation orient_faces(const std::vector<Vec3>& v, const std::vector<std::
       closed_edge[half[x]] = count % 2 == 0;
     }
   // Breadth-first over manifold edges: a neighbour is consistent when it runs the shared edge the other way.
+  struct Component {
+    std::vector<uint32_t> faces;
+    bool closed = true;
+    size_t turned = 0;  // faces the search reversed
+    double volume = 0;  // signed, six times, with the search's orientation
+  };
+  std::vector<Component> comps;
   std::vector<int32_t> component(nt, -1);
-  std::vector<uint32_t> queue, members;
+  std::vector<uint32_t> queue;
   for (uint32_t seed = 0; seed < nt; ++seed) {
     if (component[seed] >= 0) continue;
-    const int32_t c = int32_t(seed);
+    const int32_t c = int32_t(comps.size());
+    comps.emplace_back();
+    Component& comp = comps.back();
     component[seed] = c;
     queue.assign(1, seed);
-    members.clear();
-    bool closed = true, conflict = false;
+    bool conflict = false;
     for (size_t q = 0; q < queue.size(); ++q) {
       const uint32_t t = queue[q];
-      members.push_back(t);
+      comp.faces.push_back(t);
       for (uint32_t e = 0; e < 3; ++e) {
         const uint32_t h = 3 * t + e;
-        if (ends(h).first != ends(h).second && !closed_edge[h]) closed = false;
+        if (ends(h).first != ends(h).second && !closed_edge[h]) comp.closed = false;
         const uint32_t m = mate[h];
         if (m == kNone) continue;
         const uint32_t u = m / 3;
@@ -70,23 +78,51 @@ FaceOrientation orient_faces(const std::vector<Vec3>& v, const std::vector<std::
       }
     }
     if (conflict) ++out.non_orientable;
-    size_t turned = 0;
-    for (uint32_t t : members) turned += out.flipped[t];
-    if (turned == 0) continue;  // consistent as given
-    bool reverse_all;
-    if (closed) {
-      double volume = 0;
-      for (uint32_t t : members) {
-        const auto& f = tris[t];
-        const double s = dot(v[f[0]], cross(v[f[1]], v[f[2]]));
-        volume += out.flipped[t] ? -s : s;
-      }
-      reverse_all = volume < 0;
-    } else {
-      reverse_all = 2 * turned > members.size();
+    for (uint32_t t : comp.faces) {
+      comp.turned += out.flipped[t];
+      const auto& f = tris[t];
+      const double s = dot(v[f[0]], cross(v[f[1]], v[f[2]]));
+      comp.volume += out.flipped[t] ? -s : s;
     }
-    if (reverse_all)
-      for (uint32_t t : members) out.flipped[t] ^= 1;
+  }
+  // Whether closed component c lies inside an odd number of the other closed ones: the parity of a ray from
+  // its lowest-x vertex (leftwards, in a direction that meets no edge in practice) through their faces.
+  auto nested = [&](size_t c) {
+    uint32_t low = tris[comps[c].faces[0]][0];
+    for (uint32_t t : comps[c].faces)
+      for (uint32_t k : tris[t])
+        if (v[k].x < v[low].x) low = k;
+    const Vec3 o = v[low], d{-1, 0.000123456789, 0.000987654321};
+    bool inside = false;
+    for (size_t other = 0; other < comps.size(); ++other) {
+      if (other == c || !comps[other].closed) continue;
+      for (uint32_t t : comps[other].faces) {
+        const Vec3 a = v[tris[t][0]], b = v[tris[t][1]], e = v[tris[t][2]];
+        // Moller-Trumbore.
+        const Vec3 e1 = b - a, e2 = e - a, pv = cross(d, e2);
+        const double det = dot(e1, pv);
+        if (det == 0) continue;
+        const Vec3 tv = o - a;
+        const double uu = dot(tv, pv) / det;
+        if (uu < 0 || uu > 1) continue;
+        const Vec3 qv = cross(tv, e1);
+        const double vv = dot(d, qv) / det;
+        if (vv < 0 || uu + vv > 1) continue;
+        if (dot(e2, qv) / det > 0) inside = !inside;
+      }
+    }
+    return inside;
+  };
+  // Which way round each component goes. Open: as most of its faces were. Closed and not inside another:
+  // outward. Closed inside another: a cavity (inward) and a part of an assembly (outward) are both right, so
+  // as most of its faces were.
+  for (size_t c = 0; c < comps.size(); ++c) {
+    Component& comp = comps[c];
+    const bool majority_reversed = 2 * comp.turned > comp.faces.size();
+    bool reverse = majority_reversed;
+    if (comp.closed && (comp.turned > 0 || comp.volume < 0) && !nested(c)) reverse = comp.volume < 0;
+    if (reverse)
+      for (uint32_t t : comp.faces) out.flipped[t] ^= 1;
   }
   for (uint8_t f : out.flipped) out.flips += f;
   return out;

@@ -1,9 +1,10 @@
 // Consistent face orientation for the sign tests: which faces to flip so that every manifold edge (one used
 // by exactly two faces) is used in opposite directions by its two faces, found breadth-first across manifold
-// edges, component by component. A component that needs no flip is left as given. One that does is then
-// turned as a whole: outward (positive signed volume) when it is closed, else towards the orientation most of
-// its faces already had. Meshes from CAD exports often mix orientations; pseudonormal and winding-number
-// signs assume one.
+// edges, component by component. Each component then goes one way round as a whole: a closed one that lies
+// inside no other closed one outward (positive signed volume: an inside-out export is turned); any other as
+// most of its faces already were (inside another, inward is a cavity and outward a part of an assembly, and
+// only the mesh can say which). Meshes from CAD exports often mix orientations; pseudonormal and
+// winding-number signs assume one.
 #pragma once
 #include <array>
 #include <cstdint>
