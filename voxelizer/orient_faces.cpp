@@ -22,7 +22,6 @@ FaceOrientation orient_faces(const std::vector<Vec3>& v, const std::vector<std::
   // mate[h]: the other half-edge of a manifold edge, or none.
   constexpr uint32_t kNone = 0xFFFFFFFFu;
   std::vector<uint32_t> mate(nh, kNone);
-  std::vector<uint8_t> closed_edge(nh, 0);
   for (size_t lo = 0; lo < nv; ++lo)
     for (uint32_t x = start[lo]; x < start[lo + 1]; ++x) {
       const auto [a0, a1] = ends(half[x]);
@@ -36,7 +35,6 @@ FaceOrientation orient_faces(const std::vector<Vec3>& v, const std::vector<std::
         if (y != x) other = half[y];
       }
       if (count == 2) mate[half[x]] = other;
-      closed_edge[half[x]] = count % 2 == 0;
     }
   // Breadth-first over manifold edges: a neighbour is consistent when it runs the shared edge the other way.
   struct Component {
@@ -61,7 +59,6 @@ FaceOrientation orient_faces(const std::vector<Vec3>& v, const std::vector<std::
       comp.faces.push_back(t);
       for (uint32_t e = 0; e < 3; ++e) {
         const uint32_t h = 3 * t + e;
-        if (ends(h).first != ends(h).second && !closed_edge[h]) comp.closed = false;
         const uint32_t m = mate[h];
         if (m == kNone) continue;
         const uint32_t u = m / 3;
@@ -85,6 +82,20 @@ FaceOrientation orient_faces(const std::vector<Vec3>& v, const std::vector<std::
       comp.volume += out.flipped[t] ? -s : s;
     }
   }
+  // A component is closed when each of its edges is used by an even number of its own faces.
+  for (size_t lo = 0; lo < nv; ++lo)
+    for (uint32_t x = start[lo]; x < start[lo + 1]; ++x) {
+      const auto [a0, a1] = ends(half[x]);
+      if (a0 == a1) continue;
+      const uint32_t hi = std::max(a0, a1);
+      const int32_t c = component[half[x] / 3];
+      uint32_t count = 0;
+      for (uint32_t y = start[lo]; y < start[lo + 1]; ++y) {
+        const auto [b0, b1] = ends(half[y]);
+        count += std::max(b0, b1) == hi && b0 != b1 && component[half[y] / 3] == c;
+      }
+      if (count % 2) comps[size_t(c)].closed = false;
+    }
   // Whether closed component c lies inside an odd number of the other closed ones: the parity of a ray from
   // its lowest-x vertex (leftwards, in a direction that meets no edge in practice) through their faces.
   auto nested = [&](size_t c) {
