@@ -11,6 +11,7 @@ add_executable(voxshell
   cmd_force.cpp
   cmd_bench.cpp
   bench_accuracy.cpp
+  bench_forces.cpp
   bench_stability.cpp
   cmd_simulate.cpp
 )

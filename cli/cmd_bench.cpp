@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cli/bench_accuracy.h"
+#include "cli/bench_forces.h"
 #include "cli/bench_stability.h"
 #include "cli/common.h"
 #include "formats/pointshell_file.h"
@@ -71,8 +72,10 @@ struct Args {
   std::string kernel = "auto";
   bool json = false, sweep = false, csv = false, check = false;
   double duration = 10;
-  bool repeats_given = false;
-  std::vector<std::string> meshes;  // accuracy
+  bool repeats_given = false, resolutions_given = false;
+  std::vector<std::string> meshes;  // accuracy; forces: the static and the dynamic mesh
+  std::string spacings = "0.05,0.025,0.0125";  // forces
+  int poses = 200;                              // forces
   std::string resolutions = "32,64,128,256", methods = "exact,edt,chamfer,chamfer5,openvdb";
   size_t samples = 100000;
 };
@@ -278,6 +281,35 @@ int run_bench(const Args& a) {
     st.check = a.check;
     return run_bench_stability(st);
   }
+  if (a.what == "forces") {
+    if (a.meshes.size() != 2) return fail("bench forces: give the static mesh and the dynamic mesh", 2);
+    ForcesArgs fa;
+    fa.static_mesh = a.meshes[0], fa.dynamic_mesh = a.meshes[1];
+    if (a.resolutions_given) {
+      fa.resolutions.clear();
+      for (const std::string& r : split_list(a.resolutions)) {
+        char* end = nullptr;
+        const long v = std::strtol(r.c_str(), &end, 10);
+        if (*end || v < 8 || v > 1024)
+          return fail("bench forces: --resolutions takes numbers 8..1024, got \"" + r + "\"", 2);
+        fa.resolutions.push_back(int(v));
+      }
+    }
+    fa.spacings.clear();
+    for (const std::string& r : split_list(a.spacings)) {
+      char* end = nullptr;
+      const double v = std::strtod(r.c_str(), &end);
+      if (*end || !(v >= 0.002 && v <= 0.5))
+        return fail("bench forces: --spacings takes fractions 0.002..0.5 of the object's diagonal, got \"" + r +
+                        "\"",
+                    2);
+      fa.spacings.push_back(v);
+    }
+    if (fa.spacings.empty() || fa.resolutions.empty()) return fail("bench forces: empty list", 2);
+    fa.poses = a.poses;
+    fa.json = a.json;
+    return run_bench_forces(fa);
+  }
   if (a.what == "accuracy") {
     if (a.meshes.empty()) return fail("bench accuracy: give one or more meshes", 2);
     AccuracyArgs acc;
@@ -377,10 +409,14 @@ void add_bench(CLI::App& app, Runner& run) {
   c->add_option(
        "what", a->what,
        "What to measure: runtime (the contact kernels), stalls (the machine's own), accuracy (each "
-       "distance method against exact distance) or stability (the numerical extremes, each case checked)")
+       "distance method against exact distance), stability (the numerical extremes, each case checked) or "
+       "forces (VPS forces against exact depths, and their continuity)")
       ->required()
-      ->check(CLI::IsMember({"runtime", "stalls", "accuracy", "stability"}));
-  c->add_option("meshes", a->meshes, "accuracy: the meshes");
+      ->check(CLI::IsMember({"runtime", "stalls", "accuracy", "stability", "forces"}));
+  c->add_option("meshes", a->meshes, "accuracy: the meshes; forces: the static mesh, then the dynamic one");
+  c->add_option("--spacings", a->spacings, "forces: shell spacings, fractions of the dynamic mesh's diagonal")
+      ->capture_default_str();
+  c->add_option("--poses", a->poses, "forces: random contact poses")->capture_default_str()->check(CLI::Range(1, 100000));
   c->add_option("--resolutions", a->resolutions, "accuracy: grid resolutions")->capture_default_str();
   c->add_option("--methods", a->methods, "accuracy: methods (exact, edt, chamfer, chamfer5, openvdb)")
       ->capture_default_str();
@@ -413,6 +449,7 @@ void add_bench(CLI::App& app, Runner& run) {
   c->add_flag("--json", a->json, "Machine-readable output");
   c->callback([a, c, &run] {
     a->repeats_given = c->count("--repeats") > 0;
+    a->resolutions_given = c->count("--resolutions") > 0;
     run = [a] { return run_bench(*a); };
   });
 }
