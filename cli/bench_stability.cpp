@@ -297,6 +297,16 @@ vs_sim_config base_config() {
   return c;
 }
 
+// A sim on the table with the cube's shell frame at `start`, at rest (null if the configuration is refused).
+vs_sim* table_sim(const Scene& sc, const vs_sim_config& cfg, const vs_pose& start) {
+  vs_sim* sim = nullptr;
+  if (vs_sim_create(&cfg, &sc.shell, &sim) != VS_OK) return nullptr;
+  const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}};
+  vs_sim_add_voxmap(sim, &sc.map, &identity);
+  vs_sim_reset(sim, &start);
+  return sim;
+}
+
 double norm3(const double v[3]) {
   return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
 }
@@ -347,7 +357,6 @@ std::vector<Row> runtime_cases() {
   std::vector<Row> rows;
   const Scene sc;
   if (!sc.ok) return {{"runtime", "scene", "builds", "could not build the table and the cube", false}};
-  const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}};
 
   // Penetration far beyond the stored band: the depth saturates (band + the distance to the voxel's plane).
   {
@@ -357,13 +366,9 @@ std::vector<Row> runtime_cases() {
     bool fin = true;
     const double deep[2] = {2, 4};
     for (int q = 0; q < 2; ++q) {
-      vs_sim* sim = nullptr;
-      const vs_sim_config cfg = base_config();
-      vs_sim_create(&cfg, &sc.shell, &sim);
-      vs_sim_add_voxmap(sim, &sc.map, &identity);
-      const vs_pose at{{0, 0, -deep[q] * sc.band * sc.h - 0.04}, {1, 0, 0, 0}};  // the whole cube that deep
-      // (the slab is 10 cm thick: the cube's bottom stays inside it)
-      vs_sim_reset(sim, &at);
+      // The whole cube that deep (the slab is 10 cm thick: the cube's bottom stays inside it).
+      const vs_pose at{{0, 0, -deep[q] * sc.band * sc.h - 0.04}, {1, 0, 0, 0}};
+      vs_sim* sim = table_sim(sc, base_config(), at);
       vs_body_state hand{};
       hand.p[2] = at.p[2] + 0.02;
       hand.q[0] = 1;
@@ -464,12 +469,9 @@ std::vector<Row> runtime_cases() {
   for (double far : {1e6, 1e300}) {
     Row r{"runtime", fmt("device input %g m away", far),
           "the output within the limits and finite every tick (or zero with the error flag)", "", false};
-    vs_sim_config cfg = base_config();
-    vs_sim* sim = nullptr;
-    vs_sim_create(&cfg, &sc.shell, &sim);
-    vs_sim_add_voxmap(sim, &sc.map, &identity);
+    const vs_sim_config cfg = base_config();
     const vs_pose start{{0, 0, 0.002}, {1, 0, 0, 0}};
-    vs_sim_reset(sim, &start);
+    vs_sim* sim = table_sim(sc, cfg, start);
     vs_body_state hand{};
     hand.q[0] = 1;
     hand.p[0] = far;
@@ -494,12 +496,9 @@ std::vector<Row> runtime_cases() {
   {
     Row r{"runtime", "NaN device input",
           "zero output and the error flag at once, held until reset, clean after", "", false};
-    vs_sim_config cfg = base_config();
-    vs_sim* sim = nullptr;
-    vs_sim_create(&cfg, &sc.shell, &sim);
-    vs_sim_add_voxmap(sim, &sc.map, &identity);
+    const vs_sim_config cfg = base_config();
     const vs_pose start{{0, 0, 0.002}, {1, 0, 0, 0}};
-    vs_sim_reset(sim, &start);
+    vs_sim* sim = table_sim(sc, cfg, start);
     vs_body_state hand{};
     hand.q[0] = 1;
     hand.p[2] = 0.01;

@@ -89,6 +89,21 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
+// "32,64,128" into *out (replaced); false, with the error printed, on anything but numbers 8..max.
+bool parse_resolutions(const std::string& list, long max, const std::string& what, std::vector<int>* out) {
+  out->clear();
+  for (const std::string& r : split_list(list)) {
+    char* end = nullptr;
+    const long v = std::strtol(r.c_str(), &end, 10);
+    if (*end || v < 8 || v > max) {
+      fail(what + ": --resolutions takes numbers 8.." + std::to_string(max) + ", got \"" + r + "\"", 2);
+      return false;
+    }
+    out->push_back(int(v));
+  }
+  return true;
+}
+
 // One scene: a box voxmap of about G^3 voxels and an N-point sphere shell sunk wholly inside it, so that
 // every point is read and in contact.
 // A copy in 2 MiB-aligned memory offered to the kernel as transparent huge pages: a large voxmap read at
@@ -285,16 +300,8 @@ int run_bench(const Args& a) {
     if (a.meshes.size() != 2) return fail("bench forces: give the static mesh and the dynamic mesh", 2);
     ForcesArgs fa;
     fa.static_mesh = a.meshes[0], fa.dynamic_mesh = a.meshes[1];
-    if (a.resolutions_given) {
-      fa.resolutions.clear();
-      for (const std::string& r : split_list(a.resolutions)) {
-        char* end = nullptr;
-        const long v = std::strtol(r.c_str(), &end, 10);
-        if (*end || v < 8 || v > 1024)
-          return fail("bench forces: --resolutions takes numbers 8..1024, got \"" + r + "\"", 2);
-        fa.resolutions.push_back(int(v));
-      }
-    }
+    if (a.resolutions_given && !parse_resolutions(a.resolutions, 1024, "bench forces", &fa.resolutions))
+      return 2;
     fa.spacings.clear();
     for (const std::string& r : split_list(a.spacings)) {
       char* end = nullptr;
@@ -314,14 +321,7 @@ int run_bench(const Args& a) {
     if (a.meshes.empty()) return fail("bench accuracy: give one or more meshes", 2);
     AccuracyArgs acc;
     acc.meshes = a.meshes;
-    acc.resolutions.clear();
-    for (const std::string& r : split_list(a.resolutions)) {
-      char* end = nullptr;
-      const long v = std::strtol(r.c_str(), &end, 10);
-      if (*end || v < 8 || v > 2048)
-        return fail("bench accuracy: --resolutions takes numbers 8..2048, got \"" + r + "\"", 2);
-      acc.resolutions.push_back(int(v));
-    }
+    if (!parse_resolutions(a.resolutions, 2048, "bench accuracy", &acc.resolutions)) return 2;
     acc.methods = split_list(a.methods);
     acc.repeats = a.repeats_given ? a.repeats : 3;
     acc.samples = a.samples;
