@@ -32,7 +32,7 @@ struct Args {
          max_force_rate = 5000, hand_mass = 0.1, hand_stiffness = 300;
   std::string interp = "nearest", device = "impedance";
   double handle_mass = 0.2, handle_damping = 20;
-  bool realtime = false, json = false;
+  bool realtime = false, json = false, drop_missed = false;
   int priority = 80;
   unsigned threads = 1;
 };
@@ -192,7 +192,7 @@ int run_simulate(const Args& a) {
     };
     dev.write_pose = [](void* u, const vs_body_state* h) { static_cast<Hand*>(u)->handle = *h; };
     vs_loop* loop = nullptr;
-    const vs_loop_options lo{a.priority, 200, -1};
+    const vs_loop_options lo{a.priority, 200, -1, a.drop_missed ? 1u : 0u};
     if (vs_loop_create(sim, &dev, a.rate, &loop) != VS_OK || vs_loop_set_options(loop, &lo) != VS_OK ||
         vs_loop_start(loop) != VS_OK) {
       vs_loop_destroy(loop);
@@ -208,6 +208,7 @@ int run_simulate(const Args& a) {
     if (a.json) {
       nlohmann::json j{{"ticks", st.ticks},
                        {"misses", st.misses},
+                       {"dropped", st.dropped},
                        {"rate_hz", a.rate},
                        {"duration_s", a.duration},
                        {"points", shell.point_count},
@@ -225,11 +226,12 @@ int run_simulate(const Args& a) {
       std::printf("%s\n", j.dump(2).c_str());
     } else {
       std::printf(
-          "ran %llu ticks at %.0f Hz for %.3f s (%s device, %u points): %llu deadline misses; tick p50 %.1f "
+          "ran %llu ticks at %.0f Hz for %.3f s (%s device, %u points): %llu deadline misses, %llu ticks dropped; "
+          "tick p50 %.1f "
           "us, "
           "p99 %.1f us, p99.9 %.1f us, max %.1f us; longest period %.1f us; final contacts %u; %s%s\n",
           (unsigned long long)st.ticks, a.rate, a.duration, a.device.c_str(), shell.point_count,
-          (unsigned long long)st.misses, st.p50_tick_us, st.p99_tick_us, st.p999_tick_us, st.max_tick_us,
+          (unsigned long long)st.misses, (unsigned long long)st.dropped, st.p50_tick_us, st.p99_tick_us, st.p999_tick_us, st.max_tick_us,
           st.max_period_us, o.contacts,
           st.realtime ? "real-time priority" : "time-shared (no real-time priority)",
           o.error ? ", ERROR" : "");
@@ -342,6 +344,9 @@ void add_simulate(CLI::App& app, Runner& run) {
                 "Threads for each tick's contacts (the extra ones spin between ticks)")
       ->capture_default_str()
       ->check(CLI::Range(1u, 64u));
+  c->add_flag("--drop-missed", a->drop_missed,
+              "With --realtime: after an overrun go on at the next tick boundary instead of running the ticks "
+              "that fell due back to back");
   c->add_option("--priority", a->priority,
                 "With --realtime: SCHED_FIFO priority of the loop thread (0: none)")
       ->capture_default_str()

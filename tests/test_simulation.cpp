@@ -318,6 +318,51 @@ TEST(HapticLoop, RunsAtItsRateTakesSceneUpdatesAndNeverAllocates) {
   vs_sim_destroy(sim);
 }
 
+// A device read that stalls 30 ms once (the machine holding the thread off): by default the loop runs the ticks
+// that fell due back to back, dropping none; with drop_missed it goes on at the next boundary and counts at
+// least the 29 boundaries that passed as dropped. Waits for tick counts, not for time.
+struct StallingHand {
+  std::atomic<uint64_t> reads{0};
+  static int read(void* u, vs_body_state* h) {
+    auto* self = static_cast<StallingHand*>(u);
+    *h = vs_body_state{};
+    h->q[0] = 1;
+    h->p[2] = 0.5;  // free space
+    if (self->reads.fetch_add(1) == 20) std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    return 0;
+  }
+  static void write(void*, const double[3], const double[3]) {}
+};
+
+TEST(HapticLoop, DropsTheTicksAStallPassedOnlyWhenAsked) {
+  Table t;
+  for (uint32_t drop : {0u, 1u}) {
+    vs_sim* sim = nullptr;
+    const vs_sim_config cfg = config();
+    ASSERT_EQ(vs_sim_create(&cfg, &t.shell, &sim), VS_OK);
+    StallingHand hand;
+    vs_device device{};
+    device.user = &hand;
+    device.read = &StallingHand::read;
+    device.write = &StallingHand::write;
+    vs_loop* loop = nullptr;
+    ASSERT_EQ(vs_loop_create(sim, &device, 1000, &loop), VS_OK);
+    const vs_loop_options options{0, 200, -1, drop};
+    ASSERT_EQ(vs_loop_set_options(loop, &options), VS_OK);
+    ASSERT_EQ(vs_loop_start(loop), VS_OK);
+    while (vs_loop_get_stats(loop).ticks < 100) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    vs_loop_stop(loop);
+    const vs_loop_stats st = vs_loop_get_stats(loop);
+    EXPECT_GE(st.misses, 1u) << "drop " << drop;
+    if (drop)
+      EXPECT_GE(st.dropped, 29u);
+    else
+      EXPECT_EQ(st.dropped, 0u);
+    vs_loop_destroy(loop);
+    vs_sim_destroy(sim);
+  }
+}
+
 // Admittance style: the user pushes the handle down with a constant force; the virtual handle, the coupling
 // and the cube settle with the cube resting on the table and the contact carrying the user's push (and the
 // handle's and cube's weights are not modelled: no gravity). The device is commanded to the handle's state.

@@ -18,7 +18,7 @@
 #include "triple_buffer.h"
 
 struct vs_loop {
-  vs_loop_options options{0, 200, -1};
+  vs_loop_options options{0, 200, -1, 0};
   std::atomic<uint32_t> realtime{0};
   vs_sim* sim;
   vs_device device;
@@ -27,7 +27,7 @@ struct vs_loop {
   std::atomic<bool> running{false};
   voxshell::TripleBuffer<vs_scene_update> scene;
   voxshell::TripleBuffer<vs_sim_output> latest;
-  std::atomic<uint64_t> ticks{0}, misses{0}, updates{0}, read_failures{0}, max_tick_ns{0}, sum_tick_ns{0},
+  std::atomic<uint64_t> ticks{0}, misses{0}, dropped{0}, updates{0}, read_failures{0}, max_tick_ns{0}, sum_tick_ns{0},
       max_period_ns{0};
   // Tick times in log-spaced bins (32 per octave of nanoseconds, about 2 % wide): percentiles without storing
   // every tick, written only by the loop's thread.
@@ -131,7 +131,15 @@ void run(vs_loop* L) {
     L->sum_tick_ns.fetch_add(ns, std::memory_order_relaxed);
     raise_max(L->max_tick_ns, ns);
     L->tick_hist[bin_of(ns)].fetch_add(1, std::memory_order_relaxed);
-    if (t1 > start + L->period * (k + 1)) L->misses.fetch_add(1, std::memory_order_relaxed);
+    if (t1 > start + L->period * (k + 1)) {
+      L->misses.fetch_add(1, std::memory_order_relaxed);
+      if (L->options.drop_missed) {
+        // Go on at the first tick boundary still ahead: the ones passed meanwhile are not run.
+        const uint64_t passed = uint64_t((t1 - start) / L->period);
+        if (passed > k + 1) L->dropped.fetch_add(passed - (k + 1), std::memory_order_relaxed);
+        k = std::max(k, passed - 1);
+      }
+    }
     L->ticks.fetch_add(1, std::memory_order_release);
   }
   if (L->device.style != VS_DEVICE_ADMITTANCE) {
@@ -204,6 +212,7 @@ vs_loop_stats vs_loop_get_stats(const vs_loop* L) {
   s.ticks = L->ticks.load(std::memory_order_acquire);
   s.realtime = L->realtime.load();
   s.misses = L->misses.load(std::memory_order_relaxed);
+  s.dropped = L->dropped.load(std::memory_order_relaxed);
   s.updates = L->updates.load(std::memory_order_relaxed);
   s.read_failures = L->read_failures.load(std::memory_order_relaxed);
   s.max_tick_us = double(L->max_tick_ns.load(std::memory_order_relaxed)) / 1000;

@@ -58,6 +58,7 @@ typedef struct vs_loop_stats {
   uint32_t realtime; /* 1: the thread got the real-time priority asked for */
   uint32_t reserved;
   uint64_t misses;  /* ticks that ended after their deadline */
+  uint64_t dropped; /* ticks not run (vs_loop_options.drop_missed) */
   uint64_t updates; /* scene updates taken */
   uint64_t read_failures;
   double max_tick_us; /* compute time of the slowest tick */
@@ -74,6 +75,11 @@ typedef struct vs_loop_options {
       priority; /* 1..99: SCHED_FIFO at this priority (Linux, needs CAP_SYS_NICE); 0: as created (default) */
   uint32_t spin_us; /* wake this long before each tick and spin to its start (default 200; 0: sleep only) */
   int32_t cpu;      /* >= 0: pin the thread to this CPU; -1: any (default) */
+  /* After a tick that overran (the machine held the thread off, say): 0 runs the ticks that fell due meanwhile
+   * back to back, so the simulation keeps wall-clock time (default); 1 drops them and goes on at the next tick
+   * boundary, so the device gets no burst of updates (the simulation then lags wall-clock time by the dropped
+   * ticks; stats.dropped counts them). */
+  uint32_t drop_missed;
 } vs_loop_options;
 
 typedef struct vs_loop vs_loop;
