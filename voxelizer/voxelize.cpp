@@ -288,21 +288,14 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     tris[t].degenerate = is_degenerate(tris[t].a, tris[t].b, tris[t].c);
   }
 
-  // The trees that depend only on the mesh are built alongside scan conversion and the flood fill. They are
-  // declared first so that they outlive the wait of an early return.
+  // The trees that depend only on the mesh are built alongside scan conversion and the flood fill. They, and
+  // everything else the side tasks touch, are declared before the task group so that they outlive the wait of
+  // an early return.
   std::unique_ptr<FastWindingNumber> fwn;
   std::unique_ptr<TriangleBvh> bvh_ptr;
   std::unique_ptr<PseudonormalSign> pseudo;
-  tbb::task_group side;
-  struct WaitOnExit {
-    tbb::task_group& g;
-    ~WaitOnExit() {
-      try {
-        g.wait();
-      } catch (...) {
-      }
-    }
-  } wait_on_exit{side};
+  FaceOrientation orientation;                    // see below
+  std::vector<std::array<uint32_t, 3>> oriented;  // the triangles, reversed where orientation says
   // The winding number classifies in winding mode and in union mode, and checks the flood fill for leaks. A
   // surface without boundary (every edge shared by an even number of faces) cannot leak: a face-adjacent step
   // between voxel centres that crosses it crosses it inside one of the two closed voxel boxes, which scan
@@ -310,8 +303,6 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   // check is needed.
   // Both sign tests assume one orientation: faces that disagree with their neighbours are taken reversed
   // (orient_faces()), in the winding number's copy of the triangles and in the pseudonormals.
-  FaceOrientation orientation;
-  std::vector<std::array<uint32_t, 3>> oriented;
   const auto orient = [&] {
     orientation = orient_faces(lv, mesh.triangles);
     if (!orientation.flips) return;
@@ -322,6 +313,16 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   const auto build_fwn = [&] {
     fwn = std::make_unique<FastWindingNumber>(lv, orientation.flips ? oriented : mesh.triangles);
   };
+  tbb::task_group side;
+  struct WaitOnExit {
+    tbb::task_group& g;
+    ~WaitOnExit() {
+      try {
+        g.wait();
+      } catch (...) {
+      }
+    }
+  } wait_on_exit{side};
   if (use_union || opt.sign != SignMode::kFlood)
     side.run([&] {
       orient();
