@@ -38,17 +38,23 @@ PseudonormalSign::PseudonormalSign(const std::vector<Vec3>& v, const std::vector
       }
     }
   }
-  // Edge pseudonormal: the sum of the unit normals of every face on the edge.
-  for (size_t lo = 0; lo < nv; ++lo)
-    for (uint32_t a = start[lo]; a < start[lo + 1]; ++a) {
+  // Edge pseudonormal: the sum of the unit normals of every face on the edge. Each vertex's half-edges sorted by
+  // their other end give one run per edge.
+  for (size_t lo = 0; lo < nv; ++lo) {
+    uint32_t* g = half.data() + start[lo];
+    const uint32_t n = start[lo + 1] - start[lo];
+    for (uint32_t i = 1; i < n; ++i)  // insertion sort: a vertex has a handful of edges
+      for (uint32_t j = i; j > 0 && other_end(g[j - 1]) > other_end(g[j]); --j) std::swap(g[j - 1], g[j]);
+    for (uint32_t i = 0; i < n;) {
+      const uint32_t hi = other_end(g[i]);
+      uint32_t j = i;
       Vec3 sum{0, 0, 0};
-      const uint32_t hi = other_end(half[a]);
-      uint32_t faces = 0;
-      for (uint32_t b = start[lo]; b < start[lo + 1]; ++b)
-        if (other_end(half[b]) == hi) sum += face_n_[half[b] / 3], ++faces;
-      edge_n_[half[a]] = sum;
-      if (hi != lo && faces % 2) closed_ = false;
+      for (; j < n && other_end(g[j]) == hi; ++j) sum += face_n_[g[j] / 3];
+      for (uint32_t k = i; k < j; ++k) edge_n_[g[k]] = sum;
+      if (hi != lo && (j - i) % 2) closed_ = false;
+      i = j;
     }
+  }
 }
 
 bool PseudonormalSign::inside(Vec3 p, Vec3 closest, uint32_t t, TriFeature f) const {
