@@ -8,6 +8,9 @@
 //   - at N random points of that region, looked up as the runtime does (nearest voxel, and trilinear).
 // OpenVDB's meshToSignedDistanceField on the same mesh and grid is a row of the same table, timed in the same
 // run.
+// An assembly of overlapping parts is measured to the boundary of their union (see Reference below); samples
+// whose reference is unresolved are left out and counted (unresolved_fraction), and the envelopes widen by the
+// union boundary's stated sqrt(3) voxels, a sign flip within them allowed.
 // --check holds each method to the envelope it states, at every sampled centre (d the exact depth in voxels):
 //   exact within 1e-4 voxel; edt within sqrt(3) voxels (never below exact by more than rounding);
 //   chamfer within sqrt(3) + 0.106 (|d| + sqrt(3)/2) voxels, chamfer5 within sqrt(3) + 0.049 (|d| +
@@ -24,6 +27,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -35,6 +39,7 @@
 #include "voxelizer/fast_winding_number.h"
 #include "voxelizer/grid.h"
 #include "voxelizer/openvdb_reference.h"
+#include "voxelizer/union_boundary.h"
 #include "voxelizer/voxelize.h"
 #include "voxshell/voxmap.h"
 
@@ -76,19 +81,34 @@ Stats stats_of(std::vector<double>& e) {
 }
 
 // The exact signed distance in mesh units at grid-local points (voxel units).
+// An assembly of overlapping parts is measured to the boundary of their union: outside the union that is the
+// distance to the nearest triangle (the nearest point of the union lies on some part's surface, outside the
+// others); inside, the nearest triangle point q is the answer when it lies on the union's boundary (inside no
+// other part), since every boundary point lies on some triangle. When q is buried inside another part the true
+// depth is larger and not known here: such a sample is "unresolved" and left out (the rows count them).
 struct Reference {
+  std::vector<Vec3> verts;
   TriangleBvh bvh;
   FastWindingNumber winding;
+  std::vector<uint32_t> component;     // per mesh triangle; empty unless the mesh is an assembly
+  std::unique_ptr<PartWinding> parts;  // likewise
   double h;
   Reference(const TriangleMesh& mesh, const GridSpec& g)
-      : bvh(local_triangles(mesh, g)), winding(local_vertices(mesh, g), mesh.triangles), h(g.voxel_size) {}
+      : verts(local_vertices(mesh, g)),
+        bvh(local_triangles(mesh, verts)),
+        winding(verts, mesh.triangles),
+        h(g.voxel_size) {
+    if (has_overlapping_components(verts, mesh.triangles)) {
+      component = triangle_components(verts.size(), mesh.triangles);
+      parts = std::make_unique<PartWinding>(verts, mesh.triangles, component);
+    }
+  }
   static std::vector<Vec3> local_vertices(const TriangleMesh& mesh, const GridSpec& g) {
     std::vector<Vec3> v(mesh.vertices.size());
     for (size_t i = 0; i < v.size(); ++i) v[i] = g.to_local(mesh.vertices[i]);
     return v;
   }
-  static std::vector<Triangle> local_triangles(const TriangleMesh& mesh, const GridSpec& g) {
-    const std::vector<Vec3> v = local_vertices(mesh, g);
+  static std::vector<Triangle> local_triangles(const TriangleMesh& mesh, const std::vector<Vec3>& v) {
     std::vector<Triangle> t(mesh.triangles.size());
     for (size_t i = 0; i < t.size(); ++i) {
       const auto& f = mesh.triangles[i];
@@ -96,9 +116,22 @@ struct Reference {
     }
     return t;
   }
-  double operator()(Vec3 local) const {
-    const double d = std::sqrt(bvh.nearest(local, HUGE_VAL).dist2) * h;
-    return winding(local) >= 0.5 ? d : -d;
+  bool assembly() const { return parts != nullptr; }
+  // The signed distance at `local`, false where it is unresolved (see above).
+  bool operator()(Vec3 local, double* out) const {
+    const TriangleBvh::Hit hit = bvh.nearest(local, HUGE_VAL);
+    const double d = std::sqrt(hit.dist2) * h;
+    if (!parts) {
+      *out = winding(local) >= 0.5 ? d : -d;
+      return true;
+    }
+    if (!parts->inside_any(local)) {
+      *out = -d;
+      return true;
+    }
+    *out = d;
+    return hit.triangle != TriangleBvh::kNone &&
+           !parts->inside_other(hit.point, component[bvh.triangles()[hit.triangle].source]);
   }
 };
 
@@ -111,13 +144,17 @@ struct Row {
   double h;
   Stats centre, nearest, trilinear;
   double wrong_side;
+  double unresolved = 0;  // assemblies: the share of samples whose reference is unresolved (left out)
   nlohmann::json by_depth;
   size_t violations = 0;
   std::string first_violation;
 };
 
 // The envelope of a method at exact depth d (voxels); negative: none is stated (OpenVDB).
-double envelope(const std::string& m, double d) {
+// An assembly's union boundary is built from fragments that may be off by their diameter near crossings of
+// two parts' surfaces (voxelizer/union_boundary.h): sqrt(3) voxels more there.
+double envelope(const std::string& m, double d, bool assembly) {
+  if (assembly && m != "openvdb") return envelope(m, d, false) + std::sqrt(3.0);
   if (m == "exact") return 1e-4;
   if (m == "edt") return std::sqrt(3.0) + 1e-4;
   const double half_diagonal = std::sqrt(3.0) / 2;
@@ -160,21 +197,37 @@ int run_bench_accuracy(const AccuracyArgs& a) {
       std::vector<size_t> region;
       for (size_t v = 0; v < ex.count(); ++v)
         if (ex.values[v] > float(lo)) region.push_back(v);
-      std::vector<size_t> centres(std::min(a.samples, region.size()));
-      for (auto& c : centres) c = region[std::uniform_int_distribution<size_t>(0, region.size() - 1)(rng)];
-      std::vector<double> centre_ref(centres.size());
-      for (size_t s = 0; s < centres.size(); ++s)
-        centre_ref[s] = std::max(lo, ref(g.corner_local(centres[s]) + Vec3{0.5, 0.5, 0.5}));
+      std::vector<size_t> centres;
+      std::vector<double> centre_ref;
+      size_t unresolved = 0, drawn = 0;
+      for (size_t tries = 0; centres.size() < std::min(a.samples, region.size()) && tries < 4 * a.samples;
+           ++tries) {
+        const size_t c = region[std::uniform_int_distribution<size_t>(0, region.size() - 1)(rng)];
+        double r = 0;
+        ++drawn;
+        if (!ref(g.corner_local(c) + Vec3{0.5, 0.5, 0.5}, &r)) {
+          ++unresolved;
+          continue;
+        }
+        centres.push_back(c);
+        centre_ref.push_back(std::max(lo, r));
+      }
+      const double unresolved_share = drawn ? double(unresolved) / double(drawn) : 0;
       std::vector<Vec3> points;
       std::vector<double> point_ref;
       std::uniform_real_distribution<double> ux(0.5, g.nx - 0.5), uy(0.5, g.ny - 0.5), uz(0.5, g.nz - 0.5);
       for (size_t tries = 0; points.size() < a.samples && tries < 50 * a.samples; ++tries) {
         const Vec3 p{ux(rng), uy(rng), uz(rng)};
-        const double r = ref(p);
-        if (r <= lo) continue;
+        double r = 0;
+        if (!ref(p, &r) || r <= lo) continue;
         points.push_back(p);
         point_ref.push_back(r);
       }
+      if (ref.assembly() && !a.json && !a.csv)
+        std::fprintf(stderr,
+                     "bench accuracy: %s is an assembly: measured to its union's boundary; %.1f%% of the sampled "
+                     "centres are unresolved (their nearest face point is buried) and left out\n",
+                     name.c_str(), 100 * unresolved_share);
       for (const std::string& m : a.methods) {
         VoxmapData map;
         Row row;
@@ -214,8 +267,9 @@ int run_bench_accuracy(const AccuracyArgs& a) {
           err[s] = std::fabs(v - r) / h;
           const bool wrong_here = (r > 1e-3 * h && v <= 0) || (r < -1e-3 * h && v > 0);
           wrong += wrong_here;
-          const double env = envelope(m, r / h);
-          if (env >= 0 && (err[s] > env || wrong_here)) {
+          const double env = envelope(m, r / h, ref.assembly());
+          // For an assembly a sign flip within the envelope is one of the union boundary's stated errors.
+          if (env >= 0 && (err[s] > env || (wrong_here && !ref.assembly()))) {
             if (!row.violations++) {
               char buf[200];
               std::snprintf(buf, sizeof buf,
@@ -229,6 +283,7 @@ int run_bench_accuracy(const AccuracyArgs& a) {
         }
         row.centre = stats_of(err);
         row.wrong_side = centres.empty() ? 0 : double(wrong) / double(centres.size());
+        row.unresolved = unresolved_share;
         row.by_depth = nlohmann::json::array();
         for (int b = 0; b < 7; ++b) {
           const size_t count = by_bin[size_t(b)].size();
@@ -298,6 +353,7 @@ int run_bench_accuracy(const AccuracyArgs& a) {
                              {"rms_error", r.centre.rms * r.h},
                              {"p99_error", r.centre.p99 * r.h},
                              {"wrong_side_fraction", r.wrong_side},
+                             {"unresolved_fraction", r.unresolved},
                              {"nearest",
                               {{"max_error_voxels", r.nearest.max},
                                {"rms_error_voxels", r.nearest.rms},

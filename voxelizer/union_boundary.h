@@ -14,8 +14,12 @@
 // surface).
 //
 // Exactness: the classification is exact for every fragment that no other part's surface crosses. A fragment
-// that another surface crosses inside its voxel is kept or dropped whole, so the distance to the union boundary
-// can be off by at most the fragment's diameter, sqrt(3) voxels, and only near such crossings.
+// that another surface crosses inside its voxel is kept or dropped whole. Where one side of the crossing keeps
+// its fragment, the distance to the union boundary is off by at most the fragment's diameter, sqrt(3) voxels;
+// where both sides drop theirs, the boundary has a gap there and depth is measured to farther fragments:
+// `voxshell bench accuracy` (a reference exact wherever the nearest face point is on the union's boundary)
+// measures errors up to 2.2 voxels on cycloidal at resolution 32 and 4.7 at 64. Splitting the crossed fragments
+// further (to 1/16) was tried: 4.5 million fragments and 73 s at 32, not usable.
 // Faces shared by two parts that touch from opposite sides are buried; coplanar faces of parts on the same side
 // are kept. Parts must be consistently oriented (outward normals).
 #pragma once
