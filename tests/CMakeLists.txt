@@ -31,8 +31,3 @@ gtest_discover_tests(voxshell_sim_tests DISCOVERY_TIMEOUT 60)
 
 # The numerical extremes (issue 5): every case of `voxshell bench stability` must meet its stated expectation.
 add_test(NAME BenchStability.EveryCaseMeetsItsExpectation COMMAND voxshell bench stability --check)
-# The force-accuracy bench runs end to end (its figures are recorded by benchmarks/run_accuracy).
-add_test(NAME BenchForces.RunsEndToEnd
-         COMMAND voxshell bench forces ${PROJECT_SOURCE_DIR}/../shared/data/meshes/fandisk.off
-                 ${PROJECT_SOURCE_DIR}/../shared/data/meshes/spot_triangulated.obj --resolutions 16
-                 --spacings 0.05 --poses 5 --json)

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -326,6 +327,32 @@ TEST(Cli, SimulateAdmittanceDeviceAndTheRealTimeLoop) {
 
 // The accuracy benchmark: the documented JSON rows, exact within 1e-4 voxel of the distance to the triangles,
 // the approximate methods inside their envelopes, OpenVDB as a row of the same table.
+// bench forces: its rows, and the property it measures: the VPS force converges to the exact-depth force as
+// the voxels shrink (median error at 64 below that at 16, in both depth modes; trilinear below nearest at 64).
+TEST(Cli, BenchForcesRowsConvergeAsVoxelsShrink) {
+  test::TempDir tmp;
+  CliRun r = voxshell(tmp, "bench forces " + test::mesh_path("fandisk.off") + " " +
+                               test::mesh_path("spot_triangulated.obj") +
+                               " --resolutions 16,64 --spacings 0.025 --poses 40 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["rows"].size(), 4u);  // two resolutions, two modes
+  std::map<std::pair<int, std::string>, double> err;
+  for (const auto& row : j["rows"]) {
+    for (const char* k : {"resolution", "voxel_size", "spacing", "mode", "poses", "force_error_median",
+                          "force_error_p95", "angle_deg_median", "torque_error_median", "slide_jump_over_force",
+                          "reference_slide_jump_over_force"})
+      EXPECT_TRUE(row.contains(k)) << k;
+    EXPECT_GT(row["poses"].get<int>(), 20);
+    EXPECT_LE(row["force_error_median"].get<double>(), row["force_error_p95"].get<double>());
+    err[{row["resolution"].get<int>(), row["mode"].get<std::string>()}] = row["force_error_median"];
+  }
+  for (const char* mode : {"nearest", "trilinear"}) EXPECT_LT((err[{64, mode}]), (err[{16, mode}])) << mode;
+  EXPECT_LT((err[{64, "trilinear"}]), (err[{64, "nearest"}]));
+  r = voxshell(tmp, "bench forces " + test::mesh_path("fandisk.off"));
+  EXPECT_EQ(r.code, 2);  // one mesh: refused with a reason
+}
+
 TEST(Cli, BenchAccuracyGivesTheDocumentedRows) {
   test::TempDir tmp;
   CliRun r = voxshell(tmp, "bench accuracy " + test::mesh_path("fandisk.off") +
