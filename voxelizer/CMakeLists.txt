@@ -5,6 +5,7 @@ add_library(voxshell_voxelizer STATIC
   closest_triangle_bvh.cpp
   closest_triangle_block.cpp
   fast_winding_number.cpp
+  edge_runs.cpp
   orient_faces.cpp
   pseudonormal_sign.cpp
   scan_convert.cpp

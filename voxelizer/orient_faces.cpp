@@ -2,49 +2,22 @@
 
 #include <algorithm>
 
+#include "voxelizer/edge_runs.h"
+
 namespace voxshell {
 
 FaceOrientation orient_faces(const std::vector<Vec3>& v, const std::vector<std::array<uint32_t, 3>>& tris) {
   FaceOrientation out;
   const size_t nt = tris.size(), nv = v.size(), nh = 3 * nt;
   out.flipped.assign(nt, 0);
-  // Half-edges (but those of a repeated corner) grouped by their lower vertex (counting sort), then each
-  // group by its upper vertex: runs of one edge's half-edges.
-  std::vector<uint32_t> lo_of(nh), hi_of(nh);
-  std::vector<uint32_t> start(nv + 1, 0);
-  for (uint32_t h = 0; h < nh; ++h) {
-    const auto& t = tris[h / 3];
-    const uint32_t a = t[h % 3], b = t[(h % 3 + 1) % 3];
-    lo_of[h] = std::min(a, b), hi_of[h] = std::max(a, b);
-    if (a != b) ++start[lo_of[h] + 1];
-  }
-  for (size_t i = 0; i < nv; ++i) start[i + 1] += start[i];
-  std::vector<uint32_t> half(start[nv]), fill(start.begin(), start.end() - 1);
-  for (uint32_t h = 0; h < nh; ++h)
-    if (lo_of[h] != hi_of[h]) half[fill[lo_of[h]]++] = h;
-  struct Run {
-    uint32_t begin, end;  // half[begin, end): one edge
-  };
-  std::vector<Run> runs;
-  runs.reserve(half.size() / 2);
-  for (size_t lo = 0; lo < nv; ++lo) {
-    uint32_t* g = half.data() + start[lo];
-    const uint32_t n = start[lo + 1] - start[lo];
-    for (uint32_t i = 1; i < n; ++i)  // insertion sort: a vertex has a handful of edges
-      for (uint32_t j = i; j > 0 && hi_of[g[j - 1]] > hi_of[g[j]]; --j) std::swap(g[j - 1], g[j]);
-    for (uint32_t i = 0; i < n;) {
-      uint32_t j = i + 1;
-      while (j < n && hi_of[g[j]] == hi_of[g[i]]) ++j;
-      runs.push_back({start[lo] + i, start[lo] + j});
-      i = j;
-    }
-  }
+  const EdgeRuns er = edge_runs(nv, tris);
+  const std::vector<uint32_t>& half = er.half;
   // mate[h]: the other half-edge of a manifold edge (exactly two faces), or none.
   constexpr uint32_t kNone = 0xFFFFFFFFu;
   std::vector<uint32_t> mate(nh, kNone);
-  for (const Run& r : runs)
-    if (r.end - r.begin == 2)
-      mate[half[r.begin]] = half[r.begin + 1], mate[half[r.begin + 1]] = half[r.begin];
+  for (size_t e = 0; e < er.edges(); ++e)
+    if (er.run[e + 1] - er.run[e] == 2)
+      mate[half[er.run[e]]] = half[er.run[e] + 1], mate[half[er.run[e] + 1]] = half[er.run[e]];
   auto ends = [&](uint32_t h) {
     const auto& t = tris[h / 3];
     return std::make_pair(t[h % 3], t[(h % 3 + 1) % 3]);
@@ -96,12 +69,13 @@ FaceOrientation orient_faces(const std::vector<Vec3>& v, const std::vector<std::
     }
   }
   // A component is closed when each of its edges is used by an even number of its own faces.
-  for (const Run& r : runs) {
-    for (uint32_t x = r.begin; x < r.end; ++x) {
+  for (size_t e = 0; e < er.edges(); ++e) {
+    const uint32_t rb = er.run[e], re = er.run[e + 1];
+    for (uint32_t x = rb; x < re; ++x) {
       const int32_t c = component[half[x] / 3];
       uint32_t count = 0;
       bool first = true;  // count each component once per edge, at its first half-edge in the run
-      for (uint32_t y = r.begin; y < r.end; ++y)
+      for (uint32_t y = rb; y < re; ++y)
         if (component[half[y] / 3] == c) {
           first = first && y >= x;
           ++count;
