@@ -9,8 +9,11 @@
 // OpenVDB's meshToSignedDistanceField on the same mesh and grid is a row of the same table, timed in the same
 // run.
 // An assembly of overlapping parts is measured to the boundary of their union (see Reference below); samples
-// whose reference is unresolved are left out and counted (unresolved_fraction), and the envelopes widen by the
-// union boundary's stated sqrt(3) voxels, a sign flip within them allowed.
+// whose reference is unresolved are left out and counted (unresolved_fraction). With closed parts the envelopes
+// widen by 0.02 voxel (the contact tolerance, voxelizer/union_boundary.h); with open parts none is stated. A void that the parts enclose (or
+// seal off through gaps thinner than a voxel) is outside every part but unreachable by the flood fill, so the
+// voxmap holds it interior, as VPS does: such samples (voxmap inside, reference outside) are counted
+// (sealed_fraction) and measured by their distance to the void's wall.
 // --check holds each method to the envelope it states, at every sampled centre (d the exact depth in voxels):
 //   exact within 1e-4 voxel; edt within sqrt(3) voxels (never below exact by more than rounding);
 //   chamfer within sqrt(3) + 0.106 (|d| + sqrt(3)/2) voxels, chamfer5 within sqrt(3) + 0.049 (|d| +
@@ -22,6 +25,7 @@
 #include <malloc.h>
 
 #include <algorithm>
+#include <numeric>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -39,6 +43,7 @@
 #include "voxelizer/fast_winding_number.h"
 #include "voxelizer/grid.h"
 #include "voxelizer/openvdb_reference.h"
+#include "voxelizer/edge_runs.h"
 #include "voxelizer/union_boundary.h"
 #include "voxelizer/voxelize.h"
 #include "voxshell/voxmap.h"
@@ -86,6 +91,8 @@ Stats stats_of(std::vector<double>& e) {
 // others); inside, the nearest triangle point q is the answer when it lies on the union's boundary (inside no
 // other part), since every boundary point lies on some triangle. When q is buried inside another part the true
 // depth is larger and not known here: such a sample is "unresolved" and left out (the rows count them).
+enum class Assembly { kNone, kClosedParts, kOpenParts };
+
 struct Reference {
   std::vector<Vec3> verts;
   TriangleBvh bvh;
@@ -101,7 +108,15 @@ struct Reference {
     if (has_overlapping_components(verts, mesh.triangles)) {
       component = triangle_components(verts.size(), mesh.triangles);
       parts = std::make_unique<PartWinding>(verts, mesh.triangles, component);
+      // Closed (mod 2): every edge has an even number of faces.
+      const EdgeRuns edges = edge_runs(verts.size(), mesh.triangles);
+      closed_parts = true;
+      for (size_t e = 0; e < edges.edges() && closed_parts; ++e) closed_parts = (edges.run[e + 1] - edges.run[e]) % 2 == 0;
     }
+  }
+  bool closed_parts = false;
+  Assembly kind() const {
+    return !parts ? Assembly::kNone : closed_parts ? Assembly::kClosedParts : Assembly::kOpenParts;
   }
   static std::vector<Vec3> local_vertices(const TriangleMesh& mesh, const GridSpec& g) {
     std::vector<Vec3> v(mesh.vertices.size());
@@ -130,8 +145,13 @@ struct Reference {
       return true;
     }
     *out = d;
-    return hit.triangle != TriangleBvh::kNone &&
-           !parts->inside_other(hit.point, component[bvh.triangles()[hit.triangle].source]);
+    if (hit.triangle == TriangleBvh::kNone || !(hit.dist2 > 0)) return false;
+    // The open ball about `local` through q holds no surface, so it lies inside the union; q is on the union's
+    // boundary when the point just beyond q along the ray from `local` is outside every part. (A face that
+    // touches another part's face is buried: the ray goes on into that part. The winding number on such a
+    // face itself is 1/2 and would decide nothing.)
+    const Vec3 dir = (hit.point - local) / std::sqrt(hit.dist2);
+    return !parts->inside_any(hit.point + dir * 1e-3);
   }
 };
 
@@ -145,16 +165,19 @@ struct Row {
   Stats centre, nearest, trilinear;
   double wrong_side;
   double unresolved = 0;  // assemblies: the share of samples whose reference is unresolved (left out)
+  double sealed = 0;      // assemblies: the share of samples in sealed voids (outside every part, held interior)
   nlohmann::json by_depth;
   size_t violations = 0;
   std::string first_violation;
 };
 
 // The envelope of a method at exact depth d (voxels); negative: none is stated (OpenVDB).
-// An assembly's union boundary is built from fragments that may be off by their diameter near crossings of
-// two parts' surfaces (voxelizer/union_boundary.h): sqrt(3) voxels more there.
-double envelope(const std::string& m, double d, bool assembly) {
-  if (assembly && m != "openvdb") return envelope(m, d, false) + std::sqrt(3.0);
+// An assembly of closed parts is exact to its union's boundary but for faces within the contact tolerance of
+// another part (voxelizer/union_boundary.h): 0.02 voxel more. Open parts have no inside and the union of
+// such an assembly has no stated bound.
+double envelope(const std::string& m, double d, Assembly assembly = Assembly::kNone) {
+  if (assembly == Assembly::kOpenParts) return -1;
+  if (assembly == Assembly::kClosedParts && m != "openvdb") return envelope(m, d) + 0.02;
   if (m == "exact") return 1e-4;
   if (m == "edt") return std::sqrt(3.0) + 1e-4;
   const double half_diagonal = std::sqrt(3.0) / 2;
@@ -210,7 +233,7 @@ int run_bench_accuracy(const AccuracyArgs& a) {
           continue;
         }
         centres.push_back(c);
-        centre_ref.push_back(std::max(lo, r));
+        centre_ref.push_back(r);
       }
       const double unresolved_share = drawn ? double(unresolved) / double(drawn) : 0;
       std::vector<Vec3> points;
@@ -262,14 +285,17 @@ int run_bench_accuracy(const AccuracyArgs& a) {
         size_t wrong = 0;
         const double bins[] = {-a.band_out, 0, 1, 2, 4, 8, 16, HUGE_VAL};
         std::vector<std::vector<double>> by_bin(7);
+        size_t sealed = 0;
         for (size_t s = 0; s < centres.size(); ++s) {
-          const double v = map.values[centres[s]], r = centre_ref[s];
+          const double v = map.values[centres[s]];
+          const bool sealed_here = ref.assembly() && v > 0 && centre_ref[s] < 0;
+          sealed += sealed_here;
+          const double r = sealed_here ? -centre_ref[s] : std::max(lo, centre_ref[s]);
           err[s] = std::fabs(v - r) / h;
           const bool wrong_here = (r > 1e-3 * h && v <= 0) || (r < -1e-3 * h && v > 0);
           wrong += wrong_here;
-          const double env = envelope(m, r / h, ref.assembly());
-          // For an assembly a sign flip within the envelope is one of the union boundary's stated errors.
-          if (env >= 0 && (err[s] > env || (wrong_here && !ref.assembly()))) {
+          const double env = envelope(m, r / h, ref.kind());
+          if (env >= 0 && (err[s] > env || wrong_here)) {
             if (!row.violations++) {
               char buf[200];
               std::snprintf(buf, sizeof buf,
@@ -283,6 +309,7 @@ int run_bench_accuracy(const AccuracyArgs& a) {
         }
         row.centre = stats_of(err);
         row.wrong_side = centres.empty() ? 0 : double(wrong) / double(centres.size());
+        row.sealed = centres.empty() ? 0 : double(sealed) / double(centres.size());
         row.unresolved = unresolved_share;
         row.by_depth = nlohmann::json::array();
         for (int b = 0; b < 7; ++b) {
@@ -304,8 +331,11 @@ int run_bench_accuracy(const AccuracyArgs& a) {
         for (size_t s = 0; s < points.size(); ++s) {
           const Vec3 w = g.origin + points[s] * h;
           const double pw[3] = {w.x, w.y, w.z};
-          en[s] = std::fabs(vs_voxmap_sample_nearest(&view, pw) - point_ref[s]) / h;
-          et[s] = std::fabs(vs_voxmap_sample_trilinear(&view, pw) - point_ref[s]) / h;
+          // A sealed void (see above) is measured by its distance to the void's wall.
+          const double vn = vs_voxmap_sample_nearest(&view, pw), vt = vs_voxmap_sample_trilinear(&view, pw);
+          const double r = point_ref[s];
+          en[s] = std::fabs(vn - (ref.assembly() && vn > 0 && r < 0 ? -r : std::max(lo, r))) / h;
+          et[s] = std::fabs(vt - (ref.assembly() && vt > 0 && r < 0 ? -r : std::max(lo, r))) / h;
         }
         row.nearest = stats_of(en);
         row.trilinear = stats_of(et);
@@ -354,6 +384,7 @@ int run_bench_accuracy(const AccuracyArgs& a) {
                              {"p99_error", r.centre.p99 * r.h},
                              {"wrong_side_fraction", r.wrong_side},
                              {"unresolved_fraction", r.unresolved},
+                             {"sealed_fraction", r.sealed},
                              {"nearest",
                               {{"max_error_voxels", r.nearest.max},
                                {"rms_error_voxels", r.nearest.rms},

@@ -283,7 +283,7 @@ TEST(VoxelizeUnion, TwoOverlappingBoxesMeasureDepthToTheUnion) {
   EXPECT_GT(worst, 0.3);
 }
 
-TEST(VoxelizeUnion, ProtrudingPartWithinTheStatedBound) {
+TEST(VoxelizeUnion, ProtrudingPartIsExactToTheUnion) {
   // B pokes out of A's face x=4; depth is measured to the union's boundary.
   TriangleMesh mesh = test::make_box({0, 0, 0}, {4, 2, 2});
   test::append(mesh, test::make_box({3, 0.5, 0.5}, {5, 1.5, 1.5}));
@@ -336,10 +336,63 @@ TEST(VoxelizeUnion, ProtrudingPartWithinTheStatedBound) {
     ++interior;
     const double ref = dist(p);
     ASSERT_GT(m.values[v], 0);
-    ASSERT_NEAR(m.values[v], ref, std::sqrt(3.0) * m.voxel_size) << p.x << " " << p.y << " " << p.z;
-    exact += std::fabs(m.values[v] - ref) <= tolerance(m, ref);
+    ASSERT_NEAR(m.values[v], ref, tolerance(m, ref)) << p.x << " " << p.y << " " << p.z;
+    ++exact;
   }
-  EXPECT_GT(double(exact), 0.95 * double(interior));
+  EXPECT_EQ(exact, interior);
+  EXPECT_GT(interior, 1000u);
+}
+
+TEST(VoxelizeUnion, ObliquePartsAreExactToTheUnion) {
+  // B, a cube turned about a skew axis, pokes through A's face x = 2: the two surfaces cross at angles inside
+  // voxels, where clipping to the voxel alone would keep or drop a fragment whole.
+  TriangleMesh mesh = test::make_box({0, 0, 0}, {2, 2, 2});
+  TriangleMesh b = test::make_box({-0.6, -0.6, -0.6}, {0.6, 0.6, 0.6});
+  const Vec3 axis = Vec3{1, 2, 0.5} / norm(Vec3{1, 2, 0.5});
+  const double c = std::cos(0.5), s = std::sin(0.5);
+  auto rotate = [&](Vec3 v, double sn) {  // Rodrigues; sn = -s turns back
+    return v * c + cross(axis, v) * sn + axis * (dot(axis, v) * (1 - c));
+  };
+  const Vec3 at{2, 1.1, 0.9};
+  for (Vec3& v : b.vertices) v = rotate(v, s) + at;
+  test::append(mesh, b);
+  auto in_a = [](Vec3 p) { return p.x > 0 && p.x < 2 && p.y > 0 && p.y < 2 && p.z > 0 && p.z < 2; };
+  auto in_b = [&](Vec3 p) {
+    const Vec3 q = rotate(p - at, -s);
+    return std::fabs(q.x) < 0.6 && std::fabs(q.y) < 0.6 && std::fabs(q.z) < 0.6;
+  };
+  VoxelizeOptions opt;
+  opt.resolution = 36;
+  opt.band_out = 1;
+  VoxelizeReport rep;
+  const VoxmapData m = run(mesh, opt, &rep);
+  ASSERT_TRUE(rep.union_used);
+  // Reference: the nearest triangle point q is on the union's boundary when the point just beyond it, along
+  // the ray from p, is outside both cubes (closed-form tests); then the depth is |p - q| exactly. Otherwise q is
+  // buried and the depth is larger than |p - q|.
+  size_t resolved = 0, interior = 0;
+  for (size_t v = 0; v < m.count(); ++v) {
+    const Vec3 p = centre(m, v);
+    if (!in_a(p) && !in_b(p)) continue;
+    ++interior;
+    ClosestPoint best{{0, 0, 0}, HUGE_VAL, TriFeature::kFace};
+    for (const auto& t : mesh.triangles) {
+      const ClosestPoint cp =
+          closest_on_triangle(p, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]], false);
+      if (cp.dist2 < best.dist2) best = cp;
+    }
+    const double d = std::sqrt(best.dist2);
+    const Vec3 beyond = best.point + (best.point - p) * (1e-6 / d);
+    ASSERT_GT(m.values[v], 0) << p.x << " " << p.y << " " << p.z;
+    if (in_a(beyond) || in_b(beyond)) {
+      ASSERT_GE(m.values[v], d - tolerance(m, d));
+      continue;
+    }
+    ++resolved;
+    ASSERT_NEAR(m.values[v], d, tolerance(m, d)) << p.x << " " << p.y << " " << p.z;
+  }
+  EXPECT_GT(interior, 3000u);
+  EXPECT_GT(double(resolved), 0.6 * double(interior));
 }
 
 TEST(VoxelizeGuards, RefusesAGridThatCannotFitAndCancels) {

@@ -1,5 +1,7 @@
 #include "voxelizer/union_boundary.h"
 
+#include "voxelizer/edge_runs.h"
+
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
@@ -28,6 +30,107 @@ int clip(const Vec3* in, int n, Vec3* out, int axis, double bound, bool keep_abo
     }
   }
   return m;
+}
+
+// How far (voxels) the probes stand off a face; see union_boundary.h.
+constexpr double kContact = 1e-3;
+
+// A convex polygon in a triangle's plane, counter-clockwise about the triangle's normal. (A piece can have many
+// sides: a bolt's faceted trace on a plate's face bounds one piece.)
+using Piece = std::vector<Vec3>;
+
+// The segment [p, q] where triangle u crosses the plane through p0 with normal nrm; false unless u has vertices
+// strictly on both sides (touching and coplanar triangles do not cut).
+bool trace(const Triangle& u, Vec3 p0, Vec3 nrm, Vec3& p, Vec3& q) {
+  const Vec3 w[3] = {u.a, u.b, u.c};
+  double d[3];
+  for (int i = 0; i < 3; ++i) d[i] = dot(nrm, w[i] - p0);
+  if (!((d[0] > 0 || d[1] > 0 || d[2] > 0) && (d[0] < 0 || d[1] < 0 || d[2] < 0))) return false;
+  Vec3 pts[2];
+  int m = 0;
+  for (int i = 0; i < 3 && m < 2; ++i) {
+    const int j = (i + 1) % 3;
+    if (d[i] == 0)
+      pts[m++] = w[i];
+    else if (d[j] != 0 && (d[i] > 0) != (d[j] > 0))
+      pts[m++] = w[i] + (w[j] - w[i]) * (d[i] / (d[i] - d[j]));
+  }
+  if (m < 2) return false;
+  p = pts[0];
+  q = pts[1];
+  return true;
+}
+
+// True if the segment [p, q] (in the piece's plane) passes through the piece's interior.
+bool crosses(const Piece& P, Vec3 nrm, Vec3 p, Vec3 q) {
+  double t0 = 0, t1 = 1;
+  const Vec3 dir = q - p;
+  const size_t n = P.size();
+  for (size_t j = 0; j < n; ++j) {
+    const Vec3& a = P[j];
+    const Vec3 inward = cross(nrm, P[(j + 1) % n] - a);
+    const double num = dot(inward, p - a), den = dot(inward, dir);
+    if (den == 0) {
+      if (num <= 0) return false;
+      continue;
+    }
+    const double t = -num / den;
+    if (den > 0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
+    if (!(t1 > t0)) return false;
+  }
+  return (t1 - t0) * norm(dir) > 1e-9;
+}
+
+// Splits P by the plane through p with normal m into the parts with s >= 0 (above) and s <= 0 (below).
+void split(const Piece& P, Vec3 m, Vec3 p, Piece& above, Piece& below) {
+  above.clear();
+  below.clear();
+  const size_t n = P.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3& a = P[i];
+    const Vec3& b = P[(i + 1) % n];
+    const double sa = dot(m, a - p), sb = dot(m, b - p);
+    if (sa >= 0) above.push_back(a);
+    if (sa <= 0) below.push_back(a);
+    if ((sa > 0 && sb < 0) || (sa < 0 && sb > 0)) {
+      const Vec3 x = a + (b - a) * (sa / (sa - sb));
+      above.push_back(x);
+      below.push_back(x);
+    }
+  }
+}
+
+double twice_area(const Piece& P) {
+  double a = 0;
+  for (size_t i = 1; i + 1 < P.size(); ++i) a += norm(cross(P[i] - P[0], P[i + 1] - P[0]));
+  return a;
+}
+
+// True if the piece covers some area of the unit voxel box at lo (Sutherland-Hodgman against its six planes).
+bool covers(const Piece& P, Vec3 lo, std::vector<Vec3>& a, std::vector<Vec3>& b) {
+  for (int axis = 0; axis < 3; ++axis) {
+    double mn = HUGE_VAL, mx = -HUGE_VAL;
+    for (const Vec3& v : P) {
+      mn = std::min(mn, v[axis]);
+      mx = std::max(mx, v[axis]);
+    }
+    if (mx <= lo[axis] || mn >= lo[axis] + 1.0) return false;
+  }
+  a.assign(P.begin(), P.end());
+  int n = int(a.size());
+  for (int axis = 0; axis < 3; ++axis) {
+    b.resize(size_t(n) * 2 + 2);
+    n = clip(a.data(), n, b.data(), axis, lo[axis], true);
+    if (n < 3) return false;
+    a.resize(size_t(n) * 2 + 2);
+    n = clip(b.data(), n, a.data(), axis, lo[axis] + 1.0, false);
+    if (n < 3) return false;
+  }
+  a.resize(size_t(n));
+  return twice_area(a) > 1e-18;
 }
 
 }  // namespace
@@ -108,9 +211,11 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
       for (size_t h = b; h < e; ++h) contested[hits[h].triangle] = 1;
     b = e;
   }
+  // The probe leaves the surface by kContact voxels along the face normal: a face that touches another part from
+  // outside, or lies within kContact of its inside, is buried.
   auto probe = [&](Vec3 point, const Triangle& t) {
     const Vec3 normal = cross(t.b - t.a, t.c - t.a);
-    return parts.inside_other(point + normal * (1e-3 / norm(normal)), component[t.source]);  // true: buried
+    return parts.inside_other(point + normal * (kContact / norm(normal)), component[t.source]);  // true: buried
   };
   // Whole triangles first.
   std::vector<uint8_t> buried_tri(tris.size(), 0);
@@ -119,53 +224,118 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
       if (!contested[t] && !tris[t].degenerate) buried_tri[t] = probe((tris[t].a + tris[t].b + tris[t].c) / 3.0, tris[t]);
   });
 
+  // Every hit of a contested triangle, with the range of its voxel's hits, by triangle.
+  struct Cell {
+    uint32_t triangle;
+    uint64_t voxel;
+    size_t begin, end;
+  };
+  std::vector<Cell> cells;
+  for (size_t b = 0; b < hits.size();) {
+    size_t e = b;
+    while (e < hits.size() && hits[e].voxel == hits[b].voxel) ++e;
+    for (size_t h = b; h < e; ++h)
+      if (contested[hits[h].triangle] && !tris[hits[h].triangle].degenerate)
+        cells.push_back({hits[h].triangle, hits[h].voxel, b, e});
+    b = e;
+  }
+  tbb::parallel_sort(cells.begin(), cells.end(), [](const Cell& a, const Cell& b) {
+    return a.triangle < b.triangle || (a.triangle == b.triangle && a.voxel < b.voxel);
+  });
+  std::vector<size_t> starts;
+  for (size_t c = 0; c < cells.size(); ++c)
+    if (c == 0 || cells[c].triangle != cells[c - 1].triangle) starts.push_back(c);
+  starts.push_back(cells.size());
+
   struct Local {
     std::vector<Triangle> prims;
     std::vector<uint64_t> kept_voxels, buried_voxels;
-    uint64_t fragments = 0, buried = 0;
+    std::vector<Piece> pieces, next;
+    std::vector<uint32_t> others;
+    std::vector<uint8_t> buried;
+    std::vector<Vec3> a, b;
+    uint64_t fragments = 0, buried_count = 0;
   };
   tbb::enumerable_thread_specific<Local> locals;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, hits.size(), 512), [&](const tbb::blocked_range<size_t>& r) {
+  // Uncontested triangles: each voxel they touch holds kept or buried surface.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, hits.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
     Local& L = locals.local();
     for (size_t h = r.begin(); h != r.end(); ++h) {
       const uint32_t ti = hits[h].triangle;
-      const Triangle& t = tris[ti];
-      if (t.degenerate) continue;
-      const uint64_t v = hits[h].voxel;
-      if (!contested[ti]) {
-        (buried_tri[ti] ? L.buried_voxels : L.kept_voxels).push_back(v);
-        continue;
+      if (contested[ti] || tris[ti].degenerate) continue;
+      (buried_tri[ti] ? L.buried_voxels : L.kept_voxels).push_back(hits[h].voxel);
+    }
+    progress.advance(r.size());
+  });
+  if (progress.cancelled()) return Status{Code::kCancelled, "cancelled while classifying buried faces"};
+  progress.stage("union boundary: crossed faces", starts.size() - 1);
+  // Contested triangles: every other part's surface that crosses one touches a voxel the triangle touches. The
+  // triangle is split along each such triangle's trace, so that no piece is crossed and each piece lies wholly
+  // inside or outside the other parts; one probe classifies a piece.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, starts.size() - 1, 16), [&](const tbb::blocked_range<size_t>& r) {
+    Local& L = locals.local();
+    for (size_t tg = r.begin(); tg != r.end(); ++tg) {
+      const size_t c0 = starts[tg], c1 = starts[tg + 1];
+      const Triangle& t = tris[cells[c0].triangle];
+      const uint32_t own = component[t.source];
+      L.others.clear();
+      for (size_t c = c0; c < c1; ++c)
+        for (size_t o = cells[c].begin; o < cells[c].end; ++o) {
+          const uint32_t u = hits[o].triangle;
+          if (!tris[u].degenerate && component[tris[u].source] != own) L.others.push_back(u);
+        }
+      std::sort(L.others.begin(), L.others.end());
+      L.others.erase(std::unique(L.others.begin(), L.others.end()), L.others.end());
+      Vec3 nrm = cross(t.b - t.a, t.c - t.a);
+      nrm = nrm / norm(nrm);
+      L.pieces.assign(1, Piece{t.a, t.b, t.c});
+      Piece up, down;
+      for (uint32_t ui : L.others) {
+        // The trace on the plane the probes lie in, kContact above the face, brought down onto the face: the
+        // probe's answer is then the same all over each piece.
+        Vec3 p, q;
+        if (!trace(tris[ui], t.a + nrm * kContact, nrm, p, q)) continue;
+        p -= nrm * kContact;
+        q -= nrm * kContact;
+        const Vec3 m = cross(q - p, nrm);
+        L.next.clear();
+        for (Piece& P : L.pieces) {
+          if (!crosses(P, nrm, p, q)) {
+            L.next.push_back(std::move(P));
+            continue;
+          }
+          split(P, m, p, up, down);
+          for (Piece* s : {&up, &down})
+            if (s->size() >= 3 && twice_area(*s) > 1e-18) L.next.push_back(*s);
+        }
+        L.pieces.swap(L.next);
       }
-      const Vec3 lo = g.corner_local(v);
-      Vec3 a[12], b[12];
-      a[0] = t.a;
-      a[1] = t.b;
-      a[2] = t.c;
-      int n = 3;
-      for (int axis = 0; axis < 3 && n >= 3; ++axis) {
-        n = clip(a, n, b, axis, lo[axis], true);
-        if (n < 3) break;
-        n = clip(b, n, a, axis, lo[axis] + 1.0, false);
+      L.buried.resize(L.pieces.size());
+      for (size_t i = 0; i < L.pieces.size(); ++i) {
+        const Piece& P = L.pieces[i];
+        Vec3 centroid{0, 0, 0};
+        for (const Vec3& v : P) centroid += v;
+        centroid = centroid / double(P.size());
+        L.buried[i] = probe(centroid, t);
+        ++L.fragments;
+        L.buried_count += L.buried[i];
+        if (L.buried[i]) continue;
+        for (size_t k = 1; k + 1 < P.size(); ++k) {
+          Triangle f{P[0], P[k], P[k + 1], t.source, false};
+          f.degenerate = is_degenerate(f.a, f.b, f.c);
+          L.prims.push_back(f);
+        }
       }
-      if (n < 3) continue;
-      Vec3 centroid{0, 0, 0};
-      double area2 = 0;
-      for (int i = 1; i + 1 < n; ++i) area2 += norm(cross(a[i] - a[0], a[i + 1] - a[0]));
-      if (!(area2 > 1e-18)) continue;  // the triangle only touches this voxel's box
-      for (int i = 0; i < n; ++i) centroid += a[i];
-      centroid = centroid / double(n);
-      ++L.fragments;
-      if (probe(centroid, t)) {
-        ++L.buried;
-        L.buried_voxels.push_back(v);
-        continue;
+      for (size_t c = c0; c < c1; ++c) {
+        const Vec3 lo = g.corner_local(cells[c].voxel);
+        bool kept = false, buried = false;
+        for (size_t i = 0; i < L.pieces.size() && !(kept && buried); ++i) {
+          if ((L.buried[i] ? buried : kept) || !covers(L.pieces[i], lo, L.a, L.b)) continue;
+          (L.buried[i] ? buried : kept) = true;
+        }
+        if (kept) L.kept_voxels.push_back(cells[c].voxel);
+        if (buried) L.buried_voxels.push_back(cells[c].voxel);
       }
-      for (int i = 1; i + 1 < n; ++i) {
-        Triangle f{a[0], a[i], a[i + 1], t.source, false};
-        f.degenerate = is_degenerate(f.a, f.b, f.c);
-        L.prims.push_back(f);
-      }
-      L.kept_voxels.push_back(v);
     }
     progress.advance(r.size());
   });
@@ -181,7 +351,7 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
     kept.insert(kept.end(), L.kept_voxels.begin(), L.kept_voxels.end());
     buried.insert(buried.end(), L.buried_voxels.begin(), L.buried_voxels.end());
     out.fragments += L.fragments;
-    out.buried_fragments += L.buried;
+    out.buried_fragments += L.buried_count;
   }
   for (auto* list : {&kept, &buried}) {
     tbb::parallel_sort(list->begin(), list->end());
@@ -192,23 +362,24 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
 }
 
 std::vector<uint32_t> triangle_components(size_t vertex_count, const std::vector<std::array<uint32_t, 3>>& triangles) {
-  std::vector<uint32_t> parent(vertex_count);
+  std::vector<uint32_t> parent(triangles.size());
   std::iota(parent.begin(), parent.end(), 0u);
   auto find = [&](uint32_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
   };
-  for (const auto& t : triangles) {
-    const uint32_t r0 = find(t[0]);
-    for (int c = 1; c < 3; ++c) {
-      const uint32_t r = find(t[c]);
-      if (r != r0) parent[r] = r0;
-    }
+  // Only an edge with exactly two faces joins them: parts of an assembly that touch along an edge (a
+  // non-manifold edge, four faces) or at a vertex stay apart.
+  const EdgeRuns edges = edge_runs(vertex_count, triangles);
+  for (size_t e = 0; e < edges.edges(); ++e) {
+    if (edges.run[e + 1] - edges.run[e] != 2) continue;
+    const uint32_t a = find(edges.half[edges.run[e]] / 3), b = find(edges.half[edges.run[e] + 1] / 3);
+    if (a != b) parent[b] = a;
   }
-  std::vector<uint32_t> id(vertex_count, UINT32_MAX), out(triangles.size());
+  std::vector<uint32_t> id(triangles.size(), UINT32_MAX), out(triangles.size());
   uint32_t next = 0;
   for (size_t t = 0; t < triangles.size(); ++t) {
-    const uint32_t r = find(triangles[t][0]);
+    const uint32_t r = find(uint32_t(t));
     if (id[r] == UINT32_MAX) id[r] = next++;
     out[t] = id[r];
   }

@@ -1,25 +1,25 @@
 // The boundary of the union of overlapping closed parts (CAD assemblies: gears in a housing, bolts in a plate).
 //
-// Method: a point of a part's surface is buried when a probe just outside its own part (moved 1e-3 voxel along
-// the face normal) lies inside another part: the generalized winding number of some other part whose bounding
-// box holds the probe is >= 1/2 (fast_winding_number.h, one tree a part, so that the probe's own part, whose
-// surface it nearly touches and which is the costliest to sum, is never evaluated). A part that overlaps itself
-// is not split into its own union.
+// Method: a point of a part's surface is buried when a probe just outside its own part (kContact = 1e-3 voxel
+// along the face normal) lies inside another part: the generalized winding number of some other part whose
+// bounding box holds the probe is >= 1/2 (fast_winding_number.h, one tree a part, so that the probe's own part,
+// whose surface it nearly touches and which is the costliest to sum, is never evaluated). Parts are the
+// components joined through manifold edges, so parts that touch along an edge or at a vertex stay apart; a part
+// that overlaps itself is not split into its own union.
 // A triangle can be partly buried only where another part's surface crosses it, and then both touch one voxel:
 // so a triangle none of whose voxels holds another part's triangles is classified whole, by one probe at its
-// centroid, and kept as it is. The others ("contested") are clipped to each voxel they touch (Sutherland-Hodgman
-// against the six box planes) and each fragment is classified by a probe at its centroid.
-// Kept triangles and fragments (fanned into triangles) are the distance primitives; a surface voxel that holds
-// buried pieces and no kept one is buried and counts as interior (a voxel faces only touch along its edges stays
-// surface).
+// centroid. Each other ("contested") triangle is split along the trace of every other part's triangle that
+// shares a voxel with it, taken on the plane of the probes (kContact above the face) and brought down onto it;
+// then no other part's surface crosses a piece between the probes, and one probe at a piece's centroid
+// classifies the whole piece. Kept triangles and pieces (fanned into triangles) are the distance primitives; a
+// surface voxel that holds buried pieces and no kept one is buried and counts as interior.
 //
-// Exactness: the classification is exact for every fragment that no other part's surface crosses. A fragment
-// that another surface crosses inside its voxel is kept or dropped whole. Where one side of the crossing keeps
-// its fragment, the distance to the union boundary is off by at most the fragment's diameter, sqrt(3) voxels;
-// where both sides drop theirs, the boundary has a gap there and depth is measured to farther fragments:
+// Exactness: with closed parts the kept pieces are the union's boundary, so depth is exact to it, but for faces
+// that lie within kContact of another part's inside (parts that touch or nearly touch), which count as buried.
 // `voxshell bench accuracy` (a reference exact wherever the nearest face point is on the union's boundary)
-// measures errors up to 2.2 voxels on cycloidal at resolution 32 and 4.7 at 64. Splitting the crossed fragments
-// further (to 1/16) was tried: 4.5 million fragments and 73 s at 32, not usable.
+// measures 0.0000 voxel on cycloidal (100 closed parts, 23,364 crossing faces) at 32 and 64 and 0.011 at 128.
+// Open parts (a CAD triangle soup such as 2CylinderEngine) have no inside: a probe's winding number there is a
+// fraction and nothing is bounded; 0.26, 0.84 and 1.7 voxels are measured on 2CylinderEngine at 32, 64, 128.
 // Faces shared by two parts that touch from opposite sides are buried; coplanar faces of parts on the same side
 // are kept. Parts must be consistently oriented (outward normals).
 #pragma once
@@ -67,7 +67,8 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& grid, const std::vector<T
                                        std::vector<SurfaceHit>& hits, const std::vector<uint32_t>& component,
                                        const PartWinding& parts, Progress& progress);
 
-// Connected component (through shared vertices) of every triangle, numbered from 0.
+// Connected component of every triangle through manifold edges (two faces), numbered from 0: the parts of an
+// assembly, even where two of them touch along an edge or at a vertex.
 std::vector<uint32_t> triangle_components(size_t vertex_count, const std::vector<std::array<uint32_t, 3>>& triangles);
 
 // True if the mesh has two or more connected components whose bounding boxes overlap: then the flood fill alone
