@@ -5,6 +5,7 @@
 #include "cli/bench_stability.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -33,7 +34,7 @@ struct Row {
 
 std::string fmt(const char* f, ...) __attribute__((format(printf, 1, 2)));
 std::string fmt(const char* f, ...) {
-  char buf[512];
+  char buf[1024];
   va_list ap;
   va_start(ap, f);
   std::vsnprintf(buf, sizeof buf, f, ap);
@@ -129,7 +130,7 @@ uint64_t peak_rss() {
   return 0;
 }
 
-std::vector<Row> voxmap_cases() {
+std::vector<Row> voxmap_cases(bool build_largest) {
   std::vector<Row> rows;
   const Vec3 lo{0, 0, 0}, hi{1, 1, 1};
   const TriangleMesh cube = shapes::make_box(lo, hi);
@@ -221,13 +222,17 @@ std::vector<Row> voxmap_cases() {
     rows.push_back(r);
   }
 
-  // The largest grid: the resolution whose estimate still fits in the memory available now (not built), and
-  // twice that, refused before anything is allocated.
+  // The largest grid: the resolution whose estimate still fits in the memory available now (built with
+  // --build-largest, and then checked on a sample against the closed form), and twice that, refused before
+  // anything is allocated.
   {
     Row r{"voxmap", "largest grid that fits, and one that does not",
-          "the largest resolution the memory estimate admits is reported; twice it is refused with an error "
-          "that "
-          "gives the estimate, without allocating",
+          build_largest
+              ? "the largest resolution the memory estimate admits builds, its peak memory within the estimate and "
+                "a sample of 2 million voxels within 1e-5 voxel (plus float32 rounding) of the closed form; twice it is refused with an "
+                "error that gives the estimate, without allocating"
+              : "the largest resolution the memory estimate admits is reported (built with --build-largest); "
+                "twice it is refused with an error that gives the estimate, without allocating",
           "", false};
     VoxelizeOptions big = opt;
     uint64_t avail = 0;
@@ -253,10 +258,51 @@ std::vector<Row> voxmap_cases() {
     const uint64_t grew = peak_rss() - before;
     const bool says = !refused.ok() && refused.status().message().find("needs about") != std::string::npos;
     r.ok = says && grew < (uint64_t(64) << 20);
+    std::string built;
+    if (build_largest) {
+      VoxelizeOptions fit = opt;
+      fit.resolution = a;
+      VoxelizeReport rep;
+      const auto t0 = std::chrono::steady_clock::now();
+      auto m = voxelize(cube, fit, &rep);
+      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const uint64_t peak = peak_rss() - before;
+      if (!m.ok()) {
+        r.ok = false;
+        built = "NOT BUILT: " + m.status().message();
+      } else {
+        // A sample spread over the whole grid (a stride coprime with the dimensions).
+        const VoxmapData& map = m.value();
+        const double hv = map.voxel_size;
+        const size_t count = map.count(), stride = count / 2000000 | 1;
+        double worst = 0;
+        size_t wrong = 0, sampled = 0, beyond = 0;
+        for (size_t v = 0; v < count; v += stride, ++sampled) {
+          const uint32_t i = uint32_t(v % map.dims[0]), j = uint32_t(v / map.dims[0] % map.dims[1]),
+                         k = uint32_t(v / map.dims[0] / map.dims[1]);
+          const Vec3 c = map.origin + Vec3{(i + 0.5) * hv, (j + 0.5) * hv, (k + 0.5) * hv};
+          const double want = std::max(shapes::box_signed_distance(c, lo, hi), -map.band_out * hv);
+          const double got = map.values[v];
+          // float32 storage: half an ulp of depths up to half the grid, 608 voxels at 1216.
+          const double err = std::isfinite(got) ? std::fabs(got - want) / hv : HUGE_VAL;
+          worst = std::max(worst, err);
+          beyond += err > kExactTol + std::fabs(want) / hv * 1.2e-7;
+          wrong += std::fabs(want) > 1e-6 * hv && (got > 0) != (want > 0);
+        }
+        r.ok = r.ok && beyond == 0 && wrong == 0 && peak <= rep.memory_estimate;
+        built = fmt("built %ux%ux%u (%.2f G voxels) in %.0f s, peak memory %.1f GiB of the estimated %.1f; "
+                    "%zu sampled voxels within %.1e voxel (%zu beyond 1e-5 + float32 rounding), %zu on the "
+                    "wrong side",
+                    map.dims[0], map.dims[1], map.dims[2], double(count) / 1e9, secs, double(peak) / (1 << 30),
+                    double(rep.memory_estimate) / (1 << 30), sampled, worst, beyond, wrong);
+      }
+    } else {
+      built = "not built";
+    }
     r.measured =
-        fmt("fits: resolution %d (estimate %.1f GiB of %.1f GiB usable); resolution %d: %s; peak memory "
+        fmt("fits: resolution %d (estimate %.1f GiB of %.1f GiB usable), %s; resolution %d: %s; peak memory "
             "grew %.1f MiB",
-            a, double(estimate(a)) / (1 << 30), double(limit) / (1 << 30), big.resolution,
+            a, double(estimate(a)) / (1 << 30), double(limit) / (1 << 30), built.c_str(), big.resolution,
             refused.ok() ? "BUILT" : refused.status().message().c_str(), double(grew) / (1 << 20));
     rows.push_back(r);
   }
@@ -527,7 +573,7 @@ std::vector<Row> runtime_cases() {
 }  // namespace
 
 int run_bench_stability(const StabilityArgs& a) {
-  std::vector<Row> rows = voxmap_cases();
+  std::vector<Row> rows = voxmap_cases(a.build_largest);
   for (Row& r : runtime_cases()) rows.push_back(std::move(r));
   size_t failed = 0;
   for (const Row& r : rows) failed += !r.ok;

@@ -9,6 +9,9 @@ namespace voxshell::cli {
 struct StabilityArgs {
   bool json = false;
   bool check = false;  // exit 1 if a case misses its expectation
+  // Build the largest grid that fits (exact, a cube; about 20 GiB and minutes on a 24 GiB machine) instead of
+  // only reporting its estimate.
+  bool build_largest = false;
 };
 
 int run_bench_stability(const StabilityArgs& a);

@@ -70,7 +70,7 @@ struct Args {
   size_t points = 100000;
   int grid = 128, repeats = 200, threads = 1;
   std::string kernel = "auto";
-  bool json = false, sweep = false, csv = false, check = false;
+  bool json = false, sweep = false, csv = false, check = false, build_largest = false;
   double duration = 10;
   bool repeats_given = false, resolutions_given = false;
   std::vector<std::string> meshes;  // accuracy; forces: the static and the dynamic mesh
@@ -294,6 +294,7 @@ int run_bench(const Args& a) {
     StabilityArgs st;
     st.json = a.json;
     st.check = a.check;
+    st.build_largest = a.build_largest;
     return run_bench_stability(st);
   }
   if (a.what == "forces") {
@@ -425,6 +426,8 @@ void add_bench(CLI::App& app, Runner& run) {
       ->check(CLI::Range(size_t(100), size_t(100000000)));
   c->add_flag("--csv", a->csv, "accuracy: CSV output");
   c->add_flag("--check", a->check, "accuracy: exit 1 if a method leaves its stated error envelope; stability: if a case misses its expectation");
+  c->add_flag("--build-largest", a->build_largest,
+              "stability: build the largest grid that fits in memory (minutes, most of the machine's memory)");
   c->add_option("--duration", a->duration, "stalls: seconds to watch")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 3600.0));
