@@ -386,9 +386,40 @@ std::vector<uint32_t> triangle_components(size_t vertex_count, const std::vector
   return out;
 }
 
+namespace {
+
+// Components through shared vertices: cheaper than triangle_components (no edges), and coarser.
+std::vector<uint32_t> vertex_components(size_t vertex_count, const std::vector<std::array<uint32_t, 3>>& triangles) {
+  std::vector<uint32_t> parent(vertex_count);
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto find = [&](uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const auto& t : triangles) {
+    const uint32_t r0 = find(t[0]);
+    for (int c = 1; c < 3; ++c) {
+      const uint32_t r = find(t[c]);
+      if (r != r0) parent[r] = r0;
+    }
+  }
+  std::vector<uint32_t> id(vertex_count, UINT32_MAX), out(triangles.size());
+  uint32_t next = 0;
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    const uint32_t r = find(triangles[t][0]);
+    if (id[r] == UINT32_MAX) id[r] = next++;
+    out[t] = id[r];
+  }
+  return out;
+}
+
+}  // namespace
+
 bool has_overlapping_components(const std::vector<Vec3>& vertices,
                                 const std::vector<std::array<uint32_t, 3>>& triangles) {
-  const std::vector<uint32_t> comp = triangle_components(vertices.size(), triangles);
+  // Through shared vertices, so that a single connected mesh costs no edge analysis (this runs before every
+  // voxelization); parts joined only at an edge or a vertex need --union on.
+  const std::vector<uint32_t> comp = vertex_components(vertices.size(), triangles);
   struct Box {
     Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   };

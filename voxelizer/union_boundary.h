@@ -71,8 +71,9 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& grid, const std::vector<T
 // assembly, even where two of them touch along an edge or at a vertex.
 std::vector<uint32_t> triangle_components(size_t vertex_count, const std::vector<std::array<uint32_t, 3>>& triangles);
 
-// True if the mesh has two or more connected components whose bounding boxes overlap: then the flood fill alone
-// would measure depth to buried faces, and union_boundary is needed.
+// True if the mesh has two or more components (through shared vertices) whose bounding boxes overlap: then the
+// flood fill alone would measure depth to buried faces, and union_boundary is needed. (Overlapping parts that
+// share a vertex or an edge form one such component: --union on treats them.)
 bool has_overlapping_components(const std::vector<Vec3>& vertices,
                                 const std::vector<std::array<uint32_t, 3>>& triangles);
 
