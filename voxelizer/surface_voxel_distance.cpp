@@ -81,9 +81,14 @@ std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const st
                                        seeds.begin() + ptrdiff_t(row_start[row + 1]), first_v);
             for (; it != seeds.begin() + ptrdiff_t(row_start[row + 1]) && *it <= last_v; ++it) {
               const Vec3 p{double(*it - row * nx) + 0.5, j + 0.5, k + 0.5};
-              if (use_plane && std::fabs(dot(nrm, p - tri.a)) > kReach) continue;
-              const ClosestPoint cp = closest_on_triangle(p, tri.a, tri.b, tri.c, tri.degenerate);
               TriangleBvh::Hit& h = out[size_t(it - seeds.begin())];
+              // The plane's distance bounds the triangle's from below: beyond the reach, or beyond the best
+              // so far (ties go on, for the lowest index), the triangle cannot win.
+              if (use_plane) {
+                const double hp = dot(nrm, p - tri.a);
+                if (std::fabs(hp) > kReach || hp * hp > h.dist2) continue;
+              }
+              const ClosestPoint cp = closest_on_triangle(p, tri.a, tri.b, tri.c, tri.degenerate);
               if (cp.dist2 < h.dist2 || (cp.dist2 == h.dist2 && t < h.triangle))
                 h = {cp.dist2, t, cp.point, cp.feature};
             }
