@@ -27,6 +27,7 @@
 #include "pointshell/point_shell.h"
 #include "voxelizer/voxelize.h"
 #include "voxshell/contact.h"
+#include "voxshell/contact_pool.h"
 
 namespace voxshell::cli {
 namespace {
@@ -173,79 +174,31 @@ Status make_scene(size_t points, int grid, BenchScene& sc) {
   return Status{};
 }
 
-// Subtrees of the hierarchy for T threads: at least 8 T of them where the hierarchy has that many, dealt out
-// round-robin.
-std::vector<std::vector<uint32_t>> share_subtrees(const vs_pointshell& s, int threads) {
-  std::vector<uint32_t> level(vs_pointshell_subtrees(&s, uint32_t(8 * threads), nullptr, 0));
-  vs_pointshell_subtrees(&s, uint32_t(8 * threads), level.data(), uint32_t(level.size()));
-  std::vector<std::vector<uint32_t>> out(static_cast<size_t>(threads));
-  for (size_t i = 0; i < level.size(); ++i) out[i % size_t(threads)].push_back(level[i]);
-  return out;
-}
-
 struct Timing {
   double ns_per_point, tick_us_median, tick_us_p99;
   uint32_t contacts;
 };
 
-// Median over `repeats` ticks of one kernel, mode and thread count: every thread evaluates its subtrees, the
-// tick ends when the last one has.
+// Median over `repeats` ticks of one kernel, mode and thread count: with more than one thread, through the
+// runtime's contact pool (the sim's), whose workers spin between ticks as a haptic pool does.
 Timing time_ticks(const vs_voxmap& map, const vs_pointshell& shell, vs_depth_mode mode, int threads,
                   int repeats) {
   const vs_contact_params params{1000, uint32_t(mode), 0};
   const vs_pose pose{{0.01, -0.02, 0.03}, {1, 0, 0, 0}};
-  const auto shares = share_subtrees(shell, threads);
-  std::vector<vs_contact_result> parts(static_cast<size_t>(threads));
   std::vector<double> t;
   vs_contact_result total{};
-  if (threads == 1) {
-    for (int k = 0; k < repeats; ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
+  vs_contact_pool* pool = nullptr;
+  if (threads > 1 && vs_contact_pool_create(&shell, uint32_t(threads), &pool) != VS_OK) return {0, 0, 0, 0};
+  const vs_voxmap* maps[1] = {&map};
+  for (int k = 0; k < repeats; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (pool)
+      vs_contact_pool_run(pool, maps, &pose, 1, &params, &total);
+    else
       vs_contact_pair(&map, &shell, &pose, &params, &total);
-      t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-  } else {
-    // Workers spin on a tick counter, as a haptic thread pool would: no sleeping inside a tick.
-    std::atomic<int> tick{0}, done{0};
-    std::atomic<bool> quit{false};
-    auto work = [&](int w) {
-      parts[size_t(w)] = {};
-      for (uint32_t n : shares[size_t(w)]) {
-        vs_contact_result r;
-        vs_contact_subtree(&map, &shell, n, &pose, &params, &r);
-        vs_contact_accumulate(&parts[size_t(w)], &r);
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int w = 1; w < threads; ++w)
-      pool.emplace_back([&, w] {
-        int seen = 0;
-        while (true) {
-          int now;
-          while ((now = tick.load(std::memory_order_acquire)) == seen &&
-                 !quit.load(std::memory_order_relaxed)) {
-          }
-          if (quit.load()) return;
-          seen = now;
-          work(w);
-          done.fetch_add(1, std::memory_order_acq_rel);
-        }
-      });
-    for (int k = 0; k < repeats; ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      done.store(0, std::memory_order_relaxed);
-      tick.fetch_add(1, std::memory_order_acq_rel);
-      work(0);
-      while (done.load(std::memory_order_acquire) < threads - 1) {
-      }
-      t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-    quit.store(true);
-    tick.fetch_add(1);
-    for (auto& th : pool) th.join();
-    total = {};
-    for (const auto& p : parts) vs_contact_accumulate(&total, &p);
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
+  vs_contact_pool_destroy(pool);
   std::sort(t.begin(), t.end());
   const double med = t[t.size() / 2], p99 = t[std::min(t.size() - 1, size_t(0.99 * double(t.size())))];
   return {med * 1e9 / shell.point_count, med * 1e6, p99 * 1e6, total.contacts};

@@ -14,6 +14,7 @@ add_library(voxshell_runtime
   src/contact.cpp
   src/contact_kernel.cpp
   src/contact_scene.cpp
+  src/contact_pool.cpp
   src/dynamics.cpp
   src/simulation.cpp
   src/haptic_loop.cpp

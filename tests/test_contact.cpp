@@ -12,6 +12,7 @@
 #include "test_util.h"
 #include "voxelizer/voxelize.h"
 #include "voxshell/contact.h"
+#include "voxshell/contact_pool.h"
 
 namespace voxshell {
 namespace {
@@ -404,6 +405,61 @@ TEST(ContactKernels, SubtreesPartitionTheShellAndSumToThePair) {
     EXPECT_GT(whole.contacts, 0u);
     EXPECT_NEAR(sum.force[2], whole.force[2], 1e-4 * std::fabs(whole.force[2]));
   }
+}
+
+// The contact pool (the sim's, and bench runtime --threads's): for 1 to 4 threads and several voxmaps at once,
+// each voxmap's result is vs_contact_pair()'s, a null voxmap gives zero; what it cannot do is refused.
+TEST(ContactPool, EachVoxmapGetsThePairsResult) {
+  Scene sc;
+  sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.05);
+  PointShellOptions o;
+  o.points = 5000;
+  auto shell = build_point_shell(test::make_icosphere({0, 0, 0}, 0.4, 3), o);
+  ASSERT_TRUE(shell.ok());
+  sc.shell_bytes = encode_pointshell(shell.value());
+  open_scene(sc);
+  const vs_voxmap* maps[3] = {&sc.map, nullptr, &sc.map};
+  const vs_pose poses[3] = {{{0.05, 0.02, 0.8}, {1, 0, 0, 0}},
+                            {{0, 0, 0}, {1, 0, 0, 0}},
+                            {{-0.7, 0.1, 0.3}, {std::sqrt(0.5), 0, std::sqrt(0.5), 0}}};
+  const vs_contact_params params{10, VS_DEPTH_TRILINEAR, 0};
+  vs_contact_result want[3];
+  for (int m : {0, 2}) ASSERT_EQ(vs_contact_pair(&sc.map, &sc.shell, &poses[m], &params, &want[m]), VS_OK);
+  ASSERT_GT(want[0].contacts, 0u);
+  ASSERT_GT(want[2].contacts, 0u);
+  for (uint32_t threads : {1u, 2u, 3u, 4u}) {
+    vs_contact_pool* pool = nullptr;
+    ASSERT_EQ(vs_contact_pool_create(&sc.shell, threads, &pool), VS_OK);
+    EXPECT_EQ(vs_contact_pool_threads(pool), threads);
+    for (int run = 0; run < 20; ++run) {
+      vs_contact_result got[3];
+      ASSERT_EQ(vs_contact_pool_run(pool, maps, poses, 3, &params, got), VS_OK);
+      EXPECT_EQ(got[1].contacts, 0u);
+      EXPECT_EQ(got[1].force[2], 0.0);
+      for (int m : {0, 2}) {
+        ASSERT_EQ(got[m].contacts, want[m].contacts) << threads << " threads, voxmap " << m;
+        EXPECT_EQ(got[m].max_depth, want[m].max_depth);
+        for (int a = 0; a < 3; ++a) {
+          EXPECT_NEAR(got[m].force[a], want[m].force[a], 1e-4 * (1e-3 + std::fabs(want[m].force[a])));
+          EXPECT_NEAR(got[m].torque[a], want[m].torque[a], 1e-4 * (1e-3 + std::fabs(want[m].torque[a])));
+        }
+      }
+    }
+    // A point budget is a whole-shell walk, and more voxmaps than the pool holds: refused, outputs zeroed.
+    vs_contact_result got[3];
+    const vs_contact_params budget{10, VS_DEPTH_NEAREST, 100};
+    EXPECT_EQ(vs_contact_pool_run(pool, maps, poses, 3, &budget, got), VS_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(got[0].contacts, 0u);
+    EXPECT_EQ(vs_contact_pool_run(pool, maps, poses, VS_CONTACT_POOL_MAX_VOXMAPS + 1, &params, got),
+              VS_ERR_INVALID_ARGUMENT);
+    vs_contact_pool_destroy(pool);
+  }
+  vs_contact_pool* pool = nullptr;
+  EXPECT_EQ(vs_contact_pool_create(&sc.shell, 0, &pool), VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(vs_contact_pool_create(&sc.shell, 257, &pool), VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(vs_contact_pool_create(nullptr, 2, &pool), VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(pool, nullptr);
+  vs_contact_pool_destroy(nullptr);
 }
 
 // The SIMD kernel against the double-precision scalar one over many poses of a real scene: float and int16

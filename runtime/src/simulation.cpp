@@ -2,14 +2,15 @@
 #include "voxshell/simulation.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <new>
-#include <thread>
 #include <vector>
 
 #include "quaternion.h"
+#include "voxshell/contact_pool.h"
+
+static_assert(VS_SIM_MAX_VOXMAPS <= VS_CONTACT_POOL_MAX_VOXMAPS, "the pool takes every voxmap of a sim");
 
 struct vs_sim {
   vs_sim_config config;
@@ -26,64 +27,10 @@ struct vs_sim {
   bool admittance;       // config.handle was given
   double last_force[3], last_torque[3];
   uint32_t error;
-  // The contact pool: worker w evaluates the subtrees share[w] for every active voxmap of the posted tick.
-  struct Pool {
-    std::vector<std::thread> workers;
-    std::vector<std::vector<uint32_t>> share;  // [thread] -> subtree roots
-    std::vector<vs_contact_result> parts;      // [thread * VS_SIM_MAX_VOXMAPS + map]
-    vs_pose rel[VS_SIM_MAX_VOXMAPS];           // the posted tick: the shell in each voxmap's frame
-    uint32_t active[VS_SIM_MAX_VOXMAPS];
-    std::vector<uint8_t> failed;  // [thread]: a subtree call of the posted tick failed
-    vs_contact_params params;
-    std::atomic<uint64_t> epoch{0};
-    std::atomic<uint32_t> done{0};
-    std::atomic<bool> quit{false};
-  } pool;
+  vs_contact_pool* pool = nullptr;  // config.threads > 1: the shell's subtrees shared out among threads
 };
 
 namespace {
-
-// Thread w's share of the posted tick.
-void pool_work(vs_sim* sim, size_t w) {
-  vs_sim::Pool& P = sim->pool;
-  P.failed[w] = 0;
-  for (uint32_t m = 0; m < sim->map_count; ++m) {
-    vs_contact_result& sum = P.parts[w * VS_SIM_MAX_VOXMAPS + m];
-    std::memset(&sum, 0, sizeof sum);
-    if (!P.active[m]) continue;
-    for (uint32_t node : P.share[w]) {
-      vs_contact_result r;
-      if (vs_contact_subtree(sim->maps[m], sim->shell, node, &P.rel[m], &P.params, &r) != VS_OK)
-        P.failed[w] = 1;
-      vs_contact_accumulate(&sum, &r);
-    }
-  }
-}
-
-void pool_worker(vs_sim* sim, size_t w) {
-  vs_sim::Pool& P = sim->pool;
-  uint64_t seen = 0;
-  while (true) {
-    uint64_t now;
-    while ((now = P.epoch.load(std::memory_order_acquire)) == seen) {
-      if (P.quit.load(std::memory_order_relaxed)) return;
-      std::this_thread::yield();
-    }
-    if (P.quit.load(std::memory_order_relaxed)) return;
-    seen = now;
-    pool_work(sim, w);
-    P.done.fetch_add(1, std::memory_order_acq_rel);
-  }
-}
-
-// Subtree roots for T threads: at least 8 T of them where the hierarchy has that many, dealt out round-robin.
-std::vector<std::vector<uint32_t>> share_subtrees(const vs_pointshell& s, uint32_t threads) {
-  std::vector<uint32_t> level(vs_pointshell_subtrees(&s, 8 * threads, nullptr, 0));
-  vs_pointshell_subtrees(&s, 8 * threads, level.data(), uint32_t(level.size()));
-  std::vector<std::vector<uint32_t>> out(threads);
-  for (size_t i = 0; i < level.size(); ++i) out[i % threads].push_back(level[i]);
-  return out;
-}
 
 constexpr auto rotate = voxshell::detail::qrotate;
 constexpr auto unit = voxshell::detail::qunit;
@@ -187,27 +134,16 @@ vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell,
   }
   const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}};
   vs_sim_reset(s, &identity);
-  if (config->threads > 1 && config->threads <= 256) {
-    try {
-      s->pool.share = share_subtrees(*shell, config->threads);
-      s->pool.parts.resize(size_t(config->threads) * VS_SIM_MAX_VOXMAPS);
-      s->pool.failed.assign(config->threads, 0);
-      for (size_t w = 1; w < config->threads; ++w) s->pool.workers.emplace_back(pool_worker, s, w);
-    } catch (...) {
-      vs_sim_destroy(s);
-      return VS_ERR_INVALID_ARGUMENT;
-    }
+  if (config->threads > 1 && vs_contact_pool_create(shell, config->threads, &s->pool) != VS_OK) {
+    vs_sim_destroy(s);
+    return VS_ERR_INVALID_ARGUMENT;
   }
   *out = s;
   return VS_OK;
 }
 
 void vs_sim_destroy(vs_sim* sim) {
-  if (sim) {
-    sim->pool.quit.store(true, std::memory_order_relaxed);
-    sim->pool.epoch.fetch_add(1, std::memory_order_release);
-    for (auto& t : sim->pool.workers) t.join();
-  }
+  if (sim) vs_contact_pool_destroy(sim->pool);
   delete sim;
 }
 
@@ -276,28 +212,21 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
   vs_pose shell_pose;
   std::memcpy(shell_pose.p, shell_t, sizeof shell_pose.p);
   std::memcpy(shell_pose.q, st.q, sizeof shell_pose.q);
-  vs_sim::Pool& P = sim->pool;
-  if (!P.workers.empty() && params.point_budget == 0) {
-    // Post the tick (each voxmap's relative pose), take share 0, wait for the others: atomics only.
-    P.params = params;
+  if (sim->pool && params.point_budget == 0) {
+    // Each active voxmap's relative pose; the pool shares the shell's subtrees out (atomics only).
+    const vs_voxmap* maps[VS_SIM_MAX_VOXMAPS];
+    vs_pose rel[VS_SIM_MAX_VOXMAPS];
+    vs_contact_result part[VS_SIM_MAX_VOXMAPS];
     for (uint32_t i = 0; i < sim->map_count; ++i) {
-      P.active[i] = sim->map_active[i];
-      if (!P.active[i]) continue;
+      maps[i] = sim->map_active[i] ? sim->maps[i] : nullptr;
+      if (!maps[i]) continue;
       const vs_pose& mp = sim->map_poses[i];  // its q is unit (vs_sim_add_voxmap, vs_sim_set_voxmap)
-      voxshell::detail::pose_in_frame(mp.p, mp.q, shell_t, st.q, P.rel[i].p, P.rel[i].q);
+      voxshell::detail::pose_in_frame(mp.p, mp.q, shell_t, st.q, rel[i].p, rel[i].q);
     }
-    P.done.store(0, std::memory_order_relaxed);
-    P.epoch.fetch_add(1, std::memory_order_acq_rel);
-    pool_work(sim, 0);
-    const uint32_t others = uint32_t(P.workers.size());
-    while (P.done.load(std::memory_order_acquire) < others) {
-    }
-    for (uint8_t f : P.failed)
-      if (f) return fail();
+    if (vs_contact_pool_run(sim->pool, maps, rel, sim->map_count, &params, part) != VS_OK) return fail();
     for (uint32_t i = 0; i < sim->map_count; ++i) {
-      if (!P.active[i]) continue;
-      vs_contact_result r{};
-      for (size_t w = 0; w <= others; ++w) vs_contact_accumulate(&r, &P.parts[w * VS_SIM_MAX_VOXMAPS + i]);
+      if (!maps[i]) continue;
+      const vs_contact_result& r = part[i];
       double f[3], m[3];
       rotate(sim->map_poses[i].q, r.force, f);
       rotate(sim->map_poses[i].q, r.torque, m);

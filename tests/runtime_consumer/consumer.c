@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <voxshell/contact.h>
+#include <voxshell/contact_pool.h>
 #include <voxshell/dynamics.h>
 #include <voxshell/pointshell.h>
 #include <voxshell/voxmap.h>
@@ -31,6 +32,12 @@ int main(void) {
     fprintf(stderr, "a null voxmap must be refused\n");
     return 1;
   }
+  vs_contact_pool* pool = NULL;
+  if (vs_contact_pool_create(NULL, 2, &pool) != VS_ERR_INVALID_ARGUMENT || pool != NULL) {
+    fprintf(stderr, "a pool without a shell must be refused\n");
+    return 1;
+  }
+  vs_contact_pool_destroy(pool);
   vs_body body = {0.2, {{1e-4, 0, 0}, {0, 2e-4, 0}, {0, 0, 3e-4}}};
   vs_coupling coupling;
   if (vs_coupling_defaults(&body, 2000.0, &coupling) != VS_OK || coupling.k_t != 2000.0) {
