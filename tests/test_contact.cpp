@@ -71,6 +71,19 @@ void open_scene(Scene& sc) {
   }
 }
 
+// The box [-1, 1]^3 as a voxmap of voxel size h, and a ball of the radius (icosphere level) as a shell of
+// that many points, opened.
+void ball_in_box(Scene& sc, double h, uint32_t points, double radius, int level) {
+  sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), h);
+  PointShellOptions o;
+  o.points = points;
+  auto shell = build_point_shell(test::make_icosphere({0, 0, 0}, radius, level), o);
+  ASSERT_TRUE(shell.ok());
+  sc.shell_bytes = encode_pointshell(shell.value());
+  open_scene(sc);
+}
+
+
 vs_contact_result contact(const Scene& sc, vs_pose pose, double k, vs_depth_mode mode) {
   const vs_contact_params params{k, uint32_t(mode), 0};
   vs_contact_result r;
@@ -287,13 +300,8 @@ TEST_P(Contact, BadArgumentsAreRefused) {
 // close to the full one and improves as the budget grows.
 TEST_P(Contact, PointBudgetGoesCoarseToFine) {
   Scene sc;
-  sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.04);
-  PointShellOptions o;
-  o.points = 20000;
-  auto shell = build_point_shell(test::make_icosphere({0, 0, 0}, 0.3, 4), o);
-  ASSERT_TRUE(shell.ok());
-  sc.shell_bytes = encode_pointshell(shell.value());
-  open_scene(sc);
+  ball_in_box(sc, 0.04, 20000, 0.3, 4);
+  if (HasFatalFailure()) return;
   // The ball half sunk through the top face: about half its points in contact.
   const vs_pose pose{{0.05, -0.02, 1.0}, {1, 0, 0, 0}};
   auto run = [&](uint32_t budget) {
@@ -305,7 +313,7 @@ TEST_P(Contact, PointBudgetGoesCoarseToFine) {
   const vs_contact_result full = run(0);
   ASSERT_GT(full.contacts, 5000u);
   EXPECT_EQ(full.represented, 0u);
-  const vs_contact_result ample = run(uint32_t(shell->points.size()));
+  const vs_contact_result ample = run(sc.shell.point_count);
   EXPECT_EQ(ample.represented, 0u);
   EXPECT_EQ(ample.contacts, full.contacts);
   EXPECT_EQ(ample.force[2], full.force[2]);
@@ -373,13 +381,8 @@ TEST_P(Contact, SceneSumsPosedPairsAndCullsFarOnes) {
 // them; their contacts sum to the whole shell's.
 TEST(ContactKernels, SubtreesPartitionTheShellAndSumToThePair) {
   Scene sc;
-  sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.05);
-  PointShellOptions o;
-  o.points = 5000;
-  auto shell = build_point_shell(test::make_icosphere({0, 0, 0}, 0.4, 3), o);
-  ASSERT_TRUE(shell.ok());
-  sc.shell_bytes = encode_pointshell(shell.value());
-  open_scene(sc);
+  ball_in_box(sc, 0.05, 5000, 0.4, 3);
+  if (HasFatalFailure()) return;
   for (uint32_t want : {1u, 4u, 16u, 64u, 1000000u}) {
     const uint32_t n = vs_pointshell_subtrees(&sc.shell, want, nullptr, 0);
     std::vector<uint32_t> nodes(n);
@@ -411,13 +414,8 @@ TEST(ContactKernels, SubtreesPartitionTheShellAndSumToThePair) {
 // each voxmap's result is vs_contact_pair()'s, a null voxmap gives zero; what it cannot do is refused.
 TEST(ContactPool, EachVoxmapGetsThePairsResult) {
   Scene sc;
-  sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.05);
-  PointShellOptions o;
-  o.points = 5000;
-  auto shell = build_point_shell(test::make_icosphere({0, 0, 0}, 0.4, 3), o);
-  ASSERT_TRUE(shell.ok());
-  sc.shell_bytes = encode_pointshell(shell.value());
-  open_scene(sc);
+  ball_in_box(sc, 0.05, 5000, 0.4, 3);
+  if (HasFatalFailure()) return;
   const vs_voxmap* maps[3] = {&sc.map, nullptr, &sc.map};
   const vs_pose poses[3] = {{{0.05, 0.02, 0.8}, {1, 0, 0, 0}},
                             {{0, 0, 0}, {1, 0, 0, 0}},
