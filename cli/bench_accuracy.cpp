@@ -5,7 +5,8 @@
 //   - at N random voxel centres of the stored region (the interior and the exterior band): maximum, RMS and
 //   p99,
 //     in voxels and in mesh units, the fraction on the wrong side, and the error against depth in bins;
-//   - at N random points of that region, looked up as the runtime does (nearest voxel, and trilinear).
+//   - at N random points of that region (uniform in its voxels), looked up as the runtime does (nearest voxel,
+//     and trilinear).
 // OpenVDB's meshToSignedDistanceField on the same mesh and grid is a row of the same table, timed in the same
 // run.
 // An assembly of overlapping parts is measured to the boundary of their union (see Reference below); samples
@@ -24,7 +25,10 @@
 
 #include <malloc.h>
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <functional>
 #include <numeric>
 #include <chrono>
 #include <cmath>
@@ -140,7 +144,9 @@ struct Reference {
       *out = winding(local) >= 0.5 ? d : -d;
       return true;
     }
-    if (!parts->inside_any(local)) {
+    // Inside some part: the whole mesh's winding number is the number of parts that hold the point (closed,
+    // outward parts), so one evaluation decides what one a part would.
+    if (winding(local) < 0.5) {
       *out = -d;
       return true;
     }
@@ -151,7 +157,7 @@ struct Reference {
     // touches another part's face is buried: the ray goes on into that part. The winding number on such a
     // face itself is 1/2 and would decide nothing.)
     const Vec3 dir = (hit.point - local) / std::sqrt(hit.dist2);
-    return !parts->inside_any(hit.point + dir * 1e-3);
+    return winding(hit.point + dir * 1e-3) < 0.5;
   }
 };
 
@@ -215,37 +221,64 @@ int run_bench_accuracy(const AccuracyArgs& a) {
       const double h = g.voxel_size, lo = -a.band_out * h;
       const Reference ref(mesh.value(), g);
       // Samples of the stored region: voxel centres whose exact value is above the far exterior, and points
-      // uniform in the grid's box kept where the exact distance is.
+      // uniform in the region's voxels kept where the exact distance is (so a thin or flat mesh in a large box
+      // costs no more). The references are evaluated in parallel, in batches drawn in order from one seed.
       std::mt19937_64 rng(1);
       std::vector<size_t> region;
       for (size_t v = 0; v < ex.count(); ++v)
         if (ex.values[v] > float(lo)) region.push_back(v);
-      std::vector<size_t> centres;
-      std::vector<double> centre_ref;
-      size_t unresolved = 0, drawn = 0;
-      for (size_t tries = 0; centres.size() < std::min(a.samples, region.size()) && tries < 4 * a.samples;
-           ++tries) {
-        const size_t c = region[std::uniform_int_distribution<size_t>(0, region.size() - 1)(rng)];
-        double r = 0;
-        ++drawn;
-        if (!ref(g.corner_local(c) + Vec3{0.5, 0.5, 0.5}, &r)) {
-          ++unresolved;
-          continue;
+      std::uniform_int_distribution<size_t> pick(0, std::max<size_t>(region.size(), 1) - 1);
+      std::uniform_real_distribution<double> jitter(-0.5, 0.5);
+      // Draws candidates in batches until `want` are kept or `budget` were drawn; returns how many were drawn.
+      auto sample = [&](size_t want, size_t budget, const std::function<Vec3()>& draw,
+                        const std::function<bool(bool, double)>& keep, std::vector<Vec3>& kept_p,
+                        std::vector<double>& kept_r, size_t* rejected_unresolved) {
+        size_t drawn = 0;
+        std::vector<Vec3> batch;
+        std::vector<double> rs;
+        std::vector<uint8_t> resolved;
+        while (kept_p.size() < want && drawn < budget && !region.empty()) {
+          const size_t n = std::min(budget - drawn, std::max<size_t>(1024, 2 * (want - kept_p.size())));
+          batch.resize(n);
+          for (Vec3& q : batch) q = draw();
+          rs.assign(n, 0);
+          resolved.assign(n, 0);
+          tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t i = r.begin(); i != r.end(); ++i) resolved[i] = ref(batch[i], &rs[i]);
+          });
+          for (size_t i = 0; i < n && kept_p.size() < want; ++i) {
+            ++drawn;
+            if (!resolved[i] && rejected_unresolved) ++*rejected_unresolved;
+            if (!keep(resolved[i], rs[i])) continue;
+            kept_p.push_back(batch[i]);
+            kept_r.push_back(rs[i]);
+          }
         }
-        centres.push_back(c);
-        centre_ref.push_back(r);
-      }
+        return drawn;
+      };
+      std::vector<Vec3> centre_p;
+      std::vector<double> centre_ref;
+      size_t unresolved = 0;
+      const size_t drawn = sample(
+          std::min(a.samples, region.size()), 4 * a.samples,
+          [&] { return g.corner_local(region[pick(rng)]) + Vec3{0.5, 0.5, 0.5}; },
+          [](bool resolved, double) { return resolved; }, centre_p, centre_ref, &unresolved);
+      std::vector<size_t> centres(centre_p.size());
+      for (size_t s = 0; s < centres.size(); ++s)
+        centres[s] = size_t(centre_p[s].x) + size_t(g.nx) * (size_t(centre_p[s].y) + size_t(g.ny) * size_t(centre_p[s].z));
       const double unresolved_share = drawn ? double(unresolved) / double(drawn) : 0;
       std::vector<Vec3> points;
       std::vector<double> point_ref;
-      std::uniform_real_distribution<double> ux(0.5, g.nx - 0.5), uy(0.5, g.ny - 0.5), uz(0.5, g.nz - 0.5);
-      for (size_t tries = 0; points.size() < a.samples && tries < 50 * a.samples; ++tries) {
-        const Vec3 p{ux(rng), uy(rng), uz(rng)};
-        double r = 0;
-        if (!ref(p, &r) || r <= lo) continue;
-        points.push_back(p);
-        point_ref.push_back(r);
-      }
+      sample(
+          a.samples, 50 * a.samples,
+          [&] {
+            const Vec3 c = g.corner_local(region[pick(rng)]) + Vec3{0.5, 0.5, 0.5};
+            const Vec3 q = c + Vec3{jitter(rng), jitter(rng), jitter(rng)};
+            // Between the outermost centres, where trilinear lookups are defined.
+            return Vec3{std::clamp(q.x, 0.5, g.nx - 0.5), std::clamp(q.y, 0.5, g.ny - 0.5),
+                        std::clamp(q.z, 0.5, g.nz - 0.5)};
+          },
+          [&](bool resolved, double r) { return resolved && r > lo; }, points, point_ref, nullptr);
       if (ref.assembly() && !a.json && !a.csv)
         std::fprintf(stderr,
                      "bench accuracy: %s is an assembly: measured to its union's boundary; %.1f%% of the sampled "
