@@ -1,5 +1,5 @@
 // voxshell bench accuracy MESH... [--resolutions ...] [--methods ...] [--samples N] [--repeats R]
-// [--json|--csv]: for each mesh, resolution and method, the build time (median of R runs), the peak memory of
+// [--sign flood|winding] [--json|--csv]: for each mesh, resolution and method, the build time (median of R runs), the peak memory of
 // a run, and the error of the stored distances against the exact signed distance to the triangles, computed
 // here in double (a BVH in grid-local coordinates, the sign from the generalized winding number):
 //   - at N random voxel centres of the stored region (the interior and the exterior band): maximum, RMS and
@@ -209,6 +209,7 @@ int run_bench_accuracy(const AccuracyArgs& a) {
       VoxelizeOptions opt;
       opt.resolution = res;
       opt.band_out = a.band_out;
+      opt.sign = a.winding ? SignMode::kWinding : SignMode::kFlood;
       // The grid every method shares, and the exact reference on it.
       opt.method = VS_METHOD_EXACT;
       auto probe = voxelize(mesh.value(), opt);

@@ -15,6 +15,7 @@ struct AccuracyArgs {
   double band_out = 3;
   bool json = false, csv = false;
   bool check = false;  // exit 1 if a method leaves its stated error envelope (see bench_accuracy.cpp)
+  bool winding = false;  // our methods' inside from the winding number (--sign winding), for open meshes
 };
 
 int run_bench_accuracy(const AccuracyArgs& a);

@@ -78,6 +78,7 @@ struct Args {
   std::string spacings = "0.05,0.025,0.0125";  // forces
   int poses = 200;                              // forces
   std::string resolutions = "32,64,128,256", methods = "exact,edt,chamfer,chamfer5,openvdb";
+  std::string sign = "flood";  // accuracy
   size_t samples = 100000;
 };
 
@@ -280,6 +281,7 @@ int run_bench(const Args& a) {
     acc.repeats = a.repeats_given ? a.repeats : 3;
     acc.samples = a.samples;
     acc.json = a.json, acc.csv = a.csv, acc.check = a.check;
+    acc.winding = a.sign == "winding";
     return run_bench_accuracy(acc);
   }
   std::vector<KernelChoice> kernels;
@@ -378,6 +380,9 @@ void add_bench(CLI::App& app, Runner& run) {
       ->capture_default_str()
       ->check(CLI::Range(size_t(100), size_t(100000000)));
   c->add_flag("--csv", a->csv, "accuracy: CSV output");
+  c->add_option("--sign", a->sign, "accuracy: inside/outside of our methods, flood or winding (for open meshes)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"flood", "winding"}));
   c->add_flag("--check", a->check, "accuracy: exit 1 if a method leaves its stated error envelope; stability: if a case misses its expectation");
   c->add_flag("--build-largest", a->build_largest,
               "stability: build the largest grid that fits in memory (minutes, most of the machine's memory)");
