@@ -19,7 +19,8 @@
 // `voxshell bench accuracy` (a reference exact wherever the nearest face point is on the union's boundary)
 // measures 0.0000 voxel on cycloidal (100 closed parts, 23,364 crossing faces) at 32 and 64 and 0.011 at 128.
 // Open parts (a CAD triangle soup such as 2CylinderEngine) have no inside: a probe's winding number there is a
-// fraction and nothing is bounded; 0.26, 0.84 and 1.7 voxels are measured on 2CylinderEngine at 32, 64, 128.
+// fraction and nothing is bounded; 0.51, 1.37 and 3.07 voxels are measured on 2CylinderEngine.glb at 32, 64 and
+// 128 (benchmarks/results/assemblies.md).
 // Faces shared by two parts that touch from opposite sides are buried; coplanar faces of parts on the same side
 // are kept. Parts must be consistently oriented (outward normals).
 #pragma once
