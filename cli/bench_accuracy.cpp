@@ -101,27 +101,17 @@ struct Reference {
   std::vector<Vec3> verts;
   TriangleBvh bvh;
   FastWindingNumber winding;
-  std::vector<uint32_t> component;     // per mesh triangle; empty unless the mesh is an assembly
-  std::unique_ptr<PartWinding> parts;  // likewise
+  Assembly kind_ = Assembly::kNone;
   double h;
   Reference(const TriangleMesh& mesh, const GridSpec& g)
       : verts(local_vertices(mesh, g)),
         bvh(local_triangles(mesh, verts)),
         winding(verts, mesh.triangles),
         h(g.voxel_size) {
-    if (has_overlapping_components(verts, mesh.triangles)) {
-      component = triangle_components(verts.size(), mesh.triangles);
-      parts = std::make_unique<PartWinding>(verts, mesh.triangles, component);
-      // Closed (mod 2): every edge has an even number of faces.
-      const EdgeRuns edges = edge_runs(verts.size(), mesh.triangles);
-      closed_parts = true;
-      for (size_t e = 0; e < edges.edges() && closed_parts; ++e) closed_parts = (edges.run[e + 1] - edges.run[e]) % 2 == 0;
-    }
+    if (has_overlapping_components(verts, mesh.triangles))
+      kind_ = edge_runs(verts.size(), mesh.triangles).closed_mod2() ? Assembly::kClosedParts : Assembly::kOpenParts;
   }
-  bool closed_parts = false;
-  Assembly kind() const {
-    return !parts ? Assembly::kNone : closed_parts ? Assembly::kClosedParts : Assembly::kOpenParts;
-  }
+  Assembly kind() const { return kind_; }
   static std::vector<Vec3> local_vertices(const TriangleMesh& mesh, const GridSpec& g) {
     std::vector<Vec3> v(mesh.vertices.size());
     for (size_t i = 0; i < v.size(); ++i) v[i] = g.to_local(mesh.vertices[i]);
@@ -135,12 +125,12 @@ struct Reference {
     }
     return t;
   }
-  bool assembly() const { return parts != nullptr; }
+  bool assembly() const { return kind_ != Assembly::kNone; }
   // The signed distance at `local`, false where it is unresolved (see above).
   bool operator()(Vec3 local, double* out) const {
     const TriangleBvh::Hit hit = bvh.nearest(local, HUGE_VAL);
     const double d = std::sqrt(hit.dist2) * h;
-    if (!parts) {
+    if (!assembly()) {
       *out = winding(local) >= 0.5 ? d : -d;
       return true;
     }

@@ -32,8 +32,8 @@ PseudonormalSign::PseudonormalSign(const std::vector<Vec3>& v, const std::vector
     Vec3 sum{0, 0, 0};
     for (uint32_t k = er.run[e]; k < er.run[e + 1]; ++k) sum += face_n_[er.half[k] / 3];
     for (uint32_t k = er.run[e]; k < er.run[e + 1]; ++k) edge_n_[er.half[k]] = sum;
-    if ((er.run[e + 1] - er.run[e]) % 2) closed_ = false;
   }
+  closed_ = er.closed_mod2();
 }
 
 bool PseudonormalSign::inside(Vec3 p, Vec3 closest, uint32_t t, TriFeature f) const {

@@ -361,59 +361,52 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
   return out;
 }
 
-std::vector<uint32_t> triangle_components(size_t vertex_count, const std::vector<std::array<uint32_t, 3>>& triangles) {
-  std::vector<uint32_t> parent(triangles.size());
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&](uint32_t x) {
+namespace {
+
+// Union-find over n elements (path halving), labelled 0, 1, ... in order of first appearance.
+struct DisjointSets {
+  std::vector<uint32_t> parent;
+  explicit DisjointSets(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  uint32_t find(uint32_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
-  };
-  // Only an edge with exactly two faces joins them: parts of an assembly that touch along an edge (a
-  // non-manifold edge, four faces) or at a vertex stay apart.
-  const EdgeRuns edges = edge_runs(vertex_count, triangles);
-  for (size_t e = 0; e < edges.edges(); ++e) {
-    if (edges.run[e + 1] - edges.run[e] != 2) continue;
-    const uint32_t a = find(edges.half[edges.run[e]] / 3), b = find(edges.half[edges.run[e] + 1] / 3);
+  }
+  void unite(uint32_t a, uint32_t b) {
+    a = find(a), b = find(b);
     if (a != b) parent[b] = a;
   }
-  std::vector<uint32_t> id(triangles.size(), UINT32_MAX), out(triangles.size());
-  uint32_t next = 0;
-  for (size_t t = 0; t < triangles.size(); ++t) {
-    const uint32_t r = find(uint32_t(t));
-    if (id[r] == UINT32_MAX) id[r] = next++;
-    out[t] = id[r];
+  // The label of element_of(t)'s set for t < count.
+  template <class ElementOf>
+  std::vector<uint32_t> labels(size_t count, ElementOf element_of) {
+    std::vector<uint32_t> id(parent.size(), UINT32_MAX), out(count);
+    uint32_t next = 0;
+    for (size_t t = 0; t < count; ++t) {
+      const uint32_t r = find(element_of(t));
+      if (id[r] == UINT32_MAX) id[r] = next++;
+      out[t] = id[r];
+    }
+    return out;
   }
-  return out;
-}
-
-namespace {
+};
 
 // Components through shared vertices: cheaper than triangle_components (no edges), and coarser.
 std::vector<uint32_t> vertex_components(size_t vertex_count, const std::vector<std::array<uint32_t, 3>>& triangles) {
-  std::vector<uint32_t> parent(vertex_count);
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&](uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (const auto& t : triangles) {
-    const uint32_t r0 = find(t[0]);
-    for (int c = 1; c < 3; ++c) {
-      const uint32_t r = find(t[c]);
-      if (r != r0) parent[r] = r0;
-    }
-  }
-  std::vector<uint32_t> id(vertex_count, UINT32_MAX), out(triangles.size());
-  uint32_t next = 0;
-  for (size_t t = 0; t < triangles.size(); ++t) {
-    const uint32_t r = find(triangles[t][0]);
-    if (id[r] == UINT32_MAX) id[r] = next++;
-    out[t] = id[r];
-  }
-  return out;
+  DisjointSets sets(vertex_count);
+  for (const auto& t : triangles) sets.unite(t[0], t[1]), sets.unite(t[0], t[2]);
+  return sets.labels(triangles.size(), [&](size_t t) { return triangles[t][0]; });
 }
 
 }  // namespace
+
+std::vector<uint32_t> triangle_components(size_t vertex_count, const std::vector<std::array<uint32_t, 3>>& triangles) {
+  DisjointSets sets(triangles.size());
+  // Only an edge with exactly two faces joins them: parts of an assembly that touch along an edge (a
+  // non-manifold edge, four faces) or at a vertex stay apart.
+  const EdgeRuns edges = edge_runs(vertex_count, triangles);
+  for (size_t e = 0; e < edges.edges(); ++e)
+    if (edges.run[e + 1] - edges.run[e] == 2) sets.unite(edges.half[edges.run[e]] / 3, edges.half[edges.run[e] + 1] / 3);
+  return sets.labels(triangles.size(), [](size_t t) { return uint32_t(t); });
+}
 
 bool has_overlapping_components(const std::vector<Vec3>& vertices,
                                 const std::vector<std::array<uint32_t, 3>>& triangles) {
