@@ -6,6 +6,7 @@
 
 #include "test_util.h"
 #include "voxelizer/closest_triangle_bvh.h"
+#include "voxelizer/euclidean_distance_transform.h"
 #include "voxelizer/fast_winding_number.h"
 #include "voxelizer/flood_fill.h"
 #include "voxelizer/orient_faces.h"
@@ -366,6 +367,62 @@ TEST(FloodFill, EqualsBreadthFirstSearch) {
     const uint64_t filled = flood_fill_exterior(g, state);
     ASSERT_EQ(state, expect) << "trial " << trial;
     EXPECT_EQ(filled, uint64_t(std::count(expect.begin(), expect.end(), uint8_t(kExterior))));
+  }
+}
+
+// edt_nearest_seed(): every voxel's nearest seed at the brute-force squared distance, with and without caps
+// (within the cap exact, beyond it no seed nearer than the cap), on grids with few, many and no seeds.
+TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 10; ++trial) {
+    GridSpec g;
+    g.nx = 5 + uint32_t(trial * 3), g.ny = 4 + uint32_t(trial * 2), g.nz = 3 + uint32_t(trial);
+    g.voxel_size = 1;
+    const size_t n = g.count();
+    std::bernoulli_distribution pick(trial == 0 ? 0.0 : 0.004 * trial * trial);
+    std::vector<uint64_t> seeds;
+    std::vector<size_t> row_start(size_t(g.ny) * g.nz + 1, 0);
+    for (size_t v = 0; v < n; ++v)
+      if (pick(rng) || (trial == 9 && v == n / 2)) {
+        seeds.push_back(v);
+        ++row_start[v / g.nx + 1];
+      }
+    for (size_t r = 1; r < row_start.size(); ++r) row_start[r] += row_start[r - 1];
+    for (int64_t cap : {kEdtInf, int64_t(2), int64_t(9)}) {
+      std::vector<uint32_t> words(n);
+      std::vector<uint32_t> nearest(n, 7u);
+      std::vector<int64_t> d2(n, -1);
+      EdtLastPass last;
+      // Line caps: every other line asks for less than the global cap.
+      last.cap2 = [&](uint32_t i, uint32_t j, const int64_t*) { return (i + j) % 2 ? kEdtInf : cap / 2; };
+      last.finish = [&](uint32_t i, uint32_t j, const uint32_t* s, const int64_t* d) {
+        for (uint32_t k = 0; k < g.nz; ++k) nearest[g.index(i, j, k)] = s[k], d2[g.index(i, j, k)] = d[k];
+      };
+      edt_nearest_seed(g, seeds, row_start, cap, reinterpret_cast<AliasU32*>(words.data()), last);
+      for (uint32_t k = 0; k < g.nz; ++k)
+        for (uint32_t j = 0; j < g.ny; ++j)
+          for (uint32_t i = 0; i < g.nx; ++i) {
+            const size_t v = g.index(i, j, k);
+            int64_t best = kEdtInf;
+            for (uint64_t s : seeds) {
+              const Vec3 c = g.corner_local(s);
+              const int64_t dx = int64_t(c.x) - i, dy = int64_t(c.y) - j, dz = int64_t(c.z) - k;
+              best = std::min(best, dx * dx + dy * dy + dz * dz);
+            }
+            const int64_t line_cap = (i + j) % 2 ? cap : std::min(cap, cap / 2);
+            if (seeds.empty()) {
+              ASSERT_EQ(nearest[v], kNoSeed);
+            } else if (best <= line_cap) {
+              ASSERT_NE(nearest[v], kNoSeed) << trial << " " << v;
+              const Vec3 c = g.corner_local(seeds[nearest[v]]);
+              const int64_t dx = int64_t(c.x) - i, dy = int64_t(c.y) - j, dz = int64_t(c.z) - k;
+              ASSERT_EQ(dx * dx + dy * dy + dz * dz, best) << "trial " << trial << " voxel " << v << " cap " << cap;
+              ASSERT_EQ(d2[v], best);
+            } else if (nearest[v] != kNoSeed) {
+              ASSERT_GT(d2[v], line_cap) << "trial " << trial << " voxel " << v;
+            }
+          }
+    }
   }
 }
 

@@ -1,6 +1,7 @@
 // The shared real meshes (../shared/data/meshes, see its SOURCES.md): every format loads, formats agree, holes are
 // detected, degenerate faces give no NaN, extreme coordinates are stable, and the file formats round-trip.
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <fstream>
@@ -153,6 +154,20 @@ TEST(SharedMeshes, DegenerateTrianglesGiveNoNaN) {
       EXPECT_GT(rep.counts[2], 0u);
     }
   }
+}
+
+// An assembly's union boundary is cut into pieces by whichever threads are free; the voxmap must not depend on
+// them (the EDT takes its triangles from the pieces, so their order once decided equidistant ties).
+TEST(SharedMeshes, AssemblyVoxmapsDoNotDependOnThreads) {
+  auto m = load_mesh(mesh_path("cycloidal.ply"));
+  ASSERT_TRUE(m.ok());
+  VoxelizeOptions opt;
+  opt.resolution = 32;
+  opt.method = VS_METHOD_EDT;
+  VoxmapData one, many;
+  tbb::task_arena(1).execute([&] { one = voxelize_ok(m.value(), opt, nullptr); });
+  tbb::task_arena(4).execute([&] { many = voxelize_ok(m.value(), opt, nullptr); });
+  EXPECT_EQ(one.values, many.values);
 }
 
 // Grid-local coordinates: a mesh far from the origin, or at a tiny scale, voxelizes like its centred or

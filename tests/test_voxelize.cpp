@@ -188,10 +188,11 @@ TEST(VoxelizeSphere, ChamferAndEdtStayInsideTheirErrorEnvelopes) {
   EXPECT_LT(mean_error[VS_METHOD_CHAMFER5], mean_error[VS_METHOD_CHAMFER]);
 }
 
-// The chamfer passes run as a pipeline over slices; any thread count must give the serial result bit for bit.
-TEST(VoxelizeSphere, ChamferPipelineMatchesOneThread) {
+// The chamfer passes run as a pipeline over slices, the EDT's lines in any order; any thread count must give the
+// serial result bit for bit.
+TEST(VoxelizeSphere, ChamferPipelineAndEdtMatchOneThread) {
   const TriangleMesh sphere = test::make_icosphere({0, 0, 0}, 1.0, 3);
-  for (vs_method method : {VS_METHOD_CHAMFER, VS_METHOD_CHAMFER5}) {
+  for (vs_method method : {VS_METHOD_CHAMFER, VS_METHOD_CHAMFER5, VS_METHOD_EDT}) {
     VoxelizeOptions opt;
     opt.resolution = 40;
     opt.method = method;

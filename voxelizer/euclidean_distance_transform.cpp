@@ -3,21 +3,23 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
-#include <cmath>
+#include <algorithm>
 #include <limits>
-
-#include "formats/grid_vector.h"
 
 namespace voxshell {
 namespace {
 
+constexpr int64_t kInfD = kEdtInf;
+
 struct LineBuffers {
   // Squared distances are integers; the envelope's breakpoints are fractions num / den (den > 0) compared by
-  // cross-multiplication in 128 bits, so the transform is exact with no division.
+  // cross-multiplication (in 128 bits when the grid is large enough for 64 to overflow), so the transform is
+  // exact with no division.
   std::vector<int64_t> f, d, g, z_num, z_den;  // g[q] = f[q] + q^2
   std::vector<uint32_t> ft, out_ft;
   std::vector<int> v;
   void resize(size_t n) {
+    if (f.size() >= n) return;
     f.resize(n);
     d.resize(n);
     g.resize(n);
@@ -29,12 +31,17 @@ struct LineBuffers {
   }
 };
 
-constexpr int64_t kInfD = std::numeric_limits<int64_t>::max();
-
 // a / b <= c / d for b, d > 0.
-inline bool frac_le(int64_t a, int64_t b, int64_t c, int64_t d) { return __int128(a) * d <= __int128(c) * b; }
+template <bool kWide>
+inline bool frac_le(int64_t a, int64_t b, int64_t c, int64_t d) {
+  if constexpr (kWide)
+    return __int128(a) * d <= __int128(c) * b;
+  else
+    return a * d <= c * b;
+}
 
 // 1D: d[q] = min_p (q-p)^2 + f[p] (f = kInfD: no seed), and the feature of the minimizing p.
+template <bool kWide>
 void envelope(int n, LineBuffers& b) {
   int k = -1;
   for (int q = 0; q < n; ++q) {
@@ -44,7 +51,7 @@ void envelope(int n, LineBuffers& b) {
       // Intersection of the parabolas from v[k] and q: s = (g[q] - g[p]) / (2 (q - p)).
       const int p = b.v[k];
       const int64_t num = b.g[q] - b.g[p], den = 2 * int64_t(q - p);
-      if (k > 0 && frac_le(num, den, b.z_num[k], b.z_den[k])) {
+      if (k > 0 && frac_le<kWide>(num, den, b.z_num[k], b.z_den[k])) {
         --k;
       } else {
         ++k;
@@ -69,75 +76,114 @@ void envelope(int n, LineBuffers& b) {
   // z[k + 1] is +infinity.
   int j = 0;
   for (int q = 0; q < n; ++q) {
-    while (j < k && !frac_le(q, 1, b.z_num[j + 1], b.z_den[j + 1])) ++j;  // z[j + 1] < q
+    while (j < k && !frac_le<kWide>(q, 1, b.z_num[j + 1], b.z_den[j + 1])) ++j;  // z[j + 1] < q
     const int p = b.v[j];
     b.d[q] = int64_t(q - p) * (q - p) + b.f[p];
     b.out_ft[q] = b.ft[p];
   }
 }
 
+struct SeedXyz {
+  int32_t x, y, z;
+};
+
+template <bool kWide>
+void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std::vector<size_t>& row_start,
+               int64_t cap2, AliasU32* ids, const EdtLastPass& last) {
+  const uint32_t nx = g.nx, ny = g.ny, nz = g.nz;
+  const size_t plane = size_t(nx) * ny;
+  std::vector<SeedXyz> xyz(seeds.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, seeds.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t s = r.begin(); s != r.end(); ++s) {
+      const uint64_t v = seeds[s];
+      xyz[s] = {int32_t(v % nx), int32_t(v / nx % ny), int32_t(v / plane)};
+    }
+  });
+
+  // x: the nearest seed along each row, from the row's sorted seeds (ties to the left). Writes every word.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(ny) * nz, 64), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t row = r.begin(); row != r.end(); ++row) {
+      AliasU32* out = ids + row * nx;
+      const size_t s0 = row_start[row], s1 = row_start[row + 1];
+      if (s0 == s1) {
+        std::fill(out, out + nx, kNoSeed);
+        continue;
+      }
+      size_t s = s0;
+      for (uint32_t q = 0; q < nx; ++q) {
+        // Advance while the next seed is at least as near (strictly nearer: ties stay left).
+        while (s + 1 < s1 && int64_t(xyz[s + 1].x) - q < int64_t(q) - xyz[s].x) ++s;
+        out[q] = uint32_t(s);
+      }
+    }
+  });
+
+  tbb::enumerable_thread_specific<LineBuffers> buffers;
+  auto parabola = [&](uint32_t id, int64_t px, int64_t py, int64_t pz) {
+    if (id == kNoSeed) return kInfD;
+    const SeedXyz& c = xyz[id];
+    const int64_t dx = c.x - px, dy = c.y - py, dz = c.z - pz, d2 = dx * dx + dy * dy + dz * dz;
+    return d2 > cap2 ? kInfD : d2;
+  };
+  // y: lines (i, *, k); consecutive lines are neighbours in x, so that a block of lines shares cache lines.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(nx) * nz, 64), [&](const tbb::blocked_range<size_t>& r) {
+    LineBuffers& b = buffers.local();
+    b.resize(ny);
+    for (size_t line = r.begin(); line != r.end(); ++line) {
+      const uint32_t i = uint32_t(line % nx), k = uint32_t(line / nx);
+      AliasU32* base = ids + i + size_t(k) * plane;
+      bool any = false;
+      for (uint32_t q = 0; q < ny; ++q) {
+        const uint32_t id = base[size_t(q) * nx];
+        b.ft[q] = id;
+        b.f[q] = parabola(id, i, q, k);
+        any |= b.f[q] != kInfD;
+      }
+      if (!any) continue;  // nothing to spread along this line
+      envelope<kWide>(int(ny), b);
+      for (uint32_t q = 0; q < ny; ++q) base[size_t(q) * nx] = b.out_ft[q];
+    }
+  });
+  // z: lines (i, j, *), each under the caller's cap, then to the caller.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, plane, 64), [&](const tbb::blocked_range<size_t>& r) {
+    LineBuffers& b = buffers.local();
+    b.resize(nz);
+    for (size_t line = r.begin(); line != r.end(); ++line) {
+      const uint32_t i = uint32_t(line % nx), j = uint32_t(line / nx);
+      const AliasU32* base = ids + line;
+      for (uint32_t q = 0; q < nz; ++q) {
+        const uint32_t id = base[size_t(q) * plane];
+        b.ft[q] = id;
+        b.f[q] = parabola(id, i, j, q);
+      }
+      const int64_t line_cap = std::min(cap2, last.cap2(i, j, b.f.data()));
+      bool any = false;
+      for (uint32_t q = 0; q < nz; ++q) {
+        if (b.f[q] > line_cap) b.f[q] = kInfD;
+        any |= b.f[q] != kInfD;
+      }
+      if (any) {
+        envelope<kWide>(int(nz), b);
+      } else {
+        std::fill(b.out_ft.begin(), b.out_ft.begin() + nz, kNoSeed);
+        std::fill(b.d.begin(), b.d.begin() + nz, kInfD);
+      }
+      last.finish(i, j, b.out_ft.data(), b.d.data());
+    }
+  });
+}
+
 }  // namespace
 
-void edt_nearest_seed(const GridSpec& g, std::vector<uint32_t>& seed_of, GridVector<uint32_t>* dist2_out) {
-  const size_t n = g.count();
-  // Squared voxel distances, exact integers, saturated at kFar (kNoDistance: no seed yet).
-  GridVector<uint32_t> local;
-  GridVector<uint32_t>& d2 = dist2_out ? *dist2_out : local;
-  d2.resize(n);
-  const int64_t strides[3] = {1, int64_t(g.nx), int64_t(g.nx) * g.ny};
-  const int dims[3] = {int(g.nx), int(g.ny), int(g.nz)};
-  tbb::enumerable_thread_specific<LineBuffers> buffers;
-  for (int axis = 0; axis < 3; ++axis) {
-    // Consecutive lines are neighbours along the lowest other axis, so that a block of lines shares cache lines.
-    const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
-    const int len = dims[axis];
-    const size_t lines = size_t(dims[a1]) * dims[a2];
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, lines, 64), [&](const tbb::blocked_range<size_t>& r) {
-      LineBuffers& b = buffers.local();
-      b.resize(size_t(len));
-      for (size_t line = r.begin(); line != r.end(); ++line) {
-        const int64_t u = int64_t(line % dims[a1]), w = int64_t(line / dims[a1]);
-        const int64_t base = u * strides[a1] + w * strides[a2];
-        const int64_t s = strides[axis];
-        if (axis == 0) {
-          // First pass: f is 0 at seeds and infinite elsewhere, so the envelope is the nearest seed along the
-          // row, found by two sweeps (rows are contiguous).
-          uint32_t* row = seed_of.data() + base;
-          uint32_t* out = d2.data() + base;
-          int last = -1;
-          for (int q = 0; q < len; ++q) {
-            if (row[q] != kNoSeed) last = q;
-            b.v[q] = last;
-          }
-          last = -1;
-          for (int q = len - 1; q >= 0; --q) {
-            if (row[q] != kNoSeed) last = q;
-            int p = b.v[q];
-            if (last >= 0 && (p < 0 || last - q < q - p)) p = last;
-            b.out_ft[q] = p < 0 ? kNoSeed : row[p];
-            out[q] = p < 0 ? kNoDistance : uint32_t(std::min<uint64_t>(uint64_t(q - p) * uint64_t(q - p), kFar));
-          }
-          for (int q = 0; q < len; ++q) row[q] = b.out_ft[q];
-          continue;
-        }
-        bool any = false;
-        for (int q = 0; q < len; ++q) {
-          const size_t v = size_t(base + q * s);
-          b.f[q] = d2[v] == kNoDistance ? kInfD : int64_t(d2[v]);
-          b.ft[q] = seed_of[v];
-          any |= d2[v] != kNoDistance;
-        }
-        if (!any) continue;  // nothing to spread along this line
-        envelope(len, b);
-        for (int q = 0; q < len; ++q) {
-          const size_t v = size_t(base + q * s);
-          d2[v] = b.d[q] == kInfD ? kNoDistance : uint32_t(std::min<int64_t>(b.d[q], kFar));
-          seed_of[v] = b.out_ft[q];
-        }
-      }
-    });
-  }
-
+void edt_nearest_seed(const GridSpec& g, const std::vector<uint64_t>& seeds, const std::vector<size_t>& row_start,
+                      int64_t cap2, AliasU32* ids, const EdtLastPass& last) {
+  // Squared distances reach 3 D^2 and the envelope's cross products 8 D^3 (D the longest side): 64 bits hold
+  // them up to D = 2^19.
+  const uint32_t longest = std::max({g.nx, g.ny, g.nz});
+  if (longest <= (1u << 19))
+    transform<false>(g, seeds, row_start, cap2, ids, last);
+  else
+    transform<true>(g, seeds, row_start, cap2, ids, last);
 }
 
 }  // namespace voxshell

@@ -346,6 +346,7 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
     if (!contested[t] && !tris[t].degenerate && !buried_tri[t]) out.primitives.push_back(tris[t]);
   }
   std::vector<uint64_t> kept, buried;
+  const size_t whole = out.primitives.size();
   for (auto& L : locals) {
     out.primitives.insert(out.primitives.end(), L.prims.begin(), L.prims.end());
     kept.insert(kept.end(), L.kept_voxels.begin(), L.kept_voxels.end());
@@ -353,6 +354,10 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
     out.fragments += L.fragments;
     out.buried_fragments += L.buried_count;
   }
+  // The threads' lists come in no fixed order; each face's pieces were made by one task, in order. Sorted by
+  // face, the primitives (and so the tree's tie-breaks between equidistant triangles) are the same every run.
+  std::stable_sort(out.primitives.begin() + ptrdiff_t(whole), out.primitives.end(),
+                   [](const Triangle& x, const Triangle& y) { return x.source < y.source; });
   for (auto* list : {&kept, &buried}) {
     tbb::parallel_sort(list->begin(), list->end());
     list->erase(std::unique(list->begin(), list->end()), list->end());

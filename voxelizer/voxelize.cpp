@@ -239,7 +239,6 @@ uint64_t estimate_memory(uint64_t voxels, uint64_t triangles, vs_method method, 
   double per_voxel = 11.25;
   if (method == VS_METHOD_EXACT) per_voxel += 1;  // exterior band mask
   if (method == VS_METHOD_CHAMFER || method == VS_METHOD_CHAMFER5) per_voxel += 4;
-  if (method == VS_METHOD_EDT) per_voxel += 8;
   if (union_mode) per_voxel += 2;
   // Mesh copies, BVH and winding-number tree.
   const double per_triangle = union_mode ? 2000 : 600;
@@ -518,6 +517,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
           }
         reach[row] = lo < hi ? RowSpan{std::max(0, lo - kReadReach), std::min(int(g.nx), hi + kReadReach)}
                              : RowSpan{0, 0};
+        if (opt.method == VS_METHOD_EDT) continue;  // the transform writes every voxel
         float* v = values.data() + row * g.nx;
         std::fill(v, v + reach[row].lo, far_exterior);
         std::fill(v + reach[row].lo, v + reach[row].hi, HUGE_VALF);
@@ -600,30 +600,83 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       }
     });
     clock.lap("surface signs");
-    std::vector<uint32_t> seed_of;
     if (opt.method == VS_METHOD_EDT) {
-      seed_of.assign(n, kNoSeed);
-      for (size_t s = 0; s < seeds.size(); ++s) seed_of[seeds[s]] = uint32_t(s);
-      GridVector<uint32_t> seed_d2;
-      edt_nearest_seed(g, seed_of, &seed_d2);
-      clock.lap("edt");
+      // The transform runs in the distance grid's own words, then each finished line becomes distances.
       // Exterior voxels whose nearest surface voxel centre is more than band_out + sqrt(3)/2 away are beyond the
       // band (the surface point lies within sqrt(3)/2 of that centre): no triangle distance needed.
       const double far2 = (band_out + 0.8661) * (band_out + 0.8661);
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 16), [&](const tbb::blocked_range<size_t>& r) {
+      float* vals = values.data();
+      // The cap: interior voxels need their nearest seed whatever its distance, which is at most the distance
+      // to the nearest seed in their own row; exterior ones only within far2.
+      std::atomic<int64_t> cap2{int64_t(std::ceil(far2))};
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
+        int64_t local = 0;
         for (size_t row = r.begin(); row != r.end(); ++row) {
-          const uint32_t j = uint32_t(row % g.ny), k = uint32_t(row / g.ny);
-          for (int i = spans[row].lo; i < spans[row].hi; ++i) {
-            const size_t v = g.index(uint32_t(i), j, k);
-            const uint32_t s = seed_of[v];
-            if (s == kNoSeed || (state[v] == kExterior && double(seed_d2[v]) > far2)) continue;
-            // Distance to the nearest seed's closest triangle: a true distance to the surface, so never below
-            // exact, and exact wherever the voxel shares that triangle with its nearest surface voxel.
-            const Triangle& t = prims[seed_tri[s]];
-            values[v] = float(std::sqrt(closest_on_triangle(Vec3{i + 0.5, j + 0.5, k + 0.5}, t.a, t.b, t.c, t.degenerate).dist2));
+          const uint8_t* st = state.data() + row * g.nx;
+          const size_t s0 = row_start[row], s1 = row_start[row + 1];
+          if (s0 == s1) {
+            if (count_equal(st, g.nx, kOpen)) local = std::numeric_limits<int64_t>::max();
+            continue;
+          }
+          // Gaps before the first seed, between seeds, after the last one: the farthest interior voxel from
+          // the gap's ends.
+          int64_t prev = -1;
+          for (size_t s = s0; s <= s1; ++s) {
+            const int64_t next = s < s1 ? int64_t(seeds[s] - row * g.nx) : -1;
+            const int64_t a = prev + 1, b = next < 0 ? int64_t(g.nx) : next;
+            for (int64_t i = a; i < b; ++i) {
+              if (st[i] != kOpen) continue;
+              const int64_t d = std::min(prev < 0 ? INT64_MAX : i - prev, next < 0 ? INT64_MAX : next - i);
+              local = std::max(local, d == INT64_MAX ? d : d * d);
+            }
+            prev = next;
           }
         }
+        int64_t cur = cap2.load();
+        while (local > cur && !cap2.compare_exchange_weak(cur, local)) {
+        }
       });
+      EdtLastPass last;
+      // A line's cap: over the voxels that need a value, the distance within their plane (interior) or that and
+      // far2 (exterior).
+      last.cap2 = [&](uint32_t i, uint32_t j, const int64_t* partial2) {
+        int64_t cap = -1;
+        for (uint32_t k = 0; k < g.nz; ++k) {
+          const size_t row = j + size_t(k) * g.ny;
+          if (int(i) < spans[row].lo || int(i) >= spans[row].hi) continue;
+          const uint8_t st = state[i + row * g.nx];
+          if (st == kOpen) cap = std::max(cap, partial2[k]);
+          else if (st == kExterior) cap = std::max(cap, std::min(partial2[k], int64_t(std::ceil(far2))));
+        }
+        return cap;
+      };
+      last.finish = [&](uint32_t i, uint32_t j, const uint32_t* nearest, const int64_t* dist2) {
+                         for (uint32_t k = 0; k < g.nz; ++k) {
+                           const size_t row = j + size_t(k) * g.ny, v = i + row * g.nx;
+                           float& out_v = vals[v];
+                           if (int(i) < spans[row].lo || int(i) >= spans[row].hi) {
+                             out_v = far_exterior;
+                             continue;
+                           }
+                           const uint8_t st = state[v];
+                           const uint32_t s = nearest[k];
+                           if (st == kSurface) {
+                             out_v = 0;  // its seed's value, stored below
+                           } else if (s == kNoSeed || (st == kExterior && double(dist2[k]) > far2)) {
+                             out_v = HUGE_VALF;
+                           } else {
+                             // Distance to the nearest seed's closest triangle: a true distance to the surface,
+                             // so never below exact, and exact wherever the voxel shares that triangle with its
+                             // nearest surface voxel.
+                             const Triangle& t = prims[seed_tri[s]];
+                             out_v = float(std::sqrt(
+                                 closest_on_triangle(Vec3{i + 0.5, j + 0.5, k + 0.5}, t.a, t.b, t.c, t.degenerate)
+                                     .dist2));
+                           }
+                         }
+      };
+      edt_nearest_seed(g, seeds, row_start, cap2.load(), reinterpret_cast<AliasU32*>(vals), last);
+      clock.lap("edt");
     } else {
       for (size_t s = 0; s < seeds.size(); ++s) values[seeds[s]] = seed_d[s];
       chamfer_propagate(g, values.data(),
