@@ -63,9 +63,10 @@ int run_voxelize(const Args& a) {
     if (report.leak_check_skipped)
       std::fprintf(stderr, "  leak check: not needed, the surface is closed (every edge has an even number of faces)\n");
     if (report.union_used)
-      std::fprintf(stderr, "  union: %llu buried surface voxels, %llu contested triangles, %llu fragments\n",
+      std::fprintf(stderr, "  union: %llu buried surface voxels, %llu contested triangles, %llu fragments%s\n",
                    (unsigned long long)report.buried_surface_voxels, (unsigned long long)report.contested_triangles,
-                   (unsigned long long)report.union_fragments);
+                   (unsigned long long)report.union_fragments,
+                   report.union_pseudonormal_signs ? "; surface voxels signed by pseudonormals" : "");
   }
   return 0;
 }

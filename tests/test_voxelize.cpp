@@ -284,6 +284,40 @@ TEST(VoxelizeUnion, TwoOverlappingBoxesMeasureDepthToTheUnion) {
   EXPECT_GT(worst, 0.3);
 }
 
+// Parts that do not cross (a box buried in another, and a slab apart): every face is wholly kept or buried, so
+// surface voxels are signed by pseudonormals instead of the parts' winding numbers; values are the closed form
+// to the union (exact everywhere, chamfer at its seeds).
+TEST(VoxelizeUnion, PartsThatDoNotCrossAreSignedByPseudonormals) {
+  TriangleMesh mesh = test::make_box({0, 0, 0}, {2, 2, 2});
+  test::append(mesh, test::make_box({0.5, 0.6, 0.7}, {1.5, 1.3, 1.2}));  // buried whole
+  test::append(mesh, test::make_box({2.5, -0.5, 0.5}, {3.0, 2.5, 1.5}));  // apart
+  auto ref = [](Vec3 p) {
+    return std::max(box_signed_distance(p, {0, 0, 0}, {2, 2, 2}), box_signed_distance(p, {2.5, -0.5, 0.5}, {3.0, 2.5, 1.5}));
+  };
+  for (vs_method method : {VS_METHOD_EXACT, VS_METHOD_CHAMFER}) {
+    VoxelizeOptions opt;
+    opt.resolution = 40;
+    opt.band_out = 1;
+    opt.method = method;
+    VoxelizeReport rep;
+    const VoxmapData m = run(mesh, opt, &rep);
+    ASSERT_TRUE(rep.union_used);
+    EXPECT_EQ(rep.contested_triangles, 0u);
+    EXPECT_TRUE(rep.union_pseudonormal_signs);
+    size_t checked = 0;
+    for (size_t v = 0; v < m.count(); ++v) {
+      const double r = std::max(ref(centre(m, v)), -1 * m.voxel_size);
+      if (method == VS_METHOD_EXACT) {
+        ASSERT_NEAR(m.values[v], r, tolerance(m, r)) << v;
+      } else if (m.classes[v] == VS_VOXEL_SURFACE) {  // seeds: exact, and on the right side
+        ASSERT_NEAR(m.values[v], r, tolerance(m, r)) << v;
+      }
+      ++checked;
+    }
+    EXPECT_GT(checked, 1000u);
+  }
+}
+
 TEST(VoxelizeUnion, ProtrudingPartIsExactToTheUnion) {
   // B pokes out of A's face x=4; depth is measured to the union's boundary.
   TriangleMesh mesh = test::make_box({0, 0, 0}, {4, 2, 2});

@@ -6,11 +6,14 @@
 
 namespace voxshell {
 
-FaceOrientation orient_faces(const std::vector<Vec3>& v, const std::vector<std::array<uint32_t, 3>>& tris) {
+FaceOrientation orient_faces(const std::vector<Vec3>& v, const std::vector<std::array<uint32_t, 3>>& tris,
+                             const EdgeRuns* edges) {
   FaceOrientation out;
   const size_t nt = tris.size(), nv = v.size(), nh = 3 * nt;
   out.flipped.assign(nt, 0);
-  const EdgeRuns er = edge_runs(nv, tris);
+  EdgeRuns own;
+  if (!edges) own = edge_runs(nv, tris);
+  const EdgeRuns& er = edges ? *edges : own;
   const std::vector<uint32_t>& half = er.half;
   // mate[h]: the other half-edge of a manifold edge (exactly two faces), or none.
   constexpr uint32_t kNone = 0xFFFFFFFFu;

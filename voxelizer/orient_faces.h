@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "formats/vec3.h"
+#include "voxelizer/edge_runs.h"
 
 namespace voxshell {
 
@@ -21,7 +22,9 @@ struct FaceOrientation {
       0;  // components with a manifold edge used the same way by both faces after the search
 };
 
+// edges: edge_runs(vertices.size(), triangles) if the caller has it (it is computed otherwise).
 FaceOrientation orient_faces(const std::vector<Vec3>& vertices,
-                             const std::vector<std::array<uint32_t, 3>>& triangles);
+                             const std::vector<std::array<uint32_t, 3>>& triangles,
+                             const EdgeRuns* edges = nullptr);
 
 }  // namespace voxshell

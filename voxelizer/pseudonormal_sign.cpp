@@ -8,7 +8,7 @@
 namespace voxshell {
 
 PseudonormalSign::PseudonormalSign(const std::vector<Vec3>& v, const std::vector<std::array<uint32_t, 3>>& tris,
-                                   const std::vector<uint8_t>* flipped)
+                                   const std::vector<uint8_t>* flipped, const EdgeRuns* edges)
     : tris_(tris), face_n_(tris.size()), vertex_n_(v.size()), edge_n_(3 * tris.size()) {
   for (size_t t = 0; t < tris.size(); ++t) {
     const auto& tri = tris[t];
@@ -27,7 +27,9 @@ PseudonormalSign::PseudonormalSign(const std::vector<Vec3>& v, const std::vector
   }
   // Edge pseudonormal: the sum of the unit normals of every face on the edge. A surface whose every edge has an
   // even number of faces is closed (mod 2).
-  const EdgeRuns er = edge_runs(v.size(), tris);
+  EdgeRuns own;
+  if (!edges) own = edge_runs(v.size(), tris);
+  const EdgeRuns& er = edges ? *edges : own;
   for (size_t e = 0; e < er.edges(); ++e) {
     Vec3 sum{0, 0, 0};
     for (uint32_t k = er.run[e]; k < er.run[e + 1]; ++k) sum += face_n_[er.half[k] / 3];

@@ -9,15 +9,17 @@
 #include <vector>
 
 #include "formats/vec3.h"
+#include "voxelizer/edge_runs.h"
 #include "voxelizer/point_triangle_distance.h"
 
 namespace voxshell {
 
 class PseudonormalSign {
  public:
-  // flipped (optional, per triangle, e.g. from orient_faces()): faces whose normal is taken reversed.
+  // flipped (optional, per triangle, e.g. from orient_faces()): faces whose normal is taken reversed. edges:
+  // edge_runs(vertices.size(), triangles) if the caller has it (it is computed otherwise).
   PseudonormalSign(const std::vector<Vec3>& vertices, const std::vector<std::array<uint32_t, 3>>& triangles,
-                   const std::vector<uint8_t>* flipped = nullptr);
+                   const std::vector<uint8_t>* flipped = nullptr, const EdgeRuns* edges = nullptr);
   // True if p lies inside, given the closest point on mesh triangle `triangle` and the feature that holds it.
   bool inside(Vec3 p, Vec3 closest, uint32_t triangle, TriFeature feature) const;
   // True if every edge (two distinct vertex indices) is shared by an even number of triangles: the surface has

@@ -302,8 +302,10 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   // check is needed.
   // Both sign tests assume one orientation: faces that disagree with their neighbours are taken reversed
   // (orient_faces()), in the winding number's copy of the triangles and in the pseudonormals.
+  EdgeRuns edges;  // shared by the orientation and the pseudonormals
   const auto orient = [&] {
-    orientation = orient_faces(lv, mesh.triangles);
+    edges = edge_runs(lv.size(), mesh.triangles);
+    orientation = orient_faces(lv, mesh.triangles, &edges);
     if (!orientation.flips) return;
     oriented = mesh.triangles;
     for (size_t t = 0; t < oriented.size(); ++t)
@@ -333,7 +335,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     if (opt.sign == SignMode::kFlood)
       side.run([&] {
         orient();
-        pseudo = std::make_unique<PseudonormalSign>(lv, mesh.triangles, &orientation.flipped);
+        pseudo = std::make_unique<PseudonormalSign>(lv, mesh.triangles, &orientation.flipped, &edges);
         if (!pseudo->closed()) build_fwn();
       });
   }
@@ -409,6 +411,25 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       return Status{Code::kInvalidInput, "every face of the mesh is buried inside another part"};
     bvh_ptr = std::make_unique<TriangleBvh>(std::move(ub->primitives));
     clock.lap("bvh");
+    // When no face crosses another part, every face is wholly kept or wholly buried, and the kept ones are a
+    // surface without self-intersections: if it is closed and no two parts share a vertex (whose pseudonormal
+    // would mix them), a surface voxel's side is the pseudonormal test at its nearest kept point (Baerentzen
+    // and Aanaes 2005), the same answer as the parts' winding numbers at a fraction of the cost.
+    if (ub->contested_triangles == 0) {
+      std::vector<uint32_t> vertex_part(lv.size(), UINT32_MAX);
+      bool shared = false;
+      for (size_t t = 0; t < mesh.triangles.size() && !shared; ++t)
+        for (uint32_t v : mesh.triangles[t]) {
+          if (vertex_part[v] == UINT32_MAX) vertex_part[v] = component[t];
+          shared |= vertex_part[v] != component[t];
+        }
+      if (!shared) {
+        pseudo = std::make_unique<PseudonormalSign>(lv, mesh.triangles, &orientation.flipped, &edges);
+        if (!pseudo->closed()) pseudo.reset();
+      }
+      rep.union_pseudonormal_signs = pseudo != nullptr;
+      clock.lap("pseudonormals");
+    }
   }
   if (bvh_ptr) tris = {};
   // The triangles distances are measured to: the tree's when there is one (the union's boundary in union mode).

@@ -38,6 +38,9 @@ struct VoxelizeReport {
   uint64_t counts[3] = {0, 0, 0};  // exterior, surface, interior
   bool union_used = false;
   uint64_t buried_surface_voxels = 0, contested_triangles = 0, union_fragments = 0;
+  // Union mode: surface voxels signed by pseudonormals (no face crosses another part, the parts share no vertex,
+  // the surface is closed) rather than by the parts' winding numbers.
+  bool union_pseudonormal_signs = false;
   uint64_t leak_samples = 0, leak_mismatches = 0;  // flood fill against the winding number
   size_t reoriented_faces = 0;  // faces the sign tests take reversed (orient_faces())
   bool leak_check_skipped = false;  // the mesh is closed (no boundary edge, mod 2): the flood fill cannot leak
