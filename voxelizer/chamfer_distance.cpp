@@ -10,6 +10,8 @@
 #include <numeric>
 #include <thread>
 
+#include "voxelizer/simd_clones.h"
+
 namespace voxshell {
 namespace {
 
@@ -39,9 +41,32 @@ std::vector<Offset> forward_offsets(ChamferMask mask) {
   return out;
 }
 
-// dst[i] = min(dst[i], src[i] + w); src is another row, so the two never overlap.
-void relax_from(float* __restrict dst, const float* __restrict src, int n, float w) {
-  for (int i = 0; i < n; ++i) dst[i] = std::min(dst[i], src[i] + w);
+struct Rel {
+  int64_t delta;  // offset of the neighbour's voxel
+  int di;
+  float w;
+};
+
+// One row of a pass, voxels [lo, hi): neighbours in finished rows first, a whole row at a time (vectorised: dst
+// and the neighbour's row never overlap), then the one neighbour in this row as a scan. min is exact and
+// order-free, so this gives the same bytes as voxel by voxel.
+VOXSHELL_WIDE_CLONES
+void relax_row(float* row, const Rel* valid, int count, int lo, int hi, int nx, float step, bool forward) {
+  for (int r = 0; r < count; ++r) {
+    const Rel& v = valid[r];
+    const int a = std::max(lo, -v.di), b = std::min(hi, nx - v.di);
+    float* __restrict dst = row + a;
+    const float* __restrict src = row + a + v.delta;
+    const float w = v.w;
+    for (int i = 0; i < b - a; ++i) dst[i] = std::min(dst[i], src[i] + w);
+  }
+  if (forward) {
+    float prev = lo > 0 ? row[lo - 1] : HUGE_VALF;
+    for (int i = lo; i < hi; ++i) prev = row[i] = std::min(row[i], prev + step);
+  } else {
+    float prev = hi < nx ? row[hi] : HUGE_VALF;
+    for (int i = hi - 1; i >= lo; --i) prev = row[i] = std::min(row[i], prev + step);
+  }
 }
 
 // One raster pass. Slice k needs slices k-1 .. k-r finished up to row j + r, so slices are handed round-robin
@@ -59,11 +84,6 @@ void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool for
       step = o.w;
     }
   }
-  struct Rel {
-    int64_t delta;
-    int di;
-    float w;
-  };
   // rows_done[kk]: rows of the kk-th slice in pass order that are finished.
   std::vector<std::atomic<int>> rows_done(static_cast<size_t>(nz));
   for (auto& a : rows_done) a.store(0, std::memory_order_relaxed);
@@ -89,21 +109,7 @@ void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool for
         float* row = d + j * sy + k * sz;
         const int lo = spans ? spans[j + int64_t(k) * ny].lo : 0,
                   hi = spans ? spans[j + int64_t(k) * ny].hi : nx;
-        if (lo < hi) {
-          // Neighbours in finished rows first, a whole row at a time (vectorised), then the one neighbour in
-          // this row as a scan. min is exact and order-free, so this gives the same bytes as voxel by voxel.
-          for (const Rel& v : valid) {
-            const int a = std::max(lo, -v.di), b = std::min(hi, nx - v.di);
-            if (a < b) relax_from(row + a, row + a + v.delta, b - a, v.w);
-          }
-          if (forward) {
-            float prev = lo > 0 ? row[lo - 1] : HUGE_VALF;
-            for (int i = lo; i < hi; ++i) prev = row[i] = std::min(row[i], prev + step);
-          } else {
-            float prev = hi < nx ? row[hi] : HUGE_VALF;
-            for (int i = hi - 1; i >= lo; --i) prev = row[i] = std::min(row[i], prev + step);
-          }
-        }
+        if (lo < hi) relax_row(row, valid.data(), int(valid.size()), lo, hi, nx, step, forward);
         rows_done[size_t(kk)].store(jj + 1, std::memory_order_release);
       }
     }

@@ -21,6 +21,7 @@
 #include "voxelizer/orient_faces.h"
 #include "voxelizer/pseudonormal_sign.h"
 #include "voxelizer/scan_convert.h"
+#include "voxelizer/simd_clones.h"
 #include "voxelizer/surface_voxel_distance.h"
 #include "voxelizer/union_boundary.h"
 #include "voxelizer/voxel_state.h"
@@ -66,22 +67,28 @@ class StageClock {
 // so that every access is sequential and the inner loops vectorise. r is the band width in voxels, a few.
 // Byte loops over the grid take restrict pointers and a count by value: uint8_t stores may alias anything, and
 // would otherwise force the compiler to reload bounds and give up on vectorising.
+VOXSHELL_WIDE_CLONES
 void mark_equal(const uint8_t* __restrict in, uint8_t* __restrict out, size_t n, uint8_t value) {
   for (size_t i = 0; i < n; ++i) out[i] = in[i] == value;
 }
 
+VOXSHELL_WIDE_CLONES
 size_t count_equal(const uint8_t* __restrict in, size_t n, uint8_t value) {
   size_t c = 0;
   for (size_t i = 0; i < n; ++i) c += in[i] == value;
   return c;
 }
 
-// Voxel classes from the fill states, and how many of each.
-void classify(const uint8_t* __restrict state, uint8_t* __restrict classes, size_t n, uint64_t counts[3]) {
+// Voxel classes from the fill states, in place (the state grid becomes the classes grid), and how many of each.
+static_assert(kOpen == 0 && kSurface == 1 && kExterior == 2 && VS_VOXEL_EXTERIOR == 0 && VS_VOXEL_SURFACE == 1 &&
+                  VS_VOXEL_INTERIOR == 2,
+              "class = 2 - state");
+VOXSHELL_WIDE_CLONES
+void classify_in_place(uint8_t* __restrict state, size_t n, uint64_t counts[3]) {
   uint64_t surface = 0, exterior = 0;
   for (size_t i = 0; i < n; ++i) {
     const uint8_t s = state[i];
-    classes[i] = s == kSurface ? uint8_t(VS_VOXEL_SURFACE) : s == kExterior ? uint8_t(VS_VOXEL_EXTERIOR) : uint8_t(VS_VOXEL_INTERIOR);
+    state[i] = uint8_t(2 - s);
     surface += s == kSurface;
     exterior += s == kExterior;
   }
@@ -90,6 +97,7 @@ void classify(const uint8_t* __restrict state, uint8_t* __restrict classes, size
   counts[VS_VOXEL_INTERIOR] = n - surface - exterior;
 }
 
+VOXSHELL_WIDE_CLONES
 void or_into(uint8_t* __restrict out, const uint8_t* __restrict in, size_t n) {
   for (size_t i = 0; i < n; ++i) out[i] |= in[i];
 }
@@ -509,7 +517,6 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   out.source_hash = mesh.source_hash;
   GridVector<float>& values = out.values;
   values.resize(n);
-  out.classes.resize(n);
   const float far_exterior = float(-band_out * g.voxel_size);
   // Chamfer and EDT: the region that needs values, every row's stretch within Chebyshev distance band_out + 2
   // of the solid. A chamfer value within the exterior band comes from a path that stays within band_out of its
@@ -718,7 +725,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
           if (state[q] != kSurface) store(q, values[q], state[q] == kOpen);
         std::fill(v + hi, v + std::max(hi, reach[row].hi), far_exterior);
         uint64_t c[3];
-        classify(state.data() + base, out.classes.data() + base, g.nx, c);
+        classify_in_place(state.data() + base, g.nx, c);
         for (int q = 0; q < 3; ++q) local[q] += c[q];
       }
       for (int q = 0; q < 3; ++q) counts[q].fetch_add(local[q], std::memory_order_relaxed);
@@ -730,10 +737,11 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   if (opt.method == VS_METHOD_EXACT) {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
       uint64_t local[3];
-      classify(state.data() + r.begin(), out.classes.data() + r.begin(), r.size(), local);
+      classify_in_place(state.data() + r.begin(), r.size(), local);
       for (int c = 0; c < 3; ++c) counts[c].fetch_add(local[c], std::memory_order_relaxed);
     });
   }
+  out.classes = std::move(state);  // classes now
   for (int c = 0; c < 3; ++c) rep.counts[c] = counts[c].load();
   char params[512];
   std::snprintf(params, sizeof params,
