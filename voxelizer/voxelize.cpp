@@ -301,6 +301,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   std::unique_ptr<FastWindingNumber> fwn;
   std::unique_ptr<TriangleBvh> bvh_ptr;
   std::unique_ptr<PseudonormalSign> pseudo;
+  const float far_exterior = float(-band_out * g.voxel_size);
+  GridVector<float> values_early;                 // see below
   FaceOrientation orientation;                    // see below
   std::vector<std::array<uint32_t, 3>> oriented;  // the triangles, reversed where orientation says
   // The winding number classifies in winding mode and in union mode, and checks the flood fill for leaks. A
@@ -347,6 +349,17 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         if (!pseudo->closed()) build_fwn();
       });
   }
+
+  // The distance grid, filled with the far exterior value on the side: its first touch (page faults, the
+  // largest cost of a fill) then overlaps the serial parts of the stages below. Exact keeps the value outside
+  // the band; chamfer outside its reach; the EDT writes over it.
+  side.run([&] {
+    values_early.resize(n);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
+      std::fill(values_early.begin() + ptrdiff_t(r.begin()), values_early.begin() + ptrdiff_t(r.end()),
+                far_exterior);
+    });
+  });
 
   VoxelStates state(n);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
@@ -515,9 +528,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   out.band_in = band_in;
   out.band_out = band_out;
   out.source_hash = mesh.source_hash;
+  out.values.swap(values_early);  // filled (side.wait() above)
   GridVector<float>& values = out.values;
-  values.resize(n);
-  const float far_exterior = float(-band_out * g.voxel_size);
   // Chamfer and EDT: the region that needs values, every row's stretch within Chebyshev distance band_out + 2
   // of the solid. A chamfer value within the exterior band comes from a path that stays within band_out of its
   // seed, so the band is as if the whole grid were swept; the rest of the exterior is clamped to -band_out
@@ -526,11 +538,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   // so that each voxel outside the reach is written once.
   std::atomic<uint64_t> counts[3] = {0, 0, 0};  // voxel classes
   std::vector<RowSpan> spans, reach;
-  if (opt.method == VS_METHOD_EXACT) {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
-      std::fill(values.begin() + ptrdiff_t(r.begin()), values.begin() + ptrdiff_t(r.end()), far_exterior);
-    });
-  } else {
+  if (opt.method != VS_METHOD_EXACT) {
     spans = solid_row_spans(g, state, int(std::ceil(band_out)) + 2);
     reach.resize(rows);
     constexpr int kReadReach = 2;  // the 5x5x5 mask's reach
@@ -547,9 +555,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
                              : RowSpan{0, 0};
         if (opt.method == VS_METHOD_EDT) continue;  // the transform writes every voxel
         float* v = values.data() + row * g.nx;
-        std::fill(v, v + reach[row].lo, far_exterior);
         std::fill(v + reach[row].lo, v + reach[row].hi, HUGE_VALF);
-        std::fill(v + reach[row].hi, v + g.nx, far_exterior);
       }
     });
   }
