@@ -391,8 +391,9 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t row = r.begin(); row != r.end(); ++row) {
         size_t pos = row_start[row];
+        const size_t end = row_start[row + 1];
         const uint8_t* st = state.data() + row * g.nx;
-        for (uint32_t i = 0; i < g.nx; ++i)
+        for (uint32_t i = 0; pos < end; ++i)  // rows without surface voxels (most) are not read
           if (st[i] == kSurface) seeds[pos++] = row * g.nx + i;
       }
     });
