@@ -30,9 +30,11 @@ uint64_t flood_fill_exterior(const GridSpec& g, VoxelStates& state) {
     uint64_t local = 0;
     for (size_t r = br.begin(); r != br.end(); ++r) {
       uint8_t* s = state.data() + r * size_t(nx);
-      int a = 0, b = nx - 1;
-      while (a < nx && s[a] != kSurface) ++a;
-      while (b >= a && s[b] != kSurface) --b;
+      // memchr and memrchr scan whole vectors at a time.
+      const void* fa = std::memchr(s, kSurface, size_t(nx));
+      const int a = fa ? int(static_cast<const uint8_t*>(fa) - s) : nx;
+      const void* fb = a < nx ? memrchr(s + a, kSurface, size_t(nx - a)) : nullptr;
+      const int b = fb ? int(static_cast<const uint8_t*>(fb) - s) : a - 1;
       std::memset(s, kExterior, size_t(a));
       if (b + 1 < nx && a < nx) std::memset(s + b + 1, kExterior, size_t(nx - 1 - b));
       local += uint64_t(a == nx ? nx : a + (nx - 1 - b));
@@ -59,9 +61,9 @@ uint64_t flood_fill_exterior(const GridSpec& g, VoxelStates& state) {
         // A run in a row on the grid border is on the border itself.
         bool touches = j == 0 || k == 0 || j == ny - 1 || k == nz - 1;
         for (const auto& n : nb) {
+          if (touches) break;
           if (n[0] < 0 || n[0] >= ny || n[1] < 0 || n[1] >= nz) continue;
-          const uint8_t* q = row(n[0], n[1]);
-          for (int x = i; x <= e && !touches; ++x) touches = q[x] == kExterior;
+          touches = std::memchr(row(n[0], n[1]) + i, kExterior, size_t(e - i + 1)) != nullptr;
         }
         if (touches) out.push_back({i, j, k});
         i = e;
