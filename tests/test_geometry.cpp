@@ -370,6 +370,25 @@ TEST(FloodFill, EqualsBreadthFirstSearch) {
   }
 }
 
+// first_not() / last_not_end() against the byte loops they replace, at every offset of random rows.
+TEST(VoxelStates, FirstAndLastNotEqualScalarScans) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 1 + int(rng() % 70);
+    std::vector<uint8_t> row(size_t(n), kExterior);
+    const int marks = int(rng() % 3);
+    for (int m = 0; m < marks; ++m) row[rng() % size_t(n)] = uint8_t(rng() % 2);
+    for (int lo = 0; lo <= n; ++lo) {
+      int a = lo;
+      while (a < n && row[size_t(a)] == kExterior) ++a;
+      ASSERT_EQ(first_not(row.data(), lo, n, kExterior), a) << trial << " " << lo;
+      int b = n;
+      while (b > lo && row[size_t(b) - 1] == kExterior) --b;
+      ASSERT_EQ(last_not_end(row.data(), lo, n, kExterior), b) << trial << " " << lo;
+    }
+  }
+}
+
 // edt_nearest_seed(): every voxel's nearest seed at the brute-force squared distance, with and without caps
 // (within the cap exact, beyond it no seed nearer than the cap), on grids with few, many and no seeds.
 TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {

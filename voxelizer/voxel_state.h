@@ -1,6 +1,7 @@
 // Per-voxel working state shared by the offline stages.
 #pragma once
 #include <cstdint>
+#include <cstring>
 
 #include "formats/grid_vector.h"
 
@@ -14,5 +15,29 @@ enum VoxelState : uint8_t {
 
 // One VoxelState per voxel, x fastest.
 using VoxelStates = GridVector<uint8_t>;
+
+// The first index in [lo, hi) whose state is not v (hi if none), and the last plus one in [lo, hi) (lo if none):
+// eight bytes a step, for rows that are mostly one state.
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "first_not() reads the lowest address as the lowest byte");
+inline int first_not(const uint8_t* s, int lo, int hi, uint8_t v) {
+  const uint64_t pattern = 0x0101010101010101ull * v;
+  for (; lo + 8 <= hi; lo += 8) {
+    uint64_t w;
+    std::memcpy(&w, s + lo, 8);
+    if (w != pattern) return lo + __builtin_ctzll(w ^ pattern) / 8;  // little-endian: the lowest byte first
+  }
+  while (lo < hi && s[lo] == v) ++lo;
+  return lo;
+}
+inline int last_not_end(const uint8_t* s, int lo, int hi, uint8_t v) {
+  const uint64_t pattern = 0x0101010101010101ull * v;
+  for (; hi - 8 >= lo; hi -= 8) {
+    uint64_t w;
+    std::memcpy(&w, s + hi - 8, 8);
+    if (w != pattern) return hi - 8 + (63 - __builtin_clzll(w ^ pattern)) / 8 + 1;
+  }
+  while (hi > lo && s[hi - 1] == v) --hi;
+  return hi;
+}
 
 }  // namespace voxshell

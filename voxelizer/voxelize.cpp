@@ -97,6 +97,18 @@ void classify_in_place(uint8_t* __restrict state, size_t n, uint64_t counts[3]) 
   counts[VS_VOXEL_INTERIOR] = n - surface - exterior;
 }
 
+// Unsigned voxel distances to signed, clamped mesh units (what store() in voxelize() does to one voxel), for
+// the voxels of a stretch that are not surface voxels.
+VOXSHELL_WIDE_CLONES
+void sign_stretch(float* __restrict v, const uint8_t* __restrict st, size_t n, double in_clamp, double band_out,
+                  double h) {
+  for (size_t i = 0; i < n; ++i) {
+    const double d = v[i];
+    const float in = float(std::min(d, in_clamp) * h), out = float(-std::min(d, band_out) * h);
+    v[i] = st[i] == kSurface ? v[i] : st[i] == kOpen ? in : out;
+  }
+}
+
 VOXSHELL_WIDE_CLONES
 void or_into(uint8_t* __restrict out, const uint8_t* __restrict in, size_t n) {
   for (size_t i = 0; i < n; ++i) out[i] |= in[i];
@@ -160,9 +172,7 @@ std::vector<RowSpan> solid_row_spans(const GridSpec& g, const VoxelStates& state
   tbb::parallel_for(tbb::blocked_range<size_t>(0, own.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t row = r.begin(); row != r.end(); ++row) {
       const uint8_t* s = state.data() + row * size_t(nx);
-      int lo = 0, hi = nx;
-      while (lo < nx && s[lo] == kExterior) ++lo;
-      while (hi > lo && s[hi - 1] == kExterior) --hi;
+      const int lo = first_not(s, 0, nx, kExterior), hi = last_not_end(s, lo, nx, kExterior);
       own[row] = lo < hi ? RowSpan{lo, hi} : RowSpan{nx, 0};
     }
   });
@@ -728,8 +738,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         const int lo = std::max(spans[row].lo, reach[row].lo), hi = std::max(std::min(spans[row].hi, reach[row].hi), lo);
         float* v = values.data() + base;
         std::fill(v + reach[row].lo, v + lo, far_exterior);
-        for (size_t q = base + size_t(lo); q < base + size_t(hi); ++q)
-          if (state[q] != kSurface) store(q, values[q], state[q] == kOpen);
+        sign_stretch(v + lo, state.data() + base + size_t(lo), size_t(hi - lo), in_clamp, band_out, h);
         std::fill(v + hi, v + std::max(hi, reach[row].hi), far_exterior);
         uint64_t c[3];
         classify_in_place(state.data() + base, g.nx, c);
