@@ -43,9 +43,10 @@ std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const st
   const int slabs = int((g.nz + kSlab - 1) / kSlab);
   std::vector<size_t> bin_start(size_t(slabs) + 1, 0);
   std::vector<Range> ranges(tris.size());
-  for (size_t t = 0; t < tris.size(); ++t) {
-    ranges[t] = range_of(tris[t]);
-    const Range& r = ranges[t];
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, tris.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t t = r.begin(); t != r.end(); ++t) ranges[t] = range_of(tris[t]);
+  });
+  for (const Range& r : ranges) {
     if (r.i0 > r.i1 || r.j0 > r.j1 || r.k0 > r.k1) continue;
     for (int s = r.k0 / kSlab; s <= r.k1 / kSlab; ++s) ++bin_start[size_t(s) + 1];
   }

@@ -297,13 +297,17 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
 
   // Grid-local geometry, double precision.
   std::vector<Vec3> lv(mesh.vertices.size());
-  for (size_t i = 0; i < lv.size(); ++i) lv[i] = g.to_local(mesh.vertices[i]);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, lv.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) lv[i] = g.to_local(mesh.vertices[i]);
+  });
   std::vector<Triangle> tris(mesh.triangles.size());
-  for (size_t t = 0; t < tris.size(); ++t) {
-    const auto& tri = mesh.triangles[t];
-    tris[t] = {lv[tri[0]], lv[tri[1]], lv[tri[2]], uint32_t(t), false};
-    tris[t].degenerate = is_degenerate(tris[t].a, tris[t].b, tris[t].c);
-  }
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, tris.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t t = r.begin(); t != r.end(); ++t) {
+      const auto& tri = mesh.triangles[t];
+      tris[t] = {lv[tri[0]], lv[tri[1]], lv[tri[2]], uint32_t(t), false};
+      tris[t].degenerate = is_degenerate(tris[t].a, tris[t].b, tris[t].c);
+    }
+  });
 
   // The trees that depend only on the mesh are built alongside scan conversion and the flood fill. They, and
   // everything else the side tasks touch, are declared before the task group so that they outlive the wait of
