@@ -654,10 +654,11 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       // Exterior voxels whose nearest surface voxel centre is more than band_out + sqrt(3)/2 away are beyond the
       // band (the surface point lies within sqrt(3)/2 of that centre): no triangle distance needed.
       const double far2 = (band_out + 0.8661) * (band_out + 0.8661);
+      const int64_t far2_int = int64_t(std::floor(far2));  // squared voxel distances are integers
       float* vals = values.data();
       // The cap: interior voxels need their nearest seed whatever its distance, which is at most the distance
       // to the nearest seed in their own row; exterior ones only within far2.
-      std::atomic<int64_t> cap2{int64_t(std::ceil(far2))};
+      std::atomic<int64_t> cap2{far2_int};
       tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
         int64_t local = 0;
         for (size_t row = r.begin(); row != r.end(); ++row) {
@@ -695,34 +696,32 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
           if (int(i) < spans[row].lo || int(i) >= spans[row].hi) continue;
           const uint8_t st = state[i + row * g.nx];
           if (st == kOpen) cap = std::max(cap, partial2[k]);
-          else if (st == kExterior) cap = std::max(cap, std::min(partial2[k], int64_t(std::ceil(far2))));
+          else if (st == kExterior) cap = std::max(cap, std::min(partial2[k], far2_int));
         }
         return cap;
       };
       last.finish = [&](uint32_t i, uint32_t j, const uint32_t* nearest, const int64_t* dist2) {
-                         for (uint32_t k = 0; k < g.nz; ++k) {
-                           const size_t row = j + size_t(k) * g.ny, v = i + row * g.nx;
-                           float& out_v = vals[v];
-                           if (int(i) < spans[row].lo || int(i) >= spans[row].hi) {
-                             out_v = far_exterior;
-                             continue;
-                           }
-                           const uint8_t st = state[v];
-                           const uint32_t s = nearest[k];
-                           if (st == kSurface) {
-                             out_v = 0;  // its seed's value, stored below
-                           } else if (s == kNoSeed || (st == kExterior && double(dist2[k]) > far2)) {
-                             out_v = HUGE_VALF;
-                           } else {
-                             // Distance to the nearest seed's closest triangle: a true distance to the surface,
-                             // so never below exact, and exact wherever the voxel shares that triangle with its
-                             // nearest surface voxel.
-                             const Triangle& t = prims[seed_tri[s]];
-                             out_v = float(std::sqrt(
-                                 closest_on_triangle(Vec3{i + 0.5, j + 0.5, k + 0.5}, t.a, t.b, t.c, t.degenerate)
-                                     .dist2));
-                           }
-                         }
+        for (uint32_t k = 0; k < g.nz; ++k) {
+          const size_t row = j + size_t(k) * g.ny, v = i + row * g.nx;
+          float& out_v = vals[v];
+          if (int(i) < spans[row].lo || int(i) >= spans[row].hi) {
+            out_v = far_exterior;
+            continue;
+          }
+          const uint8_t st = state[v];
+          const uint32_t s = nearest[k];
+          if (st == kSurface) {
+            out_v = 0;  // its seed's value, stored below
+          } else if (s == kNoSeed || (st == kExterior && dist2[k] > far2_int)) {
+            out_v = HUGE_VALF;
+          } else {
+            // Distance to the nearest seed's closest triangle: a true distance to the surface, so never below
+            // exact, and exact wherever the voxel shares that triangle with its nearest surface voxel.
+            const Triangle& t = prims[seed_tri[s]];
+            const Vec3 p{i + 0.5, j + 0.5, k + 0.5};
+            out_v = float(std::sqrt(closest_on_triangle(p, t.a, t.b, t.c, t.degenerate).dist2));
+          }
+        }
       };
       edt_nearest_seed(g, seeds, row_start, cap2.load(), reinterpret_cast<AliasU32*>(vals), last);
       clock.lap("edt");
