@@ -20,8 +20,8 @@ constexpr uint32_t kNoSeed = 0xFFFFFFFFu;
 // A 32-bit word that may share storage with the float grid it is written over (GCC/Clang may_alias).
 using AliasU32 = uint32_t __attribute__((may_alias));
 
-// The last pass (along z) is driven by the caller, line by line; voxel (i, j, k) of a line is first + k * stride.
-// Both are called concurrently for different lines.
+// The last pass (along z) is driven by the caller, line by line: line (i, j) holds voxels (i, j, k), k in
+// [0, nz), and its arrays are indexed by k. Both are called concurrently for different lines.
 // cap2(i, j, partial2): the squared distance beyond which no voxel of the line needs its nearest seed, given each
 // voxel's squared distance to the nearest seed in its z-plane (an upper bound of the whole; kEdtInf if none).
 // finish(i, j, nearest, dist2): nearest[k] is the voxel's nearest seed (exact within the line's cap; beyond it
