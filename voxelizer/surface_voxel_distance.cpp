@@ -62,9 +62,30 @@ std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const st
   }
 
   const uint64_t nx = g.nx, ny = g.ny;
+  const size_t words_per_row = (nx + 63) / 64;
   tbb::parallel_for(tbb::blocked_range<int>(0, slabs, 1), [&](const tbb::blocked_range<int>& sr) {
+    // The slab's seeds as one bit a voxel, rows padded to whole 64-bit words, with each word's rank (the seeds
+    // before it in its row): a triangle finds a row's seeds in its stretch with a word or two and popcounts
+    // rather than a binary search in the row.
+    std::vector<uint64_t> bits(size_t(kSlab) * ny * words_per_row);
+    std::vector<uint32_t> rank(bits.size());
     for (int s = sr.begin(); s != sr.end(); ++s) {
       const int z0 = s * kSlab, z1 = std::min(int(g.nz), z0 + kSlab) - 1;
+      std::fill(bits.begin(), bits.end(), 0);
+      for (int k = z0; k <= z1; ++k)
+        for (uint64_t j = 0; j < ny; ++j) {
+          const uint64_t row = j + uint64_t(k) * ny;
+          const size_t base = (size_t(k - z0) * ny + j) * words_per_row;
+          for (size_t q = row_start[row]; q < row_start[row + 1]; ++q) {
+            const uint64_t i = seeds[q] - row * nx;
+            bits[base + i / 64] |= uint64_t(1) << (i % 64);
+          }
+          uint32_t before = 0;
+          for (size_t q = 0; q < words_per_row; ++q) {
+            rank[base + q] = before;
+            before += uint32_t(__builtin_popcountll(bits[base + q]));
+          }
+        }
       for (size_t b = bin_start[size_t(s)]; b < bin_start[size_t(s) + 1]; ++b) {
         const uint32_t t = bins[b];
         const Triangle& tri = tris[t];
@@ -77,21 +98,26 @@ std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const st
         for (int k = std::max(r.k0, z0); k <= std::min(r.k1, z1); ++k)
           for (int j = r.j0; j <= r.j1; ++j) {
             const uint64_t row = uint64_t(j) + uint64_t(k) * ny;
-            const uint64_t first_v = row * nx + uint64_t(r.i0), last_v = row * nx + uint64_t(r.i1);
-            auto it = std::lower_bound(seeds.begin() + ptrdiff_t(row_start[row]),
-                                       seeds.begin() + ptrdiff_t(row_start[row + 1]), first_v);
-            for (; it != seeds.begin() + ptrdiff_t(row_start[row + 1]) && *it <= last_v; ++it) {
-              const Vec3 p{double(*it - row * nx) + 0.5, j + 0.5, k + 0.5};
-              TriangleBvh::Hit& h = out[size_t(it - seeds.begin())];
-              // The plane's distance bounds the triangle's from below: beyond the reach, or beyond the best
-              // so far (ties go on, for the lowest index), the triangle cannot win.
-              if (use_plane) {
-                const double hp = dot(nrm, p - tri.a);
-                if (std::fabs(hp) > kReach || hp * hp > h.dist2) continue;
+            const size_t base = (size_t(k - z0) * ny + size_t(j)) * words_per_row;
+            for (int q = r.i0 / 64; q <= r.i1 / 64; ++q) {
+              const uint64_t word = bits[base + size_t(q)];
+              const int lo_bit = std::max(r.i0 - 64 * q, 0), hi_bit = std::min(r.i1 - 64 * q, 63);
+              for (uint64_t m = word & (~uint64_t(0) << lo_bit) & (~uint64_t(0) >> (63 - hi_bit)); m; m &= m - 1) {
+                const int bit = __builtin_ctzll(m);
+                const size_t id = row_start[row] + rank[base + size_t(q)] +
+                                  size_t(__builtin_popcountll(word & ((uint64_t(1) << bit) - 1)));
+                const Vec3 p{double(64 * q + bit) + 0.5, j + 0.5, k + 0.5};
+                TriangleBvh::Hit& h = out[id];
+                // The plane's distance bounds the triangle's from below: beyond the reach, or beyond the best
+                // so far (ties go on, for the lowest index), the triangle cannot win.
+                if (use_plane) {
+                  const double hp = dot(nrm, p - tri.a);
+                  if (std::fabs(hp) > kReach || hp * hp > h.dist2) continue;
+                }
+                const ClosestPoint cp = closest_on_triangle(p, tri.a, tri.b, tri.c, tri.degenerate);
+                if (cp.dist2 < h.dist2 || (cp.dist2 == h.dist2 && t < h.triangle))
+                  h = {cp.dist2, t, cp.point, cp.feature};
               }
-              const ClosestPoint cp = closest_on_triangle(p, tri.a, tri.b, tri.c, tri.degenerate);
-              if (cp.dist2 < h.dist2 || (cp.dist2 == h.dist2 && t < h.triangle))
-                h = {cp.dist2, t, cp.point, cp.feature};
             }
           }
       }
