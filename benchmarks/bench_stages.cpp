@@ -1,0 +1,107 @@
+// The voxelizer's shared stages, each timed alone in a warm loop (medians), where the whole pipeline's noise
+// would hide a few milliseconds: scan conversion, the exterior flood fill, and the surface voxels' exact
+// distances (the seeds of chamfer and edt). A checksum of the distances shows that a change kept the results.
+//
+//   bench_stages [--meshes a.off,b.off] [--resolution 256] [--repeats 15]
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "formats/mesh.h"
+#include "voxelizer/flood_fill.h"
+#include "voxelizer/grid.h"
+#include "voxelizer/scan_convert.h"
+#include "voxelizer/surface_voxel_distance.h"
+#include "voxelizer/voxel_state.h"
+
+using namespace voxshell;
+
+namespace {
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(item);
+  return out;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> meshes = {"armadillo.off", "fandisk.off"};
+  int resolution = 256, repeats = 15;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--meshes") meshes = split(v);
+    else if (a == "--resolution") resolution = std::stoi(v);
+    else if (a == "--repeats") repeats = std::max(1, std::stoi(v));
+  }
+  std::printf("| mesh | N | grid | surface voxels | scan conversion ms | flood fill ms | surface distances ms | checksum |\n");
+  std::printf("|---|---:|---|---:|---:|---:|---:|---:|\n");
+  for (const std::string& name : meshes) {
+    const std::string path = name.find('/') == std::string::npos ? std::string(VOXSHELL_MESH_DIR) + "/" + name : name;
+    auto mesh = load_mesh(path);
+    if (!mesh.ok()) {
+      std::fprintf(stderr, "%s\n", mesh.status().message().c_str());
+      return 1;
+    }
+    auto grid = make_grid(mesh->bbox_min(), mesh->bbox_max(), 0, resolution, 4);
+    if (!grid.ok()) {
+      std::fprintf(stderr, "%s: %s\n", path.c_str(), grid.status().message().c_str());
+      return 1;
+    }
+    const GridSpec g = grid.value();
+    std::vector<Triangle> tris(mesh->triangles.size());
+    for (size_t t = 0; t < tris.size(); ++t) {
+      const auto& tr = mesh->triangles[t];
+      tris[t] = {g.to_local(mesh->vertices[tr[0]]), g.to_local(mesh->vertices[tr[1]]),
+                 g.to_local(mesh->vertices[tr[2]]), uint32_t(t), false};
+      tris[t].degenerate = is_degenerate(tris[t].a, tris[t].b, tris[t].c);
+    }
+    Progress progress(nullptr);
+    VoxelStates state(g.count());
+    std::vector<double> scan, flood, distance;
+    std::vector<uint64_t> seeds;
+    std::vector<size_t> row_start;
+    double checksum = 0;
+    for (int r = 0; r < repeats; ++r) {
+      std::fill(state.begin(), state.end(), uint8_t(kOpen));
+      auto t0 = std::chrono::steady_clock::now();
+      if (!scan_convert(g, tris, state, nullptr, progress).ok()) return 1;
+      scan.push_back(seconds_since(t0));
+      t0 = std::chrono::steady_clock::now();
+      flood_fill_exterior(g, state);
+      flood.push_back(seconds_since(t0));
+      const size_t rows = size_t(g.ny) * g.nz;
+      seeds.clear();
+      row_start.assign(rows + 1, 0);
+      for (size_t row = 0; row < rows; ++row) {
+        for (uint32_t i = 0; i < g.nx; ++i)
+          if (state[row * g.nx + i] == kSurface) seeds.push_back(row * g.nx + i);
+        row_start[row + 1] = seeds.size();
+      }
+      t0 = std::chrono::steady_clock::now();
+      const auto hits = surface_voxel_distance(g, tris, nullptr, seeds, row_start, progress);
+      distance.push_back(seconds_since(t0));
+      checksum = 0;
+      for (const auto& h : hits) checksum += h.dist2;
+    }
+    std::printf("| %s | %d | %ux%ux%u | %zu | %.1f | %.1f | %.1f | %.10g |\n", name.c_str(), resolution, g.nx, g.ny,
+                g.nz, seeds.size(), 1e3 * median(scan), 1e3 * median(flood), 1e3 * median(distance), checksum);
+  }
+  return 0;
+}
