@@ -12,21 +12,15 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "formats/mesh.h"
 #include "pointshell/point_grid.h"
 #include "pointshell/point_shell.h"
 
 using namespace voxshell;
+using bench::split;
 
 namespace {
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(item);
-  return out;
-}
 
 // Largest distance from n random surface points (uniform by area) to the nearest shell point.
 double random_gap(const TriangleMesh& m, const PointShellData& s, size_t n) {
@@ -91,15 +85,14 @@ int main(int argc, char** argv) {
           rep = {};
           const auto t0 = std::chrono::steady_clock::now();
           auto out = build_point_shell(mesh.value(), o, &rep);
-          t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+          t.push_back(bench::seconds_since(t0));
           if (!out.ok()) {
             std::fprintf(stderr, "%s\n", out.status().message().c_str());
             return 1;
           }
           s = std::move(out.value());
         }
-        std::sort(t.begin(), t.end());
-        const double med = t[t.size() / 2];
+        const double med = bench::median(t);
         const double gap = random_gap(mesh.value(), s, 200000);
         std::printf("| %s | %zu | %s | %zu | %.4g | %zu (%zu + %zu) | %.3f | %.0f | %.3f | %.3f | %.3f | %.2g |\n",
                     name.c_str(), mesh->triangles.size(), sampling_name(method), n, s.spacing, s.points.size(),

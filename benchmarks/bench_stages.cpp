@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "formats/mesh.h"
 #include "voxelizer/flood_fill.h"
 #include "voxelizer/grid.h"
@@ -19,27 +20,9 @@
 #include "voxelizer/voxel_state.h"
 
 using namespace voxshell;
-
-namespace {
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(item);
-  return out;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
+using bench::median;
+using bench::seconds_since;
+using bench::split;
 
 int main(int argc, char** argv) {
   std::vector<std::string> meshes = {"armadillo.off", "fandisk.off"};

@@ -15,32 +15,22 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "formats/mesh.h"
 #include "voxelizer/openvdb_reference.h"
 #include "voxelizer/voxelize.h"
 
 using namespace voxshell;
+using bench::median;
+using bench::split;
 
 namespace {
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(item);
-  return out;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 template <class F>
 double time_once(F&& f) {
   const auto t0 = std::chrono::steady_clock::now();
   f();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return bench::seconds_since(t0);
 }
 
 struct ErrorStats {

@@ -1,6 +1,7 @@
 #include "voxelizer/voxelize.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/task_group.h>
 
 #include <atomic>
@@ -196,6 +197,38 @@ std::vector<RowSpan> solid_row_spans(const GridSpec& g, const VoxelStates& state
     spans[row] = own[row].lo < own[row].hi ? RowSpan{std::max(0, own[row].lo - w), std::min(nx, own[row].hi + w)}
                                            : RowSpan{0, 0};
   return spans;
+}
+
+// The largest squared distance from an interior voxel to the nearest surface voxel of its own row (kEdtInf if a
+// row holds interior voxels but no surface voxel): a bound on every interior voxel's distance to its nearest
+// seed, which caps the EDT.
+int64_t interior_row_bound2(const GridSpec& g, const VoxelStates& state, const std::vector<uint64_t>& seeds,
+                            const std::vector<size_t>& row_start) {
+  const size_t rows = size_t(g.ny) * g.nz;
+  return tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, rows, 64), int64_t(0),
+      [&](const tbb::blocked_range<size_t>& r, int64_t best) {
+        for (size_t row = r.begin(); row != r.end(); ++row) {
+          const uint8_t* st = state.data() + row * g.nx;
+          const size_t s0 = row_start[row], s1 = row_start[row + 1];
+          if (s0 == s1) {
+            if (count_equal(st, g.nx, kOpen)) return kEdtInf;
+            continue;
+          }
+          auto x_of = [&](size_t s) { return int64_t(seeds[s] - row * g.nx); };
+          size_t s = s0;  // the first seed at or after i
+          for (int64_t i = 0; i < int64_t(g.nx); ++i) {
+            while (s < s1 && x_of(s) < i) ++s;
+            if (st[i] != kOpen) continue;
+            int64_t d = kEdtInf;
+            if (s < s1) d = x_of(s) - i;
+            if (s > s0) d = std::min(d, i - x_of(s - 1));
+            best = std::max(best, d * d);
+          }
+        }
+        return best;
+      },
+      [](int64_t a, int64_t b) { return std::max(a, b); });
 }
 
 // Up to eight distinct triangles found for the previous block: the next block's first guesses.
@@ -656,36 +689,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       const double far2 = (band_out + 0.8661) * (band_out + 0.8661);
       const int64_t far2_int = int64_t(std::floor(far2));  // squared voxel distances are integers
       float* vals = values.data();
-      // The cap: interior voxels need their nearest seed whatever its distance, which is at most the distance
-      // to the nearest seed in their own row; exterior ones only within far2.
-      std::atomic<int64_t> cap2{far2_int};
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
-        int64_t local = 0;
-        for (size_t row = r.begin(); row != r.end(); ++row) {
-          const uint8_t* st = state.data() + row * g.nx;
-          const size_t s0 = row_start[row], s1 = row_start[row + 1];
-          if (s0 == s1) {
-            if (count_equal(st, g.nx, kOpen)) local = std::numeric_limits<int64_t>::max();
-            continue;
-          }
-          // Gaps before the first seed, between seeds, after the last one: the farthest interior voxel from
-          // the gap's ends.
-          int64_t prev = -1;
-          for (size_t s = s0; s <= s1; ++s) {
-            const int64_t next = s < s1 ? int64_t(seeds[s] - row * g.nx) : -1;
-            const int64_t a = prev + 1, b = next < 0 ? int64_t(g.nx) : next;
-            for (int64_t i = a; i < b; ++i) {
-              if (st[i] != kOpen) continue;
-              const int64_t d = std::min(prev < 0 ? INT64_MAX : i - prev, next < 0 ? INT64_MAX : next - i);
-              local = std::max(local, d == INT64_MAX ? d : d * d);
-            }
-            prev = next;
-          }
-        }
-        int64_t cur = cap2.load();
-        while (local > cur && !cap2.compare_exchange_weak(cur, local)) {
-        }
-      });
+      // The cap: interior voxels need their nearest seed whatever its distance, exterior ones only within far2.
+      const int64_t cap2 = std::max(far2_int, interior_row_bound2(g, state, seeds, row_start));
       EdtLastPass last;
       // A line's cap: over the voxels that need a value, the distance within their plane (interior) or that and
       // far2 (exterior).
@@ -723,7 +728,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
           }
         }
       };
-      edt_nearest_seed(g, seeds, row_start, cap2.load(), reinterpret_cast<AliasU32*>(vals), last);
+      edt_nearest_seed(g, seeds, row_start, cap2, reinterpret_cast<AliasU32*>(vals), last);
       clock.lap("edt");
     } else {
       for (size_t s = 0; s < seeds.size(); ++s) values[seeds[s]] = seed_d[s];
