@@ -413,8 +413,12 @@ TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
       std::vector<int64_t> d2(n, -1);
       EdtLastPass last;
       // Line caps: every other line asks for less than the global cap.
-      last.cap2 = [&](uint32_t i, uint32_t j, const int64_t*) { return (i + j) % 2 ? kEdtInf : cap / 2; };
-      last.finish = [&](uint32_t i, uint32_t j, const uint32_t* s, const int64_t* d) {
+      last.cap2 = [&](uint32_t i, uint32_t j, uint32_t k0, uint32_t k1, const int64_t*) {
+        EXPECT_EQ(k0, 0u);
+        EXPECT_EQ(k1, g.nz);
+        return (i + j) % 2 ? kEdtInf : cap / 2;
+      };
+      last.finish = [&](uint32_t i, uint32_t j, uint32_t, uint32_t, const uint32_t* s, const int64_t* d) {
         for (uint32_t k = 0; k < g.nz; ++k) nearest[g.index(i, j, k)] = s[k], d2[g.index(i, j, k)] = d[k];
       };
       edt_nearest_seed(g, seeds, row_start, cap, reinterpret_cast<AliasU32*>(words.data()), last);
@@ -443,6 +447,96 @@ TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
           }
     }
   }
+}
+
+// edt_nearest_seed() over a region: words outside it untouched, the last pass given each line's extent in it, and
+// every voxel whose nearer voxels all lie in the region (the contract) at its brute-force nearest distance.
+TEST(EuclideanDistanceTransform, RegionHoldsTheBallsItNeeds) {
+  std::mt19937 rng(11);
+  size_t checked = 0, skipped = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    GridSpec g;
+    g.nx = 9 + uint32_t(trial * 2), g.ny = 7 + uint32_t(trial), g.nz = 6 + uint32_t(trial);
+    g.voxel_size = 1;
+    const size_t n = g.count(), rows = size_t(g.ny) * g.nz;
+    std::bernoulli_distribution pick(0.02), empty(0.2);
+    std::uniform_int_distribution<int> widen(0, 4);
+    std::vector<uint64_t> seeds;
+    std::vector<size_t> row_start(rows + 1, 0);
+    std::vector<RowSpan> region(rows);
+    for (size_t row = 0; row < rows; ++row) {
+      int lo = int(g.nx), hi = 0;
+      for (uint32_t i = 0; i < g.nx; ++i)
+        if (pick(rng)) {
+          seeds.push_back(row * g.nx + i);
+          ++row_start[row + 1];
+          lo = std::min(lo, int(i)), hi = int(i) + 1;
+        }
+      if (lo >= hi) {
+        if (empty(rng)) {
+          region[row] = {0, 0};
+          continue;
+        }
+        lo = hi = int(g.nx) / 2;
+      }
+      region[row] = {std::max(0, lo - widen(rng)), std::min(int(g.nx), hi + widen(rng))};
+    }
+    for (size_t r = 1; r < row_start.size(); ++r) row_start[r] += row_start[r - 1];
+    auto in = [&](uint32_t i, uint32_t j, uint32_t k) { return region[j + size_t(k) * g.ny].contains(int(i)); };
+    constexpr uint32_t kUntouched = 0xDEADBEEFu;
+    std::vector<uint32_t> words(n, kUntouched), nearest(n, kUntouched);
+    std::vector<uint8_t> finished(n, 0);
+    EdtLastPass last;
+    last.cap2 = [&](uint32_t, uint32_t, uint32_t, uint32_t, const int64_t*) { return kEdtInf; };
+    last.finish = [&](uint32_t i, uint32_t j, uint32_t k0, uint32_t k1, const uint32_t* s, const int64_t*) {
+      ASSERT_LT(k0, k1);
+      ASSERT_TRUE(in(i, j, k0) && in(i, j, k1 - 1));
+      for (uint32_t k = 0; k < g.nz; ++k) {
+        if (k < k0 || k >= k1) {
+          ASSERT_FALSE(in(i, j, k)) << "line (" << i << "," << j << ") skips voxel " << k;
+        }
+      }
+      for (uint32_t k = k0; k < k1; ++k) {
+        if (!in(i, j, k)) {
+          ASSERT_EQ(s[k - k0], kNoSeed);
+        }
+        nearest[g.index(i, j, k)] = s[k - k0];
+        finished[g.index(i, j, k)] = 1;
+      }
+    };
+    edt_nearest_seed(g, seeds, row_start, kEdtInf, reinterpret_cast<AliasU32*>(words.data()), last, &region);
+    for (uint32_t k = 0; k < g.nz; ++k)
+      for (uint32_t j = 0; j < g.ny; ++j)
+        for (uint32_t i = 0; i < g.nx; ++i) {
+          const size_t v = g.index(i, j, k);
+          if (!in(i, j, k)) {
+            ASSERT_EQ(words[v], kUntouched) << "trial " << trial << " voxel " << v;
+            continue;
+          }
+          ASSERT_TRUE(finished[v]) << "trial " << trial << " voxel " << v;
+          auto d2_to = [&](size_t w) {
+            const Vec3 c = g.corner_local(w);
+            const int64_t dx = int64_t(c.x) - i, dy = int64_t(c.y) - j, dz = int64_t(c.z) - k;
+            return dx * dx + dy * dy + dz * dz;
+          };
+          int64_t best = kEdtInf;
+          for (uint64_t s : seeds) best = std::min(best, d2_to(s));
+          bool ball_in = best != kEdtInf;
+          for (size_t w = 0; w < n && ball_in; ++w) {
+            const Vec3 c = g.corner_local(w);
+            ball_in = d2_to(w) >= best || in(uint32_t(c.x), uint32_t(c.y), uint32_t(c.z));
+          }
+          if (!ball_in) {
+            ++skipped;
+            continue;
+          }
+          ++checked;
+          ASSERT_NE(nearest[v], kNoSeed) << "trial " << trial << " voxel " << v;
+          ASSERT_EQ(d2_to(seeds[nearest[v]]), best) << "trial " << trial << " voxel " << v;
+        }
+  }
+  EXPECT_GT(checked, 500u);
+  EXPECT_GT(skipped, 100u);
 }
 
 // orient_faces(): the faces that disagree with their neighbours, and a closed component turned outward.

@@ -15,11 +15,6 @@ namespace voxshell {
 
 enum class ChamferMask { kChamfer345, kChamfer5x5x5 };
 
-// Voxels [lo, hi) of one row (along x) to relax; rows are numbered j + k * ny. lo >= hi skips the row.
-struct RowSpan {
-  int lo, hi;
-};
-
 // dist: finite at seeds, +inf elsewhere, voxel units; updated in place. With spans (one per row), only the voxels
 // inside them are relaxed and the others keep their values: the caller names the region it needs (the solid and
 // its exterior band), and paths through voxels outside it are not followed.

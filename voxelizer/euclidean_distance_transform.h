@@ -20,26 +20,37 @@ constexpr uint32_t kNoSeed = 0xFFFFFFFFu;
 // A 32-bit word that may share storage with the float grid it is written over (GCC/Clang may_alias).
 using AliasU32 = uint32_t __attribute__((may_alias));
 
-// The last pass (along z) is driven by the caller, line by line: line (i, j) holds voxels (i, j, k), k in
-// [0, nz), and its arrays are indexed by k. Both are called concurrently for different lines.
-// cap2(i, j, partial2): the squared distance beyond which no voxel of the line needs its nearest seed, given each
-// voxel's squared distance to the nearest seed in its z-plane (an upper bound of the whole; kEdtInf if none).
-// finish(i, j, nearest, dist2): nearest[k] is the voxel's nearest seed (exact within the line's cap; beyond it
-// any farther seed, or kNoSeed), dist2[k] the squared voxel distance to it. It may overwrite the line's words in
-// `ids`.
+// The last pass (along z) is driven by the caller, line by line: line (i, j) holds voxels (i, j, k), and its
+// arrays cover k in [k0, k1) (the line's first and last voxels in the region), indexed by k - k0; lines without a
+// region voxel are skipped. Both are called concurrently for different lines.
+// cap2(i, j, k0, k1, partial2): the squared distance beyond which no voxel of the line needs its nearest seed,
+// given each voxel's squared distance to the nearest seed in its z-plane (an upper bound of the whole; kEdtInf if
+// none or outside the region).
+// finish(i, j, k0, k1, nearest, dist2): nearest[k - k0] is the voxel's nearest seed (exact within the line's cap;
+// beyond it any farther seed, or kNoSeed; kNoSeed outside the region), dist2 the squared voxel distance to it. It
+// may overwrite the line's words in `ids` within the region.
 constexpr int64_t kEdtInf = INT64_MAX;
 struct EdtLastPass {
-  std::function<int64_t(uint32_t i, uint32_t j, const int64_t* partial2)> cap2;
-  std::function<void(uint32_t i, uint32_t j, const uint32_t* nearest, const int64_t* dist2)> finish;
+  std::function<int64_t(uint32_t i, uint32_t j, uint32_t k0, uint32_t k1, const int64_t* partial2)> cap2;
+  std::function<void(uint32_t i, uint32_t j, uint32_t k0, uint32_t k1, const uint32_t* nearest, const int64_t* dist2)>
+      finish;
 };
 
 // seeds: the seeds' voxel indices, ascending; row_start[row] .. row_start[row + 1]: the seeds of row j + k * ny
-// (so a seed's id is its position in `seeds`). ids: grid.count() words of scratch, every one written. Ties are
-// broken toward the lower coordinate along the pass, deterministically.
+// (so a seed's id is its position in `seeds`). ids: grid.count() words of scratch. Ties are broken toward the
+// lower coordinate along the pass, deterministically.
 // cap2: the squared distance beyond which no voxel needs its nearest seed. Partial distances above a cap are
 // dropped (every partial distance on the way to a voxel's nearest seed is at most the whole, so a voxel within
 // the cap gets exactly the seed it would get without one), which empties most lines of the far exterior.
+// region (one span per row, holding every seed; nullptr: the whole grid): the voxels the transform computes; it
+// neither reads nor writes the words outside. A voxel gets its nearest seed s exactly when the passes'
+// intermediate voxels on the way to it lie in the region. They are s itself or voxels nearer to the voxel than s,
+// and all lie within Chebyshev distance |voxel - s| of s. For a flood-filled solid, the solid and its exterior band
+// are such a region: the voxels nearer to an interior voxel than its nearest surface voxel are interior (a
+// face-adjacent path among them meets no surface voxel), and an exterior voxel within distance d of the surface
+// voxels has its intermediates within Chebyshev distance d of them.
 void edt_nearest_seed(const GridSpec& grid, const std::vector<uint64_t>& seeds, const std::vector<size_t>& row_start,
-                      int64_t cap2, AliasU32* ids, const EdtLastPass& last);
+                      int64_t cap2, AliasU32* ids, const EdtLastPass& last,
+                      const std::vector<RowSpan>* region = nullptr);
 
 }  // namespace voxshell

@@ -24,6 +24,12 @@ struct GridSpec {
   }
 };
 
+// Voxels [lo, hi) of one row (along x); rows are numbered j + k * ny. lo >= hi: none.
+struct RowSpan {
+  int lo, hi;
+  bool contains(int i) const { return lo <= i && i < hi; }
+};
+
 // Grid around [lo, hi] with voxel_size, or with `resolution` voxels along the longest side when voxel_size is 0,
 // padded by at least `margin` exterior voxels on every side (the bounding box is centred in the padded grid).
 StatusOr<GridSpec> make_grid(Vec3 lo, Vec3 hi, double voxel_size, int resolution, int margin);

@@ -691,33 +691,38 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       float* vals = values.data();
       // The cap: interior voxels need their nearest seed whatever its distance, exterior ones only within far2.
       const int64_t cap2 = std::max(far2_int, interior_row_bound2(g, state, seeds, row_start));
+      // The transform's region: in flood mode the spans, which hold the solid and the band (see
+      // edt_nearest_seed()); the words outside keep the far exterior value. A winding-number solid can meet the
+      // exterior without a surface voxel between them (at a hole), so there it runs over the whole grid.
+      const std::vector<RowSpan>* region = opt.sign == SignMode::kFlood ? &spans : nullptr;
       EdtLastPass last;
       // A line's cap: over the voxels that need a value, the distance within their plane (interior) or that and
       // far2 (exterior).
-      last.cap2 = [&](uint32_t i, uint32_t j, const int64_t* partial2) {
+      last.cap2 = [&](uint32_t i, uint32_t j, uint32_t k0, uint32_t k1, const int64_t* partial2) {
         int64_t cap = -1;
-        for (uint32_t k = 0; k < g.nz; ++k) {
+        for (uint32_t k = k0; k < k1; ++k) {
           const size_t row = j + size_t(k) * g.ny;
-          if (int(i) < spans[row].lo || int(i) >= spans[row].hi) continue;
+          if (!spans[row].contains(int(i))) continue;
           const uint8_t st = state[i + row * g.nx];
-          if (st == kOpen) cap = std::max(cap, partial2[k]);
-          else if (st == kExterior) cap = std::max(cap, std::min(partial2[k], far2_int));
+          if (st == kOpen) cap = std::max(cap, partial2[k - k0]);
+          else if (st == kExterior) cap = std::max(cap, std::min(partial2[k - k0], far2_int));
         }
         return cap;
       };
-      last.finish = [&](uint32_t i, uint32_t j, const uint32_t* nearest, const int64_t* dist2) {
-        for (uint32_t k = 0; k < g.nz; ++k) {
+      last.finish = [&](uint32_t i, uint32_t j, uint32_t k0, uint32_t k1, const uint32_t* nearest,
+                        const int64_t* dist2) {
+        for (uint32_t k = k0; k < k1; ++k) {
           const size_t row = j + size_t(k) * g.ny, v = i + row * g.nx;
           float& out_v = vals[v];
-          if (int(i) < spans[row].lo || int(i) >= spans[row].hi) {
-            out_v = far_exterior;
+          if (!spans[row].contains(int(i))) {
+            if (!region) out_v = far_exterior;  // else the transform left it as it was
             continue;
           }
           const uint8_t st = state[v];
-          const uint32_t s = nearest[k];
+          const uint32_t s = nearest[k - k0];
           if (st == kSurface) {
             out_v = 0;  // its seed's value, stored below
-          } else if (s == kNoSeed || (st == kExterior && dist2[k] > far2_int)) {
+          } else if (s == kNoSeed || (st == kExterior && dist2[k - k0] > far2_int)) {
             out_v = HUGE_VALF;
           } else {
             // Distance to the nearest seed's closest triangle: a true distance to the surface, so never below
@@ -728,7 +733,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
           }
         }
       };
-      edt_nearest_seed(g, seeds, row_start, cap2, reinterpret_cast<AliasU32*>(vals), last);
+      edt_nearest_seed(g, seeds, row_start, cap2, reinterpret_cast<AliasU32*>(vals), last, region);
       clock.lap("edt");
     } else {
       for (size_t s = 0; s < seeds.size(); ++s) values[seeds[s]] = seed_d[s];
