@@ -395,7 +395,7 @@ TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
   std::mt19937 rng(5);
   for (int trial = 0; trial < 10; ++trial) {
     GridSpec g;
-    g.nx = 5 + uint32_t(trial * 3), g.ny = 4 + uint32_t(trial * 2), g.nz = 3 + uint32_t(trial);
+    g.nx = trial == 8 ? 70 : 5 + uint32_t(trial * 3), g.ny = 4 + uint32_t(trial * 2), g.nz = 3 + uint32_t(trial);
     g.voxel_size = 1;
     const size_t n = g.count();
     std::bernoulli_distribution pick(trial == 0 ? 0.0 : 0.004 * trial * trial);
@@ -413,19 +413,26 @@ TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
       std::vector<int64_t> d2(n, -1);
       EdtLastPass last;
       // Line caps: every other line asks for less than the global cap.
-      last.cap2 = [&](uint32_t i, uint32_t j, uint32_t k0, uint32_t k1, const int64_t*) {
-        EXPECT_EQ(k0, 0u);
-        EXPECT_EQ(k1, g.nz);
-        return (i + j) % 2 ? kEdtInf : cap / 2;
+      std::vector<int> finished(n, 0);
+      last.cap2 = [&](const EdtBlock& bl, const int64_t*, int64_t* caps) {
+        EXPECT_EQ(bl.k0, 0u);
+        EXPECT_EQ(bl.k1, g.nz);
+        for (uint32_t i = bl.i0; i < bl.i1; ++i) caps[i - bl.i0] = (i + bl.j) % 2 ? kEdtInf : cap / 2;
       };
-      last.finish = [&](uint32_t i, uint32_t j, uint32_t, uint32_t, const uint32_t* s, const int64_t* d) {
-        for (uint32_t k = 0; k < g.nz; ++k) nearest[g.index(i, j, k)] = s[k], d2[g.index(i, j, k)] = d[k];
+      last.finish = [&](const EdtBlock& bl, const uint32_t* s, const int64_t* d) {
+        EXPECT_LE(bl.i1 - bl.i0, kEdtBlock);
+        for (uint32_t i = bl.i0; i < bl.i1; ++i)
+          for (uint32_t k = bl.k0; k < bl.k1; ++k) {
+            const size_t v = g.index(i, bl.j, k);
+            nearest[v] = s[bl.at(i, k)], d2[v] = d[bl.at(i, k)], ++finished[v];
+          }
       };
       edt_nearest_seed(g, seeds, row_start, cap, reinterpret_cast<AliasU32*>(words.data()), last);
       for (uint32_t k = 0; k < g.nz; ++k)
         for (uint32_t j = 0; j < g.ny; ++j)
           for (uint32_t i = 0; i < g.nx; ++i) {
             const size_t v = g.index(i, j, k);
+            ASSERT_EQ(finished[v], 1) << "trial " << trial << " voxel " << v;
             int64_t best = kEdtInf;
             for (uint64_t s : seeds) {
               const Vec3 c = g.corner_local(s);
@@ -449,14 +456,14 @@ TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
   }
 }
 
-// edt_nearest_seed() over a region: words outside it untouched, the last pass given each line's extent in it, and
+// edt_nearest_seed() over a region: words outside it untouched, every voxel in it handed to the last pass once, and
 // every voxel whose nearer voxels all lie in the region (the contract) at its brute-force nearest distance.
 TEST(EuclideanDistanceTransform, RegionHoldsTheBallsItNeeds) {
   std::mt19937 rng(11);
   size_t checked = 0, skipped = 0;
   for (int trial = 0; trial < 8; ++trial) {
     GridSpec g;
-    g.nx = 9 + uint32_t(trial * 2), g.ny = 7 + uint32_t(trial), g.nz = 6 + uint32_t(trial);
+    g.nx = trial == 7 ? 67 : 9 + uint32_t(trial * 2), g.ny = 7 + uint32_t(trial), g.nz = 6 + uint32_t(trial);
     g.voxel_size = 1;
     const size_t n = g.count(), rows = size_t(g.ny) * g.nz;
     std::bernoulli_distribution pick(0.02), empty(0.2);
@@ -485,24 +492,22 @@ TEST(EuclideanDistanceTransform, RegionHoldsTheBallsItNeeds) {
     auto in = [&](uint32_t i, uint32_t j, uint32_t k) { return region[j + size_t(k) * g.ny].contains(int(i)); };
     constexpr uint32_t kUntouched = 0xDEADBEEFu;
     std::vector<uint32_t> words(n, kUntouched), nearest(n, kUntouched);
-    std::vector<uint8_t> finished(n, 0);
+    std::vector<int> finished(n, 0);
     EdtLastPass last;
-    last.cap2 = [&](uint32_t, uint32_t, uint32_t, uint32_t, const int64_t*) { return kEdtInf; };
-    last.finish = [&](uint32_t i, uint32_t j, uint32_t k0, uint32_t k1, const uint32_t* s, const int64_t*) {
-      ASSERT_LT(k0, k1);
-      ASSERT_TRUE(in(i, j, k0) && in(i, j, k1 - 1));
-      for (uint32_t k = 0; k < g.nz; ++k) {
-        if (k < k0 || k >= k1) {
-          ASSERT_FALSE(in(i, j, k)) << "line (" << i << "," << j << ") skips voxel " << k;
+    last.cap2 = [&](const EdtBlock& bl, const int64_t*, int64_t* caps) {
+      std::fill(caps, caps + (bl.i1 - bl.i0), kEdtInf);
+    };
+    last.finish = [&](const EdtBlock& bl, const uint32_t* s, const int64_t*) {
+      for (uint32_t i = bl.i0; i < bl.i1; ++i)
+        for (uint32_t k = bl.k0; k < bl.k1; ++k) {
+          const size_t v = g.index(i, bl.j, k);
+          if (!in(i, bl.j, k)) {
+            ASSERT_EQ(s[bl.at(i, k)], kNoSeed);
+            continue;
+          }
+          nearest[v] = s[bl.at(i, k)];
+          ++finished[v];
         }
-      }
-      for (uint32_t k = k0; k < k1; ++k) {
-        if (!in(i, j, k)) {
-          ASSERT_EQ(s[k - k0], kNoSeed);
-        }
-        nearest[g.index(i, j, k)] = s[k - k0];
-        finished[g.index(i, j, k)] = 1;
-      }
     };
     edt_nearest_seed(g, seeds, row_start, kEdtInf, reinterpret_cast<AliasU32*>(words.data()), last, &region);
     for (uint32_t k = 0; k < g.nz; ++k)
@@ -513,7 +518,7 @@ TEST(EuclideanDistanceTransform, RegionHoldsTheBallsItNeeds) {
             ASSERT_EQ(words[v], kUntouched) << "trial " << trial << " voxel " << v;
             continue;
           }
-          ASSERT_TRUE(finished[v]) << "trial " << trial << " voxel " << v;
+          ASSERT_EQ(finished[v], 1) << "trial " << trial << " voxel " << v;
           auto d2_to = [&](size_t w) {
             const Vec3 c = g.corner_local(w);
             const int64_t dx = int64_t(c.x) - i, dy = int64_t(c.y) - j, dz = int64_t(c.z) - k;
@@ -521,11 +526,13 @@ TEST(EuclideanDistanceTransform, RegionHoldsTheBallsItNeeds) {
           };
           int64_t best = kEdtInf;
           for (uint64_t s : seeds) best = std::min(best, d2_to(s));
+          // Whether every voxel nearer than the nearest seed is in the region.
           bool ball_in = best != kEdtInf;
-          for (size_t w = 0; w < n && ball_in; ++w) {
-            const Vec3 c = g.corner_local(w);
-            ball_in = d2_to(w) >= best || in(uint32_t(c.x), uint32_t(c.y), uint32_t(c.z));
-          }
+          const int r = ball_in ? int(std::ceil(std::sqrt(double(best)))) : 0;
+          for (int z = std::max(0, int(k) - r); ball_in && z <= std::min(int(g.nz) - 1, int(k) + r); ++z)
+            for (int y = std::max(0, int(j) - r); ball_in && y <= std::min(int(g.ny) - 1, int(j) + r); ++y)
+              for (int x = std::max(0, int(i) - r); ball_in && x <= std::min(int(g.nx) - 1, int(i) + r); ++x)
+                ball_in = d2_to(g.index(x, y, z)) >= best || in(x, y, z);
           if (!ball_in) {
             ++skipped;
             continue;

@@ -89,20 +89,67 @@ struct SeedXyz {
   int32_t x, y, z;
 };
 
-// Voxels [lo[i - i0], hi[i - i0]) of the lines i in [i0, i1) that cross rows row(0) .. row(len - 1) (the lines
-// along y of one z-plane, or along z of one y-row): the lines' first and last voxels in the region.
-constexpr uint32_t kChunk = 64;
+// A block: up to kEdtBlock neighbouring lines along y (of one z-plane) or along z (of one y-row), gathered into
+// line-major arrays, so that the strided grid is read and written a row segment of the block at a time.
+struct Block {
+  uint32_t i0, i1, q0, q1;       // lines i in [i0, i1), voxels q in [q0, q1) along them
+  uint32_t lo[kEdtBlock], hi[kEdtBlock];  // each line's voxels in the region (a hull)
+  size_t at(uint32_t i, uint32_t q) const { return size_t(i - i0) * (q1 - q0) + (q - q0); }
+};
+constexpr uint32_t kOutside = 0xFFFFFFFEu;  // a gathered word outside the region
+
+struct BlockBuffers {
+  std::vector<uint32_t> ids, nearest;
+  std::vector<int64_t> f, d;
+  void resize(size_t n) {
+    if (ids.size() >= n) return;
+    ids.resize(n);
+    nearest.resize(n);
+    f.resize(n);
+    d.resize(n);
+  }
+};
+
+// The block's extents; false if none of its lines meets the region. row_of(q): the row that voxel q of the
+// lines lies in.
 template <class RowOf>
-void line_extents(const std::vector<RowSpan>& region, uint32_t i0, uint32_t i1, uint32_t len, RowOf row_of,
-                  uint32_t* lo, uint32_t* hi) {
-  std::fill(lo, lo + (i1 - i0), len);
-  std::fill(hi, hi + (i1 - i0), 0u);
+bool block_extents(const std::vector<RowSpan>* region, uint32_t len, RowOf row_of, Block& bl) {
+  const uint32_t w = bl.i1 - bl.i0;
+  if (!region) {
+    std::fill(bl.lo, bl.lo + w, 0u), std::fill(bl.hi, bl.hi + w, len);
+    bl.q0 = 0, bl.q1 = len;
+    return len > 0;
+  }
+  std::fill(bl.lo, bl.lo + w, len), std::fill(bl.hi, bl.hi + w, 0u);
+  bl.q0 = len, bl.q1 = 0;
   for (uint32_t q = 0; q < len; ++q) {
-    const RowSpan& sp = region[row_of(q)];
-    const uint32_t a = uint32_t(std::max(sp.lo, int(i0))), b = uint32_t(std::min(sp.hi, int(i1)));
+    const RowSpan& sp = (*region)[row_of(q)];
+    const uint32_t a = uint32_t(std::max(sp.lo, int(bl.i0))), b = uint32_t(std::min(sp.hi, int(bl.i1)));
+    if (a >= b) continue;
+    bl.q0 = std::min(bl.q0, q), bl.q1 = q + 1;
     for (uint32_t i = a; i < b; ++i) {
-      lo[i - i0] = std::min(lo[i - i0], q);
-      hi[i - i0] = q + 1;
+      bl.lo[i - bl.i0] = std::min(bl.lo[i - bl.i0], q);
+      bl.hi[i - bl.i0] = q + 1;
+    }
+  }
+  return bl.q0 < bl.q1;
+}
+
+// Copies the block's region words into out (kOutside elsewhere), or back when `back`. word(q): the address of
+// line i0's voxel q, which the other lines follow at unit stride.
+template <bool kBack, class RowOf, class Word>
+void block_copy(const std::vector<RowSpan>* region, uint32_t nx, RowOf row_of, Word word, const Block& bl,
+                uint32_t* out) {
+  if (!kBack) std::fill(out, out + size_t(bl.i1 - bl.i0) * (bl.q1 - bl.q0), kOutside);
+  for (uint32_t q = bl.q0; q < bl.q1; ++q) {
+    const RowSpan sp = region ? (*region)[row_of(q)] : RowSpan{0, int(nx)};
+    const uint32_t a = uint32_t(std::max(sp.lo, int(bl.i0))), b = uint32_t(std::min(sp.hi, int(bl.i1)));
+    AliasU32* w = word(q);
+    for (uint32_t i = a; i < b; ++i) {
+      if (kBack)
+        w[i - bl.i0] = out[bl.at(i, q)];
+      else
+        out[bl.at(i, q)] = w[i - bl.i0];
     }
   }
 }
@@ -119,7 +166,6 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
       xyz[s] = {int32_t(v % nx), int32_t(v / nx % ny), int32_t(v / plane)};
     }
   });
-  auto in_region = [&](size_t row, uint32_t i) { return !region || (*region)[row].contains(int(i)); };
 
   // x: the nearest seed along each row, from the row's sorted seeds (ties to the left); none beyond the cap.
   tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(ny) * nz, 64), [&](const tbb::blocked_range<size_t>& r) {
@@ -143,93 +189,94 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
   });
 
   tbb::enumerable_thread_specific<LineBuffers> buffers;
+  tbb::enumerable_thread_specific<BlockBuffers> block_buffers;
   auto parabola = [&](uint32_t id, int64_t px, int64_t py, int64_t pz) {
-    if (id == kNoSeed) return kInfD;
+    if (id >= kOutside) return kInfD;  // kOutside or kNoSeed
     const SeedXyz& c = xyz[id];
     const int64_t dx = c.x - px, dy = c.y - py, dz = c.z - pz, d2 = dx * dx + dy * dy + dz * dz;
     return d2 > cap2 ? kInfD : d2;
   };
-  const uint32_t chunks = (nx + kChunk - 1) / kChunk;
-  // y: lines (i, *, k), a chunk of neighbours in x at a time, so that they share cache lines.
+  const uint32_t chunks = (nx + kEdtBlock - 1) / kEdtBlock;
+  // y: lines (i, *, k), a block of neighbours in x at a time.
   tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(chunks) * nz, 1), [&](const tbb::blocked_range<size_t>& r) {
     LineBuffers& b = buffers.local();
+    BlockBuffers& bb = block_buffers.local();
     b.resize(ny);
-    uint32_t lo[kChunk], hi[kChunk];
     for (size_t task = r.begin(); task != r.end(); ++task) {
-      const uint32_t k = uint32_t(task / chunks), i0 = uint32_t(task % chunks) * kChunk,
-                     i1 = std::min(nx, i0 + kChunk);
+      const uint32_t k = uint32_t(task / chunks);
+      Block bl;
+      bl.i0 = uint32_t(task % chunks) * kEdtBlock, bl.i1 = std::min(nx, bl.i0 + kEdtBlock);
       const size_t row0 = size_t(k) * ny;
-      if (region)
-        line_extents(*region, i0, i1, ny, [&](uint32_t j) { return row0 + j; }, lo, hi);
-      else
-        std::fill(lo, lo + kChunk, 0u), std::fill(hi, hi + kChunk, ny);
-      for (uint32_t i = i0; i < i1; ++i) {
-        const uint32_t j0 = lo[i - i0], j1 = hi[i - i0];
+      auto row_of = [&](uint32_t j) { return row0 + j; };
+      auto word = [&](uint32_t j) { return ids + bl.i0 + size_t(j) * nx + size_t(k) * plane; };
+      if (!block_extents(region, ny, row_of, bl)) continue;
+      bb.resize(size_t(bl.i1 - bl.i0) * (bl.q1 - bl.q0));
+      block_copy<false>(region, nx, row_of, word, bl, bb.ids.data());
+      bool changed = false;
+      for (uint32_t i = bl.i0; i < bl.i1; ++i) {
+        const uint32_t j0 = bl.lo[i - bl.i0], j1 = bl.hi[i - bl.i0];
         if (j0 >= j1) continue;
-        AliasU32* base = ids + i + size_t(k) * plane;
+        uint32_t* t = bb.ids.data() + bl.at(i, j0);
         bool any = false;
-        for (uint32_t j = j0; j < j1; ++j) {
-          const uint32_t q = j - j0;
-          b.in[q] = in_region(row0 + j, i);
-          if (!b.in[q]) {
-            b.f[q] = kInfD;
-            continue;
-          }
-          const uint32_t id = base[size_t(j) * nx];
-          b.ft[q] = id;
-          b.f[q] = parabola(id, i, j, k);
+        for (uint32_t q = 0; q < j1 - j0; ++q) {
+          b.ft[q] = t[q];
+          b.f[q] = parabola(t[q], i, j0 + q, k);
           any |= b.f[q] != kInfD;
         }
         if (!any) continue;  // nothing to spread along this line: its words hold no seed within the cap
         envelope<kWide>(int(j1 - j0), b);
-        for (uint32_t j = j0; j < j1; ++j)
-          if (b.in[j - j0]) base[size_t(j) * nx] = b.out_ft[j - j0];
+        for (uint32_t q = 0; q < j1 - j0; ++q)
+          if (t[q] != kOutside) t[q] = b.out_ft[q];
+        changed = true;
       }
+      if (changed) block_copy<true>(region, nx, row_of, word, bl, bb.ids.data());
     }
   });
-  // z: lines (i, j, *), each under the caller's cap, then to the caller.
+  // z: lines (i, j, *), a block of neighbours in x at a time, each line under the caller's cap, then the block to
+  // the caller.
   tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(chunks) * ny, 1), [&](const tbb::blocked_range<size_t>& r) {
     LineBuffers& b = buffers.local();
+    BlockBuffers& bb = block_buffers.local();
     b.resize(nz);
-    uint32_t lo[kChunk], hi[kChunk];
+    int64_t caps[kEdtBlock];
     for (size_t task = r.begin(); task != r.end(); ++task) {
-      const uint32_t j = uint32_t(task / chunks), i0 = uint32_t(task % chunks) * kChunk,
-                     i1 = std::min(nx, i0 + kChunk);
-      if (region)
-        line_extents(*region, i0, i1, nz, [&](uint32_t k) { return j + size_t(k) * ny; }, lo, hi);
-      else
-        std::fill(lo, lo + kChunk, 0u), std::fill(hi, hi + kChunk, nz);
-      for (uint32_t i = i0; i < i1; ++i) {
-        const uint32_t k0 = lo[i - i0], k1 = hi[i - i0], n = k1 - k0;
+      const uint32_t j = uint32_t(task / chunks);
+      Block bl;
+      bl.i0 = uint32_t(task % chunks) * kEdtBlock, bl.i1 = std::min(nx, bl.i0 + kEdtBlock);
+      auto row_of = [&](uint32_t k) { return j + size_t(k) * ny; };
+      auto word = [&](uint32_t k) { return ids + bl.i0 + size_t(j) * nx + size_t(k) * plane; };
+      if (!block_extents(region, nz, row_of, bl)) continue;
+      const size_t cells = size_t(bl.i1 - bl.i0) * (bl.q1 - bl.q0);
+      bb.resize(cells);
+      block_copy<false>(region, nx, row_of, word, bl, bb.ids.data());
+      std::fill(bb.f.begin(), bb.f.begin() + ptrdiff_t(cells), kInfD);
+      std::fill(bb.nearest.begin(), bb.nearest.begin() + ptrdiff_t(cells), kNoSeed);
+      std::fill(bb.d.begin(), bb.d.begin() + ptrdiff_t(cells), kInfD);
+      for (uint32_t i = bl.i0; i < bl.i1; ++i)
+        for (uint32_t k = bl.lo[i - bl.i0]; k < bl.hi[i - bl.i0]; ++k)
+          bb.f[bl.at(i, k)] = parabola(bb.ids[bl.at(i, k)], i, j, k);
+      const EdtBlock view{j, bl.i0, bl.i1, bl.q0, bl.q1};
+      last.cap2(view, bb.f.data(), caps);
+      for (uint32_t i = bl.i0; i < bl.i1; ++i) {
+        const uint32_t k0 = bl.lo[i - bl.i0], k1 = bl.hi[i - bl.i0];
         if (k0 >= k1) continue;
-        const AliasU32* base = ids + i + size_t(j) * nx;
-        for (uint32_t k = k0; k < k1; ++k) {
-          const uint32_t q = k - k0;
-          b.in[q] = in_region(j + size_t(k) * ny, i);
-          if (!b.in[q]) {
-            b.f[q] = kInfD;
-            continue;
-          }
-          const uint32_t id = base[size_t(k) * plane];
-          b.ft[q] = id;
-          b.f[q] = parabola(id, i, j, k);
-        }
-        const int64_t line_cap = std::min(cap2, last.cap2(i, j, k0, k1, b.f.data()));
+        const size_t line = bl.at(i, k0), n = k1 - k0;
+        const int64_t line_cap = std::min(cap2, caps[i - bl.i0]);
         bool any = false;
-        for (uint32_t q = 0; q < n; ++q) {
-          if (b.f[q] > line_cap) b.f[q] = kInfD;
+        for (size_t q = 0; q < n; ++q) {
+          b.ft[q] = bb.ids[line + q];
+          b.f[q] = bb.f[line + q] > line_cap ? kInfD : bb.f[line + q];
           any |= b.f[q] != kInfD;
         }
-        if (any) {
-          envelope<kWide>(int(n), b);
-          for (uint32_t q = 0; q < n; ++q)
-            if (!b.in[q]) b.out_ft[q] = kNoSeed, b.d[q] = kInfD;
-        } else {
-          std::fill(b.out_ft.begin(), b.out_ft.begin() + n, kNoSeed);
-          std::fill(b.d.begin(), b.d.begin() + n, kInfD);
+        if (!any) continue;
+        envelope<kWide>(int(n), b);
+        for (size_t q = 0; q < n; ++q) {
+          if (b.ft[q] == kOutside) continue;
+          bb.nearest[line + q] = b.out_ft[q];
+          bb.d[line + q] = b.d[q];
         }
-        last.finish(i, j, k0, k1, b.out_ft.data(), b.d.data());
       }
+      last.finish(view, bb.nearest.data(), bb.d.data());
     }
   });
 }

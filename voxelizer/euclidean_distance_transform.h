@@ -20,23 +20,28 @@ constexpr uint32_t kNoSeed = 0xFFFFFFFFu;
 // A 32-bit word that may share storage with the float grid it is written over (GCC/Clang may_alias).
 using AliasU32 = uint32_t __attribute__((may_alias));
 
-// The last pass (along z) is driven by the caller, line by line: line (i, j) holds voxels (i, j, k), and its
-// arrays cover k in [k0, k1) (the line's first and last voxels in the region), indexed by k - k0; lines without a
-// region voxel are skipped. Both are called concurrently for different lines.
-// cap2(i, j, k0, k1, partial2): the squared distance beyond which no voxel of the line needs its nearest seed,
-// given each voxel's squared distance to the nearest seed in its z-plane (an upper bound of the whole; kEdtInf if
-// none or outside the region).
-// finish(i, j, k0, k1, nearest, dist2): nearest[k - k0] is the voxel's nearest seed (exact within the line's cap;
-// beyond it any farther seed, or kNoSeed; kNoSeed outside the region), dist2 the squared voxel distance to it. It
-// may overwrite the line's words in `ids` within the region.
+// The last pass (along z) hands the caller blocks of neighbouring lines, (i, j) for i in [i0, i1) (at most
+// kEdtBlock), over voxels k in [k0, k1) (the lines' voxels in the region lie within); a block's arrays hold line
+// i's voxel k at at(i, k). Blocks without a region voxel are skipped; both callbacks are called concurrently for
+// different blocks.
+constexpr uint32_t kEdtBlock = 64;
 constexpr int64_t kEdtInf = INT64_MAX;
+struct EdtBlock {
+  uint32_t j, i0, i1, k0, k1;
+  size_t at(uint32_t i, uint32_t k) const { return size_t(i - i0) * (k1 - k0) + (k - k0); }
+};
 struct EdtLastPass {
-  std::function<int64_t(uint32_t i, uint32_t j, uint32_t k0, uint32_t k1, const int64_t* partial2)> cap2;
-  std::function<void(uint32_t i, uint32_t j, uint32_t k0, uint32_t k1, const uint32_t* nearest, const int64_t* dist2)>
-      finish;
+  // caps[i - i0]: the squared distance beyond which no voxel of line i needs its nearest seed, given partial2:
+  // each voxel's squared distance to the nearest seed in its z-plane (an upper bound of the whole; kEdtInf if
+  // none, or outside the region).
+  std::function<void(const EdtBlock& block, const int64_t* partial2, int64_t* caps)> cap2;
+  // nearest: each voxel's nearest seed (exact within its line's cap; beyond it any farther seed, or kNoSeed;
+  // kNoSeed outside the region), dist2 the squared voxel distance to it. It may overwrite the block's words in
+  // `ids` within the region.
+  std::function<void(const EdtBlock& block, const uint32_t* nearest, const int64_t* dist2)> finish;
 };
 
-// seeds: the seeds' voxel indices, ascending; row_start[row] .. row_start[row + 1]: the seeds of row j + k * ny
+// seeds: the seeds' voxel indices, ascending, fewer than 2^32 - 2; row_start[row] .. row_start[row + 1]: the seeds of row j + k * ny
 // (so a seed's id is its position in `seeds`). ids: grid.count() words of scratch. Ties are broken toward the
 // lower coordinate along the pass, deterministically.
 // cap2: the squared distance beyond which no voxel needs its nearest seed. Partial distances above a cap are

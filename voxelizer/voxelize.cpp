@@ -697,39 +697,45 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       const std::vector<RowSpan>* region = opt.sign == SignMode::kFlood ? &spans : nullptr;
       EdtLastPass last;
       // A line's cap: over the voxels that need a value, the distance within their plane (interior) or that and
-      // far2 (exterior).
-      last.cap2 = [&](uint32_t i, uint32_t j, uint32_t k0, uint32_t k1, const int64_t* partial2) {
-        int64_t cap = -1;
-        for (uint32_t k = k0; k < k1; ++k) {
-          const size_t row = j + size_t(k) * g.ny;
-          if (!spans[row].contains(int(i))) continue;
-          const uint8_t st = state[i + row * g.nx];
-          if (st == kOpen) cap = std::max(cap, partial2[k - k0]);
-          else if (st == kExterior) cap = std::max(cap, std::min(partial2[k - k0], far2_int));
-        }
-        return cap;
-      };
-      last.finish = [&](uint32_t i, uint32_t j, uint32_t k0, uint32_t k1, const uint32_t* nearest,
-                        const int64_t* dist2) {
-        for (uint32_t k = k0; k < k1; ++k) {
-          const size_t row = j + size_t(k) * g.ny, v = i + row * g.nx;
-          float& out_v = vals[v];
-          if (!spans[row].contains(int(i))) {
-            if (!region) out_v = far_exterior;  // else the transform left it as it was
-            continue;
+      // far2 (exterior). The block's rows are walked along x, as the grids lie.
+      last.cap2 = [&](const EdtBlock& bl, const int64_t* partial2, int64_t* caps) {
+        std::fill(caps, caps + (bl.i1 - bl.i0), int64_t(-1));
+        for (uint32_t k = bl.k0; k < bl.k1; ++k) {
+          const size_t row = bl.j + size_t(k) * g.ny;
+          const uint8_t* st = state.data() + row * g.nx;
+          const uint32_t a = uint32_t(std::max(spans[row].lo, int(bl.i0))),
+                         b = uint32_t(std::min(spans[row].hi, int(bl.i1)));
+          for (uint32_t i = a; i < b; ++i) {
+            int64_t& cap = caps[i - bl.i0];
+            const int64_t p2 = partial2[bl.at(i, k)];
+            if (st[i] == kOpen) cap = std::max(cap, p2);
+            else if (st[i] == kExterior) cap = std::max(cap, std::min(p2, far2_int));
           }
-          const uint8_t st = state[v];
-          const uint32_t s = nearest[k - k0];
-          if (st == kSurface) {
-            out_v = 0;  // its seed's value, stored below
-          } else if (s == kNoSeed || (st == kExterior && dist2[k - k0] > far2_int)) {
-            out_v = HUGE_VALF;
-          } else {
-            // Distance to the nearest seed's closest triangle: a true distance to the surface, so never below
-            // exact, and exact wherever the voxel shares that triangle with its nearest surface voxel.
-            const Triangle& t = prims[seed_tri[s]];
-            const Vec3 p{i + 0.5, j + 0.5, k + 0.5};
-            out_v = float(std::sqrt(closest_on_triangle(p, t.a, t.b, t.c, t.degenerate).dist2));
+        }
+      };
+      last.finish = [&](const EdtBlock& bl, const uint32_t* nearest, const int64_t* dist2) {
+        for (uint32_t k = bl.k0; k < bl.k1; ++k) {
+          const size_t row = bl.j + size_t(k) * g.ny;
+          const uint8_t* st = state.data() + row * g.nx;
+          float* row_vals = vals + row * g.nx;
+          const int lo = std::max(spans[row].lo, int(bl.i0)), hi = std::max(std::min(spans[row].hi, int(bl.i1)), lo);
+          if (!region) {  // else the transform left the words outside the spans as they were
+            std::fill(row_vals + bl.i0, row_vals + lo, far_exterior);
+            std::fill(row_vals + hi, row_vals + bl.i1, far_exterior);
+          }
+          for (uint32_t i = uint32_t(lo); i < uint32_t(hi); ++i) {
+            const uint32_t s = nearest[bl.at(i, k)];
+            if (st[i] == kSurface) {
+              row_vals[i] = 0;  // its seed's value, stored below
+            } else if (s == kNoSeed || (st[i] == kExterior && dist2[bl.at(i, k)] > far2_int)) {
+              row_vals[i] = HUGE_VALF;
+            } else {
+              // Distance to the nearest seed's closest triangle: a true distance to the surface, so never below
+              // exact, and exact wherever the voxel shares that triangle with its nearest surface voxel.
+              const Triangle& t = prims[seed_tri[s]];
+              const Vec3 p{i + 0.5, bl.j + 0.5, k + 0.5};
+              row_vals[i] = float(std::sqrt(closest_on_triangle(p, t.a, t.b, t.c, t.degenerate).dist2));
+            }
           }
         }
       };
