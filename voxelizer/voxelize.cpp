@@ -578,16 +578,23 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   out.source_hash = mesh.source_hash;
   out.values.swap(values_early);  // filled (side.wait() above)
   GridVector<float>& values = out.values;
-  // Chamfer and EDT: the region that needs values, every row's stretch within Chebyshev distance band_out + 2
-  // of the solid. A chamfer value within the exterior band comes from a path that stays within band_out of its
+  // Chamfer: the region that needs values, every row's stretch within Chebyshev distance band_out + 2 of the
+  // solid. A chamfer value within the exterior band comes from a path that stays within band_out of its
   // seed, so the band is as if the whole grid were swept; the rest of the exterior is clamped to -band_out
   // anyway. The propagation reads up to two voxels beyond a row's span, in the rows up to two away: `reach` is
   // that neighbourhood. Values start unknown (infinite) in the reach and at the far exterior value elsewhere,
   // so that each voxel outside the reach is written once.
+  // The EDT's spans are narrower: it reads no neighbours, and an exterior voxel whose nearest surface voxel
+  // centre is more than band_out + sqrt(3)/2 away is beyond the band (the surface point lies within sqrt(3)/2 of
+  // that centre), so only voxels within Chebyshev distance sqrt(far2) of the solid need a value.
+  const double far2 = (band_out + 0.8661) * (band_out + 0.8661);
+  const int64_t far2_int = int64_t(std::floor(far2));  // squared voxel distances are integers
+  int edt_reach = 0;
+  while (int64_t(edt_reach + 1) * (edt_reach + 1) <= far2_int) ++edt_reach;
   std::atomic<uint64_t> counts[3] = {0, 0, 0};  // voxel classes
   std::vector<RowSpan> spans, reach;
   if (opt.method != VS_METHOD_EXACT) {
-    spans = solid_row_spans(g, state, int(std::ceil(band_out)) + 2);
+    spans = solid_row_spans(g, state, opt.method == VS_METHOD_EDT ? edt_reach : int(std::ceil(band_out)) + 2);
     reach.resize(rows);
     constexpr int kReadReach = 2;  // the 5x5x5 mask's reach
     tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
@@ -684,10 +691,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     clock.lap("surface signs");
     if (opt.method == VS_METHOD_EDT) {
       // The transform runs in the distance grid's own words, then each finished line becomes distances.
-      // Exterior voxels whose nearest surface voxel centre is more than band_out + sqrt(3)/2 away are beyond the
-      // band (the surface point lies within sqrt(3)/2 of that centre): no triangle distance needed.
-      const double far2 = (band_out + 0.8661) * (band_out + 0.8661);
-      const int64_t far2_int = int64_t(std::floor(far2));  // squared voxel distances are integers
+      // Exterior voxels farther than far2 from their nearest surface voxel need no triangle distance (above).
       float* vals = values.data();
       // The cap: interior voxels need their nearest seed whatever its distance, exterior ones only within far2.
       const int64_t cap2 = std::max(far2_int, interior_row_bound2(g, state, seeds, row_start));
