@@ -18,6 +18,7 @@ std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const st
   // sqrt(3)/2 and a margin for the scan conversion's touching tolerance and rounding.
   constexpr double kReach = 0.8660254037844386 + 1e-9;
   constexpr int kSlab = 4;  // z-slices a task owns
+  constexpr size_t kAhead = 4;  // triangles prefetched ahead
   std::vector<TriangleBvh::Hit> out(seeds.size(),
                                     TriangleBvh::Hit{kInf, TriangleBvh::kNone, Vec3{}, TriFeature::kFace});
   if (seeds.empty()) return out;
@@ -87,6 +88,13 @@ std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const st
           }
         }
       for (size_t b = bin_start[size_t(s)]; b < bin_start[size_t(s) + 1]; ++b) {
+        // The bin's triangles lie all over the mesh's arrays: ask for the ones a few steps ahead.
+        if (b + kAhead < bin_start[size_t(s) + 1]) {
+          const uint32_t ahead = bins[b + kAhead];
+          __builtin_prefetch(&tris[ahead]);
+          __builtin_prefetch(reinterpret_cast<const char*>(&tris[ahead]) + 64);
+          __builtin_prefetch(&ranges[ahead]);
+        }
         const uint32_t t = bins[b];
         const Triangle& tri = tris[t];
         const Range& r = ranges[t];
@@ -102,10 +110,14 @@ std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const st
             for (int q = r.i0 / 64; q <= r.i1 / 64; ++q) {
               const uint64_t word = bits[base + size_t(q)];
               const int lo_bit = std::max(r.i0 - 64 * q, 0), hi_bit = std::min(r.i1 - 64 * q, 63);
-              for (uint64_t m = word & (~uint64_t(0) << lo_bit) & (~uint64_t(0) >> (63 - hi_bit)); m; m &= m - 1) {
+              const uint64_t m0 = word & (~uint64_t(0) << lo_bit) & (~uint64_t(0) >> (63 - hi_bit));
+              if (!m0) continue;
+              // The seeds of the word below lo_bit, then one more for each bit taken.
+              size_t next_id = row_start[row] + rank[base + size_t(q)] +
+                               size_t(__builtin_popcountll(word & ((uint64_t(1) << lo_bit) - 1)));
+              for (uint64_t m = m0; m; m &= m - 1) {
                 const int bit = __builtin_ctzll(m);
-                const size_t id = row_start[row] + rank[base + size_t(q)] +
-                                  size_t(__builtin_popcountll(word & ((uint64_t(1) << bit) - 1)));
+                const size_t id = next_id++;
                 const Vec3 p{double(64 * q + bit) + 0.5, j + 0.5, k + 0.5};
                 TriangleBvh::Hit& h = out[id];
                 // The plane's distance bounds the triangle's from below: beyond the reach, or beyond the best
