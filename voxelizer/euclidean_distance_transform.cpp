@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cassert>
 #include <limits>
 
 namespace voxshell {
@@ -18,7 +19,6 @@ struct LineBuffers {
   std::vector<int64_t> f, d, g, z_num, z_den;  // g[q] = f[q] + q^2
   std::vector<uint32_t> ft, out_ft;
   std::vector<int> v;
-  std::vector<uint8_t> in;  // the voxel is in the region
   void resize(size_t n) {
     if (f.size() >= n) return;
     f.resize(n);
@@ -27,7 +27,6 @@ struct LineBuffers {
     ft.resize(n);
     out_ft.resize(n);
     v.resize(n);
-    in.resize(n);
     z_num.resize(n + 1);
     z_den.resize(n + 1);
   }
@@ -92,7 +91,7 @@ struct SeedXyz {
 // A block: up to kEdtBlock neighbouring lines along y (of one z-plane) or along z (of one y-row), gathered into
 // line-major arrays, so that the strided grid is read and written a row segment of the block at a time.
 struct Block {
-  uint32_t i0, i1, q0, q1;       // lines i in [i0, i1), voxels q in [q0, q1) along them
+  uint32_t i0, i1, q0, q1;                // lines i in [i0, i1), voxels q in [q0, q1) along them
   uint32_t lo[kEdtBlock], hi[kEdtBlock];  // each line's voxels in the region (a hull)
   size_t at(uint32_t i, uint32_t q) const { return size_t(i - i0) * (q1 - q0) + (q - q0); }
 };
@@ -287,6 +286,7 @@ void edt_nearest_seed(const GridSpec& g, const std::vector<uint64_t>& seeds, con
                       int64_t cap2, AliasU32* ids, const EdtLastPass& last, const std::vector<RowSpan>* region) {
   // Squared distances reach 3 D^2 and the envelope's cross products 8 D^3 (D the longest side): 64 bits hold
   // them up to D = 2^19.
+  assert(seeds.size() < kOutside && "seed ids must leave room for kOutside and kNoSeed");
   const uint32_t longest = std::max({g.nx, g.ny, g.nz});
   if (longest <= (1u << 19))
     transform<false>(g, seeds, row_start, cap2, ids, last, region);
