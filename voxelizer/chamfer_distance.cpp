@@ -15,6 +15,12 @@
 namespace voxshell {
 namespace {
 
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
 struct Offset {
   int di, dj, dk;
   float w;
@@ -84,19 +90,30 @@ void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool for
       step = o.w;
     }
   }
-  // rows_done[kk]: rows of the kk-th slice in pass order that are finished.
-  std::vector<std::atomic<int>> rows_done(static_cast<size_t>(nz));
-  for (auto& a : rows_done) a.store(0, std::memory_order_relaxed);
+  // rows_done[kk]: rows of the kk-th slice in pass order that are finished, a cache line each: neighbouring
+  // slices belong to different threads, which would otherwise take the line from each other at every row.
+  struct alignas(64) SliceRows {
+    std::atomic<int> rows{0};
+  };
+  std::vector<SliceRows> rows_done(static_cast<size_t>(nz));
   const int threads = std::max(1, std::min(tbb::this_task_arena::max_concurrency(), nz));
   auto worker = [&](int t) {
     std::vector<Rel> valid;
     valid.reserve(offs.size());
     for (int kk = t; kk < nz; kk += threads) {
       const int k = forward ? kk : nz - 1 - kk;
+      int seen = 0;  // rows of the previous slice known to be finished: the shared line is read only for more
       for (int jj = 0; jj < ny; ++jj) {
         if (kk > 0) {
           const int need = std::min(ny, jj + r + 1);
-          while (rows_done[size_t(kk - 1)].load(std::memory_order_acquire) < need) std::this_thread::yield();
+          for (int spins = 0; seen < need; ++spins) {
+            seen = rows_done[size_t(kk - 1)].rows.load(std::memory_order_acquire);
+            if (seen >= need) break;
+            if (spins < 64)
+              cpu_relax();
+            else
+              std::this_thread::yield();
+          }
         }
         const int j = forward ? jj : ny - 1 - jj;
         valid.clear();
@@ -110,7 +127,7 @@ void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool for
         const int lo = spans ? spans[j + int64_t(k) * ny].lo : 0,
                   hi = spans ? spans[j + int64_t(k) * ny].hi : nx;
         if (lo < hi) relax_row(row, valid.data(), int(valid.size()), lo, hi, nx, step, forward);
-        rows_done[size_t(kk)].store(jj + 1, std::memory_order_release);
+        rows_done[size_t(kk)].rows.store(jj + 1, std::memory_order_release);
       }
     }
   };
