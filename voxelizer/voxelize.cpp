@@ -689,6 +689,12 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       }
     });
     clock.lap("surface signs");
+    // Seeds are distinct voxels, so their values are written in parallel.
+    auto for_each_seed = [&](auto&& fn) {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, seed_count, 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t s = r.begin(); s != r.end(); ++s) fn(s);
+      });
+    };
     if (opt.method == VS_METHOD_EDT) {
       // The transform runs in the distance grid's own words, then each finished line becomes distances.
       // Exterior voxels farther than far2 from their nearest surface voxel need no triangle distance (above).
@@ -746,7 +752,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       edt_nearest_seed(g, seeds, row_start, cap2, reinterpret_cast<AliasU32*>(vals), last, region);
       clock.lap("edt");
     } else {
-      for (size_t s = 0; s < seeds.size(); ++s) values[seeds[s]] = seed_d[s];
+      for_each_seed([&](size_t s) { values[seeds[s]] = seed_d[s]; });
       chamfer_propagate(g, values.data(),
                         opt.method == VS_METHOD_CHAMFER ? ChamferMask::kChamfer345 : ChamferMask::kChamfer5x5x5,
                         &spans);
@@ -769,7 +775,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       }
       for (int q = 0; q < 3; ++q) counts[q].fetch_add(local[q], std::memory_order_relaxed);
     });
-    for (size_t s = 0; s < seeds.size(); ++s) store(seeds[s], seed_d[s], seed_inside[s]);
+    for_each_seed([&](size_t s) { store(seeds[s], seed_d[s], seed_inside[s]); });
     clock.lap("signs");
   }
 
