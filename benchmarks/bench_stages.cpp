@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -15,6 +14,7 @@
 #include "formats/mesh.h"
 #include "voxelizer/flood_fill.h"
 #include "voxelizer/grid.h"
+#include "voxelizer/grid_triangles.h"
 #include "voxelizer/scan_convert.h"
 #include "voxelizer/surface_voxel_distance.h"
 #include "voxelizer/voxel_state.h"
@@ -48,13 +48,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     const GridSpec g = grid.value();
-    std::vector<Triangle> tris(mesh->triangles.size());
-    for (size_t t = 0; t < tris.size(); ++t) {
-      const auto& tr = mesh->triangles[t];
-      tris[t] = {g.to_local(mesh->vertices[tr[0]]), g.to_local(mesh->vertices[tr[1]]),
-                 g.to_local(mesh->vertices[tr[2]]), uint32_t(t), false};
-      tris[t].degenerate = is_degenerate(tris[t].a, tris[t].b, tris[t].c);
-    }
+    const std::vector<Triangle> tris = grid_triangles(g, mesh->vertices, mesh->triangles);
     Progress progress(nullptr);
     VoxelStates state(g.count());
     std::vector<double> scan, flood, distance;
@@ -69,14 +63,7 @@ int main(int argc, char** argv) {
       t0 = std::chrono::steady_clock::now();
       flood_fill_exterior(g, state);
       flood.push_back(seconds_since(t0));
-      const size_t rows = size_t(g.ny) * g.nz;
-      seeds.clear();
-      row_start.assign(rows + 1, 0);
-      for (size_t row = 0; row < rows; ++row) {
-        for (uint32_t i = 0; i < g.nx; ++i)
-          if (state[row * g.nx + i] == kSurface) seeds.push_back(row * g.nx + i);
-        row_start[row + 1] = seeds.size();
-      }
+      surface_seeds(g, state, seeds, row_start);
       t0 = std::chrono::steady_clock::now();
       const auto hits = surface_voxel_distance(g, tris, nullptr, seeds, row_start, progress);
       distance.push_back(seconds_since(t0));

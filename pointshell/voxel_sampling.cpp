@@ -7,6 +7,7 @@
 
 #include "voxelizer/closest_triangle_bvh.h"
 #include "voxelizer/grid.h"
+#include "voxelizer/grid_triangles.h"
 #include "voxelizer/scan_convert.h"
 #include "voxelizer/voxel_state.h"
 
@@ -19,13 +20,7 @@ StatusOr<std::vector<SurfaceSample>> voxel_samples(const TriangleMesh& mesh, dou
   if (g.count() > (uint64_t(1) << 31))
     return Status{Code::kTooLarge, "the spacing asks for a " + std::to_string(g.nx) + "x" + std::to_string(g.ny) +
                                        "x" + std::to_string(g.nz) + " voxel grid; use a larger --spacing or fewer --points"};
-  std::vector<Triangle> tris(mesh.triangles.size());
-  for (size_t t = 0; t < tris.size(); ++t) {
-    const auto& f = mesh.triangles[t];
-    tris[t] = {g.to_local(mesh.vertices[f[0]]), g.to_local(mesh.vertices[f[1]]), g.to_local(mesh.vertices[f[2]]),
-               uint32_t(t), false};
-    tris[t].degenerate = is_degenerate(tris[t].a, tris[t].b, tris[t].c);
-  }
+  std::vector<Triangle> tris = grid_triangles(g, mesh.vertices, mesh.triangles);
   VoxelStates state(g.count(), kOpen);
   if (Status s = scan_convert(g, tris, state, nullptr, progress); !s.ok()) return s;
   std::vector<uint64_t> surface;

@@ -389,6 +389,33 @@ TEST(VoxelStates, FirstAndLastNotEqualScalarScans) {
   }
 }
 
+// surface_seeds(): the surface voxels in raster order, each row's in its range, on grids with none, few and
+// many; count_equal() against a count.
+TEST(VoxelStates, SurfaceSeedsAreTheSurfaceVoxelsInOrder) {
+  std::mt19937 rng(4);
+  for (int trial = 0; trial < 6; ++trial) {
+    GridSpec g;
+    g.nx = 70 + uint32_t(trial), g.ny = 5 + uint32_t(trial), g.nz = 3 + uint32_t(trial);
+    g.voxel_size = 1;
+    VoxelStates state(g.count());
+    for (auto& v : state) v = uint8_t(rng() % 100 < uint32_t(trial * 10) ? kSurface : rng() % 2 ? kOpen : kExterior);
+    std::vector<uint64_t> seeds, expected;
+    std::vector<size_t> row_start;
+    surface_seeds(g, state, seeds, row_start);
+    for (size_t v = 0; v < state.size(); ++v)
+      if (state[v] == kSurface) expected.push_back(v);
+    ASSERT_EQ(seeds, expected) << trial;
+    ASSERT_EQ(row_start.size(), size_t(g.ny) * g.nz + 1);
+    for (size_t row = 0; row + 1 < row_start.size(); ++row) {
+      const size_t n = size_t(std::count(state.begin() + ptrdiff_t(row * g.nx),
+                                         state.begin() + ptrdiff_t((row + 1) * g.nx), uint8_t(kSurface)));
+      ASSERT_EQ(row_start[row + 1] - row_start[row], n) << trial << " " << row;
+      ASSERT_EQ(count_equal(state.data() + row * g.nx, g.nx, kSurface), n);
+      for (size_t q = row_start[row]; q < row_start[row + 1]; ++q) ASSERT_EQ(seeds[q] / g.nx, row);
+    }
+  }
+}
+
 // edt_nearest_seed(): every voxel's nearest seed at the brute-force squared distance, with and without caps
 // (within the cap exact, beyond it no seed nearer than the cap), on grids with few, many and no seeds.
 TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {

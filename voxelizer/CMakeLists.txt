@@ -1,6 +1,7 @@
 # Offline voxmap stage: one algorithm per file.
 add_library(voxshell_voxelizer STATIC
   grid.cpp
+  grid_triangles.cpp
   triangle_box_overlap.cpp
   closest_triangle_bvh.cpp
   closest_triangle_block.cpp
@@ -10,6 +11,7 @@ add_library(voxshell_voxelizer STATIC
   pseudonormal_sign.cpp
   scan_convert.cpp
   flood_fill.cpp
+  voxel_state.cpp
   surface_voxel_distance.cpp
   chamfer_distance.cpp
   euclidean_distance_transform.cpp

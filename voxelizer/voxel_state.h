@@ -1,7 +1,9 @@
 // Per-voxel working state shared by the offline stages.
 #pragma once
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <vector>
 
 #include "formats/grid_vector.h"
 
@@ -39,5 +41,14 @@ inline int last_not_end(const uint8_t* s, int lo, int hi, uint8_t v) {
   while (hi > lo && s[hi - 1] == v) --hi;
   return hi;
 }
+
+// How many of in[0 .. n) equal value (vectorised for the CPU at hand).
+size_t count_equal(const uint8_t* in, size_t n, uint8_t value);
+
+struct GridSpec;
+// The surface voxels as the seeds of the distance passes: seeds, their indices in raster order; row_start
+// (ny * nz + 1 entries), so that row j + k * ny holds seeds[row_start[row] .. row_start[row + 1]).
+void surface_seeds(const GridSpec& g, const VoxelStates& state, std::vector<uint64_t>& seeds,
+                   std::vector<size_t>& row_start);
 
 }  // namespace voxshell

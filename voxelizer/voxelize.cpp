@@ -19,6 +19,7 @@
 #include "voxelizer/fast_winding_number.h"
 #include "voxelizer/flood_fill.h"
 #include "voxelizer/grid.h"
+#include "voxelizer/grid_triangles.h"
 #include "voxelizer/orient_faces.h"
 #include "voxelizer/pseudonormal_sign.h"
 #include "voxelizer/scan_convert.h"
@@ -71,13 +72,6 @@ class StageClock {
 VOXSHELL_WIDE_CLONES
 void mark_equal(const uint8_t* __restrict in, uint8_t* __restrict out, size_t n, uint8_t value) {
   for (size_t i = 0; i < n; ++i) out[i] = in[i] == value;
-}
-
-VOXSHELL_WIDE_CLONES
-size_t count_equal(const uint8_t* __restrict in, size_t n, uint8_t value) {
-  size_t c = 0;
-  for (size_t i = 0; i < n; ++i) c += in[i] == value;
-  return c;
 }
 
 // Voxel classes from the fill states, in place (the state grid becomes the classes grid), and how many of each.
@@ -329,18 +323,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   const double in_clamp = band_in < 0 ? kInf : band_in;
 
   // Grid-local geometry, double precision.
-  std::vector<Vec3> lv(mesh.vertices.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, lv.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t i = r.begin(); i != r.end(); ++i) lv[i] = g.to_local(mesh.vertices[i]);
-  });
-  std::vector<Triangle> tris(mesh.triangles.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, tris.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t t = r.begin(); t != r.end(); ++t) {
-      const auto& tri = mesh.triangles[t];
-      tris[t] = {lv[tri[0]], lv[tri[1]], lv[tri[2]], uint32_t(t), false};
-      tris[t].degenerate = is_degenerate(tris[t].a, tris[t].b, tris[t].c);
-    }
-  });
+  std::vector<Vec3> lv;
+  std::vector<Triangle> tris = grid_triangles(g, mesh.vertices, mesh.triangles, &lv);
 
   // The trees that depend only on the mesh are built alongside scan conversion and the flood fill. They, and
   // everything else the side tasks touch, are declared before the task group so that they outlive the wait of
@@ -427,23 +411,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   std::vector<uint64_t> seeds;
   std::vector<TriangleBvh::Hit> hits_s;
   auto find_seeds_with = [&](const std::vector<Triangle>& prims, const TriangleBvh* tree) {
-    row_start.assign(rows + 1, 0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t row = r.begin(); row != r.end(); ++row)
-        row_start[row + 1] = count_equal(state.data() + row * g.nx, g.nx, kSurface);
-    });
-    for (size_t row = 0; row < rows; ++row) row_start[row + 1] += row_start[row];
-    const size_t seed_count = row_start.back();
-    seeds.resize(seed_count);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t row = r.begin(); row != r.end(); ++row) {
-        size_t pos = row_start[row];
-        const size_t end = row_start[row + 1];
-        const uint8_t* st = state.data() + row * g.nx;
-        for (uint32_t i = 0; pos < end; ++i)  // rows without surface voxels (most) are not read
-          if (st[i] == kSurface) seeds[pos++] = row * g.nx + i;
-      }
-    });
+    surface_seeds(g, state, seeds, row_start);
     progress.stage("surface distance", (g.nz + 3) / 4);
     hits_s = surface_voxel_distance(g, prims, tree, seeds, row_start, progress);
   };
@@ -679,22 +647,19 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     std::vector<uint32_t> seed_tri(seed_count);
     std::vector<uint8_t> seed_inside(seed_count);
     std::vector<float> seed_d(seed_count);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, seed_count, 1024), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t s = r.begin(); s != r.end(); ++s) {
-        const uint64_t v = seeds[s];
-        const Vec3 p{double(v % g.nx) + 0.5, double(v / g.nx % g.ny) + 0.5, double(v / g.nx / g.ny) + 0.5};
-        seed_tri[s] = hits_s[s].triangle;
-        seed_d[s] = float(std::sqrt(hits_s[s].dist2));
-        seed_inside[s] = surface_inside(p, hits_s[s]);
-      }
-    });
-    clock.lap("surface signs");
-    // Seeds are distinct voxels, so their values are written in parallel.
+    // Seeds are distinct voxels, so their values are written in parallel too.
     auto for_each_seed = [&](auto&& fn) {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, seed_count, 4096), [&](const tbb::blocked_range<size_t>& r) {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, seed_count, 1024), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t s = r.begin(); s != r.end(); ++s) fn(s);
       });
     };
+    for_each_seed([&](size_t s) {
+      const Vec3 p = g.corner_local(seeds[s]) + Vec3{0.5, 0.5, 0.5};
+      seed_tri[s] = hits_s[s].triangle;
+      seed_d[s] = float(std::sqrt(hits_s[s].dist2));
+      seed_inside[s] = surface_inside(p, hits_s[s]);
+    });
+    clock.lap("surface signs");
     if (opt.method == VS_METHOD_EDT) {
       // The transform runs in the distance grid's own words, then each finished line becomes distances.
       // Exterior voxels farther than far2 from their nearest surface voxel need no triangle distance (above).
