@@ -7,6 +7,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <numeric>
 #include <thread>
 
@@ -49,22 +50,63 @@ std::vector<Offset> forward_offsets(ChamferMask mask) {
 
 struct Rel {
   int64_t delta;  // offset of the neighbour's voxel
-  int di;
+  int di, dj, dk;
   float w;
 };
 
-// One row of a pass, voxels [lo, hi): neighbours in finished rows first, a whole row at a time (vectorised: dst
-// and the neighbour's row never overlap), then the one neighbour in this row as a scan. min is exact and
-// order-free, so this gives the same bytes as voxel by voxel.
-VOXSHELL_WIDE_CLONES
-void relax_row(float* row, const Rel* valid, int count, int lo, int hi, int nx, float step, bool forward) {
+// One row of a pass, voxels [lo, hi): neighbours in finished rows first, then the one neighbour in this row as
+// a scan. min is exact and order-free, so this gives the same bytes as voxel by voxel.
+// The voxels whose neighbours all lie in the row's x range, [max(lo, reach), min(hi, nx - reach)), are taken W
+// at a time: each voxel's running minimum stays in a register over all the neighbours (one load and one store
+// of the row rather than one per neighbour), and the last group of W overlaps the one before it instead of a
+// scalar tail: relaxing a voxel again with the same neighbours gives the same minimum. Spans are a few dozen
+// voxels, so the per-neighbour loop of the plain form spent much of its time in loop set-up and tails.
+template <int W>
+struct Lanes {
+  typedef float type __attribute__((vector_size(4 * W)));
+};
+
+template <int W>
+inline void relax_group(float* __restrict row, const Rel* valid, int count, int i) {
+  using V = typename Lanes<W>::type;
+  V acc;
+  std::memcpy(&acc, row + i, sizeof acc);
   for (int r = 0; r < count; ++r) {
-    const Rel& v = valid[r];
-    const int a = std::max(lo, -v.di), b = std::min(hi, nx - v.di);
-    float* __restrict dst = row + a;
-    const float* __restrict src = row + a + v.delta;
-    const float w = v.w;
-    for (int i = 0; i < b - a; ++i) dst[i] = std::min(dst[i], src[i] + w);
+    V s;
+    std::memcpy(&s, row + i + valid[r].delta, sizeof s);
+    s += valid[r].w;
+    acc = s < acc ? s : acc;  // std::min(acc, s), lane by lane
+  }
+  std::memcpy(row + i, &acc, sizeof acc);
+}
+
+template <int W>
+inline void relax_groups(float* row, const Rel* valid, int count, int a, int b) {
+  int i = a;
+  for (; i + W <= b; i += W) relax_group<W>(row, valid, count, i);
+  if (i < b) relax_group<W>(row, valid, count, b - W);
+}
+
+VOXSHELL_WIDE_CLONES
+void relax_row(float* row, const Rel* valid, int count, int reach, int lo, int hi, int nx, float step,
+               bool forward) {
+  const int a = std::max(lo, reach), b = std::min(hi, nx - reach);
+  if (b - a >= 16)
+    relax_groups<16>(row, valid, count, a, b);
+  else if (b - a >= 4)
+    relax_groups<4>(row, valid, count, a, b);
+  else
+    for (int i = a; i < b; ++i)
+      for (int r = 0; r < count; ++r) row[i] = std::min(row[i], row[i + valid[r].delta] + valid[r].w);
+  // The voxels at the ends of the grid's rows, whose neighbours are not all in the grid.
+  for (int i = lo; i < hi; ++i) {
+    if (i >= a && i < b) {
+      i = b - 1;
+      continue;
+    }
+    for (int r = 0; r < count; ++r)
+      if (i + valid[r].di >= 0 && i + valid[r].di < nx)
+        row[i] = std::min(row[i], row[i + valid[r].delta] + valid[r].w);
   }
   if (forward) {
     float prev = lo > 0 ? row[lo - 1] : HUGE_VALF;
@@ -98,8 +140,13 @@ void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool for
   std::vector<SliceRows> rows_done(static_cast<size_t>(nz));
   const int threads = std::max(1, std::min(tbb::this_task_arena::max_concurrency(), nz));
   auto worker = [&](int t) {
-    std::vector<Rel> valid;
-    valid.reserve(offs.size());
+    std::vector<Rel> all, valid;
+    for (const auto& o : offs) {
+      const int di = forward ? o.di : -o.di, dj = forward ? o.dj : -o.dj, dk = forward ? o.dk : -o.dk;
+      if (dj == 0 && dk == 0) continue;  // the in-row neighbour: the scan in relax_row()
+      all.push_back({di + dj * sy + dk * sz, di, dj, dk, o.w});
+    }
+    valid.reserve(all.size());
     for (int kk = t; kk < nz; kk += threads) {
       const int k = forward ? kk : nz - 1 - kk;
       int seen = 0;  // rows of the previous slice known to be finished: the shared line is read only for more
@@ -116,17 +163,21 @@ void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool for
           }
         }
         const int j = forward ? jj : ny - 1 - jj;
-        valid.clear();
-        for (const auto& o : offs) {
-          const int di = forward ? o.di : -o.di, dj = forward ? o.dj : -o.dj, dk = forward ? o.dk : -o.dk;
-          if (dj == 0 && dk == 0) continue;  // the in-row neighbour: the scan below
-          if (j + dj < 0 || j + dj >= ny || k + dk < 0 || k + dk >= nz) continue;
-          valid.push_back({di + dj * sy + dk * sz, di, o.w});
-        }
         float* row = d + j * sy + k * sz;
         const int lo = spans ? spans[j + int64_t(k) * ny].lo : 0,
                   hi = spans ? spans[j + int64_t(k) * ny].hi : nx;
-        if (lo < hi) relax_row(row, valid.data(), int(valid.size()), lo, hi, nx, step, forward);
+        if (lo < hi) {
+          // Rows at least r from the grid's faces in y and z have every neighbour row: one list for them all.
+          const bool inner = j >= r && j < ny - r && k >= r && k < nz - r;
+          const std::vector<Rel>* list = &all;
+          if (!inner) {
+            valid.clear();
+            for (const Rel& v : all)
+              if (j + v.dj >= 0 && j + v.dj < ny && k + v.dk >= 0 && k + v.dk < nz) valid.push_back(v);
+            list = &valid;
+          }
+          relax_row(row, list->data(), int(list->size()), r, lo, hi, nx, step, forward);
+        }
         rows_done[size_t(kk)].rows.store(jj + 1, std::memory_order_release);
       }
     }

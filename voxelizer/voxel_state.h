@@ -51,4 +51,9 @@ struct GridSpec;
 void surface_seeds(const GridSpec& g, const VoxelStates& state, std::vector<uint64_t>& seeds,
                    std::vector<size_t>& row_start);
 
+// For every row (j + k * ny), the voxels within Chebyshev distance w of a voxel that is not exterior, rounded out
+// to one stretch per row (empty where there is none): the region the distance passes need.
+struct RowSpan;
+std::vector<RowSpan> solid_row_spans(const GridSpec& g, const VoxelStates& state, int w);
+
 }  // namespace voxshell

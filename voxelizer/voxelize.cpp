@@ -158,41 +158,6 @@ void dilate_chebyshev(const GridSpec& g, GridVector<uint8_t>& mask, int r) {
   mask.swap(tmp);
 }
 
-// For every row (j + k * ny), the voxels within Chebyshev distance w of a voxel that is not exterior, rounded out
-// to one stretch [lo, hi) per row: the row's own first and last such voxels, then the extremes over the rows
-// within w in j and in k, widened by w.
-std::vector<RowSpan> solid_row_spans(const GridSpec& g, const VoxelStates& state, int w) {
-  const int nx = int(g.nx), ny = int(g.ny), nz = int(g.nz);
-  std::vector<RowSpan> own(size_t(ny) * nz), spans(own.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, own.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t row = r.begin(); row != r.end(); ++row) {
-      const uint8_t* s = state.data() + row * size_t(nx);
-      const int lo = first_not(s, 0, nx, kExterior), hi = last_not_end(s, lo, nx, kExterior);
-      own[row] = lo < hi ? RowSpan{lo, hi} : RowSpan{nx, 0};
-    }
-  });
-  auto widen = [&](const std::vector<RowSpan>& in, std::vector<RowSpan>& out, bool along_k) {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, in.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t row = r.begin(); row != r.end(); ++row) {
-        const int j = int(row % size_t(ny)), k = int(row / size_t(ny));
-        RowSpan u{nx, 0};
-        const int c = along_k ? k : j, len = along_k ? nz : ny;
-        for (int q = std::max(0, c - w); q <= std::min(len - 1, c + w); ++q) {
-          const RowSpan& o = in[along_k ? size_t(j) + size_t(q) * ny : size_t(q) + size_t(k) * ny];
-          u.lo = std::min(u.lo, o.lo), u.hi = std::max(u.hi, o.hi);
-        }
-        out[row] = u;
-      }
-    });
-  };
-  widen(own, spans, false);
-  widen(spans, own, true);
-  for (size_t row = 0; row < own.size(); ++row)
-    spans[row] = own[row].lo < own[row].hi ? RowSpan{std::max(0, own[row].lo - w), std::min(nx, own[row].hi + w)}
-                                           : RowSpan{0, 0};
-  return spans;
-}
-
 // The largest squared distance from an interior voxel to the nearest surface voxel of its own row (kEdtInf if a
 // row holds interior voxels but no surface voxel): a bound on every interior voxel's distance to its nearest
 // seed, which caps the EDT.
