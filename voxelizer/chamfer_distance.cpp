@@ -138,6 +138,7 @@ void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool for
     std::atomic<int> rows{0};
   };
   std::vector<SliceRows> rows_done(static_cast<size_t>(nz));
+  constexpr int kPublish = 8;
   const int threads = std::max(1, std::min(tbb::this_task_arena::max_concurrency(), nz));
   auto worker = [&](int t) {
     std::vector<Rel> all, valid;
@@ -178,7 +179,10 @@ void pass(const GridSpec& g, float* d, const std::vector<Offset>& offs, bool for
           }
           relax_row(row, list->data(), int(list->size()), r, lo, hi, nx, step, forward);
         }
-        rows_done[size_t(kk)].rows.store(jj + 1, std::memory_order_release);
+        // Published every kPublish rows: each store takes the line from the reading thread and each of its
+        // reads takes it back, a transfer between cores that cost as much as a row's work when made per row.
+        if ((jj + 1) % kPublish == 0 || jj + 1 == ny)
+          rows_done[size_t(kk)].rows.store(jj + 1, std::memory_order_release);
       }
     }
   };
