@@ -1,5 +1,6 @@
 #include "voxelizer/surface_voxel_distance.h"
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -9,19 +10,16 @@
 
 namespace voxshell {
 
-std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const std::vector<Triangle>& tris,
-                                                     const TriangleBvh* bvh,
-                                                     const std::vector<uint64_t>& seeds,
-                                                     const std::vector<size_t>& row_start,
-                                                     Progress& progress) {
+void surface_voxel_distance(const GridSpec& g, const std::vector<Triangle>& tris, const TriangleBvh* bvh,
+                            const std::vector<uint64_t>& seeds, const std::vector<size_t>& row_start,
+                            Progress& progress, const std::function<void(size_t, const TriangleBvh::Hit&)>& done) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   // sqrt(3)/2 and a margin for the scan conversion's touching tolerance and rounding.
   constexpr double kReach = 0.8660254037844386 + 1e-9;
   constexpr int kSlab = 4;  // z-slices a task owns
   constexpr size_t kAhead = 4;  // triangles prefetched ahead
-  std::vector<TriangleBvh::Hit> out(seeds.size(),
-                                    TriangleBvh::Hit{kInf, TriangleBvh::kNone, Vec3{}, TriFeature::kFace});
-  if (seeds.empty()) return out;
+  constexpr TriangleBvh::Hit kUnknown{kInf, TriangleBvh::kNone, Vec3{}, TriFeature::kFace};
+  if (seeds.empty()) return;
 
   // Each triangle's voxel range: centres i + 0.5 within [lo - reach, hi + reach].
   struct Range {
@@ -62,6 +60,13 @@ std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const st
     }
   }
 
+  // A candidate beyond the reach may hide a nearer triangle outside the boxes searched; and a voxel may have
+  // no candidate at all (a caller's surface voxel that touches none of these triangles): the tree decides
+  // those.
+  auto decided = [&](const TriangleBvh::Hit& h) {
+    return h.triangle != TriangleBvh::kNone && h.dist2 <= kReach * kReach;
+  };
+  tbb::enumerable_thread_specific<std::vector<size_t>> undecided;
   const uint64_t nx = g.nx, ny = g.ny;
   const size_t words_per_row = (nx + 63) / 64;
   tbb::parallel_for(tbb::blocked_range<int>(0, slabs, 1), [&](const tbb::blocked_range<int>& sr) {
@@ -70,8 +75,11 @@ std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const st
     // rather than a binary search in the row.
     std::vector<uint64_t> bits(size_t(kSlab) * ny * words_per_row);
     std::vector<uint32_t> rank(bits.size());
+    std::vector<TriangleBvh::Hit> hits;  // the slab's seeds' answers so far, from its first seed on
     for (int s = sr.begin(); s != sr.end(); ++s) {
       const int z0 = s * kSlab, z1 = std::min(int(g.nz), z0 + kSlab) - 1;
+      const size_t first = row_start[size_t(z0) * ny], end = row_start[size_t(z1 + 1) * ny];
+      hits.assign(end - first, kUnknown);
       std::fill(bits.begin(), bits.end(), 0);
       for (int k = z0; k <= z1; ++k)
         for (uint64_t j = 0; j < ny; ++j) {
@@ -119,7 +127,7 @@ std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const st
                 const int bit = __builtin_ctzll(m);
                 const size_t id = next_id++;
                 const Vec3 p{double(64 * q + bit) + 0.5, j + 0.5, k + 0.5};
-                TriangleBvh::Hit& h = out[id];
+                TriangleBvh::Hit& h = hits[id - first];
                 // The plane's distance bounds the triangle's from below: beyond the reach, or beyond the best
                 // so far (ties go on, for the lowest index), the triangle cannot win.
                 if (use_plane) {
@@ -133,18 +141,18 @@ std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const st
             }
           }
       }
+      for (size_t id = first; id < end; ++id) {
+        if (decided(hits[id - first]))
+          done(id, hits[id - first]);
+        else
+          undecided.local().push_back(id);
+      }
       if (!progress.advance(1)) return;
     }
   });
-  // A candidate beyond the reach may hide a nearer triangle outside the boxes searched; and a voxel may have
-  // no candidate at all (a caller's surface voxel that touches none of these triangles): the tree decides
-  // those.
-  auto decided = [&](size_t s) {
-    return out[s].triangle != TriangleBvh::kNone && out[s].dist2 <= kReach * kReach;
-  };
-  size_t undecided = 0;
-  for (size_t s = 0; s < seeds.size(); ++s) undecided += !decided(s);
-  if (!undecided) return out;
+  std::vector<size_t> rest;
+  for (const auto& u : undecided) rest.insert(rest.end(), u.begin(), u.end());
+  if (rest.empty() || progress.cancelled()) return;
   // A tree of its own keeps tris' indices as sources, to map its (reordered) triangles back.
   std::unique_ptr<TriangleBvh> own;
   if (!bvh) {
@@ -152,21 +160,31 @@ std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const st
     for (size_t t = 0; t < copy.size(); ++t) copy[t].source = uint32_t(t);
     own = std::make_unique<TriangleBvh>(std::move(copy));
   }
-  tbb::parallel_for(
-      tbb::blocked_range<size_t>(0, seeds.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t s = r.begin(); s != r.end(); ++s) {
-          if (decided(s)) continue;
-          const uint64_t v = seeds[s];
-          const Vec3 p{double(v % nx) + 0.5, double(v / nx % ny) + 0.5, double(v / nx / ny) + 0.5};
-          if (bvh) {
-            out[s] = bvh->nearest(p, kInf);
-          } else {
-            TriangleBvh::Hit h = own->nearest(p, kInf);
-            h.triangle = own->triangles()[h.triangle].source;
-            out[s] = h;
-          }
-        }
-      });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, rest.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t q = r.begin(); q != r.end(); ++q) {
+      const size_t s = rest[q];
+      const uint64_t v = seeds[s];
+      const Vec3 p{double(v % nx) + 0.5, double(v / nx % ny) + 0.5, double(v / nx / ny) + 0.5};
+      if (bvh) {
+        done(s, bvh->nearest(p, kInf));
+      } else {
+        TriangleBvh::Hit h = own->nearest(p, kInf);
+        h.triangle = own->triangles()[h.triangle].source;
+        done(s, h);
+      }
+    }
+  });
+}
+
+std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const std::vector<Triangle>& tris,
+                                                     const TriangleBvh* bvh,
+                                                     const std::vector<uint64_t>& seeds,
+                                                     const std::vector<size_t>& row_start,
+                                                     Progress& progress) {
+  std::vector<TriangleBvh::Hit> out(seeds.size(),
+                                    TriangleBvh::Hit{HUGE_VAL, TriangleBvh::kNone, Vec3{}, TriFeature::kFace});
+  surface_voxel_distance(g, tris, bvh, seeds, row_start, progress,
+                         [&](size_t s, const TriangleBvh::Hit& h) { out[s] = h; });
   return out;
 }
 

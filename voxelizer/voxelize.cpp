@@ -320,18 +320,21 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   const auto build_fwn = [&] {
     fwn = std::make_unique<FastWindingNumber>(lv, orientation.flips ? oriented : mesh.triangles);
   };
-  tbb::task_group side;
+  // Two groups: what the surface voxels' signs need (sign_side), which the chamfer and EDT seeds wait for
+  // before their distances, and the rest (side).
+  tbb::task_group side, sign_side;
   struct WaitOnExit {
-    tbb::task_group& g;
+    tbb::task_group& a;
+    tbb::task_group& b;
     ~WaitOnExit() {
-      try {
-        g.wait();
-      } catch (...) {
-      }
+      for (tbb::task_group* g : {&a, &b}) try {
+          g->wait();
+        } catch (...) {
+        }
     }
-  } wait_on_exit{side};
+  } wait_on_exit{side, sign_side};
   if (use_union || opt.sign != SignMode::kFlood)
-    side.run([&] {
+    sign_side.run([&] {
       orient();
       build_fwn();
     });
@@ -339,7 +342,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     // chamfer and edt seed only the surface voxels, which surface_voxel_distance() finds without a tree.
     if (opt.method == VS_METHOD_EXACT) side.run([&] { bvh_ptr = std::make_unique<TriangleBvh>(tris); });
     if (opt.sign == SignMode::kFlood)
-      side.run([&] {
+      sign_side.run([&] {
         orient();
         pseudo = std::make_unique<PseudonormalSign>(lv, mesh.triangles, &orientation.flipped, &edges);
         if (!pseudo->closed()) build_fwn();
@@ -369,22 +372,44 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     flood_fill_exterior(g, state);
     clock.lap("flood fill");
   }
-  // Chamfer and EDT seeds: surface voxels with their exact distance. Outside union mode they need neither the
-  // trees nor the sign, so they are found while the trees are still being built.
+  // Surface voxels: which side of the surface their centre is on, from their nearest point on `on` (the
+  // triangles the hit indexes).
+  std::unique_ptr<PartWinding> parts;
+  auto surface_inside = [&](Vec3 p, const TriangleBvh::Hit& hit, const std::vector<Triangle>& on) {
+    if (hit.dist2 == 0) return true;
+    if (pseudo) return pseudo->inside(p, hit.point, on[hit.triangle].source, hit.feature);
+    if (parts) return parts->inside_any(p);
+    return (*fwn)(p) >= 0.5;
+  };
+  // Chamfer and EDT seeds: surface voxels with their exact distance, nearest triangle and side. Outside union
+  // mode they need no tree, so they are found while the trees are still being built; each seed's side is
+  // taken as soon as its distance is final.
   const size_t rows = size_t(g.ny) * g.nz;
   std::vector<size_t> row_start;
   std::vector<uint64_t> seeds;
-  std::vector<TriangleBvh::Hit> hits_s;
-  auto find_seeds_with = [&](const std::vector<Triangle>& prims, const TriangleBvh* tree) {
+  std::vector<uint32_t> seed_tri;
+  std::vector<uint8_t> seed_inside;
+  std::vector<float> seed_d;
+  auto find_seeds_with = [&](const std::vector<Triangle>& on, const TriangleBvh* tree) {
     surface_seeds(g, state, seeds, row_start);
+    seed_tri.resize(seeds.size());
+    seed_inside.resize(seeds.size());
+    seed_d.resize(seeds.size());
     progress.stage("surface distance", (g.nz + 3) / 4);
-    hits_s = surface_voxel_distance(g, prims, tree, seeds, row_start, progress);
+    surface_voxel_distance(g, on, tree, seeds, row_start, progress, [&](size_t s, const TriangleBvh::Hit& hit) {
+      seed_tri[s] = hit.triangle;
+      seed_d[s] = float(std::sqrt(hit.dist2));
+      seed_inside[s] = surface_inside(g.corner_local(seeds[s]) + Vec3{0.5, 0.5, 0.5}, hit, on);
+    });
   };
   if (opt.method != VS_METHOD_EXACT && !use_union) {
+    sign_side.wait();
+    clock.lap("signs' structures (built alongside)");
     find_seeds_with(tris, nullptr);
     if (progress.cancelled()) return Status{Code::kCancelled, "cancelled during the surface distance pass"};
     clock.lap("surface distance");
   }
+  sign_side.wait();
   side.wait();
   clock.lap("trees (built alongside)");
   rep.reoriented_faces = orientation.flips;
@@ -396,7 +421,6 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     rep.warnings.push_back(buf);
   }
 
-  std::unique_ptr<PartWinding> parts;
   if (use_union) {
     const std::vector<uint32_t> component = triangle_components(mesh.vertices.size(), mesh.triangles);
     parts = std::make_unique<PartWinding>(lv, mesh.triangles, component);
@@ -489,14 +513,6 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     clock.lap("winding numbers");
   }
 
-  // Surface voxels: which side of the surface their centre is on.
-  const FastWindingNumber* wsign = pseudo || parts ? nullptr : winding;
-  auto surface_inside = [&](Vec3 p, const TriangleBvh::Hit& hit) {
-    if (hit.dist2 == 0) return true;
-    if (pseudo) return pseudo->inside(p, hit.point, prims[hit.triangle].source, hit.feature);
-    if (parts) return parts->inside_any(p);
-    return (*wsign)(p) >= 0.5;
-  };
 
   VoxmapData out;
   out.dims[0] = g.nx;
@@ -596,7 +612,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
           continue;
         }
         hints.add(res[l].triangle);
-        const bool inside = st == kOpen || (st == kSurface && surface_inside(p[l], res[l]));
+        const bool inside = st == kOpen || (st == kSurface && surface_inside(p[l], res[l], prims));
         store(v, std::sqrt(res[l].dist2), inside);
       }
     });
@@ -609,22 +625,12 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     }
     if (progress.cancelled()) return Status{Code::kCancelled, "cancelled during the surface distance pass"};
     const size_t seed_count = seeds.size();
-    std::vector<uint32_t> seed_tri(seed_count);
-    std::vector<uint8_t> seed_inside(seed_count);
-    std::vector<float> seed_d(seed_count);
     // Seeds are distinct voxels, so their values are written in parallel too.
     auto for_each_seed = [&](auto&& fn) {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, seed_count, 1024), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t s = r.begin(); s != r.end(); ++s) fn(s);
       });
     };
-    for_each_seed([&](size_t s) {
-      const Vec3 p = g.corner_local(seeds[s]) + Vec3{0.5, 0.5, 0.5};
-      seed_tri[s] = hits_s[s].triangle;
-      seed_d[s] = float(std::sqrt(hits_s[s].dist2));
-      seed_inside[s] = surface_inside(p, hits_s[s]);
-    });
-    clock.lap("surface signs");
     if (opt.method == VS_METHOD_EDT) {
       // The transform runs in the distance grid's own words, then each finished line becomes distances.
       // Exterior voxels farther than far2 from their nearest surface voxel need no triangle distance (above).
