@@ -19,21 +19,25 @@ EdgeRuns edge_runs(size_t nv, const std::vector<std::array<uint32_t, 3>>& tris) 
   for (size_t i = 0; i < nv; ++i) start[i + 1] += start[i];
   EdgeRuns out;
   out.half.resize(start[nv]);
+  std::vector<uint32_t> other(start[nv]);  // each entry's higher vertex: the sort key, read once
   std::vector<uint32_t> fill(start.begin(), start.end() - 1);
   for (size_t h = 0; h < nh; ++h) {
     const auto [lo, hi] = ends(h);
-    if (lo != hi) out.half[fill[lo]++] = uint32_t(h);
+    if (lo == hi) continue;
+    other[fill[lo]] = hi;
+    out.half[fill[lo]++] = uint32_t(h);
   }
   out.run.reserve(out.half.size() / 2 + 1);
   for (size_t lo = 0; lo < nv; ++lo) {
     uint32_t* g = out.half.data() + start[lo];
+    uint32_t* key = other.data() + start[lo];
     const uint32_t n = start[lo + 1] - start[lo];
-    for (uint32_t i = 1; i < n; ++i)  // insertion sort: a vertex has a handful of edges
-      for (uint32_t j = i; j > 0 && ends(g[j - 1]).second > ends(g[j]).second; --j) std::swap(g[j - 1], g[j]);
+    for (uint32_t i = 1; i < n; ++i)  // insertion sort (stable): a vertex has a handful of edges
+      for (uint32_t j = i; j > 0 && key[j - 1] > key[j]; --j) std::swap(g[j - 1], g[j]), std::swap(key[j - 1], key[j]);
     for (uint32_t i = 0; i < n;) {
       out.run.push_back(start[lo] + i);
       uint32_t j = i + 1;
-      while (j < n && ends(g[j]).second == ends(g[i]).second) ++j;
+      while (j < n && key[j] == key[i]) ++j;
       i = j;
     }
   }

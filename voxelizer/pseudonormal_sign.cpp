@@ -16,9 +16,13 @@ PseudonormalSign::PseudonormalSign(const std::vector<Vec3>& v, const std::vector
     const double len = norm(n);
     const Vec3 u = len > 0 ? n / (flipped && (*flipped)[t] ? -len : len) : Vec3{0, 0, 0};
     face_n_[t] = u;
+    // Edge c runs from corner c to corner c + 1; a corner's two edges are its own and the previous one
+    // reversed, whose length is the same to the bit.
+    double len_e[3];
+    for (int c = 0; c < 3; ++c) len_e[c] = norm(v[tri[(c + 1) % 3]] - v[tri[c]]);
     for (int c = 0; c < 3; ++c) {
       const Vec3 e1 = v[tri[(c + 1) % 3]] - v[tri[c]], e2 = v[tri[(c + 2) % 3]] - v[tri[c]];
-      const double l1 = norm(e1), l2 = norm(e2);
+      const double l1 = len_e[c], l2 = len_e[(c + 2) % 3];
       if (l1 > 0 && l2 > 0) {
         const double angle = std::acos(std::clamp(dot(e1, e2) / (l1 * l2), -1.0, 1.0));
         vertex_n_[tri[c]] += u * angle;

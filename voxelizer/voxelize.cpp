@@ -1,6 +1,7 @@
 #include "voxelizer/voxelize.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
 #include <tbb/task_group.h>
 
@@ -271,9 +272,16 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   if (!grid_or.ok()) return grid_or.status();
   const GridSpec g = grid_or.value();
   const size_t n = g.count();
-  const bool use_union = opt.union_mode == UnionMode::kOn ||
-                         (opt.union_mode == UnionMode::kAuto &&
-                          has_overlapping_components(mesh.vertices, mesh.triangles));
+  // Grid-local geometry, double precision, alongside the (serial) check for overlapping parts.
+  std::vector<Vec3> lv;
+  std::vector<Triangle> tris;
+  bool overlapping = false;
+  tbb::parallel_invoke(
+      [&] {
+        overlapping = opt.union_mode == UnionMode::kAuto && has_overlapping_components(mesh.vertices, mesh.triangles);
+      },
+      [&] { tris = grid_triangles(g, mesh.vertices, mesh.triangles, &lv); });
+  const bool use_union = opt.union_mode == UnionMode::kOn || overlapping;
   rep.union_used = use_union;
   rep.memory_estimate = estimate_memory(n, mesh.triangles.size(), opt.method, use_union);
   const uint64_t limit = opt.max_memory ? opt.max_memory : uint64_t(double(available_memory()) * 0.9);
@@ -287,9 +295,6 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   const double band_out = opt.band_out;
   const double in_clamp = band_in < 0 ? kInf : band_in;
 
-  // Grid-local geometry, double precision.
-  std::vector<Vec3> lv;
-  std::vector<Triangle> tris = grid_triangles(g, mesh.vertices, mesh.triangles, &lv);
 
   // The trees that depend only on the mesh are built alongside scan conversion and the flood fill. They, and
   // everything else the side tasks touch, are declared before the task group so that they outlive the wait of
