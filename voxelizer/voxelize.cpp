@@ -710,8 +710,14 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         std::fill(v + reach[row].lo, v + lo, far_exterior);
         sign_stretch(v + lo, state.data() + base + size_t(lo), size_t(hi - lo), in_clamp, band_out, h);
         std::fill(v + hi, v + std::max(hi, reach[row].hi), far_exterior);
+        // Outside its span a row is exterior (the span holds every voxel within reach of one that is not).
+        uint8_t* st = state.data() + base;
+        const int s0 = std::min(spans[row].lo, int(g.nx)), s1 = std::max(spans[row].hi, s0);
         uint64_t c[3];
-        classify_in_place(state.data() + base, g.nx, c);
+        classify_in_place(st + s0, size_t(s1 - s0), c);
+        std::memset(st, VS_VOXEL_EXTERIOR, size_t(s0));
+        std::memset(st + s1, VS_VOXEL_EXTERIOR, g.nx - size_t(s1));
+        c[VS_VOXEL_EXTERIOR] += g.nx - size_t(s1 - s0);
         for (int q = 0; q < 3; ++q) local[q] += c[q];
       }
       for (int q = 0; q < 3; ++q) counts[q].fetch_add(local[q], std::memory_order_relaxed);
