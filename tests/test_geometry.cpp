@@ -364,9 +364,38 @@ TEST(FloodFill, EqualsBreadthFirstSearch) {
           if (expect[w] == kOpen) expect[w] = kExterior, queue.push_back(w);
         }
     }
-    const uint64_t filled = flood_fill_exterior(g, state);
+    std::vector<RowSpan> solid;
+    const uint64_t filled = flood_fill_exterior(g, state, &solid);
     ASSERT_EQ(state, expect) << "trial " << trial;
     EXPECT_EQ(filled, uint64_t(std::count(expect.begin(), expect.end(), uint8_t(kExterior))));
+    // Each row's span holds exactly its first to last voxel that is not exterior.
+    ASSERT_EQ(solid.size(), size_t(g.ny) * g.nz);
+    for (size_t row = 0; row < solid.size(); ++row) {
+      int lo = int(g.nx), hi = 0;
+      for (int i = 0; i < int(g.nx); ++i)
+        if (expect[row * g.nx + size_t(i)] != kExterior) lo = std::min(lo, i), hi = i + 1;
+      if (lo < hi) {
+        ASSERT_EQ(solid[row].lo, lo) << trial << " " << row;
+        ASSERT_EQ(solid[row].hi, hi) << trial << " " << row;
+      } else {
+        ASSERT_GE(solid[row].lo, solid[row].hi) << trial << " " << row;
+      }
+    }
+    // surface_seeds() and solid_row_spans() read only those spans and give what a whole scan gives.
+    std::vector<uint64_t> seeds_all, seeds_spans;
+    std::vector<size_t> start_all, start_spans;
+    surface_seeds(g, state, seeds_all, start_all);
+    surface_seeds(g, state, seeds_spans, start_spans, &solid);
+    EXPECT_EQ(seeds_all, seeds_spans);
+    EXPECT_EQ(start_all, start_spans);
+    for (int w : {0, 1, 3}) {
+      const auto a = solid_row_spans(g, state, w), b = solid_row_spans(g, state, w, &solid);
+      ASSERT_EQ(a.size(), b.size());
+      for (size_t row = 0; row < a.size(); ++row) {
+        ASSERT_EQ(a[row].lo, b[row].lo) << trial << " " << w << " " << row;
+        ASSERT_EQ(a[row].hi, b[row].hi) << trial << " " << w << " " << row;
+      }
+    }
   }
 }
 

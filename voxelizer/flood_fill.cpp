@@ -19,7 +19,7 @@ namespace voxshell {
 //    step-1 voxel in a neighbouring row (j +- 1, k +- 1) seeds a span fill: each seed grows into its whole run of open voxels and
 //    the runs beside it in the neighbouring rows are pushed in turn. Same result as a 6-connected breadth-first
 //    search from the border, with sequential memory access.
-uint64_t flood_fill_exterior(const GridSpec& g, VoxelStates& state) {
+uint64_t flood_fill_exterior(const GridSpec& g, VoxelStates& state, std::vector<RowSpan>* solid) {
   const int nx = int(g.nx), ny = int(g.ny), nz = int(g.nz);
   const size_t rows = size_t(ny) * size_t(nz);
   auto row = [&](int j, int k) { return state.data() + g.index(0, uint32_t(j), uint32_t(k)); };
@@ -90,6 +90,11 @@ uint64_t flood_fill_exterior(const GridSpec& g, VoxelStates& state) {
       for (int i = a; i <= b; ++i)
         if (q[i] == kOpen && (i == a || q[i - 1] != kOpen)) stack.push_back({i, n[0], n[1]});
     }
+  }
+  if (solid) {
+    // Step 2 turns open voxels between a row's first and last surface voxels exterior, never those two.
+    solid->resize(rows);
+    for (size_t r = 0; r < rows; ++r) (*solid)[r] = first[r] <= last[r] ? RowSpan{first[r], last[r] + 1} : RowSpan{nx, 0};
   }
   return filled.load() + more;
 }

@@ -19,12 +19,14 @@ size_t count_equal(const uint8_t* __restrict in, size_t n, uint8_t value) {
 }
 
 void surface_seeds(const GridSpec& g, const VoxelStates& state, std::vector<uint64_t>& seeds,
-                   std::vector<size_t>& row_start) {
+                   std::vector<size_t>& row_start, const std::vector<RowSpan>* solid) {
   const size_t rows = size_t(g.ny) * g.nz;
   row_start.assign(rows + 1, 0);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t row = r.begin(); row != r.end(); ++row)
-      row_start[row + 1] = count_equal(state.data() + row * g.nx, g.nx, kSurface);
+    for (size_t row = r.begin(); row != r.end(); ++row) {
+      const RowSpan sp = solid ? (*solid)[row] : RowSpan{0, int(g.nx)};
+      if (sp.lo < sp.hi) row_start[row + 1] = count_equal(state.data() + row * g.nx + sp.lo, size_t(sp.hi - sp.lo), kSurface);
+    }
   });
   for (size_t row = 0; row < rows; ++row) row_start[row + 1] += row_start[row];
   seeds.resize(row_start.back());
@@ -33,22 +35,30 @@ void surface_seeds(const GridSpec& g, const VoxelStates& state, std::vector<uint
       size_t pos = row_start[row];
       const size_t end = row_start[row + 1];
       const uint8_t* st = state.data() + row * g.nx;
-      for (uint32_t i = 0; pos < end; ++i)  // rows without surface voxels (most) are not read
+      for (uint32_t i = solid ? uint32_t((*solid)[row].lo) : 0; pos < end; ++i)  // rows without surface voxels (most) are not read
         if (st[i] == kSurface) seeds[pos++] = row * g.nx + i;
     }
   });
 }
 
-std::vector<RowSpan> solid_row_spans(const GridSpec& g, const VoxelStates& state, int w) {
+std::vector<RowSpan> solid_row_spans(const GridSpec& g, const VoxelStates& state, int w,
+                                     const std::vector<RowSpan>* solid) {
   const int nx = int(g.nx), ny = int(g.ny), nz = int(g.nz);
   std::vector<RowSpan> own(size_t(ny) * nz), spans(own.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, own.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t row = r.begin(); row != r.end(); ++row) {
-      const uint8_t* s = state.data() + row * size_t(nx);
-      const int lo = first_not(s, 0, nx, kExterior), hi = last_not_end(s, lo, nx, kExterior);
-      own[row] = lo < hi ? RowSpan{lo, hi} : RowSpan{nx, 0};
+  if (solid) {
+    for (size_t row = 0; row < own.size(); ++row) {
+      const RowSpan& sp = (*solid)[row];
+      own[row] = sp.lo < sp.hi ? sp : RowSpan{nx, 0};
     }
-  });
+  } else {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, own.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t row = r.begin(); row != r.end(); ++row) {
+        const uint8_t* s = state.data() + row * size_t(nx);
+        const int lo = first_not(s, 0, nx, kExterior), hi = last_not_end(s, lo, nx, kExterior);
+        own[row] = lo < hi ? RowSpan{lo, hi} : RowSpan{nx, 0};
+      }
+    });
+  }
   auto widen = [&](const std::vector<RowSpan>& in, std::vector<RowSpan>& out, bool along_k) {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, in.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t row = r.begin(); row != r.end(); ++row) {

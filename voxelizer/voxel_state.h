@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "formats/grid_vector.h"
+#include "voxelizer/grid.h"
 
 namespace voxshell {
 
@@ -45,15 +46,16 @@ inline int last_not_end(const uint8_t* s, int lo, int hi, uint8_t v) {
 // How many of in[0 .. n) equal value (vectorised for the CPU at hand).
 size_t count_equal(const uint8_t* in, size_t n, uint8_t value);
 
-struct GridSpec;
 // The surface voxels as the seeds of the distance passes: seeds, their indices in raster order; row_start
 // (ny * nz + 1 entries), so that row j + k * ny holds seeds[row_start[row] .. row_start[row + 1]).
+// solid (optional): each row's span of voxels that are not exterior (flood_fill_exterior()); only those are read.
 void surface_seeds(const GridSpec& g, const VoxelStates& state, std::vector<uint64_t>& seeds,
-                   std::vector<size_t>& row_start);
+                   std::vector<size_t>& row_start, const std::vector<RowSpan>* solid = nullptr);
 
 // For every row (j + k * ny), the voxels within Chebyshev distance w of a voxel that is not exterior, rounded out
-// to one stretch per row (empty where there is none): the region the distance passes need.
-struct RowSpan;
-std::vector<RowSpan> solid_row_spans(const GridSpec& g, const VoxelStates& state, int w);
+// to one stretch per row (empty where there is none): the region the distance passes need. solid (optional):
+// each row's own such voxels (flood_fill_exterior()), which spares a pass over the states.
+std::vector<RowSpan> solid_row_spans(const GridSpec& g, const VoxelStates& state, int w,
+                                     const std::vector<RowSpan>* solid = nullptr);
 
 }  // namespace voxshell

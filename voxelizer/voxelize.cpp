@@ -373,8 +373,10 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   if (Status s = scan_convert(g, tris, state, use_union ? &hits : nullptr, progress); !s.ok()) return s;
   clock.lap("scan conversion");
 
+  // Each row's voxels that are not exterior, from the flood fill (empty: not known, winding mode).
+  std::vector<RowSpan> solid;
   if (opt.sign == SignMode::kFlood) {
-    flood_fill_exterior(g, state);
+    flood_fill_exterior(g, state, &solid);
     clock.lap("flood fill");
   }
   // Surface voxels: which side of the surface their centre is on, from their nearest point on `on` (the
@@ -396,7 +398,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   std::vector<uint8_t> seed_inside;
   std::vector<float> seed_d;
   auto find_seeds_with = [&](const std::vector<Triangle>& on, const TriangleBvh* tree) {
-    surface_seeds(g, state, seeds, row_start);
+    surface_seeds(g, state, seeds, row_start, solid.empty() ? nullptr : &solid);
     seed_tri.resize(seeds.size());
     seed_inside.resize(seeds.size());
     seed_d.resize(seeds.size());
@@ -548,7 +550,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   std::atomic<uint64_t> counts[3] = {0, 0, 0};  // voxel classes
   std::vector<RowSpan> spans, reach;
   if (opt.method != VS_METHOD_EXACT) {
-    spans = solid_row_spans(g, state, opt.method == VS_METHOD_EDT ? edt_reach : int(std::ceil(band_out)) + 2);
+    spans = solid_row_spans(g, state, opt.method == VS_METHOD_EDT ? edt_reach : int(std::ceil(band_out)) + 2,
+                            solid.empty() ? nullptr : &solid);
     reach.resize(rows);
     constexpr int kReadReach = 2;  // the 5x5x5 mask's reach
     tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
@@ -583,7 +586,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     // centre is within band_out + 1/2 in every coordinate: index offsets of at most floor(band_out + 1/2).
     dilate_chebyshev(g, band, int(std::floor(band_out + 0.5)));
     // Every voxel the blocks must see (surface, interior, band) is within the band's reach of a solid voxel.
-    spans = solid_row_spans(g, state, int(std::floor(band_out + 0.5)) + 1);
+    spans = solid_row_spans(g, state, int(std::floor(band_out + 0.5)) + 1, solid.empty() ? nullptr : &solid);
     clock.lap("exterior band");
     progress.stage("exact distance", block_rows);
     for_each_block(g, spans, progress, [&](uint32_t i0, uint32_t j0, uint32_t k0, BlockHints& hints) {
