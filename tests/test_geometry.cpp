@@ -418,6 +418,38 @@ TEST(VoxelStates, FirstAndLastNotEqualScalarScans) {
   }
 }
 
+// grow_row_spans(): each row's span the union of the spans of the rows within w (Chebyshev, in j and k),
+// widened by w along x and clamped to the row, against a brute-force loop over the square of rows.
+TEST(VoxelStates, GrownRowSpansAreTheUnionOverTheSquare) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 40; ++trial) {
+    GridSpec g;
+    g.nx = 1 + uint32_t(rng() % 40), g.ny = 1 + uint32_t(rng() % 9), g.nz = 1 + uint32_t(rng() % 9);
+    g.voxel_size = 1;
+    std::vector<RowSpan> in(size_t(g.ny) * g.nz);
+    for (RowSpan& sp : in) {
+      const int a = int(rng() % (g.nx + 1)), b = int(rng() % (g.nx + 1));
+      sp = rng() % 3 == 0 ? RowSpan{int(g.nx), 0} : RowSpan{std::min(a, b), std::max(a, b)};
+    }
+    for (int w : {0, 1, 2, 5}) {
+      const std::vector<RowSpan> out = grow_row_spans(g, in, w);
+      for (int k = 0; k < int(g.nz); ++k)
+        for (int j = 0; j < int(g.ny); ++j) {
+          int lo = int(g.nx), hi = 0;
+          for (int kk = std::max(0, k - w); kk <= std::min(int(g.nz) - 1, k + w); ++kk)
+            for (int jj = std::max(0, j - w); jj <= std::min(int(g.ny) - 1, j + w); ++jj) {
+              const RowSpan& o = in[size_t(jj) + size_t(kk) * g.ny];
+              if (o.lo < o.hi) lo = std::min(lo, o.lo), hi = std::max(hi, o.hi);
+            }
+          const RowSpan want = lo < hi ? RowSpan{std::max(0, lo - w), std::min(int(g.nx), hi + w)} : RowSpan{0, 0};
+          const RowSpan& got = out[size_t(j) + size_t(k) * g.ny];
+          ASSERT_EQ(got.lo, want.lo) << trial << " " << w << " " << j << " " << k;
+          ASSERT_EQ(got.hi, want.hi) << trial << " " << w << " " << j << " " << k;
+        }
+    }
+  }
+}
+
 // surface_seeds(): the surface voxels in raster order, each row's in its range, on grids with none, few and
 // many; count_equal() against a count.
 TEST(VoxelStates, SurfaceSeedsAreTheSurfaceVoxelsInOrder) {

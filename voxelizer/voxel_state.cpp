@@ -41,44 +41,43 @@ void surface_seeds(const GridSpec& g, const VoxelStates& state, std::vector<uint
   });
 }
 
-std::vector<RowSpan> solid_row_spans(const GridSpec& g, const VoxelStates& state, int w,
-                                     const std::vector<RowSpan>* solid) {
+std::vector<RowSpan> grow_row_spans(const GridSpec& g, const std::vector<RowSpan>& in, int w) {
   const int nx = int(g.nx), ny = int(g.ny), nz = int(g.nz);
-  std::vector<RowSpan> own(size_t(ny) * nz), spans(own.size());
-  if (solid) {
-    for (size_t row = 0; row < own.size(); ++row) {
-      const RowSpan& sp = (*solid)[row];
-      own[row] = sp.lo < sp.hi ? sp : RowSpan{nx, 0};
-    }
-  } else {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, own.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t row = r.begin(); row != r.end(); ++row) {
-        const uint8_t* s = state.data() + row * size_t(nx);
-        const int lo = first_not(s, 0, nx, kExterior), hi = last_not_end(s, lo, nx, kExterior);
-        own[row] = lo < hi ? RowSpan{lo, hi} : RowSpan{nx, 0};
-      }
-    });
-  }
-  auto widen = [&](const std::vector<RowSpan>& in, std::vector<RowSpan>& out, bool along_k) {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, in.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+  std::vector<RowSpan> tmp(in.size()), out(in.size());
+  // The union over a square of rows, as a union along j then one along k.
+  auto widen = [&](const std::vector<RowSpan>& from, std::vector<RowSpan>& to, bool along_k) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, from.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t row = r.begin(); row != r.end(); ++row) {
         const int j = int(row % size_t(ny)), k = int(row / size_t(ny));
         RowSpan u{nx, 0};
         const int c = along_k ? k : j, len = along_k ? nz : ny;
         for (int q = std::max(0, c - w); q <= std::min(len - 1, c + w); ++q) {
-          const RowSpan& o = in[along_k ? size_t(j) + size_t(q) * ny : size_t(q) + size_t(k) * ny];
-          u.lo = std::min(u.lo, o.lo), u.hi = std::max(u.hi, o.hi);
+          const RowSpan& o = from[along_k ? size_t(j) + size_t(q) * ny : size_t(q) + size_t(k) * ny];
+          if (o.lo < o.hi) u.lo = std::min(u.lo, o.lo), u.hi = std::max(u.hi, o.hi);
         }
-        out[row] = u;
+        to[row] = u;
       }
     });
   };
-  widen(own, spans, false);
-  widen(spans, own, true);
-  for (size_t row = 0; row < own.size(); ++row)
-    spans[row] = own[row].lo < own[row].hi ? RowSpan{std::max(0, own[row].lo - w), std::min(nx, own[row].hi + w)}
-                                           : RowSpan{0, 0};
-  return spans;
+  widen(in, tmp, false);
+  widen(tmp, out, true);
+  for (RowSpan& sp : out) sp = sp.lo < sp.hi ? RowSpan{std::max(0, sp.lo - w), std::min(nx, sp.hi + w)} : RowSpan{0, 0};
+  return out;
+}
+
+std::vector<RowSpan> solid_row_spans(const GridSpec& g, const VoxelStates& state, int w,
+                                     const std::vector<RowSpan>* solid) {
+  if (solid) return grow_row_spans(g, *solid, w);
+  const int nx = int(g.nx);
+  std::vector<RowSpan> own(size_t(g.ny) * g.nz);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, own.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t row = r.begin(); row != r.end(); ++row) {
+      const uint8_t* s = state.data() + row * size_t(nx);
+      const int lo = first_not(s, 0, nx, kExterior), hi = last_not_end(s, lo, nx, kExterior);
+      own[row] = lo < hi ? RowSpan{lo, hi} : RowSpan{nx, 0};
+    }
+  });
+  return grow_row_spans(g, own, w);
 }
 
 }  // namespace voxshell

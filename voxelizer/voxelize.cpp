@@ -552,24 +552,15 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   if (opt.method != VS_METHOD_EXACT) {
     spans = solid_row_spans(g, state, opt.method == VS_METHOD_EDT ? edt_reach : int(std::ceil(band_out)) + 2,
                             solid.empty() ? nullptr : &solid);
-    reach.resize(rows);
     constexpr int kReadReach = 2;  // the 5x5x5 mask's reach
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t row = r.begin(); row != r.end(); ++row) {
-        const int j = int(row % g.ny), k = int(row / g.ny);
-        int lo = int(g.nx), hi = 0;
-        for (int kk = std::max(0, k - kReadReach); kk <= std::min(int(g.nz) - 1, k + kReadReach); ++kk)
-          for (int jj = std::max(0, j - kReadReach); jj <= std::min(int(g.ny) - 1, j + kReadReach); ++jj) {
-            const RowSpan& o = spans[size_t(jj) + size_t(kk) * g.ny];
-            if (o.lo < o.hi) lo = std::min(lo, o.lo), hi = std::max(hi, o.hi);
-          }
-        reach[row] = lo < hi ? RowSpan{std::max(0, lo - kReadReach), std::min(int(g.nx), hi + kReadReach)}
-                             : RowSpan{0, 0};
-        if (opt.method == VS_METHOD_EDT) continue;  // the transform writes every voxel
-        float* v = values.data() + row * g.nx;
-        std::fill(v + reach[row].lo, v + reach[row].hi, HUGE_VALF);
-      }
-    });
+    reach = grow_row_spans(g, spans, kReadReach);
+    if (opt.method != VS_METHOD_EDT)  // the transform writes every voxel it needs
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t row = r.begin(); row != r.end(); ++row) {
+          float* v = values.data() + row * g.nx;
+          std::fill(v + reach[row].lo, v + reach[row].hi, HUGE_VALF);
+        }
+      });
   }
   const double h = g.voxel_size;
   auto store = [&](size_t v, double d_voxels, bool inside) {
