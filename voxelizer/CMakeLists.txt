@@ -24,3 +24,6 @@ add_library(voxshell_voxelizer STATIC
 target_include_directories(voxshell_voxelizer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(voxshell_voxelizer PUBLIC voxshell_formats TBB::tbb PRIVATE CGAL::CGAL OpenVDB::openvdb)
 voxshell_warnings(voxshell_voxelizer)
+# Nothing here reads errno after a math function: without the flag every sqrt carries a branch to the library
+# call that would set it, and no loop with a sqrt vectorises.
+target_compile_options(voxshell_voxelizer PRIVATE -fno-math-errno)
