@@ -52,12 +52,13 @@ size_t count_equal(const uint8_t* in, size_t n, uint8_t value);
 void surface_seeds(const GridSpec& g, const VoxelStates& state, std::vector<uint64_t>& seeds,
                    std::vector<size_t>& row_start, const std::vector<RowSpan>* solid = nullptr);
 
-// For every row (j + k * ny), the voxels within Chebyshev distance w of a voxel that is not exterior, rounded out
-// to one stretch per row (empty where there is none): the region the distance passes need. solid (optional):
-// each row's own such voxels (flood_fill_exterior()), which spares a pass over the states.
 // Every row's voxels within Chebyshev distance w of a voxel in one of the spans `in` (one per row, lo >= hi:
 // none), rounded out to one span per row ({0, 0}: none).
 std::vector<RowSpan> grow_row_spans(const GridSpec& g, const std::vector<RowSpan>& in, int w);
+
+// For every row (j + k * ny), the voxels within Chebyshev distance w of a voxel that is not exterior, rounded out
+// to one stretch per row (empty where there is none): the region the distance passes need. solid (optional):
+// each row's own such voxels (flood_fill_exterior()), which spares a pass over the states.
 std::vector<RowSpan> solid_row_spans(const GridSpec& g, const VoxelStates& state, int w,
                                      const std::vector<RowSpan>* solid = nullptr);
 

@@ -295,7 +295,6 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   const double band_out = opt.band_out;
   const double in_clamp = band_in < 0 ? kInf : band_in;
 
-
   // The trees that depend only on the mesh are built alongside scan conversion and the flood fill. They, and
   // everything else the side tasks touch, are declared before the task group so that they outlive the wait of
   // an early return.
@@ -519,7 +518,6 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     if (progress.cancelled()) return Status{Code::kCancelled, "cancelled during the winding-number pass"};
     clock.lap("winding numbers");
   }
-
 
   VoxmapData out;
   out.dims[0] = g.nx;
