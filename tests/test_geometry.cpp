@@ -1,10 +1,14 @@
 // Geometric kernels against brute force and known answers.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <deque>
+#include <numeric>
 #include <random>
 
 #include "test_util.h"
+#include "voxelizer/chamfer_distance.h"
 #include "voxelizer/closest_triangle_bvh.h"
 #include "voxelizer/euclidean_distance_transform.h"
 #include "voxelizer/fast_winding_number.h"
@@ -479,6 +483,65 @@ TEST(VoxelStates, SurfaceSeedsAreTheSurfaceVoxelsInOrder) {
 
 // edt_nearest_seed(): every voxel's nearest seed at the brute-force squared distance, with and without caps
 // (within the cap exact, beyond it no seed nearer than the cap), on grids with few, many and no seeds.
+// chamfer_propagate(): the same bytes as the passes written out voxel by voxel (Borgefors 1996: in raster order
+// each voxel of the spans takes the minimum over its causal neighbours in the grid plus their weights, then
+// the mirror pass), for both masks, on grids small enough that spans touch the grid's faces (where rows lose
+// neighbours), with and without spans, and with more threads than slices.
+TEST(ChamferDistance, EqualsVoxelByVoxelPasses) {
+  struct Off {
+    int di, dj, dk;
+    float w;
+  };
+  auto offsets = [](ChamferMask mask) {
+    std::vector<Off> out;
+    const int r = mask == ChamferMask::kChamfer345 ? 1 : 2;
+    for (int dk = -r; dk <= 0; ++dk)
+      for (int dj = -r; dj <= r; ++dj)
+        for (int di = -r; di <= r; ++di) {
+          if (dk == 0 && (dj > 0 || (dj == 0 && di >= 0))) continue;
+          const int a = std::abs(di), b = std::abs(dj), c = std::abs(dk), n = a + b + c;
+          if (mask == ChamferMask::kChamfer345)
+            out.push_back({di, dj, dk, n == 1 ? 1.0f : (n == 2 ? 4.0f / 3.0f : 5.0f / 3.0f)});
+          else if (std::gcd(std::gcd(a, b), c) == 1)
+            out.push_back({di, dj, dk, float(std::sqrt(double(a * a + b * b + c * c)))});
+        }
+    return out;
+  };
+  std::mt19937 rng(8);
+  for (int trial = 0; trial < 60; ++trial) {
+    GridSpec g;
+    g.nx = 1 + uint32_t(rng() % 45), g.ny = 1 + uint32_t(rng() % 9), g.nz = 1 + uint32_t(rng() % 9);
+    g.voxel_size = 1;
+    const size_t n = g.count();
+    std::vector<float> start(n, HUGE_VALF);
+    for (int s = 0, seeds = 1 + int(rng() % 12); s < seeds; ++s) start[rng() % n] = float(rng() % 1000) / 997.0f;
+    std::vector<RowSpan> spans(size_t(g.ny) * g.nz);
+    for (RowSpan& sp : spans) {
+      const int a = int(rng() % (g.nx + 1)), b = int(rng() % (g.nx + 1));
+      sp = rng() % 3 ? RowSpan{std::min(a, b), std::max(a, b)} : RowSpan{0, int(g.nx)};
+    }
+    for (ChamferMask mask : {ChamferMask::kChamfer345, ChamferMask::kChamfer5x5x5})
+      for (bool use_spans : {false, true}) {
+        std::vector<float> want = start, got = start;
+        const std::vector<Off> offs = offsets(mask);
+        for (int forward = 1; forward >= 0; --forward)
+          for (size_t step = 0; step < n; ++step) {
+            const size_t v = forward ? step : n - 1 - step;
+            const int i = int(v % g.nx), j = int(v / g.nx % g.ny), k = int(v / g.nx / g.ny);
+            if (use_spans && !spans[size_t(j) + size_t(k) * g.ny].contains(i)) continue;
+            for (const Off& o : offs) {
+              const int s = forward ? 1 : -1, a = i + s * o.di, b = j + s * o.dj, c = k + s * o.dk;
+              if (a < 0 || b < 0 || c < 0 || a >= int(g.nx) || b >= int(g.ny) || c >= int(g.nz)) continue;
+              want[v] = std::min(want[v], want[g.index(uint32_t(a), uint32_t(b), uint32_t(c))] + o.w);
+            }
+          }
+        chamfer_propagate(g, got.data(), mask, use_spans ? &spans : nullptr);
+        ASSERT_EQ(std::memcmp(want.data(), got.data(), n * sizeof(float)), 0)
+            << "trial " << trial << " mask " << int(mask) << " spans " << use_spans;
+      }
+  }
+}
+
 TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
   std::mt19937 rng(5);
   for (int trial = 0; trial < 10; ++trial) {

@@ -331,10 +331,14 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     tbb::task_group& a;
     tbb::task_group& b;
     ~WaitOnExit() {
-      for (tbb::task_group* g : {&a, &b}) try {
-          g->wait();
-        } catch (...) {
-        }
+      quietly(a);
+      quietly(b);
+    }
+    static void quietly(tbb::task_group& g) {
+      try {
+        g.wait();
+      } catch (...) {
+      }
     }
   } wait_on_exit{side, sign_side};
   if (use_union || opt.sign != SignMode::kFlood)
@@ -374,8 +378,10 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
 
   // Each row's voxels that are not exterior, from the flood fill (empty: not known, winding mode).
   std::vector<RowSpan> solid;
+  const std::vector<RowSpan>* solid_rows = nullptr;
   if (opt.sign == SignMode::kFlood) {
     flood_fill_exterior(g, state, &solid);
+    solid_rows = &solid;
     clock.lap("flood fill");
   }
   // Surface voxels: which side of the surface their centre is on, from their nearest point on `on` (the
@@ -397,7 +403,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   std::vector<uint8_t> seed_inside;
   std::vector<float> seed_d;
   auto find_seeds_with = [&](const std::vector<Triangle>& on, const TriangleBvh* tree) {
-    surface_seeds(g, state, seeds, row_start, solid.empty() ? nullptr : &solid);
+    surface_seeds(g, state, seeds, row_start, solid_rows);
     seed_tri.resize(seeds.size());
     seed_inside.resize(seeds.size());
     seed_d.resize(seeds.size());
@@ -549,7 +555,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   std::vector<RowSpan> spans, reach;
   if (opt.method != VS_METHOD_EXACT) {
     spans = solid_row_spans(g, state, opt.method == VS_METHOD_EDT ? edt_reach : int(std::ceil(band_out)) + 2,
-                            solid.empty() ? nullptr : &solid);
+                            solid_rows);
     constexpr int kReadReach = 2;  // the 5x5x5 mask's reach
     reach = grow_row_spans(g, spans, kReadReach);
     if (opt.method != VS_METHOD_EDT)  // the transform writes every voxel it needs
@@ -575,7 +581,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     // centre is within band_out + 1/2 in every coordinate: index offsets of at most floor(band_out + 1/2).
     dilate_chebyshev(g, band, int(std::floor(band_out + 0.5)));
     // Every voxel the blocks must see (surface, interior, band) is within the band's reach of a solid voxel.
-    spans = solid_row_spans(g, state, int(std::floor(band_out + 0.5)) + 1, solid.empty() ? nullptr : &solid);
+    spans = solid_row_spans(g, state, int(std::floor(band_out + 0.5)) + 1, solid_rows);
     clock.lap("exterior band");
     progress.stage("exact distance", block_rows);
     for_each_block(g, spans, progress, [&](uint32_t i0, uint32_t j0, uint32_t k0, BlockHints& hints) {
