@@ -563,20 +563,18 @@ TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
       std::vector<uint32_t> nearest(n, 7u);
       std::vector<int64_t> d2(n, -1);
       EdtLastPass last;
-      // Line caps: every other line asks for less than the global cap.
+      // Row caps: every other row asks for less than the global cap.
       std::vector<int> finished(n, 0);
-      last.cap2 = [&](const EdtBlock& bl, const int64_t*, int64_t* caps) {
-        EXPECT_EQ(bl.k0, 0u);
-        EXPECT_EQ(bl.k1, g.nz);
-        for (uint32_t i = bl.i0; i < bl.i1; ++i) caps[i - bl.i0] = (i + bl.j) % 2 ? kEdtInf : cap / 2;
+      last.cap2 = [&](const EdtRow& r, const int64_t*) {
+        EXPECT_EQ(r.lo, 0u);
+        EXPECT_EQ(r.hi, g.nx);
+        return (r.j + r.k) % 2 ? kEdtInf : cap / 2;
       };
-      last.finish = [&](const EdtBlock& bl, const uint32_t* s, const int64_t* d) {
-        EXPECT_LE(bl.i1 - bl.i0, kEdtBlock);
-        for (uint32_t i = bl.i0; i < bl.i1; ++i)
-          for (uint32_t k = bl.k0; k < bl.k1; ++k) {
-            const size_t v = g.index(i, bl.j, k);
-            nearest[v] = s[bl.at(i, k)], d2[v] = d[bl.at(i, k)], ++finished[v];
-          }
+      last.finish = [&](const EdtRow& r, const uint32_t* s, const int64_t* d) {
+        for (uint32_t i = r.lo; i < r.hi; ++i) {
+          const size_t v = g.index(i, r.j, r.k);
+          nearest[v] = s[i - r.lo], d2[v] = d[i - r.lo], ++finished[v];
+        }
       };
       edt_nearest_seed(g, seeds, row_start, cap, reinterpret_cast<AliasU32*>(words.data()), last);
       for (uint32_t k = 0; k < g.nz; ++k)
@@ -590,7 +588,7 @@ TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
               const int64_t dx = int64_t(c.x) - i, dy = int64_t(c.y) - j, dz = int64_t(c.z) - k;
               best = std::min(best, dx * dx + dy * dy + dz * dz);
             }
-            const int64_t line_cap = (i + j) % 2 ? cap : std::min(cap, cap / 2);
+            const int64_t line_cap = (j + k) % 2 ? cap : std::min(cap, cap / 2);
             if (seeds.empty()) {
               ASSERT_EQ(nearest[v], kNoSeed);
             } else if (best <= line_cap) {
@@ -645,20 +643,16 @@ TEST(EuclideanDistanceTransform, RegionHoldsTheBallsItNeeds) {
     std::vector<uint32_t> words(n, kUntouched), nearest(n, kUntouched);
     std::vector<int> finished(n, 0);
     EdtLastPass last;
-    last.cap2 = [&](const EdtBlock& bl, const int64_t*, int64_t* caps) {
-      std::fill(caps, caps + (bl.i1 - bl.i0), kEdtInf);
-    };
-    last.finish = [&](const EdtBlock& bl, const uint32_t* s, const int64_t*) {
-      for (uint32_t i = bl.i0; i < bl.i1; ++i)
-        for (uint32_t k = bl.k0; k < bl.k1; ++k) {
-          const size_t v = g.index(i, bl.j, k);
-          if (!in(i, bl.j, k)) {
-            ASSERT_EQ(s[bl.at(i, k)], kNoSeed);
-            continue;
-          }
-          nearest[v] = s[bl.at(i, k)];
-          ++finished[v];
-        }
+    last.cap2 = [&](const EdtRow&, const int64_t*) { return kEdtInf; };
+    last.finish = [&](const EdtRow& r, const uint32_t* s, const int64_t*) {
+      const RowSpan sp = region[r.j + size_t(r.k) * g.ny];
+      EXPECT_EQ(int(r.lo), sp.lo);
+      EXPECT_EQ(int(r.hi), sp.hi);
+      for (uint32_t i = r.lo; i < r.hi; ++i) {
+        const size_t v = g.index(i, r.j, r.k);
+        nearest[v] = s[i - r.lo];
+        ++finished[v];
+      }
     };
     edt_nearest_seed(g, seeds, row_start, kEdtInf, reinterpret_cast<AliasU32*>(words.data()), last, &region);
     for (uint32_t k = 0; k < g.nz; ++k)

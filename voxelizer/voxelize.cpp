@@ -637,6 +637,11 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     if (opt.method == VS_METHOD_EDT) {
       // The transform runs in the distance grid's own words, then each finished line becomes distances.
       // Exterior voxels farther than far2 from their nearest surface voxel need no triangle distance (above).
+      if (rows >= 0xFFFFFFFEu || seed_count >= kNoSeed)
+        return Status{Code::kTooLarge, "the grid has " + std::to_string(rows) + " rows and " +
+                                           std::to_string(seed_count) +
+                                           " surface voxels; --method edt handles fewer than 2^32 - 2 of each: "
+                                           "use --method chamfer5 or a larger --voxel-size"};
       float* vals = values.data();
       // The cap: interior voxels need their nearest seed whatever its distance, exterior ones only within far2.
       const int64_t cap2 = std::max(far2_int, interior_row_bound2(g, state, seeds, row_start));
@@ -645,48 +650,63 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       // exterior without a surface voxel between them (at a hole), so there it runs over the whole grid.
       const std::vector<RowSpan>* region = opt.sign == SignMode::kFlood ? &spans : nullptr;
       EdtLastPass last;
-      // A line's cap: over the voxels that need a value, the distance within their plane (interior) or that and
-      // far2 (exterior). The block's rows are walked along x, as the grids lie.
-      last.cap2 = [&](const EdtBlock& bl, const int64_t* partial2, int64_t* caps) {
-        std::fill(caps, caps + (bl.i1 - bl.i0), int64_t(-1));
-        for (uint32_t k = bl.k0; k < bl.k1; ++k) {
-          const size_t row = bl.j + size_t(k) * g.ny;
-          const uint8_t* st = state.data() + row * g.nx;
-          const uint32_t a = uint32_t(std::max(spans[row].lo, int(bl.i0))),
-                         b = uint32_t(std::min(spans[row].hi, int(bl.i1)));
-          for (uint32_t i = a; i < b; ++i) {
-            int64_t& cap = caps[i - bl.i0];
-            const int64_t p2 = partial2[bl.at(i, k)];
-            if (st[i] == kOpen) cap = std::max(cap, p2);
-            else if (st[i] == kExterior) cap = std::max(cap, std::min(p2, far2_int));
-          }
+      // A row's cap: over the voxels that need a value, the distance within their plane (interior) or that and
+      // far2 (exterior).
+      last.cap2 = [&](const EdtRow& r, const int64_t* partial2) {
+        const size_t row = r.j + size_t(r.k) * g.ny;
+        const uint8_t* st = state.data() + row * g.nx;
+        int64_t cap = -1;
+        const uint32_t lo = uint32_t(std::max(spans[row].lo, int(r.lo))), hi = uint32_t(std::min(spans[row].hi, int(r.hi)));
+        for (uint32_t i = lo; i < hi; ++i) {
+          const int64_t p2 = partial2[i - r.lo];
+          if (st[i] == kOpen) cap = std::max(cap, p2);
+          else if (st[i] == kExterior) cap = std::max(cap, std::min(p2, far2_int));
         }
+        return cap;
       };
-      last.finish = [&](const EdtBlock& bl, const uint32_t* nearest, const int64_t* dist2) {
-        for (uint32_t k = bl.k0; k < bl.k1; ++k) {
-          const size_t row = bl.j + size_t(k) * g.ny;
-          const uint8_t* st = state.data() + row * g.nx;
-          float* row_vals = vals + row * g.nx;
-          const int lo = std::max(spans[row].lo, int(bl.i0)), hi = std::max(std::min(spans[row].hi, int(bl.i1)), lo);
-          if (!region) {  // else the transform left the words outside the spans as they were
-            std::fill(row_vals + bl.i0, row_vals + lo, far_exterior);
-            std::fill(row_vals + hi, row_vals + bl.i1, far_exterior);
+      last.finish = [&](const EdtRow& r, const uint32_t* nearest, const int64_t* dist2) {
+        const size_t row = r.j + size_t(r.k) * g.ny;
+        const uint8_t* st = state.data() + row * g.nx;
+        float* row_vals = vals + row * g.nx;
+        const uint32_t lo = uint32_t(std::max(spans[row].lo, int(r.lo))),
+                       hi = uint32_t(std::max(std::min(spans[row].hi, int(r.hi)), int(lo)));
+        if (!region) {  // else the transform left the words outside the spans as they were
+          std::fill(row_vals, row_vals + lo, far_exterior);
+          std::fill(row_vals + hi, row_vals + g.nx, far_exterior);
+        }
+        // Distances to triangles a batch at a time: the triangles are fetched ahead of the arithmetic, and the
+        // square roots are taken together.
+        constexpr uint32_t kBatch = 64;
+        uint32_t at[kBatch];
+        const Triangle* tri[kBatch];
+        double d2[kBatch];
+        uint32_t m = 0;
+        auto flush = [&] {
+          for (uint32_t c = 0; c < m; ++c) {
+            const Triangle& t = *tri[c];
+            const Vec3 p{at[c] + 0.5, r.j + 0.5, r.k + 0.5};
+            d2[c] = closest_on_triangle(p, t.a, t.b, t.c, t.degenerate).dist2;
           }
-          for (uint32_t i = uint32_t(lo); i < uint32_t(hi); ++i) {
-            const uint32_t s = nearest[bl.at(i, k)];
-            if (st[i] == kSurface) {
-              row_vals[i] = 0;  // its seed's value, stored below
-            } else if (s == kNoSeed || (st[i] == kExterior && dist2[bl.at(i, k)] > far2_int)) {
-              row_vals[i] = HUGE_VALF;
-            } else {
-              // Distance to the nearest seed's closest triangle: a true distance to the surface, so never below
-              // exact, and exact wherever the voxel shares that triangle with its nearest surface voxel.
-              const Triangle& t = prims[seed_tri[s]];
-              const Vec3 p{i + 0.5, bl.j + 0.5, k + 0.5};
-              row_vals[i] = float(std::sqrt(closest_on_triangle(p, t.a, t.b, t.c, t.degenerate).dist2));
-            }
+          for (uint32_t c = 0; c < m; ++c) row_vals[at[c]] = float(std::sqrt(d2[c]));
+          m = 0;
+        };
+        for (uint32_t i = lo; i < hi; ++i) {
+          const uint32_t s = nearest[i - r.lo];
+          if (st[i] == kSurface) {
+            row_vals[i] = 0;  // its seed's value, stored below
+          } else if (s == kNoSeed || (st[i] == kExterior && dist2[i - r.lo] > far2_int)) {
+            row_vals[i] = HUGE_VALF;
+          } else {
+            // Distance to the nearest seed's closest triangle: a true distance to the surface, so never below
+            // exact, and exact wherever the voxel shares that triangle with its nearest surface voxel.
+            at[m] = i;
+            tri[m] = &prims[seed_tri[s]];
+            __builtin_prefetch(tri[m]);
+            __builtin_prefetch(reinterpret_cast<const char*>(tri[m]) + 64);
+            if (++m == kBatch) flush();
           }
         }
+        flush();
       };
       edt_nearest_seed(g, seeds, row_start, cap2, reinterpret_cast<AliasU32*>(vals), last, region);
       clock.lap("edt");
