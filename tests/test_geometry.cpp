@@ -544,31 +544,37 @@ TEST(ChamferDistance, EqualsVoxelByVoxelPasses) {
 
 TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
   std::mt19937 rng(5);
-  for (int trial = 0; trial < 10; ++trial) {
+  // Trials 10 and 11: long rows with few seeds, where the last pass's window (64 voxels) cannot reach every
+  // voxel's nearest seed and rows take the envelope instead.
+  for (int trial = 0; trial < 12; ++trial) {
     GridSpec g;
     g.nx = trial == 8 ? 70 : 5 + uint32_t(trial * 3), g.ny = 4 + uint32_t(trial * 2), g.nz = 3 + uint32_t(trial);
+    if (trial >= 10) g.nx = 150 + 90 * uint32_t(trial - 10), g.ny = 4, g.nz = 3;
     g.voxel_size = 1;
     const size_t n = g.count();
-    std::bernoulli_distribution pick(trial == 0 ? 0.0 : 0.004 * trial * trial);
+    std::bernoulli_distribution pick(trial == 0 || trial >= 10 ? 0.0 : 0.004 * trial * trial);
     std::vector<uint64_t> seeds;
     std::vector<size_t> row_start(size_t(g.ny) * g.nz + 1, 0);
     for (size_t v = 0; v < n; ++v)
-      if (pick(rng) || (trial == 9 && v == n / 2)) {
+      if (pick(rng) || ((trial == 9 || trial >= 10) && v == n / 2) || (trial == 11 && v == n / 2 + 100)) {
         seeds.push_back(v);
         ++row_start[v / g.nx + 1];
       }
     for (size_t r = 1; r < row_start.size(); ++r) row_start[r] += row_start[r - 1];
-    for (int64_t cap : {kEdtInf, int64_t(2), int64_t(9)}) {
+    const std::vector<int64_t> global_caps = trial >= 10 ? std::vector<int64_t>{kEdtInf, 9, 20000}
+                                                  : std::vector<int64_t>{kEdtInf, 2, 9, 200};
+    for (int64_t cap : global_caps) {
       std::vector<uint32_t> words(n);
       std::vector<uint32_t> nearest(n, 7u);
       std::vector<int64_t> d2(n, -1);
       EdtLastPass last;
-      // Row caps: every other row asks for less than the global cap.
+      // Voxel caps: every third voxel asks for less than the global cap.
       std::vector<int> finished(n, 0);
-      last.cap2 = [&](const EdtRow& r, const int64_t*) {
+      auto voxel_cap = [&](uint32_t i, uint32_t j, uint32_t k) { return (i + j + k) % 3 ? kEdtInf : cap / 2; };
+      last.cap2 = [&](const EdtRow& r, const int64_t*, int64_t* caps) {
         EXPECT_EQ(r.lo, 0u);
         EXPECT_EQ(r.hi, g.nx);
-        return (r.j + r.k) % 2 ? kEdtInf : cap / 2;
+        for (uint32_t i = r.lo; i < r.hi; ++i) caps[i - r.lo] = voxel_cap(i, r.j, r.k);
       };
       last.finish = [&](const EdtRow& r, const uint32_t* s, const int64_t* d) {
         for (uint32_t i = r.lo; i < r.hi; ++i) {
@@ -588,7 +594,7 @@ TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
               const int64_t dx = int64_t(c.x) - i, dy = int64_t(c.y) - j, dz = int64_t(c.z) - k;
               best = std::min(best, dx * dx + dy * dy + dz * dz);
             }
-            const int64_t line_cap = (j + k) % 2 ? cap : std::min(cap, cap / 2);
+            const int64_t line_cap = std::min(cap, voxel_cap(i, j, k));
             if (seeds.empty()) {
               ASSERT_EQ(nearest[v], kNoSeed);
             } else if (best <= line_cap) {
@@ -643,7 +649,7 @@ TEST(EuclideanDistanceTransform, RegionHoldsTheBallsItNeeds) {
     std::vector<uint32_t> words(n, kUntouched), nearest(n, kUntouched);
     std::vector<int> finished(n, 0);
     EdtLastPass last;
-    last.cap2 = [&](const EdtRow&, const int64_t*) { return kEdtInf; };
+    last.cap2 = [&](const EdtRow& r, const int64_t*, int64_t* caps) { std::fill(caps, caps + (r.hi - r.lo), kEdtInf); };
     last.finish = [&](const EdtRow& r, const uint32_t* s, const int64_t*) {
       const RowSpan sp = region[r.j + size_t(r.k) * g.ny];
       EXPECT_EQ(int(r.lo), sp.lo);

@@ -1,11 +1,15 @@
 #include "voxelizer/euclidean_distance_transform.h"
 
+#include <cstring>
+
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cassert>
 #include <limits>
+
+#include "voxelizer/simd_clones.h"
 
 namespace voxshell {
 namespace {
@@ -81,14 +85,55 @@ bool envelope(int n, LineBuffers& b) {
   return true;
 }
 
-// r / d for 32-bit r by one multiplication (D. Lemire, O. Kaser & N. Kurz, "Faster Remainder by Direct
-// Computation", Software: Practice and Experience 49, 2019): the row of a packed seed to its z.
-struct DivideBy {
-  uint64_t c;
-  bool one;
-  explicit DivideBy(uint32_t d) : c(d > 1 ? UINT64_MAX / d + 1 : 0), one(d == 1) {}
-  uint32_t operator()(uint32_t r) const { return one ? r : uint32_t((__uint128_t(c) * r) >> 64); }
+struct SeedYz {
+  int32_t y, z;
 };
+
+// The last pass, by the window: d[q] = min_p (q - p)^2 + f[p] over |q - p| <= kWindow, sixteen voxels at a time,
+// each group stopping once (q - p)^2 passes every lane's limit (its best so far, or its cap if smaller); the
+// lowest p among equals. This is exact for a voxel whose limit the window reaches, and costs the voxel's depth
+// rather than the line's length, so that shallow voxels (most of a solid's) skip the envelope.
+constexpr int kWindow = 64;
+constexpr int32_t kInf32 = 1 << 30;  // with kWindow^2 added, still an int32
+constexpr int kLanes = 16;
+typedef int32_t LaneInts __attribute__((vector_size(4 * kLanes)));
+
+// f: n values with kWindow + kLanes readable words of kInf32 on both sides; cap: each voxel's cap (<= kInf32).
+// False if some voxel's limit lies beyond the window (best and src are then partly written).
+VOXSHELL_WIDE_CLONES
+bool window_row(const int32_t* f, int n, const int32_t* cap, int32_t* best, int32_t* src) {
+  LaneInts lane;
+  for (int l = 0; l < kLanes; ++l) lane[l] = l;
+  for (int q0 = 0; q0 < n; q0 += kLanes) {
+    if (q0 + kLanes > n && n >= kLanes) q0 = n - kLanes;  // the last group overlaps the one before
+    LaneInts b, c, at = lane + q0;
+    std::memcpy(&b, f + q0, sizeof b);
+    std::memcpy(&c, cap + q0, sizeof c);
+    if (n < kLanes)
+      for (int l = n; l < kLanes; ++l) c[l] = 0;  // lanes past the row: nothing to find
+    LaneInts s = at;
+    for (int dp = 1;; ++dp) {
+      const LaneInts lim = b < c ? b : c;
+      int32_t m = 0;
+      for (int l = 0; l < kLanes; ++l) m = std::max(m, lim[l]);
+      if (dp * dp > m) break;
+      if (dp > kWindow) return false;
+      LaneInts lo, hi;
+      std::memcpy(&lo, f + q0 - dp, sizeof lo);
+      std::memcpy(&hi, f + q0 + dp, sizeof hi);
+      lo += dp * dp, hi += dp * dp;
+      const LaneInts take_lo = lo <= b;  // lower p: wins ties
+      b = take_lo ? lo : b, s = take_lo ? at - dp : s;
+      const LaneInts take_hi = hi < b;
+      b = take_hi ? hi : b, s = take_hi ? at + dp : s;
+    }
+    const int lanes = std::min(kLanes, n - q0);
+    std::memcpy(best + q0, &b, sizeof(int32_t) * size_t(lanes));
+    std::memcpy(src + q0, &s, sizeof(int32_t) * size_t(lanes));
+    if (q0 + kLanes >= n) break;
+  }
+  return true;
+}
 
 // A block of kColumns neighbouring y-lines (i, *, k) of one z-plane, gathered into line-major arrays so that the
 // plane is read and written a row segment (one cache line) at a time.
@@ -103,41 +148,74 @@ RowSpan span_of(const std::vector<RowSpan>* region, size_t row, uint32_t nx) {
   return region ? (*region)[row] : RowSpan{0, int(nx)};
 }
 
+struct RowBuffers {
+  std::vector<int32_t> f, cap, best, src;
+  std::vector<int64_t> partial, caps64;
+  void resize(size_t n) {
+    const size_t padded = n + 2 * (kWindow + kLanes);
+    if (f.size() >= padded) return;
+    f.assign(padded, kInf32);
+    cap.resize(n + kLanes);
+    best.resize(n + kLanes);
+    src.resize(n + kLanes);
+    partial.resize(n);
+    caps64.resize(n);
+  }
+};
+
 template <bool kWide>
 void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std::vector<size_t>& row_start,
                int64_t cap2, AliasU32* ids, const EdtLastPass& last, const std::vector<RowSpan>* region) {
   const uint32_t nx = g.nx, ny = g.ny, nz = g.nz;
+  const size_t plane = size_t(nx) * ny;
+  std::vector<SeedYz> yz(seeds.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, seeds.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t s = r.begin(); s != r.end(); ++s) yz[s] = {int32_t(seeds[s] / nx % ny), int32_t(seeds[s] / plane)};
+  });
 
   // z: each voxel's nearest seed along its z-line (ties below), by a scan up and a scan down the slab of rows
-  // with the same y, whole rows at a time. The scan up leaves the last seed at or below in the words (a
-  // sentinel far below if none), the scan down compares it with the next seed at or above.
+  // with the same y, whole rows at a time. The scan up leaves the last seed at or below in the words and its z
+  // in `below` (a sentinel far below if none); the scan down compares it with the next seed at or above.
   constexpr int32_t kBelow = -(1 << 30), kAbove = (1 << 30) + (1 << 21), kFar = 1 << 29;
-  tbb::enumerable_thread_specific<std::vector<int32_t>> slab_buffers;
+  struct Slab {
+    std::vector<uint32_t> id;
+    std::vector<int32_t> z, below;
+  };
+  tbb::enumerable_thread_specific<Slab> slabs;
   tbb::parallel_for(tbb::blocked_range<uint32_t>(0, ny, 1), [&](const tbb::blocked_range<uint32_t>& r) {
-    std::vector<int32_t>& seen = slab_buffers.local();
-    seen.resize(nx);
+    Slab& sl = slabs.local();
+    sl.id.resize(nx), sl.z.resize(nx), sl.below.resize(plane / ny * nz);
     for (uint32_t j = r.begin(); j != r.end(); ++j) {
-      std::fill(seen.begin(), seen.end(), kBelow);
+      std::fill(sl.id.begin(), sl.id.end(), kNoSeed);
+      std::fill(sl.z.begin(), sl.z.end(), kBelow);
       for (uint32_t k = 0; k < nz; ++k) {
         const size_t row = j + size_t(k) * ny;
-        for (size_t s = row_start[row]; s < row_start[row + 1]; ++s) seen[seeds[s] - row * nx] = int32_t(k);
+        for (size_t s = row_start[row]; s < row_start[row + 1]; ++s) {
+          const size_t x = seeds[s] - row * nx;
+          sl.id[x] = uint32_t(s), sl.z[x] = int32_t(k);
+        }
         const RowSpan sp = span_of(region, row, nx);
         AliasU32* w = ids + row * nx;
-        for (int i = sp.lo; i < sp.hi; ++i) w[i] = uint32_t(seen[size_t(i)]);
+        int32_t* below = sl.below.data() + size_t(k) * nx;
+        for (int i = sp.lo; i < sp.hi; ++i) w[i] = sl.id[size_t(i)], below[i] = sl.z[size_t(i)];
       }
-      std::fill(seen.begin(), seen.end(), kAbove);
+      std::fill(sl.id.begin(), sl.id.end(), kNoSeed);
+      std::fill(sl.z.begin(), sl.z.end(), kAbove);
       for (uint32_t k = nz; k-- > 0;) {
         const size_t row = j + size_t(k) * ny;
-        for (size_t s = row_start[row]; s < row_start[row + 1]; ++s) seen[seeds[s] - row * nx] = int32_t(k);
+        for (size_t s = row_start[row]; s < row_start[row + 1]; ++s) {
+          const size_t x = seeds[s] - row * nx;
+          sl.id[x] = uint32_t(s), sl.z[x] = int32_t(k);
+        }
         const RowSpan sp = span_of(region, row, nx);
         AliasU32* w = ids + row * nx;
+        const int32_t* below = sl.below.data() + size_t(k) * nx;
         const int32_t kk = int32_t(k);
         for (int i = sp.lo; i < sp.hi; ++i) {
-          const int32_t below = int32_t(w[i]), above = seen[size_t(i)];
-          const int32_t db = kk - below, da = above - kk;
+          const int32_t db = kk - below[i], da = sl.z[size_t(i)] - kk;
           const int32_t d = std::min(db, da);
           const bool none = d >= kFar || int64_t(d) * d > cap2;
-          w[i] = none ? kNoSeed : uint32_t(db <= da ? below : above);
+          w[i] = none ? kNoSeed : (db <= da ? w[i] : sl.id[size_t(i)]);
         }
       }
     }
@@ -145,7 +223,7 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
 
   tbb::enumerable_thread_specific<LineBuffers> buffers;
   tbb::enumerable_thread_specific<std::vector<uint32_t>> block_buffers;
-  // y: lines (i, *, k), a block of neighbours in x at a time. A word in: its seed's z; out: its seed's row.
+  // y: lines (i, *, k), a block of neighbours in x at a time.
   const uint32_t chunks = (nx + kColumns - 1) / kColumns;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(chunks) * nz, 4), [&](const tbb::blocked_range<size_t>& r) {
     LineBuffers& b = buffers.local();
@@ -186,15 +264,19 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
         uint32_t* t = words.data() + bl.at(i, j0);
         const uint32_t n = j1 - j0;
         for (uint32_t q = 0; q < n; ++q) {
-          const int64_t dz = int64_t(t[q]) - k;
-          b.f[q] = t[q] >= kOutside ? kInfD : dz * dz;  // within the cap (the z pass)
+          if (t[q] >= kOutside) {
+            b.f[q] = kInfD;
+            continue;
+          }
+          const int64_t dz = int64_t(yz[t[q]].z) - k;
+          b.f[q] = dz * dz;  // within the cap (the z pass)
         }
         if (!envelope<kWide>(int(n), b)) continue;  // no seed within the cap on this line: the words stay kNoSeed
-        // Sources' rows first: the envelope's source p may be a word that is rewritten before q reads it.
-        uint32_t* row_of_source = b.nearest.data();
-        for (uint32_t q = 0; q < n; ++q) row_of_source[q] = t[q] < kOutside ? j0 + q + t[q] * ny : kNoSeed;
+        // Sources' seeds first: the envelope's source p may be a word that is rewritten before q reads it.
+        uint32_t* seed_of_source = b.nearest.data();
+        std::copy(t, t + n, seed_of_source);
         for (uint32_t q = 0; q < n; ++q)
-          if (t[q] != kOutside) t[q] = row_of_source[uint32_t(b.src[q])];
+          if (t[q] != kOutside) t[q] = seed_of_source[uint32_t(b.src[q])];
         changed = true;
       }
       if (!changed) continue;
@@ -207,11 +289,14 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
     }
   });
 
-  // x: each row in place, under the caller's cap, then to the caller. A word in: its seed's row.
-  const DivideBy z_of(ny);
+  // x: each row in place, under the caller's caps (by the window, else by the envelope), then to the caller.
+  tbb::enumerable_thread_specific<RowBuffers> row_buffers;
+  const bool narrow = cap2 < kInf32 - int64_t(kWindow) * kWindow;  // else every row takes the envelope
   tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(ny) * nz, 16), [&](const tbb::blocked_range<size_t>& r) {
     LineBuffers& b = buffers.local();
+    RowBuffers& rb = row_buffers.local();
     b.resize(nx);
+    rb.resize(nx);
     for (size_t row = r.begin(); row != r.end(); ++row) {
       const RowSpan sp = span_of(region, row, nx);
       if (sp.lo >= sp.hi) continue;
@@ -220,40 +305,55 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
       const uint32_t n = view.hi - view.lo;
       bool any = false;
       for (uint32_t q = 0; q < n; ++q) {
-        const uint32_t sr = w[q];
-        if (sr == kNoSeed) {
-          b.d[q] = kInfD;
+        const uint32_t s = w[q];
+        if (s == kNoSeed) {
+          rb.partial[q] = kInfD;
           continue;
         }
-        const uint32_t sz = z_of(sr), sy = sr - sz * ny;
-        const int64_t dy = int64_t(sy) - view.j, dz = int64_t(sz) - view.k;
-        b.d[q] = dy * dy + dz * dz;
+        const int64_t dy = int64_t(yz[s].y) - view.j, dz = int64_t(yz[s].z) - view.k;
+        rb.partial[q] = dy * dy + dz * dz;
         any = true;
       }
-      int64_t line_cap = -1;
-      if (any) line_cap = std::min(cap2, last.cap2(view, b.d.data()));
-      for (uint32_t q = 0; q < n; ++q) b.f[q] = b.d[q] > line_cap ? kInfD : b.d[q];
-      if (!any || !envelope<kWide>(int(n), b)) {
-        std::fill(b.nearest.begin(), b.nearest.begin() + n, kNoSeed);
-        std::fill(b.d.begin(), b.d.begin() + n, kInfD);
-      } else {
-        // The seed's id: its position among its row's seeds (ascending voxel indices); runs of voxels share one.
-        int last_src = -1;
-        uint32_t id = kNoSeed;
+      uint32_t* nearest = b.nearest.data();
+      int64_t* dist2 = b.d.data();
+      if (!any) {
+        std::fill(nearest, nearest + n, kNoSeed);
+        std::fill(dist2, dist2 + n, kInfD);
+        last.finish(view, nearest, dist2);
+        continue;
+      }
+      last.cap2(view, rb.partial.data(), rb.caps64.data());
+      int64_t line_cap = -1;  // sources beyond every voxel's cap serve none
+      for (uint32_t q = 0; q < n; ++q) {
+        rb.caps64[q] = std::min({rb.caps64[q], rb.partial[q], cap2});
+        line_cap = std::max(line_cap, rb.caps64[q]);
+      }
+      bool done = false;
+      if (narrow) {
+        int32_t* f = rb.f.data() + kWindow + kLanes;
         for (uint32_t q = 0; q < n; ++q) {
-          const int p = b.src[q];
-          if (p != last_src) {
-            const size_t sr = w[p], v = sr * nx + view.lo + uint32_t(p);
-            const auto first = seeds.begin() + ptrdiff_t(row_start[sr]), end = seeds.begin() + ptrdiff_t(row_start[sr + 1]);
-            const auto at = std::lower_bound(first, end, uint64_t(v));
-            assert(at != end && *at == v && "a row's packed seed is one of its seeds");
-            id = uint32_t(at - seeds.begin());
-            last_src = p;
+          f[q] = rb.partial[q] > line_cap ? kInf32 : int32_t(rb.partial[q]);
+          rb.cap[q] = int32_t(rb.caps64[q]);
+        }
+        std::fill(f + n, f + n + kWindow + kLanes, kInf32);
+        done = window_row(f, int(n), rb.cap.data(), rb.best.data(), rb.src.data());
+        if (done)
+          for (uint32_t q = 0; q < n; ++q) {
+            const bool found = rb.best[q] < kInf32;
+            nearest[q] = found ? w[rb.src[q]] : kNoSeed;
+            dist2[q] = found ? rb.best[q] : kInfD;
           }
-          b.nearest[q] = id;
+      }
+      if (!done) {
+        for (uint32_t q = 0; q < n; ++q) b.f[q] = rb.partial[q] > line_cap ? kInfD : rb.partial[q];
+        if (!envelope<kWide>(int(n), b)) {
+          std::fill(nearest, nearest + n, kNoSeed);
+          std::fill(dist2, dist2 + n, kInfD);
+        } else {
+          for (uint32_t q = 0; q < n; ++q) nearest[q] = w[b.src[q]];
         }
       }
-      last.finish(view, b.nearest.data(), b.d.data());
+      last.finish(view, nearest, dist2);
     }
   });
 }
@@ -264,8 +364,7 @@ void edt_nearest_seed(const GridSpec& g, const std::vector<uint64_t>& seeds, con
                       int64_t cap2, AliasU32* ids, const EdtLastPass& last, const std::vector<RowSpan>* region) {
   // Squared distances reach 3 D^2 and the envelope's cross products 8 D^3 (D the longest side): 64 bits hold
   // them up to D = 2^19.
-  assert(seeds.size() < kNoSeed && "seed ids must leave room for kNoSeed");
-  assert(size_t(g.ny) * g.nz < kOutside && "packed seed rows must leave room for kOutside and kNoSeed");
+  assert(seeds.size() < kOutside && "seed ids must leave room for kOutside and kNoSeed");
   const uint32_t longest = std::max({g.nx, g.ny, g.nz});
   if (longest <= (1u << 19))
     transform<false>(g, seeds, row_start, cap2, ids, last, region);

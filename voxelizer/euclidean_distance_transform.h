@@ -7,9 +7,12 @@
 // last takes them along the rows themselves and hands each finished row to the caller, so that no pass moves
 // lines between planes and the caller walks rows as the grids lie.
 //
+// The last pass finds each voxel's minimum within a window of its own first (sixteen voxels at a time, as deep
+// as the voxel lies), and takes the envelope only for a row where the window is not enough: linear time still,
+// at a fraction of the envelope's cost where the solid is thin.
+//
 // Memory: one 32-bit word a voxel, the caller's (voxelize() lends it the buffer the distances go to, so that an
-// EDT touches no more memory than a chamfer pass). Between passes a word holds the nearest seed's coordinates
-// that the voxel does not share: after z its z; after y its row, y + z * ny.
+// EDT touches no more memory than a chamfer pass), holding the nearest seed's id between passes.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -34,17 +37,17 @@ struct EdtRow {
   uint32_t j, k, lo, hi;
 };
 struct EdtLastPass {
-  // The squared distance beyond which no voxel of the row needs its nearest seed, given partial2: each voxel's
-  // squared distance to the nearest seed in its plane x = i (an upper bound of the whole; kEdtInf if none).
-  std::function<int64_t(const EdtRow& row, const int64_t* partial2)> cap2;
-  // nearest: each voxel's nearest seed (exact within the row's cap; beyond it any farther seed, or kNoSeed),
-  // dist2 the squared voxel distance to it (kEdtInf with kNoSeed). It may overwrite the row's words in `ids`.
+  // caps[i - lo]: the squared distance beyond which voxel i does not need its nearest seed, given partial2: each
+  // voxel's squared distance to the nearest seed in its plane x = i (an upper bound of the whole; kEdtInf if
+  // none).
+  std::function<void(const EdtRow& row, const int64_t* partial2, int64_t* caps)> cap2;
+  // nearest: each voxel's nearest seed (exact within its cap; beyond it any farther seed, or kNoSeed), dist2
+  // the squared voxel distance to it (kEdtInf with kNoSeed). It may overwrite the row's words in `ids`.
   std::function<void(const EdtRow& row, const uint32_t* nearest, const int64_t* dist2)> finish;
 };
 
-// seeds: the seeds' voxel indices, ascending, fewer than 2^32 - 1; row_start[row] .. row_start[row + 1]: the
-// seeds of row j + k * ny (so a seed's id is its position in `seeds`). ids: grid.count() words of scratch; the
-// grid has fewer than 2^32 - 2 rows. Ties are broken toward the lower coordinate along each pass,
+// seeds: the seeds' voxel indices, ascending, fewer than 2^32 - 2; row_start[row] .. row_start[row + 1]: the
+// seeds of row j + k * ny (so a seed's id is its position in `seeds`). ids: grid.count() words of scratch. Ties are broken toward the lower coordinate along each pass,
 // deterministically.
 // cap2: the squared distance beyond which no voxel needs its nearest seed. Partial distances above a cap are
 // dropped (every partial distance on the way to a voxel's nearest seed is at most the whole, so a voxel within

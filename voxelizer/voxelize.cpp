@@ -637,10 +637,9 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     if (opt.method == VS_METHOD_EDT) {
       // The transform runs in the distance grid's own words, then each finished line becomes distances.
       // Exterior voxels farther than far2 from their nearest surface voxel need no triangle distance (above).
-      if (rows >= 0xFFFFFFFEu || seed_count >= kNoSeed)
-        return Status{Code::kTooLarge, "the grid has " + std::to_string(rows) + " rows and " +
-                                           std::to_string(seed_count) +
-                                           " surface voxels; --method edt handles fewer than 2^32 - 2 of each: "
+      if (seed_count >= 0xFFFFFFFEu)
+        return Status{Code::kTooLarge, "the grid has " + std::to_string(seed_count) +
+                                           " surface voxels; --method edt handles fewer than 2^32 - 2: "
                                            "use --method chamfer5 or a larger --voxel-size"};
       float* vals = values.data();
       // The cap: interior voxels need their nearest seed whatever its distance, exterior ones only within far2.
@@ -650,19 +649,16 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       // exterior without a surface voxel between them (at a hole), so there it runs over the whole grid.
       const std::vector<RowSpan>* region = opt.sign == SignMode::kFlood ? &spans : nullptr;
       EdtLastPass last;
-      // A row's cap: over the voxels that need a value, the distance within their plane (interior) or that and
-      // far2 (exterior).
-      last.cap2 = [&](const EdtRow& r, const int64_t* partial2) {
+      // Each voxel's cap: none inside (kEdtInf), far2 in the exterior band, and surface voxels need no seed.
+      last.cap2 = [&](const EdtRow& r, const int64_t*, int64_t* caps) {
         const size_t row = r.j + size_t(r.k) * g.ny;
         const uint8_t* st = state.data() + row * g.nx;
-        int64_t cap = -1;
-        const uint32_t lo = uint32_t(std::max(spans[row].lo, int(r.lo))), hi = uint32_t(std::min(spans[row].hi, int(r.hi)));
-        for (uint32_t i = lo; i < hi; ++i) {
-          const int64_t p2 = partial2[i - r.lo];
-          if (st[i] == kOpen) cap = std::max(cap, p2);
-          else if (st[i] == kExterior) cap = std::max(cap, std::min(p2, far2_int));
-        }
-        return cap;
+        const uint32_t lo = uint32_t(std::max(spans[row].lo, int(r.lo))),
+                       hi = uint32_t(std::max(std::min(spans[row].hi, int(r.hi)), int(lo)));
+        std::fill(caps, caps + (lo - r.lo), int64_t(0));
+        std::fill(caps + (hi - r.lo), caps + (r.hi - r.lo), int64_t(0));
+        for (uint32_t i = lo; i < hi; ++i)
+          caps[i - r.lo] = st[i] == kOpen ? kEdtInf : (st[i] == kExterior ? far2_int : 0);
       };
       last.finish = [&](const EdtRow& r, const uint32_t* nearest, const int64_t* dist2) {
         const size_t row = r.j + size_t(r.k) * g.ny;
