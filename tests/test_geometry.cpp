@@ -544,12 +544,14 @@ TEST(ChamferDistance, EqualsVoxelByVoxelPasses) {
 
 TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
   std::mt19937 rng(5);
-  // Trials 10 and 11: long rows with few seeds, where the last pass's window (64 voxels) cannot reach every
-  // voxel's nearest seed and rows take the envelope instead.
-  for (int trial = 0; trial < 12; ++trial) {
+  // Trials 10 to 13: long lines with one or two seeds: rows (10, 11), where the last pass's window (64 voxels)
+  // cannot reach every voxel's nearest seed and rows take the envelope instead; columns (12) and z-lines (13).
+  for (int trial = 0; trial < 14; ++trial) {
     GridSpec g;
     g.nx = trial == 8 ? 70 : 5 + uint32_t(trial * 3), g.ny = 4 + uint32_t(trial * 2), g.nz = 3 + uint32_t(trial);
     if (trial >= 10) g.nx = 150 + 90 * uint32_t(trial - 10), g.ny = 4, g.nz = 3;
+    if (trial == 12) g.nx = 37, g.ny = 170, g.nz = 3;
+    if (trial == 13) g.nx = 5, g.ny = 3, g.nz = 160;
     g.voxel_size = 1;
     const size_t n = g.count();
     std::bernoulli_distribution pick(trial == 0 || trial >= 10 ? 0.0 : 0.004 * trial * trial);
@@ -568,10 +570,13 @@ TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
       std::vector<uint32_t> nearest(n, 7u);
       std::vector<int64_t> d2(n, -1);
       EdtLastPass last;
-      // Voxel caps: every third voxel asks for less than the global cap.
+      // Voxel caps: most ask for less than the global cap, and rows mix up to six different caps.
       std::vector<int> finished(n, 0);
-      auto voxel_cap = [&](uint32_t i, uint32_t j, uint32_t k) { return (i + j + k) % 3 ? kEdtInf : cap / 2; };
-      last.cap2 = [&](const EdtRow& r, const int64_t*, int64_t* caps) {
+      auto voxel_cap = [&](uint32_t i, uint32_t j, uint32_t k) {
+        const int64_t mix[6] = {0, 1, 4, cap / 2, kEdtInf, 9};
+        return trial % 2 ? mix[(i * 7 + j * 3 + k) % 6] : ((i + j + k) % 3 ? kEdtInf : cap / 2);
+      };
+      last.caps = [&](const EdtRow& r, int64_t* caps) {
         EXPECT_EQ(r.lo, 0u);
         EXPECT_EQ(r.hi, g.nx);
         for (uint32_t i = r.lo; i < r.hi; ++i) caps[i - r.lo] = voxel_cap(i, r.j, r.k);
@@ -649,7 +654,7 @@ TEST(EuclideanDistanceTransform, RegionHoldsTheBallsItNeeds) {
     std::vector<uint32_t> words(n, kUntouched), nearest(n, kUntouched);
     std::vector<int> finished(n, 0);
     EdtLastPass last;
-    last.cap2 = [&](const EdtRow& r, const int64_t*, int64_t* caps) { std::fill(caps, caps + (r.hi - r.lo), kEdtInf); };
+    last.caps = [&](const EdtRow& r, int64_t* caps) { std::fill(caps, caps + (r.hi - r.lo), kEdtInf); };
     last.finish = [&](const EdtRow& r, const uint32_t* s, const int64_t*) {
       const RowSpan sp = region[r.j + size_t(r.k) * g.ny];
       EXPECT_EQ(int(r.lo), sp.lo);

@@ -89,47 +89,71 @@ struct SeedYz {
   int32_t y, z;
 };
 
-// The last pass, by the window: d[q] = min_p (q - p)^2 + f[p] over |q - p| <= kWindow, sixteen voxels at a time,
-// each group stopping once (q - p)^2 passes every lane's limit (its best so far, or its cap if smaller); the
-// lowest p among equals. This is exact for a voxel whose limit the window reaches, and costs the voxel's depth
-// rather than the line's length, so that shallow voxels (most of a solid's) skip the envelope.
+// The last pass, by the window: d = min over |e| <= kWindow of e^2 + f[q + e] for each voxel q, sixteen voxels
+// at a time, each group stopping once e^2 passes every lane's limit (its best so far, or its cap if smaller); the
+// lowest q + e among equals. This is exact for a voxel whose limit the window reaches, and costs the voxel's depth
+// rather than the row's length, so that shallow voxels (most of a solid's) skip the envelope. The envelope remains
+// for rows where the window is not enough, which keeps the transform linear. (Along y the same window costs what
+// the envelope does: the planes' columns must be read a row apart.)
 constexpr int kWindow = 64;
 constexpr int32_t kInf32 = 1 << 30;  // with kWindow^2 added, still an int32
 constexpr int kLanes = 16;
 typedef int32_t LaneInts __attribute__((vector_size(4 * kLanes)));
 
-// f: n values with kWindow + kLanes readable words of kInf32 on both sides; cap: each voxel's cap (<= kInf32).
-// False if some voxel's limit lies beyond the window (best and src are then partly written).
+// The largest lane, by halving (a loop over the lanes compiles to one extraction per lane).
+__attribute__((always_inline)) inline int32_t lane_max(LaneInts v) {
+  static_assert(kLanes == 16);
+  LaneInts t = __builtin_shufflevector(v, v, 8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7);
+  v = v > t ? v : t;
+  t = __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11);
+  v = v > t ? v : t;
+  t = __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13);
+  v = v > t ? v : t;
+  t = __builtin_shufflevector(v, v, 1, 0, 3, 2, 5, 4, 7, 6, 9, 8, 11, 10, 13, 12, 15, 14);
+  v = v > t ? v : t;
+  return v[0];
+}
+
+// One group: f points at the lanes' own values, readable kWindow words either way (kInf32 where there is no
+// voxel). best and off (the minimizing e) out; false if some lane's limit lies beyond the window.
+__attribute__((always_inline)) inline bool window_group(const int32_t* f, const LaneInts& cap, LaneInts& best,
+                                                        LaneInts& off) {
+  LaneInts b, e = {};
+  std::memcpy(&b, f, sizeof b);
+  for (int d = 1;; ++d) {
+    const LaneInts lim = b < cap ? b : cap;
+    if (d * d > lane_max(lim)) break;
+    if (d > kWindow) return false;
+    LaneInts lo, hi;
+    std::memcpy(&lo, f - d, sizeof lo);
+    std::memcpy(&hi, f + d, sizeof hi);
+    lo += d * d, hi += d * d;
+    const LaneInts take_lo = lo <= b;  // the lower voxel wins ties
+    b = take_lo ? lo : b, e = take_lo ? -d : e;
+    const LaneInts take_hi = hi < b;
+    b = take_hi ? hi : b, e = take_hi ? d : e;
+  }
+  best = b, off = e;
+  return true;
+}
+
+// Along a row: f holds n values with kWindow + kLanes words of kInf32 on both sides; cap: each voxel's cap
+// (<= kInf32). best and src (the minimizing voxel) out; false if the window is not enough for some voxel.
 VOXSHELL_WIDE_CLONES
 bool window_row(const int32_t* f, int n, const int32_t* cap, int32_t* best, int32_t* src) {
   LaneInts lane;
   for (int l = 0; l < kLanes; ++l) lane[l] = l;
   for (int q0 = 0; q0 < n; q0 += kLanes) {
     if (q0 + kLanes > n && n >= kLanes) q0 = n - kLanes;  // the last group overlaps the one before
-    LaneInts b, c, at = lane + q0;
-    std::memcpy(&b, f + q0, sizeof b);
+    LaneInts c, b, e;
     std::memcpy(&c, cap + q0, sizeof c);
     if (n < kLanes)
       for (int l = n; l < kLanes; ++l) c[l] = 0;  // lanes past the row: nothing to find
-    LaneInts s = at;
-    for (int dp = 1;; ++dp) {
-      const LaneInts lim = b < c ? b : c;
-      int32_t m = 0;
-      for (int l = 0; l < kLanes; ++l) m = std::max(m, lim[l]);
-      if (dp * dp > m) break;
-      if (dp > kWindow) return false;
-      LaneInts lo, hi;
-      std::memcpy(&lo, f + q0 - dp, sizeof lo);
-      std::memcpy(&hi, f + q0 + dp, sizeof hi);
-      lo += dp * dp, hi += dp * dp;
-      const LaneInts take_lo = lo <= b;  // lower p: wins ties
-      b = take_lo ? lo : b, s = take_lo ? at - dp : s;
-      const LaneInts take_hi = hi < b;
-      b = take_hi ? hi : b, s = take_hi ? at + dp : s;
-    }
-    const int lanes = std::min(kLanes, n - q0);
-    std::memcpy(best + q0, &b, sizeof(int32_t) * size_t(lanes));
-    std::memcpy(src + q0, &s, sizeof(int32_t) * size_t(lanes));
+    if (!window_group(f + q0, c, b, e)) return false;
+    e += lane + q0;
+    const size_t lanes = size_t(std::min(kLanes, n - q0));
+    std::memcpy(best + q0, &b, sizeof(int32_t) * lanes);
+    std::memcpy(src + q0, &e, sizeof(int32_t) * lanes);
     if (q0 + kLanes >= n) break;
   }
   return true;
@@ -322,7 +346,7 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
         last.finish(view, nearest, dist2);
         continue;
       }
-      last.cap2(view, rb.partial.data(), rb.caps64.data());
+      last.caps(view, rb.caps64.data());
       int64_t line_cap = -1;  // sources beyond every voxel's cap serve none
       for (uint32_t q = 0; q < n; ++q) {
         rb.caps64[q] = std::min({rb.caps64[q], rb.partial[q], cap2});

@@ -37,10 +37,9 @@ struct EdtRow {
   uint32_t j, k, lo, hi;
 };
 struct EdtLastPass {
-  // caps[i - lo]: the squared distance beyond which voxel i does not need its nearest seed, given partial2: each
-  // voxel's squared distance to the nearest seed in its plane x = i (an upper bound of the whole; kEdtInf if
-  // none).
-  std::function<void(const EdtRow& row, const int64_t* partial2, int64_t* caps)> cap2;
+  // caps[i - lo]: the squared distance beyond which voxel i does not need its nearest seed (at most the global
+  // cap counts).
+  std::function<void(const EdtRow& row, int64_t* caps)> caps;
   // nearest: each voxel's nearest seed (exact within its cap; beyond it any farther seed, or kNoSeed), dist2
   // the squared voxel distance to it (kEdtInf with kNoSeed). It may overwrite the row's words in `ids`.
   std::function<void(const EdtRow& row, const uint32_t* nearest, const int64_t* dist2)> finish;

@@ -650,7 +650,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       const std::vector<RowSpan>* region = opt.sign == SignMode::kFlood ? &spans : nullptr;
       EdtLastPass last;
       // Each voxel's cap: none inside (kEdtInf), far2 in the exterior band, and surface voxels need no seed.
-      last.cap2 = [&](const EdtRow& r, const int64_t*, int64_t* caps) {
+      last.caps = [&](const EdtRow& r, int64_t* caps) {
         const size_t row = r.j + size_t(r.k) * g.ny;
         const uint8_t* st = state.data() + row * g.nx;
         const uint32_t lo = uint32_t(std::max(spans[row].lo, int(r.lo))),
