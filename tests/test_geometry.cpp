@@ -544,13 +544,13 @@ TEST(ChamferDistance, EqualsVoxelByVoxelPasses) {
 
 TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
   std::mt19937 rng(5);
-  // Trials 10 to 13: long lines with one or two seeds: rows (10, 11), where the last pass's window (64 voxels)
-  // cannot reach every voxel's nearest seed and rows take the envelope instead; columns (12) and z-lines (13).
+  // Trials 10 to 13: long lines with one or two seeds: rows (10, 11) and columns (12), where the windows (128
+  // voxels) cannot reach every voxel's nearest seed and lines take the envelope instead, and z-lines (13).
   for (int trial = 0; trial < 14; ++trial) {
     GridSpec g;
     g.nx = trial == 8 ? 70 : 5 + uint32_t(trial * 3), g.ny = 4 + uint32_t(trial * 2), g.nz = 3 + uint32_t(trial);
     if (trial >= 10) g.nx = 150 + 90 * uint32_t(trial - 10), g.ny = 4, g.nz = 3;
-    if (trial == 12) g.nx = 37, g.ny = 170, g.nz = 3;
+    if (trial == 12) g.nx = 37, g.ny = 300, g.nz = 3;
     if (trial == 13) g.nx = 5, g.ny = 3, g.nz = 160;
     g.voxel_size = 1;
     const size_t n = g.count();

@@ -89,13 +89,12 @@ struct SeedYz {
   int32_t y, z;
 };
 
-// The last pass, by the window: d = min over |e| <= kWindow of e^2 + f[q + e] for each voxel q, sixteen voxels
-// at a time, each group stopping once e^2 passes every lane's limit (its best so far, or its cap if smaller); the
-// lowest q + e among equals. This is exact for a voxel whose limit the window reaches, and costs the voxel's depth
-// rather than the row's length, so that shallow voxels (most of a solid's) skip the envelope. The envelope remains
-// for rows where the window is not enough, which keeps the transform linear. (Along y the same window costs what
-// the envelope does: the planes' columns must be read a row apart.)
-constexpr int kWindow = 64;
+// The y and x passes by the window: d = min over |e| <= kWindow of e^2 + f[q + e] for each voxel q of a line,
+// sixteen voxels at a time, each group stopping once e^2 passes every lane's limit (its best so far, or its cap
+// if smaller); the lowest q + e among equals. This is exact for a voxel whose limit the window reaches, and costs
+// the voxel's depth rather than the line's length, so that shallow voxels (most of a solid's) skip the envelope.
+// The envelope remains for lines where the window is not enough, which keeps the transform linear.
+constexpr int kWindow = 128;  // a few times a solid's depth at N = 256
 constexpr int32_t kInf32 = 1 << 30;  // with kWindow^2 added, still an int32
 constexpr int kLanes = 16;
 typedef int32_t LaneInts __attribute__((vector_size(4 * kLanes)));
@@ -137,7 +136,7 @@ __attribute__((always_inline)) inline bool window_group(const int32_t* f, const 
   return true;
 }
 
-// Along a row: f holds n values with kWindow + kLanes words of kInf32 on both sides; cap: each voxel's cap
+// Along a line: f holds n values with kWindow + kLanes words of kInf32 on both sides; cap: each voxel's cap
 // (<= kInf32). best and src (the minimizing voxel) out; false if the window is not enough for some voxel.
 VOXSHELL_WIDE_CLONES
 bool window_row(const int32_t* f, int n, const int32_t* cap, int32_t* best, int32_t* src) {
@@ -245,14 +244,19 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
     }
   });
 
+  const bool narrow = cap2 < kInf32 - int64_t(kWindow) * kWindow;  // else every line takes the envelope
   tbb::enumerable_thread_specific<LineBuffers> buffers;
+  tbb::enumerable_thread_specific<RowBuffers> row_buffers;
   tbb::enumerable_thread_specific<std::vector<uint32_t>> block_buffers;
-  // y: lines (i, *, k), a block of neighbours in x at a time.
+  // y: lines (i, *, k), a block of neighbours in x at a time, each by the window if it is enough, else by the
+  // envelope.
   const uint32_t chunks = (nx + kColumns - 1) / kColumns;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(chunks) * nz, 4), [&](const tbb::blocked_range<size_t>& r) {
     LineBuffers& b = buffers.local();
+    RowBuffers& rb = row_buffers.local();
     std::vector<uint32_t>& words = block_buffers.local();
     b.resize(ny);
+    rb.resize(ny);
     for (size_t task = r.begin(); task != r.end(); ++task) {
       const uint32_t k = uint32_t(task / chunks);
       Block bl;
@@ -282,25 +286,33 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
         for (uint32_t i = a; i < c; ++i) words[bl.at(i, j)] = src[i];
       }
       bool changed = false;
+      int32_t* f = rb.f.data() + kWindow + kLanes;
       for (uint32_t i = bl.i0; i < bl.i1; ++i) {
         const uint32_t j0 = bl.lo[i - bl.i0], j1 = bl.hi[i - bl.i0];
         if (j0 >= j1) continue;
         uint32_t* t = words.data() + bl.at(i, j0);
         const uint32_t n = j1 - j0;
+        bool any = false;
         for (uint32_t q = 0; q < n; ++q) {
-          if (t[q] >= kOutside) {
-            b.f[q] = kInfD;
-            continue;
-          }
-          const int64_t dz = int64_t(yz[t[q]].z) - k;
-          b.f[q] = dz * dz;  // within the cap (the z pass)
+          const int32_t dz = t[q] >= kOutside ? 0 : yz[t[q]].z - int32_t(k);
+          f[q] = t[q] >= kOutside ? kInf32 : dz * dz;  // within the cap (the z pass)
+          rb.cap[q] = t[q] == kOutside ? 0 : int32_t(cap2);
+          any |= t[q] < kOutside;
         }
-        if (!envelope<kWide>(int(n), b)) continue;  // no seed within the cap on this line: the words stay kNoSeed
-        // Sources' seeds first: the envelope's source p may be a word that is rewritten before q reads it.
+        if (!any) continue;  // no seed within the cap on this line: the words stay kNoSeed
+        // Sources' seeds first: a source may be a word that is rewritten before a later voxel reads it.
         uint32_t* seed_of_source = b.nearest.data();
         std::copy(t, t + n, seed_of_source);
-        for (uint32_t q = 0; q < n; ++q)
-          if (t[q] != kOutside) t[q] = seed_of_source[uint32_t(b.src[q])];
+        std::fill(f + n, f + n + kWindow + kLanes, kInf32);
+        if (narrow && window_row(f, int(n), rb.cap.data(), rb.best.data(), rb.src.data())) {
+          for (uint32_t q = 0; q < n; ++q)
+            if (t[q] != kOutside) t[q] = rb.best[q] < kInf32 ? seed_of_source[uint32_t(rb.src[q])] : kNoSeed;
+        } else {
+          for (uint32_t q = 0; q < n; ++q) b.f[q] = f[q] == kInf32 ? kInfD : f[q];
+          envelope<kWide>(int(n), b);
+          for (uint32_t q = 0; q < n; ++q)
+            if (t[q] != kOutside) t[q] = seed_of_source[uint32_t(b.src[q])];
+        }
         changed = true;
       }
       if (!changed) continue;
@@ -314,8 +326,6 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
   });
 
   // x: each row in place, under the caller's caps (by the window, else by the envelope), then to the caller.
-  tbb::enumerable_thread_specific<RowBuffers> row_buffers;
-  const bool narrow = cap2 < kInf32 - int64_t(kWindow) * kWindow;  // else every row takes the envelope
   tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(ny) * nz, 16), [&](const tbb::blocked_range<size_t>& r) {
     LineBuffers& b = buffers.local();
     RowBuffers& rb = row_buffers.local();

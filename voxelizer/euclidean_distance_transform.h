@@ -7,9 +7,9 @@
 // last takes them along the rows themselves and hands each finished row to the caller, so that no pass moves
 // lines between planes and the caller walks rows as the grids lie.
 //
-// The last pass finds each voxel's minimum within a window of its own first (sixteen voxels at a time, as deep
-// as the voxel lies), and takes the envelope only for a row where the window is not enough: linear time still,
-// at a fraction of the envelope's cost where the solid is thin.
+// The y and x passes find each voxel's minimum within a window of its own first (sixteen voxels at a time, as
+// deep as the voxel lies), and take the envelope only for a line where the window is not enough: linear time
+// still, at a fraction of the envelope's cost where the solid is thin.
 //
 // Memory: one 32-bit word a voxel, the caller's (voxelize() lends it the buffer the distances go to, so that an
 // EDT touches no more memory than a chamfer pass), holding the nearest seed's id between passes.
