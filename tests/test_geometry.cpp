@@ -105,6 +105,37 @@ TEST(PointTriangleDistance, DegenerateTrianglesGiveFiniteDistances) {
   EXPECT_FALSE(is_degenerate(a, b, {0, 1, 0}));
 }
 
+// frame_dist2(): closest_on_triangle()'s squared distance within rounding, for points in every Voronoi region of
+// ordinary, obtuse, sliver, collinear (flagged and not) and coincident triangles; for a sliver within its width.
+TEST(PointTriangleDistance, FrameEqualsClosestPoint) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-3, 3);
+  auto rand_vec = [&] { return Vec3{u(rng), u(rng), u(rng)}; };
+  for (int t = 0; t < 400; ++t) {
+    Vec3 a = rand_vec(), b = rand_vec(), c = rand_vec();
+    double width = 0;  // how far the face may lie from the edges
+    if (t % 10 == 1) c = a + (b - a) * 0.37 + Vec3{1e-9, 0, 0}, width = 1e-9;  // a sliver
+    if (t % 10 == 2) c = a + (b - a) * 2.0;                                     // collinear
+    if (t % 10 == 3) b = c = a;                                                 // a point
+    if (t % 10 == 4) c = a + (b - a) * 0.5 + Vec3{0, 0, 0.05};                  // obtuse
+    const bool flagged = (t % 20 == 2 || t % 10 == 3) && is_degenerate(a, b, c);
+    const TriangleFrame f = triangle_frame(a, b, c, flagged);
+    for (int q = 0; q < 60; ++q) {
+      Vec3 p = a + (b - a) * u(rng) + (c - a) * u(rng);  // in the plane, in any region
+      if (q % 3 == 1) p = p + Vec3{0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)};
+      if (q % 3 == 2) p = rand_vec() * 4.0;
+      // The reference takes a degenerate triangle by its edges whether flagged or not (the scalar region tests
+      // on an unflagged collinear triangle may stop at one of its edges).
+      const double want = closest_on_triangle(p, a, b, c, flagged || is_degenerate(a, b, c)).dist2;
+      const double got = frame_dist2(f, p);
+      const double scale = 1 + norm2(p - a) + norm2(b - a) + norm2(c - a);
+      ASSERT_NEAR(std::sqrt(got), std::sqrt(want), 1e-7 * std::sqrt(scale) + width)
+          << "triangle " << t << " point " << q;
+      ASSERT_GE(got, 0.0);
+    }
+  }
+}
+
 // The per-voxel test with set-up equals the plain separating-axis test: on random triangles (where ties are
 // improbable) and on triangles with vertices on a half-voxel lattice (touching cases, computed exactly).
 TEST(TriangleVoxelTest, EqualsSeparatingAxisTest) {

@@ -648,6 +648,11 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       // edt_nearest_seed()); the words outside keep the far exterior value. A winding-number solid can meet the
       // exterior without a surface voxel between them (at a hole), so there it runs over the whole grid.
       const std::vector<RowSpan>* region = opt.sign == SignMode::kFlood ? &spans : nullptr;
+      std::vector<TriangleFrame> frames(prims.size());
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, prims.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t t = r.begin(); t != r.end(); ++t)
+          frames[t] = triangle_frame(prims[t].a, prims[t].b, prims[t].c, prims[t].degenerate);
+      });
       EdtLastPass last;
       // Each voxel's cap: none inside (kEdtInf), far2 in the exterior band, and surface voxels need no seed.
       last.caps = [&](const EdtRow& r, int64_t* caps) {
@@ -674,15 +679,11 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         // square roots are taken together.
         constexpr uint32_t kBatch = 64;
         uint32_t at[kBatch];
-        const Triangle* tri[kBatch];
+        const TriangleFrame* tri[kBatch];
         double d2[kBatch];
         uint32_t m = 0;
         auto flush = [&] {
-          for (uint32_t c = 0; c < m; ++c) {
-            const Triangle& t = *tri[c];
-            const Vec3 p{at[c] + 0.5, r.j + 0.5, r.k + 0.5};
-            d2[c] = closest_on_triangle(p, t.a, t.b, t.c, t.degenerate).dist2;
-          }
+          for (uint32_t c = 0; c < m; ++c) d2[c] = frame_dist2(*tri[c], Vec3{at[c] + 0.5, r.j + 0.5, r.k + 0.5});
           for (uint32_t c = 0; c < m; ++c) row_vals[at[c]] = float(std::sqrt(d2[c]));
           m = 0;
         };
@@ -696,7 +697,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
             // Distance to the nearest seed's closest triangle: a true distance to the surface, so never below
             // exact, and exact wherever the voxel shares that triangle with its nearest surface voxel.
             at[m] = i;
-            tri[m] = &prims[seed_tri[s]];
+            tri[m] = &frames[seed_tri[s]];
             __builtin_prefetch(tri[m]);
             __builtin_prefetch(reinterpret_cast<const char*>(tri[m]) + 64);
             if (++m == kBatch) flush();
