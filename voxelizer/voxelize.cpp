@@ -648,10 +648,20 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       // edt_nearest_seed()); the words outside keep the far exterior value. A winding-number solid can meet the
       // exterior without a surface voxel between them (at a hole), so there it runs over the whole grid.
       const std::vector<RowSpan>* region = opt.sign == SignMode::kFlood ? &spans : nullptr;
-      std::vector<TriangleFrame> frames(prims.size());
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, prims.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t t = r.begin(); t != r.end(); ++t)
-          frames[t] = triangle_frame(prims[t].a, prims[t].b, prims[t].c, prims[t].degenerate);
+      // The seeds' triangles prepared once each, numbered in the order the seeds (in grid order) first meet them,
+      // so that the voxels of nearby rows find their frames near each other in memory.
+      std::vector<uint32_t> seed_frame(seed_count), frame_of(prims.size(), kNoSeed), frame_tri;
+      for (size_t s = 0; s < seed_count; ++s) {
+        uint32_t& f = frame_of[seed_tri[s]];
+        if (f == kNoSeed) f = uint32_t(frame_tri.size()), frame_tri.push_back(seed_tri[s]);
+        seed_frame[s] = f;
+      }
+      std::vector<TriangleFrame> frames(frame_tri.size());
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, frames.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t f = r.begin(); f != r.end(); ++f) {
+          const Triangle& t = prims[frame_tri[f]];
+          frames[f] = triangle_frame(t.a, t.b, t.c, t.degenerate);
+        }
       });
       EdtLastPass last;
       // Each voxel's cap: none inside (kEdtInf), far2 in the exterior band, and surface voxels need no seed.
@@ -697,7 +707,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
             // Distance to the nearest seed's closest triangle: a true distance to the surface, so never below
             // exact, and exact wherever the voxel shares that triangle with its nearest surface voxel.
             at[m] = i;
-            tri[m] = &frames[seed_tri[s]];
+            tri[m] = &frames[seed_frame[s]];
             __builtin_prefetch(tri[m]);
             __builtin_prefetch(reinterpret_cast<const char*>(tri[m]) + 64);
             if (++m == kBatch) flush();
