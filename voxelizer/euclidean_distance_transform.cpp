@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <limits>
 
 #include "voxelizer/simd_clones.h"
@@ -186,6 +187,26 @@ struct RowBuffers {
   }
 };
 
+// The z pass's scans over one row's voxels [lo, hi), id and z the last seed met in each column (kNoSeed and a
+// sentinel if none). Up: each word takes it, and below its z. Down: each word takes the nearer of that and the
+// seed met on the way down (ties below), or kNoSeed beyond `reach`. The pointers are the compiler's to assume
+// apart: the words may alias anything, which would otherwise reload every pointer at every store (and keep
+// the loops scalar).
+constexpr int32_t kZBelow = -(1 << 30), kZAbove = (1 << 30) + (1 << 21), kZFar = 1 << 29;
+VOXSHELL_WIDE_CLONES
+void z_scan_up(AliasU32* __restrict w, int32_t* __restrict below, const uint32_t* __restrict id,
+               const int32_t* __restrict z, int lo, int hi) {
+  for (int i = lo; i < hi; ++i) w[i] = id[i], below[i] = z[i];
+}
+VOXSHELL_WIDE_CLONES
+void z_scan_down(AliasU32* __restrict w, const int32_t* __restrict below, const uint32_t* __restrict id,
+                 const int32_t* __restrict z, int32_t k, int32_t reach, int lo, int hi) {
+  for (int i = lo; i < hi; ++i) {
+    const int32_t db = k - below[i], da = z[i] - k;
+    w[i] = std::min(db, da) > reach ? kNoSeed : (db <= da ? w[i] : id[i]);
+  }
+}
+
 template <bool kWide>
 void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std::vector<size_t>& row_start,
                int64_t cap2, AliasU32* ids, const EdtLastPass& last, const std::vector<RowSpan>* region) {
@@ -199,7 +220,10 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
   // z: each voxel's nearest seed along its z-line (ties below), by a scan up and a scan down the slab of rows
   // with the same y, whole rows at a time. The scan up leaves the last seed at or below in the words and its z
   // in `below` (a sentinel far below if none); the scan down compares it with the next seed at or above.
-  constexpr int32_t kBelow = -(1 << 30), kAbove = (1 << 30) + (1 << 21), kFar = 1 << 29;
+  // The largest distance along z within the cap:
+  int64_t reach = int64_t(std::sqrt(double(std::min(cap2, int64_t(kZFar) * kZFar))));
+  while (reach * reach > cap2) --reach;
+  while (reach < kZFar && (reach + 1) * (reach + 1) <= cap2) ++reach;
   struct Slab {
     std::vector<uint32_t> id;
     std::vector<int32_t> z, below;
@@ -210,7 +234,7 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
     sl.id.resize(nx), sl.z.resize(nx), sl.below.resize(plane / ny * nz);
     for (uint32_t j = r.begin(); j != r.end(); ++j) {
       std::fill(sl.id.begin(), sl.id.end(), kNoSeed);
-      std::fill(sl.z.begin(), sl.z.end(), kBelow);
+      std::fill(sl.z.begin(), sl.z.end(), kZBelow);
       for (uint32_t k = 0; k < nz; ++k) {
         const size_t row = j + size_t(k) * ny;
         for (size_t s = row_start[row]; s < row_start[row + 1]; ++s) {
@@ -218,12 +242,10 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
           sl.id[x] = uint32_t(s), sl.z[x] = int32_t(k);
         }
         const RowSpan sp = span_of(region, row, nx);
-        AliasU32* w = ids + row * nx;
-        int32_t* below = sl.below.data() + size_t(k) * nx;
-        for (int i = sp.lo; i < sp.hi; ++i) w[i] = sl.id[size_t(i)], below[i] = sl.z[size_t(i)];
+        z_scan_up(ids + row * nx, sl.below.data() + size_t(k) * nx, sl.id.data(), sl.z.data(), sp.lo, sp.hi);
       }
       std::fill(sl.id.begin(), sl.id.end(), kNoSeed);
-      std::fill(sl.z.begin(), sl.z.end(), kAbove);
+      std::fill(sl.z.begin(), sl.z.end(), kZAbove);
       for (uint32_t k = nz; k-- > 0;) {
         const size_t row = j + size_t(k) * ny;
         for (size_t s = row_start[row]; s < row_start[row + 1]; ++s) {
@@ -231,15 +253,8 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
           sl.id[x] = uint32_t(s), sl.z[x] = int32_t(k);
         }
         const RowSpan sp = span_of(region, row, nx);
-        AliasU32* w = ids + row * nx;
-        const int32_t* below = sl.below.data() + size_t(k) * nx;
-        const int32_t kk = int32_t(k);
-        for (int i = sp.lo; i < sp.hi; ++i) {
-          const int32_t db = kk - below[i], da = sl.z[size_t(i)] - kk;
-          const int32_t d = std::min(db, da);
-          const bool none = d >= kFar || int64_t(d) * d > cap2;
-          w[i] = none ? kNoSeed : (db <= da ? w[i] : sl.id[size_t(i)]);
-        }
+        z_scan_down(ids + row * nx, sl.below.data() + size_t(k) * nx, sl.id.data(), sl.z.data(), int32_t(k),
+                    int32_t(reach), sp.lo, sp.hi);
       }
     }
   });
