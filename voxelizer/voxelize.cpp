@@ -161,23 +161,25 @@ void dilate_chebyshev(const GridSpec& g, GridVector<uint8_t>& mask, int r) {
 
 // The largest squared distance from an interior voxel to the nearest surface voxel of its own row (kEdtInf if a
 // row holds interior voxels but no surface voxel): a bound on every interior voxel's distance to its nearest
-// seed, which caps the EDT.
+// seed, which caps the EDT. spans: each row's voxels that may be interior.
 int64_t interior_row_bound2(const GridSpec& g, const VoxelStates& state, const std::vector<uint64_t>& seeds,
-                            const std::vector<size_t>& row_start) {
+                            const std::vector<size_t>& row_start, const std::vector<RowSpan>& spans) {
   const size_t rows = size_t(g.ny) * g.nz;
   return tbb::parallel_reduce(
       tbb::blocked_range<size_t>(0, rows, 64), int64_t(0),
       [&](const tbb::blocked_range<size_t>& r, int64_t best) {
         for (size_t row = r.begin(); row != r.end(); ++row) {
+          const int lo = std::max(spans[row].lo, 0), hi = std::min(spans[row].hi, int(g.nx));
+          if (lo >= hi) continue;
           const uint8_t* st = state.data() + row * g.nx;
           const size_t s0 = row_start[row], s1 = row_start[row + 1];
           if (s0 == s1) {
-            if (count_equal(st, g.nx, kOpen)) return kEdtInf;
+            if (count_equal(st + lo, size_t(hi - lo), kOpen)) return kEdtInf;
             continue;
           }
           auto x_of = [&](size_t s) { return int64_t(seeds[s] - row * g.nx); };
           size_t s = s0;  // the first seed at or after i
-          for (int64_t i = 0; i < int64_t(g.nx); ++i) {
+          for (int64_t i = lo; i < hi; ++i) {
             while (s < s1 && x_of(s) < i) ++s;
             if (st[i] != kOpen) continue;
             int64_t d = kEdtInf;
@@ -643,7 +645,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
                                            "use --method chamfer5 or a larger --voxel-size"};
       float* vals = values.data();
       // The cap: interior voxels need their nearest seed whatever its distance, exterior ones only within far2.
-      const int64_t cap2 = std::max(far2_int, interior_row_bound2(g, state, seeds, row_start));
+      const int64_t cap2 = std::max(far2_int, interior_row_bound2(g, state, seeds, row_start, spans));
       // The transform's region: in flood mode the spans, which hold the solid and the band (see
       // edt_nearest_seed()); the words outside keep the far exterior value. A winding-number solid can meet the
       // exterior without a surface voxel between them (at a hole), so there it runs over the whole grid.
