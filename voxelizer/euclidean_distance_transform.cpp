@@ -96,7 +96,8 @@ struct SeedYz {
 // the voxel's depth rather than the line's length, so that shallow voxels (most of a solid's) skip the envelope.
 // The envelope remains for lines where the window is not enough, which keeps the transform linear.
 constexpr int kWindow = 128;  // a few times a solid's depth at N = 256
-constexpr int32_t kInf32 = 1 << 30;  // with kWindow^2 added, still an int32
+constexpr int kSteps = 4;     // window steps between tests of the lanes' limits (kWindow a multiple)
+constexpr int32_t kInf32 = 1 << 30;  // with (kWindow + kSteps)^2 added, still an int32
 constexpr int kLanes = 16;
 typedef int32_t LaneInts __attribute__((vector_size(4 * kLanes)));
 
@@ -120,10 +121,7 @@ __attribute__((always_inline)) inline bool window_group(const int32_t* f, const 
                                                         LaneInts& off) {
   LaneInts b, e = {};
   std::memcpy(&b, f, sizeof b);
-  for (int d = 1;; ++d) {
-    const LaneInts lim = b < cap ? b : cap;
-    if (d * d > lane_max(lim)) break;
-    if (d > kWindow) return false;
+  auto step = [&](int d) {
     LaneInts lo, hi;
     std::memcpy(&lo, f - d, sizeof lo);
     std::memcpy(&hi, f + d, sizeof hi);
@@ -132,6 +130,14 @@ __attribute__((always_inline)) inline bool window_group(const int32_t* f, const 
     b = take_lo ? lo : b, e = take_lo ? -d : e;
     const LaneInts take_hi = hi < b;
     b = take_hi ? hi : b, e = take_hi ? d : e;
+  };
+  // The limits are tested every kSteps steps (the test, a reduction across the lanes, costs more than a step;
+  // a step past every limit finds nothing better, and no tie either).
+  for (int d = 1;; d += kSteps) {
+    const LaneInts lim = b < cap ? b : cap;
+    if (d * d > lane_max(lim)) break;
+    if (d > kWindow) return false;
+    for (int s = 0; s < kSteps; ++s) step(d + s);
   }
   best = b, off = e;
   return true;
