@@ -658,8 +658,9 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         if (f == kNoSeed) f = uint32_t(frame_tri.size()), frame_tri.push_back(seed_tri[s]);
         seed_frame[s] = f;
       }
-      std::vector<TriangleFrame> frames(frame_tri.size());
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, frames.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+      // Uninitialised, so that the threads that fill the frames are the first to touch their pages.
+      const std::unique_ptr<TriangleFrame[]> frames(new TriangleFrame[frame_tri.size()]);
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, frame_tri.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t f = r.begin(); f != r.end(); ++f) {
           const Triangle& t = prims[frame_tri[f]];
           frames[f] = triangle_frame(t.a, t.b, t.c, t.degenerate);
