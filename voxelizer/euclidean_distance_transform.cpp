@@ -218,9 +218,15 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
                int64_t cap2, AliasU32* ids, const EdtLastPass& last, const std::vector<RowSpan>* region) {
   const uint32_t nx = g.nx, ny = g.ny, nz = g.nz;
   const size_t plane = size_t(nx) * ny;
+  // The seeds' coordinates the passes look up: z alone for the y pass (half the cache lines), y and z for the
+  // last.
   std::vector<SeedYz> yz(seeds.size());
+  std::vector<int32_t> seed_z(seeds.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, seeds.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t s = r.begin(); s != r.end(); ++s) yz[s] = {int32_t(seeds[s] / nx % ny), int32_t(seeds[s] / plane)};
+    for (size_t s = r.begin(); s != r.end(); ++s) {
+      yz[s] = {int32_t(seeds[s] / nx % ny), int32_t(seeds[s] / plane)};
+      seed_z[s] = yz[s].z;
+    }
   });
 
   // z: each voxel's nearest seed along its z-line (ties below), by a scan up and a scan down the slab of rows
@@ -272,7 +278,10 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
   // y: lines (i, *, k), a block of neighbours in x at a time, each by the window if it is enough, else by the
   // envelope.
   const uint32_t chunks = (nx + kColumns - 1) / kColumns;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(chunks) * nz, 4), [&](const tbb::blocked_range<size_t>& r) {
+  // A plane's blocks one after another on one thread, so that each block's row segments follow the previous
+  // block's in memory.
+  const tbb::blocked_range<size_t> y_tasks(0, size_t(chunks) * nz, chunks);
+  tbb::parallel_for(y_tasks, [&](const tbb::blocked_range<size_t>& r) {
     LineBuffers& b = buffers.local();
     RowBuffers& rb = row_buffers.local();
     std::vector<uint32_t>& words = block_buffers.local();
@@ -315,7 +324,7 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
         const uint32_t n = j1 - j0;
         bool any = false;
         for (uint32_t q = 0; q < n; ++q) {
-          const int32_t dz = t[q] >= kOutside ? 0 : yz[t[q]].z - int32_t(k);
+          const int32_t dz = t[q] >= kOutside ? 0 : seed_z[t[q]] - int32_t(k);
           f[q] = t[q] >= kOutside ? kInf32 : dz * dz;  // within the cap (the z pass)
           rb.cap[q] = t[q] == kOutside ? 0 : int32_t(cap2);
           any |= t[q] < kOutside;
