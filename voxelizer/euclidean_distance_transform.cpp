@@ -1,14 +1,12 @@
 #include "voxelizer/euclidean_distance_transform.h"
 
-#include <cstring>
-
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <limits>
+#include <cstring>
 
 #include "voxelizer/simd_clones.h"
 
@@ -272,6 +270,7 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
   });
 
   const bool narrow = cap2 < kInf32 - int64_t(kWindow) * kWindow;  // else every line takes the envelope
+  const int32_t window_cap = narrow ? int32_t(cap2) : 0;
   tbb::enumerable_thread_specific<LineBuffers> buffers;
   tbb::enumerable_thread_specific<RowBuffers> row_buffers;
   tbb::enumerable_thread_specific<std::vector<uint32_t>> block_buffers;
@@ -326,7 +325,7 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
         for (uint32_t q = 0; q < n; ++q) {
           const int32_t dz = t[q] >= kOutside ? 0 : seed_z[t[q]] - int32_t(k);
           f[q] = t[q] >= kOutside ? kInf32 : dz * dz;  // within the cap (the z pass)
-          rb.cap[q] = t[q] == kOutside ? 0 : int32_t(cap2);
+          rb.cap[q] = t[q] == kOutside ? 0 : window_cap;
           any |= t[q] < kOutside;
         }
         if (!any) continue;  // no seed within the cap on this line: the words stay kNoSeed

@@ -46,8 +46,8 @@ struct EdtLastPass {
 };
 
 // seeds: the seeds' voxel indices, ascending, fewer than 2^32 - 2; row_start[row] .. row_start[row + 1]: the
-// seeds of row j + k * ny (so a seed's id is its position in `seeds`). ids: grid.count() words of scratch. Ties are broken toward the lower coordinate along each pass,
-// deterministically.
+// seeds of row j + k * ny (so a seed's id is its position in `seeds`). ids: grid.count() words of scratch. Ties
+// are broken toward the lower coordinate along each pass, deterministically.
 // cap2: the squared distance beyond which no voxel needs its nearest seed. Partial distances above a cap are
 // dropped (every partial distance on the way to a voxel's nearest seed is at most the whole, so a voxel within
 // the cap gets exactly the seed it would get without one), which empties most lines of the far exterior.

@@ -652,15 +652,17 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       const std::vector<RowSpan>* region = opt.sign == SignMode::kFlood ? &spans : nullptr;
       // The seeds' triangles prepared once each, numbered in the order the seeds (in grid order) first meet them,
       // so that the voxels of nearby rows find their frames near each other in memory.
-      std::vector<uint32_t> seed_frame(seed_count), frame_of(prims.size(), kNoSeed), frame_tri;
+      constexpr uint32_t kNoFrame = 0xFFFFFFFFu;
+      std::vector<uint32_t> seed_frame(seed_count), frame_of(prims.size(), kNoFrame), frame_tri;
       for (size_t s = 0; s < seed_count; ++s) {
         uint32_t& f = frame_of[seed_tri[s]];
-        if (f == kNoSeed) f = uint32_t(frame_tri.size()), frame_tri.push_back(seed_tri[s]);
+        if (f == kNoFrame) f = uint32_t(frame_tri.size()), frame_tri.push_back(seed_tri[s]);
         seed_frame[s] = f;
       }
       // Uninitialised, so that the threads that fill the frames are the first to touch their pages.
       const std::unique_ptr<TriangleFrame[]> frames(new TriangleFrame[frame_tri.size()]);
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, frame_tri.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
+      const tbb::blocked_range<size_t> frame_range(0, frame_tri.size(), 1024);
+      tbb::parallel_for(frame_range, [&](const tbb::blocked_range<size_t>& r) {
         for (size_t f = r.begin(); f != r.end(); ++f) {
           const Triangle& t = prims[frame_tri[f]];
           frames[f] = triangle_frame(t.a, t.b, t.c, t.degenerate);
