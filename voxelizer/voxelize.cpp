@@ -645,20 +645,25 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
                                            "use --method chamfer5 or a larger --voxel-size"};
       float* vals = values.data();
       // The cap: interior voxels need their nearest seed whatever its distance, exterior ones only within far2.
-      const int64_t cap2 = std::max(far2_int, interior_row_bound2(g, state, seeds, row_start, spans));
-      // The transform's region: in flood mode the spans, which hold the solid and the band (see
-      // edt_nearest_seed()); the words outside keep the far exterior value. A winding-number solid can meet the
-      // exterior without a surface voxel between them (at a hole), so there it runs over the whole grid.
-      const std::vector<RowSpan>* region = opt.sign == SignMode::kFlood ? &spans : nullptr;
+      // The cap, alongside the frames' numbering (serial).
+      int64_t cap2 = 0;
       // The seeds' triangles prepared once each, numbered in the order the seeds (in grid order) first meet them,
       // so that the voxels of nearby rows find their frames near each other in memory.
       constexpr uint32_t kNoFrame = 0xFFFFFFFFu;
       std::vector<uint32_t> seed_frame(seed_count), frame_of(prims.size(), kNoFrame), frame_tri;
-      for (size_t s = 0; s < seed_count; ++s) {
-        uint32_t& f = frame_of[seed_tri[s]];
-        if (f == kNoFrame) f = uint32_t(frame_tri.size()), frame_tri.push_back(seed_tri[s]);
-        seed_frame[s] = f;
-      }
+      auto number_frames = [&] {
+        for (size_t s = 0; s < seed_count; ++s) {
+          uint32_t& f = frame_of[seed_tri[s]];
+          if (f == kNoFrame) f = uint32_t(frame_tri.size()), frame_tri.push_back(seed_tri[s]);
+          seed_frame[s] = f;
+        }
+      };
+      tbb::parallel_invoke([&] { cap2 = std::max(far2_int, interior_row_bound2(g, state, seeds, row_start, spans)); },
+                           number_frames);
+      // The transform's region: in flood mode the spans, which hold the solid and the band (see
+      // edt_nearest_seed()); the words outside keep the far exterior value. A winding-number solid can meet the
+      // exterior without a surface voxel between them (at a hole), so there it runs over the whole grid.
+      const std::vector<RowSpan>* region = opt.sign == SignMode::kFlood ? &spans : nullptr;
       // Uninitialised, so that the threads that fill the frames are the first to touch their pages.
       const std::unique_ptr<TriangleFrame[]> frames(new TriangleFrame[frame_tri.size()]);
       const tbb::blocked_range<size_t> frame_range(0, frame_tri.size(), 1024);
