@@ -519,6 +519,8 @@ TEST(VoxelStates, SurfaceSeedsAreTheSurfaceVoxelsInOrder) {
 // the mirror pass), for both masks, on grids small enough that spans touch the grid's faces (where rows lose
 // neighbours), with and without spans, and with more threads than slices.
 TEST(ChamferDistance, EqualsVoxelByVoxelPasses) {
+  // The masks written out here again, not taken from chamfer_distance.cpp: the reference must not share the code
+  // (or a mistake in the weights) that it checks.
   struct Off {
     int di, dj, dk;
     float w;

@@ -292,11 +292,16 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
       bl.i0 = uint32_t(task % chunks) * kColumns, bl.i1 = std::min(nx, bl.i0 + kColumns);
       const uint32_t w = bl.i1 - bl.i0;
       const size_t row0 = size_t(k) * ny;
+      // Row j's region voxels among the block's columns: [a, c), empty when a >= c.
+      auto cut = [&](uint32_t j) {
+        const RowSpan sp = span_of(region, row0 + j, nx);
+        return std::pair<uint32_t, uint32_t>(uint32_t(std::max(sp.lo, int(bl.i0))),
+                                             uint32_t(std::min(sp.hi, int(bl.i1))));
+      };
       std::fill(bl.lo, bl.lo + w, ny), std::fill(bl.hi, bl.hi + w, 0u);
       bl.q0 = ny, bl.q1 = 0;
       for (uint32_t j = 0; j < ny; ++j) {
-        const RowSpan sp = span_of(region, row0 + j, nx);
-        const uint32_t a = uint32_t(std::max(sp.lo, int(bl.i0))), c = uint32_t(std::min(sp.hi, int(bl.i1)));
+        const auto [a, c] = cut(j);
         if (a >= c) continue;
         bl.q0 = std::min(bl.q0, j), bl.q1 = j + 1;
         for (uint32_t i = a; i < c; ++i) {
@@ -309,8 +314,7 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
       if (words.size() < cells) words.resize(cells);
       std::fill(words.begin(), words.begin() + ptrdiff_t(cells), kOutside);
       for (uint32_t j = bl.q0; j < bl.q1; ++j) {
-        const RowSpan sp = span_of(region, row0 + j, nx);
-        const uint32_t a = uint32_t(std::max(sp.lo, int(bl.i0))), c = uint32_t(std::min(sp.hi, int(bl.i1)));
+        const auto [a, c] = cut(j);
         const AliasU32* src = ids + (row0 + j) * nx;
         for (uint32_t i = a; i < c; ++i) words[bl.at(i, j)] = src[i];
       }
@@ -346,8 +350,7 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
       }
       if (!changed) continue;
       for (uint32_t j = bl.q0; j < bl.q1; ++j) {
-        const RowSpan sp = span_of(region, row0 + j, nx);
-        const uint32_t a = uint32_t(std::max(sp.lo, int(bl.i0))), c = uint32_t(std::min(sp.hi, int(bl.i1)));
+        const auto [a, c] = cut(j);
         AliasU32* dst = ids + (row0 + j) * nx;
         for (uint32_t i = a; i < c; ++i) dst[i] = words[bl.at(i, j)];
       }
@@ -379,10 +382,13 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
       }
       uint32_t* nearest = b.nearest.data();
       int64_t* dist2 = b.d.data();
-      if (!any) {
+      auto finish_none = [&] {
         std::fill(nearest, nearest + n, kNoSeed);
         std::fill(dist2, dist2 + n, kInfD);
         last.finish(view, nearest, dist2);
+      };
+      if (!any) {
+        finish_none();
         continue;
       }
       last.caps(view, rb.caps64.data());
@@ -410,11 +416,10 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
       if (!done) {
         for (uint32_t q = 0; q < n; ++q) b.f[q] = rb.partial[q] > line_cap ? kInfD : rb.partial[q];
         if (!envelope<kWide>(int(n), b)) {
-          std::fill(nearest, nearest + n, kNoSeed);
-          std::fill(dist2, dist2 + n, kInfD);
-        } else {
-          for (uint32_t q = 0; q < n; ++q) nearest[q] = w[b.src[q]];
+          finish_none();
+          continue;
         }
+        for (uint32_t q = 0; q < n; ++q) nearest[q] = w[b.src[q]];
       }
       last.finish(view, nearest, dist2);
     }

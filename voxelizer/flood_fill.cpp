@@ -94,7 +94,8 @@ uint64_t flood_fill_exterior(const GridSpec& g, VoxelStates& state, std::vector<
   if (solid) {
     // Step 2 turns open voxels between a row's first and last surface voxels exterior, never those two.
     solid->resize(rows);
-    for (size_t r = 0; r < rows; ++r) (*solid)[r] = first[r] <= last[r] ? RowSpan{first[r], last[r] + 1} : RowSpan{nx, 0};
+    for (size_t r = 0; r < rows; ++r)
+      (*solid)[r] = first[r] <= last[r] ? RowSpan{first[r], last[r] + 1} : RowSpan{nx, 0};
   }
   return filled.load() + more;
 }

@@ -25,7 +25,8 @@ void surface_seeds(const GridSpec& g, const VoxelStates& state, std::vector<uint
   tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t row = r.begin(); row != r.end(); ++row) {
       const RowSpan sp = solid ? (*solid)[row] : RowSpan{0, int(g.nx)};
-      if (sp.lo < sp.hi) row_start[row + 1] = count_equal(state.data() + row * g.nx + sp.lo, size_t(sp.hi - sp.lo), kSurface);
+      if (sp.lo < sp.hi)
+        row_start[row + 1] = count_equal(state.data() + row * g.nx + sp.lo, size_t(sp.hi - sp.lo), kSurface);
     }
   });
   for (size_t row = 0; row < rows; ++row) row_start[row + 1] += row_start[row];
@@ -35,7 +36,8 @@ void surface_seeds(const GridSpec& g, const VoxelStates& state, std::vector<uint
       size_t pos = row_start[row];
       const size_t end = row_start[row + 1];
       const uint8_t* st = state.data() + row * g.nx;
-      for (uint32_t i = solid ? uint32_t((*solid)[row].lo) : 0; pos < end; ++i)  // rows without surface voxels (most) are not read
+      // Rows without surface voxels (most) are not read.
+      for (uint32_t i = solid ? uint32_t((*solid)[row].lo) : 0; pos < end; ++i)
         if (st[i] == kSurface) seeds[pos++] = row * g.nx + i;
     }
   });

@@ -637,7 +637,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       });
     };
     if (opt.method == VS_METHOD_EDT) {
-      // The transform runs in the distance grid's own words, then each finished line becomes distances.
+      // The transform runs in the distance grid's own words, then each finished row becomes distances.
       // Exterior voxels farther than far2 from their nearest surface voxel need no triangle distance (above).
       if (seed_count >= 0xFFFFFFFEu)
         return Status{Code::kTooLarge, "the grid has " + std::to_string(seed_count) +
@@ -645,7 +645,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
                                            "use --method chamfer5 or a larger --voxel-size"};
       float* vals = values.data();
       // The cap: interior voxels need their nearest seed whatever its distance, exterior ones only within far2.
-      // The cap, alongside the frames' numbering (serial).
+      // It is found alongside the frames' (serial) numbering below.
       int64_t cap2 = 0;
       // The seeds' triangles prepared once each, numbered in the order the seeds (in grid order) first meet them,
       // so that the voxels of nearby rows find their frames near each other in memory.
@@ -674,12 +674,17 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         }
       });
       EdtLastPass last;
+      // The voxels of a row the transform hands over that need a value: those in the spans (the same in flood
+      // mode; in winding mode the transform runs over whole rows).
+      auto needed = [&](const EdtRow& r) {
+        const size_t row = r.j + size_t(r.k) * g.ny;
+        const int lo = std::max(spans[row].lo, int(r.lo)), hi = std::max(std::min(spans[row].hi, int(r.hi)), lo);
+        return std::pair<uint32_t, uint32_t>(uint32_t(lo), uint32_t(hi));
+      };
       // Each voxel's cap: none inside (kEdtInf), far2 in the exterior band, and surface voxels need no seed.
       last.caps = [&](const EdtRow& r, int64_t* caps) {
-        const size_t row = r.j + size_t(r.k) * g.ny;
-        const uint8_t* st = state.data() + row * g.nx;
-        const uint32_t lo = uint32_t(std::max(spans[row].lo, int(r.lo))),
-                       hi = uint32_t(std::max(std::min(spans[row].hi, int(r.hi)), int(lo)));
+        const uint8_t* st = state.data() + (r.j + size_t(r.k) * g.ny) * g.nx;
+        const auto [lo, hi] = needed(r);
         std::fill(caps, caps + (lo - r.lo), int64_t(0));
         std::fill(caps + (hi - r.lo), caps + (r.hi - r.lo), int64_t(0));
         for (uint32_t i = lo; i < hi; ++i)
@@ -689,8 +694,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         const size_t row = r.j + size_t(r.k) * g.ny;
         const uint8_t* st = state.data() + row * g.nx;
         float* row_vals = vals + row * g.nx;
-        const uint32_t lo = uint32_t(std::max(spans[row].lo, int(r.lo))),
-                       hi = uint32_t(std::max(std::min(spans[row].hi, int(r.hi)), int(lo)));
+        const auto [lo, hi] = needed(r);
         if (!region) {  // else the transform left the words outside the spans as they were
           std::fill(row_vals, row_vals + lo, far_exterior);
           std::fill(row_vals + hi, row_vals + g.nx, far_exterior);
