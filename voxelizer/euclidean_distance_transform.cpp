@@ -113,16 +113,19 @@ __attribute__((always_inline)) inline int32_t lane_max(LaneInts v) {
   return v[0];
 }
 
-// One group: f points at the lanes' own values, readable kWindow words either way (kInf32 where there is no
-// voxel). best and off (the minimizing e) out; false if some lane's limit lies beyond the window.
+// One group: f points at the lanes' own values, each lane's line running kStride words a step (1: the lanes are
+// neighbours along one line; kLanes: neighbouring lines, a row of kLanes words a step), readable kWindow steps
+// either way (kInf32 where there is no voxel). best and off (the minimizing e) out; false if some lane's limit
+// lies beyond the window.
+template <int kStride>
 __attribute__((always_inline)) inline bool window_group(const int32_t* f, const LaneInts& cap, LaneInts& best,
                                                         LaneInts& off) {
   LaneInts b, e = {};
   std::memcpy(&b, f, sizeof b);
   auto step = [&](int d) {
     LaneInts lo, hi;
-    std::memcpy(&lo, f - d, sizeof lo);
-    std::memcpy(&hi, f + d, sizeof hi);
+    std::memcpy(&lo, f - d * kStride, sizeof lo);
+    std::memcpy(&hi, f + d * kStride, sizeof hi);
     lo += d * d, hi += d * d;
     const LaneInts take_lo = lo <= b;  // the lower voxel wins ties
     b = take_lo ? lo : b, e = take_lo ? -d : e;
@@ -153,7 +156,7 @@ bool window_row(const int32_t* f, int n, const int32_t* cap, int32_t* best, int3
     std::memcpy(&c, cap + q0, sizeof c);
     if (n < kLanes)
       for (int l = n; l < kLanes; ++l) c[l] = 0;  // lanes past the row: nothing to find
-    if (!window_group(f + q0, c, b, e)) return false;
+    if (!window_group<1>(f + q0, c, b, e)) return false;
     e += lane + q0;
     const size_t lanes = size_t(std::min(kLanes, n - q0));
     std::memcpy(best + q0, &b, sizeof(int32_t) * lanes);
@@ -163,13 +166,55 @@ bool window_row(const int32_t* f, int n, const int32_t* cap, int32_t* best, int3
   return true;
 }
 
-// A block of kColumns neighbouring y-lines (i, *, k) of one z-plane, gathered into line-major arrays so that the
-// plane is read and written a row segment (one cache line) at a time.
-constexpr uint32_t kColumns = 16;
-struct Block {
-  uint32_t i0, i1, q0, q1;              // lines i in [i0, i1), voxels j in [q0, q1) along them
-  uint32_t lo[kColumns], hi[kColumns];  // each line's voxels in the region (a hull)
-  size_t at(uint32_t i, uint32_t q) const { return size_t(i - i0) * (q1 - q0) + (q - q0); }
+// The y pass works on blocks of kLanes neighbouring y-lines (i, *, k) of one z-plane, copied row by row
+// (a row segment, one cache line, at a time) into a buffer of rows kLanes words wide: each lane is a line, and a
+// window step reads one row of the buffer. in: the block's n rows (kOutside outside the region); f: the lanes'
+// squared distances along z, kWindow rows of kInf32 either side of rows [0, n); out: each voxel's nearest seed
+// so far (in's words where they are kOutside). seed_z: the seeds' z; k the plane's. false if the window is not
+// enough for some voxel (out then incomplete).
+VOXSHELL_WIDE_CLONES
+bool window_block(const uint32_t* __restrict in, int32_t* __restrict f, const int32_t* __restrict seed_z, int32_t k,
+                  int32_t window_cap, int n, uint32_t* __restrict out) {
+  // Loads without a condition (seed 0 stands in for a word without a seed) so that the loops vectorise.
+  const size_t words = size_t(n) * kLanes;
+  for (size_t q = 0; q < words; ++q) {
+    const uint32_t s = in[q];
+    const bool none = s >= kOutside;
+    const int32_t dz = seed_z[none ? 0 : s] - k;
+    f[q] = none ? kInf32 : dz * dz;  // within the cap (the z pass)
+  }
+  LaneInts lane;
+  for (int l = 0; l < kLanes; ++l) lane[l] = l;
+  for (int q = 0; q < n; ++q) {
+    const uint32_t* row = in + size_t(q) * kLanes;
+    LaneInts words_q, b, e;
+    std::memcpy(&words_q, row, sizeof words_q);
+    const LaneInts c = (words_q != int32_t(kOutside)) & window_cap;
+    if (!window_group<kLanes>(f + size_t(q) * kLanes, c, b, e)) return false;
+    int32_t src[kLanes], best[kLanes];
+    e = (e + q) * kLanes + lane;  // the source's word in `in`
+    std::memcpy(src, &e, sizeof src);
+    std::memcpy(best, &b, sizeof best);
+    uint32_t* o = out + size_t(q) * kLanes;
+    for (int l = 0; l < kLanes; ++l) {
+      const uint32_t from = in[src[l]];
+      o[l] = row[l] == kOutside ? kOutside : best[l] < kInf32 ? from : kNoSeed;
+    }
+  }
+  return true;
+}
+
+struct BlockBuffers {
+  std::vector<uint32_t> in, out;
+  std::vector<int32_t> f;
+  int dirty = 0;  // f's rows from 0 on that may hold values other than kInf32
+  void resize(size_t rows) {
+    if (in.size() >= rows * kLanes) return;
+    in.resize(rows * kLanes);
+    out.resize(rows * kLanes);
+    f.assign((rows + 2 * size_t(kWindow)) * kLanes, kInf32);
+  }
+  int32_t* f0() { return f.data() + size_t(kWindow) * kLanes; }
 };
 
 RowSpan span_of(const std::vector<RowSpan>* region, size_t row, uint32_t nx) {
@@ -273,86 +318,73 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
   const int32_t window_cap = narrow ? int32_t(cap2) : 0;
   tbb::enumerable_thread_specific<LineBuffers> buffers;
   tbb::enumerable_thread_specific<RowBuffers> row_buffers;
-  tbb::enumerable_thread_specific<std::vector<uint32_t>> block_buffers;
-  // y: lines (i, *, k), a block of neighbours in x at a time, each by the window if it is enough, else by the
+  tbb::enumerable_thread_specific<BlockBuffers> block_buffers;
+  // y: lines (i, *, k), kLanes neighbours in x at a time, by the window if it is enough, else each line by the
   // envelope.
-  const uint32_t chunks = (nx + kColumns - 1) / kColumns;
+  const uint32_t chunks = (nx + kLanes - 1) / kLanes;
   // A plane's blocks one after another on one thread, so that each block's row segments follow the previous
   // block's in memory.
   const tbb::blocked_range<size_t> y_tasks(0, size_t(chunks) * nz, chunks);
   tbb::parallel_for(y_tasks, [&](const tbb::blocked_range<size_t>& r) {
     LineBuffers& b = buffers.local();
-    RowBuffers& rb = row_buffers.local();
-    std::vector<uint32_t>& words = block_buffers.local();
+    BlockBuffers& bb = block_buffers.local();
     b.resize(ny);
-    rb.resize(ny);
+    bb.resize(ny);
     for (size_t task = r.begin(); task != r.end(); ++task) {
       const uint32_t k = uint32_t(task / chunks);
-      Block bl;
-      bl.i0 = uint32_t(task % chunks) * kColumns, bl.i1 = std::min(nx, bl.i0 + kColumns);
-      const uint32_t w = bl.i1 - bl.i0;
+      const uint32_t i0 = uint32_t(task % chunks) * kLanes, i1 = std::min(nx, i0 + kLanes);
       const size_t row0 = size_t(k) * ny;
       // Row j's region voxels among the block's columns: [a, c), empty when a >= c.
       auto cut = [&](uint32_t j) {
         const RowSpan sp = span_of(region, row0 + j, nx);
-        return std::pair<uint32_t, uint32_t>(uint32_t(std::max(sp.lo, int(bl.i0))),
-                                             uint32_t(std::min(sp.hi, int(bl.i1))));
+        return std::pair<uint32_t, uint32_t>(uint32_t(std::max(sp.lo, int(i0))),
+                                             uint32_t(std::min(sp.hi, int(i1))));
       };
-      std::fill(bl.lo, bl.lo + w, ny), std::fill(bl.hi, bl.hi + w, 0u);
-      bl.q0 = ny, bl.q1 = 0;
+      uint32_t q0 = ny, q1 = 0;
       for (uint32_t j = 0; j < ny; ++j) {
         const auto [a, c] = cut(j);
-        if (a >= c) continue;
-        bl.q0 = std::min(bl.q0, j), bl.q1 = j + 1;
-        for (uint32_t i = a; i < c; ++i) {
-          bl.lo[i - bl.i0] = std::min(bl.lo[i - bl.i0], j);
-          bl.hi[i - bl.i0] = j + 1;
-        }
+        if (a < c) q0 = std::min(q0, j), q1 = j + 1;
       }
-      if (bl.q0 >= bl.q1) continue;
-      const size_t cells = size_t(w) * (bl.q1 - bl.q0);
-      if (words.size() < cells) words.resize(cells);
-      std::fill(words.begin(), words.begin() + ptrdiff_t(cells), kOutside);
-      for (uint32_t j = bl.q0; j < bl.q1; ++j) {
+      if (q0 >= q1) continue;
+      const int n = int(q1 - q0);
+      bool any = false;
+      for (uint32_t j = q0; j < q1; ++j) {
         const auto [a, c] = cut(j);
+        uint32_t* row = bb.in.data() + size_t(j - q0) * kLanes;
+        std::fill(row, row + kLanes, kOutside);
         const AliasU32* src = ids + (row0 + j) * nx;
-        for (uint32_t i = a; i < c; ++i) words[bl.at(i, j)] = src[i];
-      }
-      bool changed = false;
-      int32_t* f = rb.f.data() + kWindow + kLanes;
-      for (uint32_t i = bl.i0; i < bl.i1; ++i) {
-        const uint32_t j0 = bl.lo[i - bl.i0], j1 = bl.hi[i - bl.i0];
-        if (j0 >= j1) continue;
-        uint32_t* t = words.data() + bl.at(i, j0);
-        const uint32_t n = j1 - j0;
-        bool any = false;
-        for (uint32_t q = 0; q < n; ++q) {
-          const int32_t dz = t[q] >= kOutside ? 0 : seed_z[t[q]] - int32_t(k);
-          f[q] = t[q] >= kOutside ? kInf32 : dz * dz;  // within the cap (the z pass)
-          rb.cap[q] = t[q] == kOutside ? 0 : window_cap;
-          any |= t[q] < kOutside;
+        for (uint32_t i = a; i < c; ++i) {
+          row[i - i0] = src[i];
+          any |= src[i] != kNoSeed;
         }
-        if (!any) continue;  // no seed within the cap on this line: the words stay kNoSeed
-        // Sources' seeds first: a source may be a word that is rewritten before a later voxel reads it.
-        uint32_t* seed_of_source = b.nearest.data();
-        std::copy(t, t + n, seed_of_source);
-        std::fill(f + n, f + n + kWindow + kLanes, kInf32);
-        if (narrow && window_row(f, int(n), rb.cap.data(), rb.best.data(), rb.src.data())) {
-          for (uint32_t q = 0; q < n; ++q)
-            if (t[q] != kOutside) t[q] = rb.best[q] < kInf32 ? seed_of_source[uint32_t(rb.src[q])] : kNoSeed;
-        } else {
-          for (uint32_t q = 0; q < n; ++q) b.f[q] = f[q] == kInf32 ? kInfD : f[q];
-          envelope<kWide>(int(n), b);
-          for (uint32_t q = 0; q < n; ++q)
-            if (t[q] != kOutside) t[q] = seed_of_source[uint32_t(b.src[q])];
-        }
-        changed = true;
       }
-      if (!changed) continue;
-      for (uint32_t j = bl.q0; j < bl.q1; ++j) {
+      if (!any) continue;  // no seed within the cap in the block: its words stay kNoSeed
+      int32_t* f = bb.f0();
+      if (bb.dirty > n) std::fill(f + size_t(n) * kLanes, f + size_t(bb.dirty) * kLanes, kInf32);
+      bb.dirty = n;
+      const uint32_t* in = bb.in.data();
+      uint32_t* out = bb.out.data();
+      if (!narrow || !window_block(in, f, seed_z.data(), int32_t(k), window_cap, n, out)) {
+        for (uint32_t l = 0; l < i1 - i0; ++l) {
+          bool seeded = false;
+          for (int q = 0; q < n; ++q) {
+            const uint32_t s = in[size_t(q) * kLanes + l];
+            const int64_t dz = s >= kOutside ? 0 : seed_z[s] - int32_t(k);
+            b.f[q] = s >= kOutside ? kInfD : dz * dz;
+            seeded |= s < kOutside;
+          }
+          if (seeded) envelope<kWide>(n, b);
+          for (int q = 0; q < n; ++q) {
+            const uint32_t s = in[size_t(q) * kLanes + l];
+            out[size_t(q) * kLanes + l] = s == kOutside || !seeded ? s : in[size_t(b.src[q]) * kLanes + l];
+          }
+        }
+      }
+      for (uint32_t j = q0; j < q1; ++j) {
         const auto [a, c] = cut(j);
+        const uint32_t* row = out + size_t(j - q0) * kLanes;
         AliasU32* dst = ids + (row0 + j) * nx;
-        for (uint32_t i = a; i < c; ++i) dst[i] = words[bl.at(i, j)];
+        for (uint32_t i = a; i < c; ++i) dst[i] = row[i - i0];
       }
     }
   });
@@ -369,16 +401,15 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
       const EdtRow view{uint32_t(row % ny), uint32_t(row / ny), uint32_t(sp.lo), uint32_t(sp.hi)};
       const AliasU32* w = ids + row * nx + sp.lo;
       const uint32_t n = view.hi - view.lo;
+      // Without a branch (seed 0 stands in for none), so that the seeds' lookups overlap.
       bool any = false;
       for (uint32_t q = 0; q < n; ++q) {
         const uint32_t s = w[q];
-        if (s == kNoSeed) {
-          rb.partial[q] = kInfD;
-          continue;
-        }
-        const int64_t dy = int64_t(yz[s].y) - view.j, dz = int64_t(yz[s].z) - view.k;
-        rb.partial[q] = dy * dy + dz * dz;
-        any = true;
+        const bool none = s == kNoSeed;
+        const SeedYz c = yz[none ? 0 : s];
+        const int64_t dy = int64_t(c.y) - view.j, dz = int64_t(c.z) - view.k;
+        rb.partial[q] = none ? kInfD : dy * dy + dz * dz;
+        any |= !none;
       }
       uint32_t* nearest = b.nearest.data();
       int64_t* dist2 = b.d.data();

@@ -8,8 +8,10 @@
 // lines between planes and the caller walks rows as the grids lie.
 //
 // The y and x passes find each voxel's minimum within a window of its own first (sixteen voxels at a time, as
-// deep as the voxel lies), and take the envelope only for a line where the window is not enough: linear time
-// still, at a fraction of the envelope's cost where the solid is thin.
+// deep as the voxel lies: sixteen neighbouring voxels of a row in the y pass, whose window steps are rows of a
+// block copied a row segment at a time; sixteen of one row in the x pass), and take the envelope only for a line
+// where the window is not enough: linear time still, at a fraction of the envelope's cost where the solid is
+// thin.
 //
 // Memory: one 32-bit word a voxel, the caller's (voxelize() lends it the buffer the distances go to, so that an
 // EDT touches no more memory than a chamfer pass), holding the nearest seed's id between passes.
