@@ -1,10 +1,12 @@
 #include "voxelizer/voxelize.h"
 
+#include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
 #include <tbb/task_group.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -559,20 +561,38 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     spans = solid_row_spans(g, state, opt.method == VS_METHOD_EDT ? edt_reach : int(std::ceil(band_out)) + 2,
                             solid_rows);
     constexpr int kReadReach = 2;  // the 5x5x5 mask's reach
-    reach = grow_row_spans(g, spans, kReadReach);
-    if (opt.method != VS_METHOD_EDT)  // the transform writes every voxel it needs
+    if (opt.method != VS_METHOD_EDT) {  // the transform writes every voxel it needs
+      reach = grow_row_spans(g, spans, kReadReach);
       tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t row = r.begin(); row != r.end(); ++row) {
           float* v = values.data() + row * g.nx;
           std::fill(v + reach[row].lo, v + reach[row].hi, HUGE_VALF);
         }
       });
+    }
   }
   const double h = g.voxel_size;
   auto store = [&](size_t v, double d_voxels, bool inside) {
     values[v] = float(inside ? std::min(d_voxels, in_clamp) * h : -std::min(d_voxels, band_out) * h);
   };
+  // What sign_stretch() makes of an unsigned voxel distance d (a float) for a voxel that is not surface.
+  auto signed_value = [&](float d, uint8_t st) {
+    const double dd = d;
+    return float(st == kOpen ? std::min(dd, in_clamp) * h : -std::min(dd, band_out) * h);
+  };
   const size_t block_rows = size_t((g.ny + 1) / 2) * ((g.nz + 1) / 2);
+  // Chamfer and EDT: a row's voxel classes in place, counted into local. Outside its span a row is exterior (the
+  // span holds every voxel within reach of one that is not).
+  auto classify_row = [&](size_t row, uint64_t local[3]) {
+    uint8_t* st = state.data() + row * g.nx;
+    const int s0 = std::min(spans[row].lo, int(g.nx)), s1 = std::max(spans[row].hi, s0);
+    uint64_t c[3];
+    classify_in_place(st + s0, size_t(s1 - s0), c);
+    std::memset(st, VS_VOXEL_EXTERIOR, size_t(s0));
+    std::memset(st + s1, VS_VOXEL_EXTERIOR, g.nx - size_t(s1));
+    c[VS_VOXEL_EXTERIOR] += g.nx - size_t(s1 - s0);
+    for (int q = 0; q < 3; ++q) local[q] += c[q];
+  };
 
   if (opt.method == VS_METHOD_EXACT) {
     GridVector<uint8_t> band(n);
@@ -690,6 +710,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         for (uint32_t i = lo; i < hi; ++i)
           caps[i - r.lo] = st[i] == kOpen ? kEdtInf : (st[i] == kExterior ? far2_int : 0);
       };
+      // The rows' classes are taken as each row is finished (while its states are in cache), counted per thread.
+      tbb::combinable<std::array<uint64_t, 3>> class_counts([] { return std::array<uint64_t, 3>{0, 0, 0}; });
       last.finish = [&](const EdtRow& r, const uint32_t* nearest, const int64_t* dist2) {
         const size_t row = r.j + size_t(r.k) * g.ny;
         const uint8_t* st = state.data() + row * g.nx;
@@ -700,7 +722,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
           std::fill(row_vals + hi, row_vals + g.nx, far_exterior);
         }
         // Distances to triangles a batch at a time: the triangles are fetched ahead of the arithmetic, and the
-        // square roots are taken together.
+        // square roots are taken together. Each value goes in signed and clamped (as signed() below), in mesh
+        // units.
         constexpr uint32_t kBatch = 64;
         uint32_t at[kBatch];
         const TriangleFrame* tri[kBatch];
@@ -708,7 +731,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         uint32_t m = 0;
         auto flush = [&] {
           for (uint32_t c = 0; c < m; ++c) d2[c] = frame_dist2(*tri[c], Vec3{at[c] + 0.5, r.j + 0.5, r.k + 0.5});
-          for (uint32_t c = 0; c < m; ++c) row_vals[at[c]] = float(std::sqrt(d2[c]));
+          for (uint32_t c = 0; c < m; ++c) row_vals[at[c]] = signed_value(float(std::sqrt(d2[c])), st[at[c]]);
           m = 0;
         };
         for (uint32_t i = lo; i < hi; ++i) {
@@ -716,7 +739,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
           if (st[i] == kSurface) {
             row_vals[i] = 0;  // its seed's value, stored below
           } else if (s == kNoSeed || (st[i] == kExterior && dist2[i - r.lo] > far2_int)) {
-            row_vals[i] = HUGE_VALF;
+            row_vals[i] = signed_value(HUGE_VALF, st[i]);
           } else {
             // Distance to the nearest seed's closest triangle: a true distance to the surface, so never below
             // exact, and exact wherever the voxel shares that triangle with its nearest surface voxel.
@@ -728,8 +751,21 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
           }
         }
         flush();
+        classify_row(row, class_counts.local().data());
       };
       edt_nearest_seed(g, seeds, row_start, cap2, reinterpret_cast<AliasU32*>(vals), last, region);
+      // The rows the transform did not hand over (flood mode, no voxel in the span): exterior, and already the
+      // far exterior value.
+      if (region)
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 256), [&](const tbb::blocked_range<size_t>& r) {
+          uint64_t local[3] = {0, 0, 0};
+          for (size_t row = r.begin(); row != r.end(); ++row)
+            if (spans[row].lo >= spans[row].hi) classify_row(row, local);
+          for (int q = 0; q < 3; ++q) counts[q].fetch_add(local[q], std::memory_order_relaxed);
+        });
+      class_counts.combine_each([&](const std::array<uint64_t, 3>& c) {
+        for (int q = 0; q < 3; ++q) counts[q].fetch_add(c[q], std::memory_order_relaxed);
+      });
       clock.lap("edt");
     } else {
       for_each_seed([&](size_t s) { values[seeds[s]] = seed_d[s]; });
@@ -737,30 +773,23 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
                         opt.method == VS_METHOD_CHAMFER ? ChamferMask::kChamfer345 : ChamferMask::kChamfer5x5x5,
                         &spans);
       clock.lap("chamfer");
+      // Unsigned voxel distances to signed, clamped mesh units; in the reach beyond the spans, the far exterior
+      // value. The voxel classes, row by row alongside.
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 16), [&](const tbb::blocked_range<size_t>& r) {
+        uint64_t local[3] = {0, 0, 0};
+        for (size_t row = r.begin(); row != r.end(); ++row) {
+          const size_t base = row * g.nx;
+          const int lo = std::max(spans[row].lo, reach[row].lo),
+                    hi = std::max(std::min(spans[row].hi, reach[row].hi), lo);
+          float* v = values.data() + base;
+          std::fill(v + reach[row].lo, v + lo, far_exterior);
+          sign_stretch(v + lo, state.data() + base + size_t(lo), size_t(hi - lo), in_clamp, band_out, h);
+          std::fill(v + hi, v + std::max(hi, reach[row].hi), far_exterior);
+          classify_row(row, local);
+        }
+        for (int q = 0; q < 3; ++q) counts[q].fetch_add(local[q], std::memory_order_relaxed);
+      });
     }
-    // Unsigned voxel distances to signed, clamped mesh units; in the reach beyond the spans, the far exterior
-    // value. The voxel classes, row by row alongside.
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 16), [&](const tbb::blocked_range<size_t>& r) {
-      uint64_t local[3] = {0, 0, 0};
-      for (size_t row = r.begin(); row != r.end(); ++row) {
-        const size_t base = row * g.nx;
-        const int lo = std::max(spans[row].lo, reach[row].lo), hi = std::max(std::min(spans[row].hi, reach[row].hi), lo);
-        float* v = values.data() + base;
-        std::fill(v + reach[row].lo, v + lo, far_exterior);
-        sign_stretch(v + lo, state.data() + base + size_t(lo), size_t(hi - lo), in_clamp, band_out, h);
-        std::fill(v + hi, v + std::max(hi, reach[row].hi), far_exterior);
-        // Outside its span a row is exterior (the span holds every voxel within reach of one that is not).
-        uint8_t* st = state.data() + base;
-        const int s0 = std::min(spans[row].lo, int(g.nx)), s1 = std::max(spans[row].hi, s0);
-        uint64_t c[3];
-        classify_in_place(st + s0, size_t(s1 - s0), c);
-        std::memset(st, VS_VOXEL_EXTERIOR, size_t(s0));
-        std::memset(st + s1, VS_VOXEL_EXTERIOR, g.nx - size_t(s1));
-        c[VS_VOXEL_EXTERIOR] += g.nx - size_t(s1 - s0);
-        for (int q = 0; q < 3; ++q) local[q] += c[q];
-      }
-      for (int q = 0; q < 3; ++q) counts[q].fetch_add(local[q], std::memory_order_relaxed);
-    });
     for_each_seed([&](size_t s) { store(seeds[s], seed_d[s], seed_inside[s]); });
     clock.lap("signs");
   }
