@@ -389,6 +389,7 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
     }
   });
 
+  if (last.ready) last.ready();
   // x: each row in place, under the caller's caps (by the window, else by the envelope), then to the caller.
   tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(ny) * nz, 16), [&](const tbb::blocked_range<size_t>& r) {
     LineBuffers& b = buffers.local();

@@ -39,6 +39,9 @@ struct EdtRow {
   uint32_t j, k, lo, hi;
 };
 struct EdtLastPass {
+  // Called once, on the calling thread, before the first caps or finish (may be empty): the caller's moment to
+  // wait for what it prepared alongside the first two passes.
+  std::function<void()> ready;
   // caps[i - lo]: the squared distance beyond which voxel i does not need its nearest seed (at most the global
   // cap counts).
   std::function<void(const EdtRow& row, int64_t* caps)> caps;

@@ -163,13 +163,24 @@ void dilate_chebyshev(const GridSpec& g, GridVector<uint8_t>& mask, int r) {
 
 // The largest squared distance from an interior voxel to the nearest surface voxel of its own row (kEdtInf if a
 // row holds interior voxels but no surface voxel): a bound on every interior voxel's distance to its nearest
-// seed, which caps the EDT. spans: each row's voxels that may be interior.
+// seed, which caps the EDT. spans: each row's voxels that may be interior. flood: the interior is what a flood
+// fill from the grid's border did not reach, so the voxels between two neighbouring surface voxels of a row
+// are all interior or all exterior (a run of them is face-connected), and none before a row's first surface
+// voxel or after its last is interior: one state a gap then tells the gap's depth.
 int64_t interior_row_bound2(const GridSpec& g, const VoxelStates& state, const std::vector<uint64_t>& seeds,
-                            const std::vector<size_t>& row_start, const std::vector<RowSpan>& spans) {
+                            const std::vector<size_t>& row_start, const std::vector<RowSpan>& spans, bool flood) {
   const size_t rows = size_t(g.ny) * g.nz;
   return tbb::parallel_reduce(
       tbb::blocked_range<size_t>(0, rows, 64), int64_t(0),
       [&](const tbb::blocked_range<size_t>& r, int64_t best) {
+        if (flood) {
+          for (size_t row = r.begin(); row != r.end(); ++row)
+            for (size_t s = row_start[row] + 1; s < row_start[row + 1]; ++s) {
+              const int64_t gap = int64_t(seeds[s] - seeds[s - 1]);
+              if (gap > 1 && state[seeds[s - 1] + 1] == kOpen) best = std::max(best, (gap / 2) * (gap / 2));
+            }
+          return best;
+        }
         for (size_t row = r.begin(); row != r.end(); ++row) {
           const int lo = std::max(spans[row].lo, 0), hi = std::min(spans[row].hi, int(g.nx));
           if (lo >= hi) continue;
@@ -665,35 +676,41 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
                                            "use --method chamfer5 or a larger --voxel-size"};
       float* vals = values.data();
       // The cap: interior voxels need their nearest seed whatever its distance, exterior ones only within far2.
-      // It is found alongside the frames' (serial) numbering below.
-      int64_t cap2 = 0;
+      const int64_t cap2 = std::max(
+          far2_int, interior_row_bound2(g, state, seeds, row_start, spans, opt.sign == SignMode::kFlood && !use_union));
       // The seeds' triangles prepared once each, numbered in the order the seeds (in grid order) first meet them,
-      // so that the voxels of nearby rows find their frames near each other in memory.
+      // so that the voxels of nearby rows find their frames near each other in memory. Only the last pass needs
+      // them: they are made (the numbering serially) alongside the first two.
       constexpr uint32_t kNoFrame = 0xFFFFFFFFu;
       std::vector<uint32_t> seed_frame(seed_count), frame_of(prims.size(), kNoFrame), frame_tri;
-      auto number_frames = [&] {
+      std::unique_ptr<TriangleFrame[]> frames;
+      tbb::task_group framing;
+      framing.run([&] {
         for (size_t s = 0; s < seed_count; ++s) {
           uint32_t& f = frame_of[seed_tri[s]];
           if (f == kNoFrame) f = uint32_t(frame_tri.size()), frame_tri.push_back(seed_tri[s]);
           seed_frame[s] = f;
         }
-      };
-      tbb::parallel_invoke([&] { cap2 = std::max(far2_int, interior_row_bound2(g, state, seeds, row_start, spans)); },
-                           number_frames);
+        // Uninitialised, so that the threads that fill the frames are the first to touch their pages.
+        frames.reset(new TriangleFrame[frame_tri.size()]);
+        const tbb::blocked_range<size_t> frame_range(0, frame_tri.size(), 1024);
+        tbb::parallel_for(frame_range, [&](const tbb::blocked_range<size_t>& r) {
+          for (size_t f = r.begin(); f != r.end(); ++f) {
+            const Triangle& t = prims[frame_tri[f]];
+            frames[f] = triangle_frame(t.a, t.b, t.c, t.degenerate);
+          }
+        });
+      });
+      struct WaitForFraming {
+        tbb::task_group& g;
+        ~WaitForFraming() { WaitOnExit::quietly(g); }
+      } wait_for_framing{framing};
       // The transform's region: in flood mode the spans, which hold the solid and the band (see
       // edt_nearest_seed()); the words outside keep the far exterior value. A winding-number solid can meet the
       // exterior without a surface voxel between them (at a hole), so there it runs over the whole grid.
       const std::vector<RowSpan>* region = opt.sign == SignMode::kFlood ? &spans : nullptr;
-      // Uninitialised, so that the threads that fill the frames are the first to touch their pages.
-      const std::unique_ptr<TriangleFrame[]> frames(new TriangleFrame[frame_tri.size()]);
-      const tbb::blocked_range<size_t> frame_range(0, frame_tri.size(), 1024);
-      tbb::parallel_for(frame_range, [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t f = r.begin(); f != r.end(); ++f) {
-          const Triangle& t = prims[frame_tri[f]];
-          frames[f] = triangle_frame(t.a, t.b, t.c, t.degenerate);
-        }
-      });
       EdtLastPass last;
+      last.ready = [&] { framing.wait(); };
       // The voxels of a row the transform hands over that need a value: those in the spans (the same in flood
       // mode; in winding mode the transform runs over whole rows).
       auto needed = [&](const EdtRow& r) {
