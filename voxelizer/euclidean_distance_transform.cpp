@@ -256,6 +256,41 @@ void z_scan_down(AliasU32* __restrict w, const int32_t* __restrict below, const 
   }
 }
 
+// The x pass's inputs for a row of n voxels: each voxel's squared distance to its seed so far (kInfD without one;
+// the y and z parts) in partial, and its cap (the caller's in caps) lowered to that and to cap2. Returns the
+// largest cap; any: whether some voxel has a seed. Without a branch (seed 0 stands in for none), so that the
+// seeds' lookups overlap.
+VOXSHELL_WIDE_CLONES
+int64_t x_row_caps(const AliasU32* __restrict w, const SeedYz* __restrict yz, int64_t j, int64_t k, int64_t cap2,
+                   uint32_t n, int64_t* __restrict partial, int64_t* __restrict caps, bool* any) {
+  int64_t line_cap = -1;
+  bool seeded = false;
+  for (uint32_t q = 0; q < n; ++q) {
+    const uint32_t s = w[q];
+    const bool none = s == kNoSeed;
+    const SeedYz c = yz[none ? 0 : s];
+    const int64_t dy = c.y - j, dz = c.z - k;
+    const int64_t p = none ? kInfD : dy * dy + dz * dz;
+    const int64_t cap = std::min({caps[q], p, cap2});
+    partial[q] = p;
+    caps[q] = cap;
+    line_cap = std::max(line_cap, cap);
+    seeded |= !none;
+  }
+  *any = seeded;
+  return line_cap;
+}
+
+// The window's inputs from x_row_caps()'s (narrow: every cap fits an int32).
+VOXSHELL_WIDE_CLONES
+void x_row_window_input(const int64_t* __restrict partial, const int64_t* __restrict caps, int64_t line_cap,
+                        uint32_t n, int32_t* __restrict f, int32_t* __restrict cap32) {
+  for (uint32_t q = 0; q < n; ++q) {
+    f[q] = partial[q] > line_cap ? kInf32 : int32_t(partial[q]);
+    cap32[q] = int32_t(caps[q]);
+  }
+}
+
 template <bool kWide>
 void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std::vector<size_t>& row_start,
                int64_t cap2, AliasU32* ids, const EdtLastPass& last, const std::vector<RowSpan>* region) {
@@ -402,16 +437,6 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
       const EdtRow view{uint32_t(row % ny), uint32_t(row / ny), uint32_t(sp.lo), uint32_t(sp.hi)};
       const AliasU32* w = ids + row * nx + sp.lo;
       const uint32_t n = view.hi - view.lo;
-      // Without a branch (seed 0 stands in for none), so that the seeds' lookups overlap.
-      bool any = false;
-      for (uint32_t q = 0; q < n; ++q) {
-        const uint32_t s = w[q];
-        const bool none = s == kNoSeed;
-        const SeedYz c = yz[none ? 0 : s];
-        const int64_t dy = int64_t(c.y) - view.j, dz = int64_t(c.z) - view.k;
-        rb.partial[q] = none ? kInfD : dy * dy + dz * dz;
-        any |= !none;
-      }
       uint32_t* nearest = b.nearest.data();
       int64_t* dist2 = b.d.data();
       auto finish_none = [&] {
@@ -419,23 +444,19 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
         std::fill(dist2, dist2 + n, kInfD);
         last.finish(view, nearest, dist2);
       };
+      last.caps(view, rb.caps64.data());
+      bool any = false;
+      // Sources beyond every voxel's cap serve none.
+      const int64_t line_cap =
+          x_row_caps(w, yz.data(), view.j, view.k, cap2, n, rb.partial.data(), rb.caps64.data(), &any);
       if (!any) {
         finish_none();
         continue;
       }
-      last.caps(view, rb.caps64.data());
-      int64_t line_cap = -1;  // sources beyond every voxel's cap serve none
-      for (uint32_t q = 0; q < n; ++q) {
-        rb.caps64[q] = std::min({rb.caps64[q], rb.partial[q], cap2});
-        line_cap = std::max(line_cap, rb.caps64[q]);
-      }
       bool done = false;
       if (narrow) {
         int32_t* f = rb.f.data() + kWindow + kLanes;
-        for (uint32_t q = 0; q < n; ++q) {
-          f[q] = rb.partial[q] > line_cap ? kInf32 : int32_t(rb.partial[q]);
-          rb.cap[q] = int32_t(rb.caps64[q]);
-        }
+        x_row_window_input(rb.partial.data(), rb.caps64.data(), line_cap, n, f, rb.cap.data());
         std::fill(f + n, f + n + kWindow + kLanes, kInf32);
         done = window_row(f, int(n), rb.cap.data(), rb.best.data(), rb.src.data());
         if (done)

@@ -107,6 +107,13 @@ void sign_stretch(float* __restrict v, const uint8_t* __restrict st, size_t n, d
   }
 }
 
+// The EDT's caps from the states: none inside (kEdtInf), far2 in the exterior band, and surface voxels need no
+// seed.
+VOXSHELL_WIDE_CLONES
+void edt_caps(const uint8_t* __restrict st, size_t n, int64_t far2, int64_t* __restrict caps) {
+  for (size_t i = 0; i < n; ++i) caps[i] = st[i] == kOpen ? kEdtInf : (st[i] == kExterior ? far2 : 0);
+}
+
 VOXSHELL_WIDE_CLONES
 void or_into(uint8_t* __restrict out, const uint8_t* __restrict in, size_t n) {
   for (size_t i = 0; i < n; ++i) out[i] |= in[i];
@@ -718,14 +725,13 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         const int lo = std::max(spans[row].lo, int(r.lo)), hi = std::max(std::min(spans[row].hi, int(r.hi)), lo);
         return std::pair<uint32_t, uint32_t>(uint32_t(lo), uint32_t(hi));
       };
-      // Each voxel's cap: none inside (kEdtInf), far2 in the exterior band, and surface voxels need no seed.
+      // Each voxel's cap (edt_caps()); none for the voxels outside the spans.
       last.caps = [&](const EdtRow& r, int64_t* caps) {
         const uint8_t* st = state.data() + (r.j + size_t(r.k) * g.ny) * g.nx;
         const auto [lo, hi] = needed(r);
         std::fill(caps, caps + (lo - r.lo), int64_t(0));
         std::fill(caps + (hi - r.lo), caps + (r.hi - r.lo), int64_t(0));
-        for (uint32_t i = lo; i < hi; ++i)
-          caps[i - r.lo] = st[i] == kOpen ? kEdtInf : (st[i] == kExterior ? far2_int : 0);
+        edt_caps(st + lo, hi - lo, far2_int, caps + (lo - r.lo));
       };
       // The rows' classes are taken as each row is finished (while its states are in cache), counted per thread.
       tbb::combinable<std::array<uint64_t, 3>> class_counts([] { return std::array<uint64_t, 3>{0, 0, 0}; });
