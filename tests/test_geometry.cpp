@@ -18,6 +18,7 @@
 #include "voxelizer/point_triangle_distance.h"
 #include "voxelizer/scan_convert.h"
 #include "voxelizer/surface_voxel_distance.h"
+#include "voxelizer/triangle_frame_batch.h"
 #include "voxelizer/triangle_box_overlap.h"
 
 namespace voxshell {
@@ -133,6 +134,51 @@ TEST(PointTriangleDistance, FrameEqualsClosestPoint) {
           << "triangle " << t << " point " << q;
       ASSERT_GE(got, 0.0);
     }
+  }
+}
+
+// frame_dist2_batch(): closest_on_triangle()'s squared distance within rounding, a different triangle in every lane
+// (ordinary, obtuse, sliver, collinear and coincident ones mixed), for batches of every length up to 70 (partial
+// groups of eight), with points in every region of their triangles, at grid-local coordinates up to a few hundred.
+TEST(PointTriangleDistance, FrameBatchEqualsClosestPoint) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-3, 3);
+  std::uniform_int_distribution<uint32_t> column(0, 400);
+  auto rand_vec = [&] { return Vec3{u(rng), u(rng), u(rng)}; };
+  std::printf("frame_dist2_batch: %s\n", frame_dist2_batch_avx512() ? "AVX-512, eight lanes" : "one at a time");
+  for (uint32_t n = 1; n <= 70; ++n) {
+    const double y = 100 + u(rng) * 30 + 0.5, z = 200 + u(rng) * 30 + 0.5;
+    std::vector<TriangleFrame> frames(n);
+    std::vector<Vec3> corners(3 * n);
+    std::vector<uint32_t> x(n);
+    std::vector<double> width(n, 0.0);
+    std::vector<bool> flagged(n);
+    for (uint32_t c = 0; c < n; ++c) {
+      x[c] = column(rng);
+      const Vec3 p{x[c] + 0.5, y, z};
+      // Around the point: near it (every region), or scaled up (large triangles, as a CAD part's).
+      const double scale = c % 5 == 0 ? 40.0 : 1.0;
+      Vec3 a = p + rand_vec() * scale, b = p + rand_vec() * scale, d = p + rand_vec() * scale;
+      if (c % 10 == 1) d = a + (b - a) * 0.37 + Vec3{1e-9, 0, 0}, width[c] = 1e-9;  // a sliver
+      if (c % 10 == 2) d = a + (b - a) * 2.0;                                     // collinear
+      if (c % 10 == 3) b = d = a;                                                 // a point
+      if (c % 10 == 4) d = a + (b - a) * 0.5 + Vec3{0, 0, 0.05};                  // obtuse
+      if (c % 10 == 6) d = p + (a - p) * -0.5 + (b - p) * -0.5;                   // p inside, in the plane
+      flagged[c] = (c % 20 == 2 || c % 10 == 3) && is_degenerate(a, b, d);
+      frames[c] = triangle_frame(a, b, d, flagged[c]);
+      corners[3 * c] = a, corners[3 * c + 1] = b, corners[3 * c + 2] = d;
+    }
+    std::vector<const TriangleFrame*> ptrs(n);
+    for (uint32_t c = 0; c < n; ++c) ptrs[c] = &frames[c];
+    std::vector<double> got(n + 8, -7.0);
+    frame_dist2_batch(ptrs.data(), x.data(), y, z, n, got.data());
+    for (uint32_t c = 0; c < n; ++c) {
+      const Vec3 p{x[c] + 0.5, y, z}, a = corners[3 * c], b = corners[3 * c + 1], d = corners[3 * c + 2];
+      const double want = closest_on_triangle(p, a, b, d, flagged[c] || is_degenerate(a, b, d)).dist2;
+      const double scale = 1 + norm2(p - a) + norm2(b - a) + norm2(d - a);
+      ASSERT_NEAR(std::sqrt(got[c]), std::sqrt(want), 1e-7 * std::sqrt(scale) + width[c]) << "batch " << n << " lane " << c;
+    }
+    for (uint32_t c = n; c < n + 8; ++c) ASSERT_EQ(got[c], -7.0) << "written past the batch";
   }
 }
 

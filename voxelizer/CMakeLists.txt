@@ -15,6 +15,7 @@ add_library(voxshell_voxelizer STATIC
   surface_voxel_distance.cpp
   chamfer_distance.cpp
   euclidean_distance_transform.cpp
+  triangle_frame_batch.cpp
   union_boundary.cpp
   voxelize.cpp
   mesh_check.cpp

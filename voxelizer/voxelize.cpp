@@ -28,6 +28,7 @@
 #include "voxelizer/scan_convert.h"
 #include "voxelizer/simd_clones.h"
 #include "voxelizer/surface_voxel_distance.h"
+#include "voxelizer/triangle_frame_batch.h"
 #include "voxelizer/union_boundary.h"
 #include "voxelizer/voxel_state.h"
 
@@ -753,7 +754,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         double d2[kBatch];
         uint32_t m = 0;
         auto flush = [&] {
-          for (uint32_t c = 0; c < m; ++c) d2[c] = frame_dist2(*tri[c], Vec3{at[c] + 0.5, r.j + 0.5, r.k + 0.5});
+          frame_dist2_batch(tri, at, r.j + 0.5, r.k + 0.5, m, d2);
           for (uint32_t c = 0; c < m; ++c) row_vals[at[c]] = signed_value(float(std::sqrt(d2[c])), st[at[c]]);
           m = 0;
         };
