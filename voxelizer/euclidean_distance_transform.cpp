@@ -95,8 +95,17 @@ struct SeedYz {
 // The envelope remains for lines where the window is not enough, which keeps the transform linear.
 constexpr int kWindow = 128;  // a few times a solid's depth at N = 256
 constexpr int kSteps = 4;     // window steps between tests of the lanes' limits (kWindow a multiple)
-constexpr int32_t kInf32 = 1 << 30;  // with (kWindow + kSteps)^2 added, still an int32
+constexpr int32_t kInf32 = 1 << 30;  // a window's answer for a voxel without a seed in reach
 constexpr int kLanes = 16;
+// The window's words: a value and its voxel in one int32, (value << kOffsetBits) + (offset + kWindow), so that a
+// step is one minimum (values first, then the lower voxel: the lower offset) and no selects. The offsets reach
+// +-kWindow; values stay below kMaxValue, and kNoValue (no voxel) plus any step's d^2 is still an int32.
+constexpr int kOffsetBits = 9;
+static_assert(2 * kWindow < (1 << kOffsetBits));
+constexpr int32_t kNoValue = 0x7F000000;
+constexpr int32_t kMaxValue = kNoValue >> kOffsetBits;
+static_assert(int64_t(kNoValue) + (int64_t(kWindow) * kWindow << kOffsetBits) + kWindow < INT32_MAX);
+constexpr int32_t packed(int32_t value) { return (value << kOffsetBits) + kWindow; }
 typedef int32_t LaneInts __attribute__((vector_size(4 * kLanes)));
 
 // The largest lane, by halving (a loop over the lanes compiles to one extraction per lane).
@@ -115,37 +124,37 @@ __attribute__((always_inline)) inline int32_t lane_max(LaneInts v) {
 
 // One group: f points at the lanes' own values, each lane's line running kStride words a step (1: the lanes are
 // neighbours along one line; kLanes: neighbouring lines, a row of kLanes words a step), readable kWindow steps
-// either way (kInf32 where there is no voxel). best and off (the minimizing e) out; false if some lane's limit
-// lies beyond the window.
+// either way (packed() words, kNoValue where there is no voxel). best (kInf32: none) and off (the minimizing e)
+// out; false if some lane's limit lies beyond the window.
 template <int kStride>
 __attribute__((always_inline)) inline bool window_group(const int32_t* f, const LaneInts& cap, LaneInts& best,
                                                         LaneInts& off) {
-  LaneInts b, e = {};
+  LaneInts b;
   std::memcpy(&b, f, sizeof b);
   auto step = [&](int d) {
     LaneInts lo, hi;
     std::memcpy(&lo, f - d * kStride, sizeof lo);
     std::memcpy(&hi, f + d * kStride, sizeof hi);
-    lo += d * d, hi += d * d;
-    const LaneInts take_lo = lo <= b;  // the lower voxel wins ties
-    b = take_lo ? lo : b, e = take_lo ? -d : e;
-    const LaneInts take_hi = hi < b;
-    b = take_hi ? hi : b, e = take_hi ? d : e;
+    lo += (d * d << kOffsetBits) - d, hi += (d * d << kOffsetBits) + d;
+    b = lo < b ? lo : b;
+    b = hi < b ? hi : b;
   };
   // The limits are tested every kSteps steps (the test, a reduction across the lanes, costs more than a step;
   // a step past every limit finds nothing better, and no tie either).
   for (int d = 1;; d += kSteps) {
-    const LaneInts lim = b < cap ? b : cap;
+    const LaneInts v = b >> kOffsetBits, lim = v < cap ? v : cap;
     if (d * d > lane_max(lim)) break;
     if (d > kWindow) return false;
     for (int s = 0; s < kSteps; ++s) step(d + s);
   }
-  best = b, off = e;
+  const LaneInts v = b >> kOffsetBits, none = b >= kNoValue;
+  best = none ? kInf32 : v;
+  off = none ? 0 : (b & ((1 << kOffsetBits) - 1)) - kWindow;  // 0: the lane's own voxel
   return true;
 }
 
-// Along a line: f holds n values with kWindow + kLanes words of kInf32 on both sides; cap: each voxel's cap
-// (<= kInf32). best and src (the minimizing voxel) out; false if the window is not enough for some voxel.
+// Along a line: f holds n packed() values with kWindow + kLanes words of kNoValue on both sides; cap: each
+// voxel's cap (< kMaxValue). best and src (the minimizing voxel) out; false if the window is not enough for some voxel.
 VOXSHELL_WIDE_CLONES
 bool window_row(const int32_t* f, int n, const int32_t* cap, int32_t* best, int32_t* src) {
   LaneInts lane;
@@ -169,7 +178,7 @@ bool window_row(const int32_t* f, int n, const int32_t* cap, int32_t* best, int3
 // The y pass works on blocks of kLanes neighbouring y-lines (i, *, k) of one z-plane, copied row by row
 // (a row segment, one cache line, at a time) into a buffer of rows kLanes words wide: each lane is a line, and a
 // window step reads one row of the buffer. in: the block's n rows (kOutside outside the region); f: the lanes'
-// squared distances along z, kWindow rows of kInf32 either side of rows [0, n); out: each voxel's nearest seed
+// squared distances along z (packed()), kWindow rows of kNoValue either side of rows [0, n); out: each voxel's nearest seed
 // so far (in's words where they are kOutside). seed_z: the seeds' z; k the plane's. false if the window is not
 // enough for some voxel (out then incomplete).
 VOXSHELL_WIDE_CLONES
@@ -181,7 +190,7 @@ bool window_block(const uint32_t* __restrict in, int32_t* __restrict f, const in
     const uint32_t s = in[q];
     const bool none = s >= kOutside;
     const int32_t dz = seed_z[none ? 0 : s] - k;
-    f[q] = none ? kInf32 : dz * dz;  // within the cap (the z pass)
+    f[q] = none ? kNoValue : packed(dz * dz);  // within the cap (the z pass)
   }
   LaneInts lane;
   for (int l = 0; l < kLanes; ++l) lane[l] = l;
@@ -207,12 +216,12 @@ bool window_block(const uint32_t* __restrict in, int32_t* __restrict f, const in
 struct BlockBuffers {
   std::vector<uint32_t> in, out;
   std::vector<int32_t> f;
-  int dirty = 0;  // f's rows from 0 on that may hold values other than kInf32
+  int dirty = 0;  // f's rows from 0 on that may hold words other than kNoValue
   void resize(size_t rows) {
     if (in.size() >= rows * kLanes) return;
     in.resize(rows * kLanes);
     out.resize(rows * kLanes);
-    f.assign((rows + 2 * size_t(kWindow)) * kLanes, kInf32);
+    f.assign((rows + 2 * size_t(kWindow)) * kLanes, kNoValue);
   }
   int32_t* f0() { return f.data() + size_t(kWindow) * kLanes; }
 };
@@ -227,7 +236,7 @@ struct RowBuffers {
   void resize(size_t n) {
     const size_t padded = n + 2 * (kWindow + kLanes);
     if (f.size() >= padded) return;
-    f.assign(padded, kInf32);
+    f.assign(padded, kNoValue);
     cap.resize(n + kLanes);
     best.resize(n + kLanes);
     src.resize(n + kLanes);
@@ -286,7 +295,7 @@ VOXSHELL_WIDE_CLONES
 void x_row_window_input(const int64_t* __restrict partial, const int64_t* __restrict caps, int64_t line_cap,
                         uint32_t n, int32_t* __restrict f, int32_t* __restrict cap32) {
   for (uint32_t q = 0; q < n; ++q) {
-    f[q] = partial[q] > line_cap ? kInf32 : int32_t(partial[q]);
+    f[q] = partial[q] > line_cap ? kNoValue : packed(int32_t(partial[q]));
     cap32[q] = int32_t(caps[q]);
   }
 }
@@ -349,7 +358,7 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
     }
   });
 
-  const bool narrow = cap2 < kInf32 - int64_t(kWindow) * kWindow;  // else every line takes the envelope
+  const bool narrow = cap2 < kMaxValue - int64_t(kWindow) * kWindow;  // else every line takes the envelope
   const int32_t window_cap = narrow ? int32_t(cap2) : 0;
   tbb::enumerable_thread_specific<LineBuffers> buffers;
   tbb::enumerable_thread_specific<RowBuffers> row_buffers;
@@ -395,7 +404,7 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
       }
       if (!any) continue;  // no seed within the cap in the block: its words stay kNoSeed
       int32_t* f = bb.f0();
-      if (bb.dirty > n) std::fill(f + size_t(n) * kLanes, f + size_t(bb.dirty) * kLanes, kInf32);
+      if (bb.dirty > n) std::fill(f + size_t(n) * kLanes, f + size_t(bb.dirty) * kLanes, kNoValue);
       bb.dirty = n;
       const uint32_t* in = bb.in.data();
       uint32_t* out = bb.out.data();
@@ -457,7 +466,7 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
       if (narrow) {
         int32_t* f = rb.f.data() + kWindow + kLanes;
         x_row_window_input(rb.partial.data(), rb.caps64.data(), line_cap, n, f, rb.cap.data());
-        std::fill(f + n, f + n + kWindow + kLanes, kInf32);
+        std::fill(f + n, f + n + kWindow + kLanes, kNoValue);
         done = window_row(f, int(n), rb.cap.data(), rb.best.data(), rb.src.data());
         if (done)
           for (uint32_t q = 0; q < n; ++q) {
