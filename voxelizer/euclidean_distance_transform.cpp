@@ -6,9 +6,20 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 
 #include "voxelizer/simd_clones.h"
+
+// GCC on x86-64, not under the sanitizers (as closest_triangle_block.cpp): the x pass's seed lookups by AVX-512
+// gathers where the CPU has them.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(__SANITIZE_THREAD__)
+#define VOXSHELL_HAVE_AVX512_GATHER 1
+#include <immintrin.h>
+#else
+#define VOXSHELL_HAVE_AVX512_GATHER 0
+#endif
 
 namespace voxshell {
 namespace {
@@ -290,6 +301,49 @@ int64_t x_row_caps(const AliasU32* __restrict w, const SeedYz* __restrict yz, in
   return line_cap;
 }
 
+#if VOXSHELL_HAVE_AVX512_GATHER
+// GCC 12 takes the undefined source vector inside its own AVX-512 intrinsics for an uninitialised use.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+// x_row_caps() eight voxels at a time, the seeds' (y, z) gathered as 64-bit words.
+__attribute__((target("avx512f,avx512vl,avx512dq"))) int64_t x_row_caps_avx512(
+    const AliasU32* w, const SeedYz* yz, int64_t j, int64_t k, int64_t cap2, uint32_t n, int64_t* partial,
+    int64_t* caps, bool* any) {
+  static_assert(sizeof(SeedYz) == 8 && offsetof(SeedYz, z) == 4, "a seed's y and z in one 64-bit word");
+  const __m512i vj = _mm512_set1_epi64(j), vk = _mm512_set1_epi64(k), vcap2 = _mm512_set1_epi64(cap2),
+                inf = _mm512_set1_epi64(kInfD);
+  const __m256i no_seed = _mm256_set1_epi32(int32_t(kNoSeed));
+  __m512i line_cap = _mm512_set1_epi64(-1);
+  __mmask8 seeded = 0;
+  for (uint32_t q = 0; q < n; q += 8) {
+    const __mmask8 live = __mmask8(n - q >= 8 ? 0xFF : (1u << (n - q)) - 1);
+    const __m256i s = _mm256_mask_loadu_epi32(no_seed, live, w + q);
+    const __mmask8 some = _mm256_cmpneq_epi32_mask(s, no_seed);
+    const __m512i c = _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), some, s, yz, 8);
+    const __m512i dy = _mm512_sub_epi64(_mm512_srai_epi64(_mm512_slli_epi64(c, 32), 32), vj);
+    const __m512i dz = _mm512_sub_epi64(_mm512_srai_epi64(c, 32), vk);
+    const __m512i p = _mm512_mask_blend_epi64(
+        some, inf, _mm512_add_epi64(_mm512_mullo_epi64(dy, dy), _mm512_mullo_epi64(dz, dz)));
+    const __m512i given = _mm512_maskz_loadu_epi64(live, caps + q);
+    const __m512i cap = _mm512_min_epi64(_mm512_min_epi64(given, p), vcap2);
+    _mm512_mask_storeu_epi64(partial + q, live, p);
+    _mm512_mask_storeu_epi64(caps + q, live, cap);
+    line_cap = _mm512_mask_max_epi64(line_cap, live, line_cap, cap);
+    seeded |= some;
+  }
+  *any = seeded != 0;
+  return _mm512_reduce_max_epi64(line_cap);
+}
+#pragma GCC diagnostic pop
+
+bool avx512_gather() {
+  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                          __builtin_cpu_supports("avx512dq");
+  return yes;
+}
+#endif
+
 // The window's inputs from x_row_caps()'s (narrow: every cap fits an int32).
 VOXSHELL_WIDE_CLONES
 void x_row_window_input(const int64_t* __restrict partial, const int64_t* __restrict caps, int64_t line_cap,
@@ -456,8 +510,15 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
       last.caps(view, rb.caps64.data());
       bool any = false;
       // Sources beyond every voxel's cap serve none.
+#if VOXSHELL_HAVE_AVX512_GATHER
+      const int64_t line_cap =
+          avx512_gather()
+              ? x_row_caps_avx512(w, yz.data(), view.j, view.k, cap2, n, rb.partial.data(), rb.caps64.data(), &any)
+              : x_row_caps(w, yz.data(), view.j, view.k, cap2, n, rb.partial.data(), rb.caps64.data(), &any);
+#else
       const int64_t line_cap =
           x_row_caps(w, yz.data(), view.j, view.k, cap2, n, rb.partial.data(), rb.caps64.data(), &any);
+#endif
       if (!any) {
         finish_none();
         continue;
