@@ -145,7 +145,7 @@ TEST(PointTriangleDistance, FrameBatchEqualsClosestPoint) {
   std::uniform_real_distribution<double> u(-3, 3);
   std::uniform_int_distribution<uint32_t> column(0, 400);
   auto rand_vec = [&] { return Vec3{u(rng), u(rng), u(rng)}; };
-  std::printf("frame_dist2_batch: %s\n", frame_dist2_batch_avx512() ? "AVX-512, eight lanes" : "one at a time");
+  std::printf("frame_dist2_batch: %s\n", dist2_batch_avx512() ? "AVX-512, eight lanes" : "one at a time");
   for (uint32_t n = 1; n <= 70; ++n) {
     const double y = 100 + u(rng) * 30 + 0.5, z = 200 + u(rng) * 30 + 0.5;
     std::vector<TriangleFrame> frames(n);
@@ -176,7 +176,8 @@ TEST(PointTriangleDistance, FrameBatchEqualsClosestPoint) {
       const Vec3 p{x[c] + 0.5, y, z}, a = corners[3 * c], b = corners[3 * c + 1], d = corners[3 * c + 2];
       const double want = closest_on_triangle(p, a, b, d, flagged[c] || is_degenerate(a, b, d)).dist2;
       const double scale = 1 + norm2(p - a) + norm2(b - a) + norm2(d - a);
-      ASSERT_NEAR(std::sqrt(got[c]), std::sqrt(want), 1e-7 * std::sqrt(scale) + width[c]) << "batch " << n << " lane " << c;
+      ASSERT_NEAR(std::sqrt(got[c]), std::sqrt(want), 1e-7 * std::sqrt(scale) + width[c])
+          << "batch " << n << " lane " << c;
     }
     for (uint32_t c = n; c < n + 8; ++c) ASSERT_EQ(got[c], -7.0) << "written past the batch";
   }

@@ -361,8 +361,9 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
   const size_t plane = size_t(nx) * ny;
   // The seeds' coordinates the passes look up: z alone for the y pass (half the cache lines), y and z for the
   // last.
-  std::vector<SeedYz> yz(seeds.size());
-  std::vector<int32_t> seed_z(seeds.size());
+  // (One entry at least: a voxel without a seed reads seed 0's, and discards it.)
+  std::vector<SeedYz> yz(std::max<size_t>(1, seeds.size()));
+  std::vector<int32_t> seed_z(yz.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, seeds.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t s = r.begin(); s != r.end(); ++s) {
       yz[s] = {int32_t(seeds[s] / nx % ny), int32_t(seeds[s] / plane)};
