@@ -205,6 +205,15 @@ TEST(TriangleVoxelTest, EqualsSeparatingAxisTest) {
           ASSERT_EQ(test.overlaps(i, j, k), want) << q << " " << i << " " << j << " " << k;
           overlaps += want;
         }
+    // row(): the same voxels as overlaps(), a row at a time.
+    for (int k = -1; k <= 3; ++k)
+      for (int j = -1; j <= 3; ++j) {
+        std::vector<int> got, want;
+        test.row(j, k, -1, 3, [&](int i) { got.push_back(i); });
+        for (int i = -1; i <= 3; ++i)
+          if (test.overlaps(i, j, k)) want.push_back(i);
+        ASSERT_EQ(got, want) << q << " row " << j << " " << k;
+      }
   }
   EXPECT_GT(overlaps, 5000);
   // A face of the mesh's bounding box lies on a voxel face (x = 132) far from the origin: the contact must hold

@@ -22,9 +22,7 @@ void descend(const Triangle& t, const TriangleVoxelTest& test, const Range& r, E
   if (volume <= 64) {
     // Small ranges (most triangles of a fine mesh, whole): every voxel with the per-voxel test.
     for (int k = r.lo[2]; k <= r.hi[2]; ++k)
-      for (int j = r.lo[1]; j <= r.hi[1]; ++j)
-        for (int i = r.lo[0]; i <= r.hi[0]; ++i)
-          if (test.overlaps(i, j, k)) emit(i, j, k);
+      for (int j = r.lo[1]; j <= r.hi[1]; ++j) test.row(j, k, r.lo[0], r.hi[0], [&](int i) { emit(i, j, k); });
     return;
   }
   const Vec3 lo{double(r.lo[0]), double(r.lo[1]), double(r.lo[2])};

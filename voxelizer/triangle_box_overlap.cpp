@@ -48,17 +48,19 @@ TriangleVoxelTest::TriangleVoxelTest(Vec3 a0, Vec3 b0, Vec3 c0) {
   const double scale = 1 + std::max({std::fabs(a.x), std::fabs(a.y), std::fabs(a.z), std::fabs(b.x), std::fabs(b.y),
                                      std::fabs(b.z), std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});
   const Vec3 e[3] = {b - a, c - b, a - c};
-  const Vec3 units[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  for (int q = 0; q < 3; ++q)
+  for (int q = 0; q < 3; ++q) {
+    e_[q] = e[q];
+    // The axes e x u have a zero component, and their other two are +-e's (l1: those two's magnitudes).
+    const double l1[3] = {std::fabs(e[q].z) + std::fabs(e[q].y), std::fabs(e[q].z) + std::fabs(e[q].x),
+                          std::fabs(e[q].y) + std::fabs(e[q].x)};
     for (int u = 0; u < 3; ++u) {
-      const Vec3 axis = cross(e[q], units[u]);
-      const double pa = dot(axis, a), pb = dot(axis, b), pc = dot(axis, c);
-      const double l1 = std::fabs(axis.x) + std::fabs(axis.y) + std::fabs(axis.z);
-      axis_[3 * q + u] = axis;
+      auto along = [&](Vec3 v) { return u == 0 ? along_x(e[q], v) : u == 1 ? along_y(e[q], v) : along_z(e[q], v); };
+      const double pa = along(a), pb = along(b), pc = along(c);
       lo_[3 * q + u] = std::min({pa, pb, pc});
       hi_[3 * q + u] = std::max({pa, pb, pc});
-      radius_[3 * q + u] = 0.5 * l1 + kTouch * l1 * scale;
+      radius_[3 * q + u] = 0.5 * l1[u] + kTouch * l1[u] * scale;
     }
+  }
   n_ = cross(e[0], e[1]);
   n_dot_a_ = dot(n_, a);
   const double l1 = std::fabs(n_.x) + std::fabs(n_.y) + std::fabs(n_.z);

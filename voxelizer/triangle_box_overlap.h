@@ -27,16 +27,51 @@ class TriangleVoxelTest {
   bool overlaps(int i, int j, int k) const {
     const Vec3 centre{double(i - o_[0]) + 0.5, double(j - o_[1]) + 0.5, double(k - o_[2]) + 0.5};
     if (std::fabs(dot(n_, centre) - n_dot_a_) > n_radius_) return false;
-    for (int e = 0; e < 9; ++e) {
-      const double pc = dot(axis_[e], centre);
-      if (lo_[e] - pc > radius_[e] || hi_[e] - pc < -radius_[e]) return false;
+    for (int q = 0; q < 3; ++q) {
+      const double p[3] = {along_x(e_[q], centre), along_y(e_[q], centre), along_z(e_[q], centre)};
+      for (int u = 0; u < 3; ++u) {
+        const int a = 3 * q + u;
+        if (lo_[a] - p[u] > radius_[a] || hi_[a] - p[u] < -radius_[a]) return false;
+      }
     }
     return true;
   }
 
+  // fn(i) for every i in [i0, i1] with overlaps(i, j, k), the same answers: what does not depend on i once.
+  template <class Fn>
+  void row(int j, int k, int i0, int i1, Fn&& fn) const {
+    const double cy = double(j - o_[1]) + 0.5, cz = double(k - o_[2]) + 0.5;
+    const Vec3 yz{0, cy, cz};
+    double ex_cz[3], ex_cy[3];
+    for (int q = 0; q < 3; ++q) {
+      const double p = along_x(e_[q], yz);
+      if (lo_[3 * q] - p > radius_[3 * q] || hi_[3 * q] - p < -radius_[3 * q]) return;  // no i can pass
+      ex_cz[q] = e_[q].x * cz, ex_cy[q] = e_[q].x * cy;
+    }
+    const double ny_cy = n_.y * cy, nz_cz = n_.z * cz;
+    for (int i = i0; i <= i1; ++i) {
+      const double cx = double(i - o_[0]) + 0.5;
+      if (std::fabs((n_.x * cx + ny_cy) + nz_cz - n_dot_a_) > n_radius_) continue;
+      bool in = true;
+      for (int q = 0; q < 3 && in; ++q) {
+        const double py = ex_cz[q] - e_[q].z * cx, pz = e_[q].y * cx - ex_cy[q];
+        const int a = 3 * q;
+        in = !(lo_[a + 1] - py > radius_[a + 1] || hi_[a + 1] - py < -radius_[a + 1]) &&
+             !(lo_[a + 2] - pz > radius_[a + 2] || hi_[a + 2] - pz < -radius_[a + 2]);
+      }
+      if (in) fn(i);
+    }
+  }
+
+  // v's projection on the axis e x u for the unit vectors u = x, y, z: dot(cross(e, u), v) with the zero
+  // component left out, the same to the bit (x * 0 adds nothing, and the other two terms keep their order).
+  static double along_x(Vec3 e, Vec3 v) { return e.z * v.y - e.y * v.z; }
+  static double along_y(Vec3 e, Vec3 v) { return e.x * v.z - e.z * v.x; }
+  static double along_z(Vec3 e, Vec3 v) { return e.y * v.x - e.x * v.y; }
+
  private:
   int o_[3];
-  Vec3 n_, axis_[9];
+  Vec3 n_, e_[3];  // the triangle's normal and edges
   double n_dot_a_, n_radius_, lo_[9], hi_[9], radius_[9];  // radii include the touching tolerance
 };
 
