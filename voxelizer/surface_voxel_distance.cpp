@@ -9,6 +9,18 @@
 #include <memory>
 
 namespace voxshell {
+namespace {
+
+// Set bits of x, inline (the baseline x86-64 build has no POPCNT instruction: __builtin_popcountll is a call
+// into libgcc there).
+inline uint32_t popcount64(uint64_t x) {
+  x -= (x >> 1) & 0x5555555555555555ull;
+  x = (x & 0x3333333333333333ull) + ((x >> 2) & 0x3333333333333333ull);
+  x = (x + (x >> 4)) & 0x0F0F0F0F0F0F0F0Full;
+  return uint32_t((x * 0x0101010101010101ull) >> 56);
+}
+
+}  // namespace
 
 void surface_voxel_distance(const GridSpec& g, const std::vector<Triangle>& tris, const TriangleBvh* bvh,
                             const std::vector<uint64_t>& seeds, const std::vector<size_t>& row_start,
@@ -92,7 +104,7 @@ void surface_voxel_distance(const GridSpec& g, const std::vector<Triangle>& tris
           uint32_t before = 0;
           for (size_t q = 0; q < words_per_row; ++q) {
             rank[base + q] = before;
-            before += uint32_t(__builtin_popcountll(bits[base + q]));
+            before += popcount64(bits[base + q]);
           }
         }
       for (size_t b = bin_start[size_t(s)]; b < bin_start[size_t(s) + 1]; ++b) {
@@ -122,7 +134,7 @@ void surface_voxel_distance(const GridSpec& g, const std::vector<Triangle>& tris
               if (!m0) continue;
               // The seeds of the word below lo_bit, then one more for each bit taken.
               size_t next_id = row_start[row] + rank[base + size_t(q)] +
-                               size_t(__builtin_popcountll(word & ((uint64_t(1) << lo_bit) - 1)));
+                               size_t(popcount64(word & ((uint64_t(1) << lo_bit) - 1)));
               for (uint64_t m = m0; m; m &= m - 1) {
                 const int bit = __builtin_ctzll(m);
                 const size_t id = next_id++;
