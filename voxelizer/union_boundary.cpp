@@ -418,6 +418,7 @@ bool has_overlapping_components(const std::vector<Vec3>& vertices,
   // Through shared vertices, so that a single connected mesh costs no edge analysis (this runs before every
   // voxelization); parts joined only at an edge or a vertex need --union on.
   const std::vector<uint32_t> comp = vertex_components(vertices.size(), triangles);
+  if (std::all_of(comp.begin(), comp.end(), [](uint32_t c) { return c == 0; })) return false;  // one part
   struct Box {
     Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   };
