@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cstring>
 
 #include "voxelizer/grid.h"
 #include "voxelizer/simd_clones.h"
@@ -36,9 +37,12 @@ void surface_seeds(const GridSpec& g, const VoxelStates& state, std::vector<uint
       size_t pos = row_start[row];
       const size_t end = row_start[row + 1];
       const uint8_t* st = state.data() + row * g.nx;
-      // Rows without surface voxels (most) are not read.
-      for (uint32_t i = solid ? uint32_t((*solid)[row].lo) : 0; pos < end; ++i)
-        if (st[i] == kSurface) seeds[pos++] = row * g.nx + i;
+      // Rows without surface voxels (most) are not read; memchr jumps the runs between surface voxels.
+      const uint8_t* at = st + (solid ? (*solid)[row].lo : 0);
+      for (; pos < end; ++at) {
+        at = static_cast<const uint8_t*>(std::memchr(at, kSurface, size_t(st + g.nx - at)));
+        seeds[pos++] = row * g.nx + uint64_t(at - st);
+      }
     }
   });
 }
