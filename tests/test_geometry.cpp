@@ -18,8 +18,8 @@
 #include "voxelizer/point_triangle_distance.h"
 #include "voxelizer/scan_convert.h"
 #include "voxelizer/surface_voxel_distance.h"
-#include "voxelizer/triangle_frame_batch.h"
 #include "voxelizer/triangle_box_overlap.h"
+#include "voxelizer/triangle_frame_batch.h"
 
 namespace voxshell {
 namespace {
@@ -145,7 +145,7 @@ TEST(PointTriangleDistance, FrameBatchEqualsClosestPoint) {
   std::uniform_real_distribution<double> u(-3, 3);
   std::uniform_int_distribution<uint32_t> column(0, 400);
   auto rand_vec = [&] { return Vec3{u(rng), u(rng), u(rng)}; };
-  std::printf("frame_dist2_batch: %s\n", dist2_batch_avx512() ? "AVX-512, eight lanes" : "one at a time");
+  std::printf("frame_dist2_batch: %s\n", frame_dist2_batch_avx512() ? "AVX-512, eight lanes" : "one at a time");
   for (uint32_t n = 1; n <= 70; ++n) {
     const double y = 100 + u(rng) * 30 + 0.5, z = 200 + u(rng) * 30 + 0.5;
     std::vector<TriangleFrame> frames(n);

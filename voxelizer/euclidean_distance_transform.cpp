@@ -165,7 +165,8 @@ __attribute__((always_inline)) inline bool window_group(const int32_t* f, const 
 }
 
 // Along a line: f holds n packed() values with kWindow + kLanes words of kNoValue on both sides; cap: each
-// voxel's cap (< kMaxValue). best and src (the minimizing voxel) out; false if the window is not enough for some voxel.
+// voxel's cap (< kMaxValue). best and src (the minimizing voxel) out; false if the window is not enough for some
+// voxel.
 VOXSHELL_WIDE_CLONES
 bool window_row(const int32_t* f, int n, const int32_t* cap, int32_t* best, int32_t* src) {
   LaneInts lane;
@@ -186,12 +187,12 @@ bool window_row(const int32_t* f, int n, const int32_t* cap, int32_t* best, int3
   return true;
 }
 
-// The y pass works on blocks of kLanes neighbouring y-lines (i, *, k) of one z-plane, copied row by row
-// (a row segment, one cache line, at a time) into a buffer of rows kLanes words wide: each lane is a line, and a
-// window step reads one row of the buffer. in: the block's n rows (kOutside outside the region); f: the lanes'
-// squared distances along z (packed()), kWindow rows of kNoValue either side of rows [0, n); out: each voxel's nearest seed
-// so far (in's words where they are kOutside). seed_z: the seeds' z; k the plane's. false if the window is not
-// enough for some voxel (out then incomplete).
+// The y pass works on blocks of kLanes neighbouring y-lines (i, *, k) of one z-plane, copied row by row (a row
+// segment, one cache line, at a time) into a buffer of rows kLanes words wide: each lane is a line, and a window
+// step reads one row of the buffer. in: the block's n rows (kOutside outside the region); f: the lanes' squared
+// distances along z (packed()), kWindow rows of kNoValue either side of rows [0, n); out: each voxel's nearest
+// seed so far (in's words where they are kOutside). seed_z: the seeds' z; k the plane's. false if the window is
+// not enough for some voxel (out then incomplete).
 VOXSHELL_WIDE_CLONES
 bool window_block(const uint32_t* __restrict in, int32_t* __restrict f, const int32_t* __restrict seed_z, int32_t k,
                   int32_t window_cap, int n, uint32_t* __restrict out) {
@@ -414,6 +415,10 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
   });
 
   const bool narrow = cap2 < kMaxValue - int64_t(kWindow) * kWindow;  // else every line takes the envelope
+#if VOXSHELL_HAVE_AVX512_GATHER
+  // (The gather's indices are signed 32-bit.)
+  const bool gather = avx512_gather() && seeds.size() < (size_t(1) << 31);
+#endif
   const int32_t window_cap = narrow ? int32_t(cap2) : 0;
   tbb::enumerable_thread_specific<LineBuffers> buffers;
   tbb::enumerable_thread_specific<RowBuffers> row_buffers;
@@ -513,7 +518,7 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
       // Sources beyond every voxel's cap serve none.
 #if VOXSHELL_HAVE_AVX512_GATHER
       const int64_t line_cap =
-          avx512_gather()
+          gather
               ? x_row_caps_avx512(w, yz.data(), view.j, view.k, cap2, n, rb.partial.data(), rb.caps64.data(), &any)
               : x_row_caps(w, yz.data(), view.j, view.k, cap2, n, rb.partial.data(), rb.caps64.data(), &any);
 #else

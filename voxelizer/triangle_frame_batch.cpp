@@ -113,7 +113,7 @@ void frames_avx512(const TriangleFrame* const* frames, const uint32_t* x, double
 #pragma GCC pop_options
 #endif
 
-bool dist2_batch_avx512() {
+bool frame_dist2_batch_avx512() {
 #if VOXSHELL_HAVE_AVX512_BATCH
   static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
                           __builtin_cpu_supports("avx512vl");
@@ -126,7 +126,7 @@ bool dist2_batch_avx512() {
 void frame_dist2_batch(const TriangleFrame* const* frames, const uint32_t* x, double y, double z, uint32_t n,
                        double* d2) {
 #if VOXSHELL_HAVE_AVX512_BATCH
-  if (dist2_batch_avx512()) {
+  if (frame_dist2_batch_avx512()) {
     frames_avx512(frames, x, y, z, n, d2);
     return;
   }

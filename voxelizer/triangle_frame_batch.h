@@ -17,6 +17,6 @@ void frame_dist2_batch(const TriangleFrame* const* frames, const uint32_t* x, do
                        double* d2);
 
 // Whether frame_dist2_batch() uses its eight-lane AVX-512 body on this CPU (else frame_dist2() a point at a time).
-bool dist2_batch_avx512();
+bool frame_dist2_batch_avx512();
 
 }  // namespace voxshell

@@ -746,7 +746,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
           std::fill(row_vals + hi, row_vals + g.nx, far_exterior);
         }
         // Distances to triangles a batch at a time: the triangles are fetched ahead of the arithmetic, and the
-        // square roots are taken together. Each value goes in signed and clamped (as signed() below), in mesh
+        // square roots are taken together. Each value goes in signed and clamped (signed_value()), in mesh
         // units.
         constexpr uint32_t kBatch = 64;
         uint32_t at[kBatch];
