@@ -205,13 +205,17 @@ TEST(TriangleVoxelTest, EqualsSeparatingAxisTest) {
           ASSERT_EQ(test.overlaps(i, j, k), want) << q << " " << i << " " << j << " " << k;
           overlaps += want;
         }
-    // row(): the same voxels as overlaps(), a row at a time.
+    // row(): whole rows at once (overlaps() asks a row of one voxel), against the same reference.
+    const Vec3 lo = vmin(v[0], vmin(v[1], v[2])), hi = vmax(v[0], vmax(v[1], v[2]));
     for (int k = -1; k <= 3; ++k)
       for (int j = -1; j <= 3; ++j) {
+        if (j + 1 < lo.y || j > hi.y || k + 1 < lo.z || k > hi.z) continue;
+        const int i0 = std::max(-1, int(std::ceil(lo.x)) - 1), i1 = std::min(3, int(std::floor(hi.x)));
         std::vector<int> got, want;
-        test.row(j, k, -1, 3, [&](int i) { got.push_back(i); });
-        for (int i = -1; i <= 3; ++i)
-          if (test.overlaps(i, j, k)) want.push_back(i);
+        test.row(j, k, i0, i1, [&](int i) { got.push_back(i); });
+        for (int i = i0; i <= i1; ++i)
+          if (triangle_box_overlap({i + 0.5, j + 0.5, k + 0.5}, {0.5, 0.5, 0.5}, v[0], v[1], v[2]))
+            want.push_back(i);
         ASSERT_EQ(got, want) << q << " row " << j << " " << k;
       }
   }

@@ -196,7 +196,7 @@ bool window_row(const int32_t* f, int n, const int32_t* cap, int32_t* best, int3
 VOXSHELL_WIDE_CLONES
 bool window_block(const uint32_t* __restrict in, int32_t* __restrict f, const int32_t* __restrict seed_z, int32_t k,
                   int32_t window_cap, int n, uint32_t* __restrict out) {
-  // Loads without a condition (seed 0 stands in for a word without a seed) so that the loops vectorise.
+  // A load without a condition (seed 0 stands in for a word without a seed): no branch in the loop.
   const size_t words = size_t(n) * kLanes;
   for (size_t q = 0; q < words; ++q) {
     const uint32_t s = in[q];

@@ -25,19 +25,13 @@ class TriangleVoxelTest {
  public:
   TriangleVoxelTest(Vec3 a, Vec3 b, Vec3 c);
   bool overlaps(int i, int j, int k) const {
-    const Vec3 centre{double(i - o_[0]) + 0.5, double(j - o_[1]) + 0.5, double(k - o_[2]) + 0.5};
-    if (std::fabs(dot(n_, centre) - n_dot_a_) > n_radius_) return false;
-    for (int q = 0; q < 3; ++q) {
-      const double p[3] = {along_x(e_[q], centre), along_y(e_[q], centre), along_z(e_[q], centre)};
-      for (int u = 0; u < 3; ++u) {
-        const int a = 3 * q + u;
-        if (lo_[a] - p[u] > radius_[a] || hi_[a] - p[u] < -radius_[a]) return false;
-      }
-    }
-    return true;
+    bool hit = false;
+    row(j, k, i, i, [&](int) { hit = true; });
+    return hit;
   }
 
-  // fn(i) for every i in [i0, i1] with overlaps(i, j, k), the same answers: what does not depend on i once.
+  // fn(i) for every i in [i0, i1] whose voxel (i, j, k) the triangle touches: what does not depend on i once a
+  // row.
   template <class Fn>
   void row(int j, int k, int i0, int i1, Fn&& fn) const {
     const double cy = double(j - o_[1]) + 0.5, cz = double(k - o_[2]) + 0.5;

@@ -782,10 +782,9 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       // far exterior value.
       if (region)
         tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 256), [&](const tbb::blocked_range<size_t>& r) {
-          uint64_t local[3] = {0, 0, 0};
+          uint64_t* local = class_counts.local().data();
           for (size_t row = r.begin(); row != r.end(); ++row)
             if (spans[row].lo >= spans[row].hi) classify_row(row, local);
-          for (int q = 0; q < 3; ++q) counts[q].fetch_add(local[q], std::memory_order_relaxed);
         });
       class_counts.combine_each([&](const std::array<uint64_t, 3>& c) {
         for (int q = 0; q < 3; ++q) counts[q].fetch_add(c[q], std::memory_order_relaxed);
