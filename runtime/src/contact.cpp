@@ -132,17 +132,20 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
     run_first = first, run_end = first + count;
   };
   // A cluster is clear of the obstacle when its sphere misses the grid, or when the depth at its centre is
-  // more negative than its radius plus the lookup's slack (signed distance is 1-Lipschitz).
-  auto clear = [&](const vs_pointshell_node& nd) {
+  // more negative than its radius plus the lookup's slack (signed distance is 1-Lipschitz). It is inside
+  // when that depth is more positive than the same margin: then no cluster under it can be clear, and its
+  // points are taken in one run without testing any of them.
+  enum Verdict { kStraddles, kClear, kInside };
+  auto classify = [&](const vs_pointshell_node& nd) {
     const double cl[3] = {nd.centre[0], nd.centre[1], nd.centre[2]};
     double c[3];
     R.apply(cl, c);
     for (int a = 0; a < 3; ++a) c[a] += pose->p[a];
-    if (m.outside(c) > nd.radius) return true;
+    if (m.outside(c) > nd.radius) return kClear;
     uint32_t ijk[3];
-    if (!m.voxel(c, ijk)) return false;
-    const double v = m.value(m.index(ijk));
-    return -v * (1 - relative_slack) >= double(nd.radius) + lookup_slack;
+    if (!m.voxel(c, ijk)) return kStraddles;
+    const double v = m.value(m.index(ijk)) * (1 - relative_slack), margin = double(nd.radius) + lookup_slack;
+    return -v >= margin ? kClear : (v >= margin ? kInside : kStraddles);
   };
 
   // The walk, depth first. Pass 0 with a budget only counts what each cut depth would cost; the evaluating
@@ -163,12 +166,14 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
       const Entry e = stack[--top];
       const vs_pointshell_node& nd = shell->nodes[e.node];
       // Small clusters are evaluated without a test: their points cost about what the test would.
-      if ((nd.count > kUntestedPoints || top == 0) && clear(nd)) {
+      const Verdict verdict = nd.count > kUntestedPoints || top == 0 ? classify(nd) : kStraddles;
+      if (verdict == kClear) {
         skipped += pass == 1;
         continue;
       }
       // A small cluster or a leaf, or a hierarchy deeper than the stack (a hostile file): all its points.
-      const bool run = nd.child_count == 0 || nd.count <= kUntestedPoints ||
+      // Under a budget an inside cluster is refined like any other, so that the cut can find its level.
+      const bool run = nd.child_count == 0 || nd.count <= kUntestedPoints || (verdict == kInside && !budget) ||
                        top + int(nd.child_count) > kStack || e.depth + 1 >= uint32_t(kStack);
       if (pass == 0) {
         ++nodes_at[e.depth];

@@ -232,14 +232,15 @@ VS_AVX512 VS_INLINE __m512i brick_index(const Consts& c, __m512i i, __m512i j, _
   return _mm512_or_si512(_mm512_slli_epi32(b, 4), off);
 }
 
-// Depths of 16 points (q = P - C local, n the local normal) and which were read (ok).
+// Pass 1 of a block, 16 points (q = P - C local): their grid coordinates u, and what the voxmap gives them:
+// nearest, the value of the voxel; trilinear, the interpolated depth; -inf where a point is not read (invalid
+// lane, outside the grid).
 template <bool kTrilinear, bool kBricks>
-VS_AVX512 VS_INLINE __m512 depth16(const Consts& c, const __m512 q[3], const __m512 n[3], __mmask16 valid,
-                                   __mmask16& ok) {
-  __m512 u[3];
+VS_AVX512 VS_INLINE __m512 lookup16(const Consts& c, const __m512 q[3], __mmask16 valid, __m512 u[3]) {
   for (int a = 0; a < 3; ++a)
     u[a] = _mm512_fmadd_ps(c.A[a][0], q[0],
                            _mm512_fmadd_ps(c.A[a][1], q[1], _mm512_fmadd_ps(c.A[a][2], q[2], c.b[a])));
+  const __m512 none = _mm512_set1_ps(-HUGE_VALF);
   __mmask16 in = valid;
   if (kTrilinear) {
     __m512i fi[3];
@@ -272,9 +273,7 @@ VS_AVX512 VS_INLINE __m512 depth16(const Consts& c, const __m512 q[3], const __m
     }
     const __m512 x00 = lerp(v000, v100, t[0]), x10 = lerp(v010, v110, t[0]);
     const __m512 x01 = lerp(v001, v101, t[0]), x11 = lerp(v011, v111, t[0]);
-    const __m512 d = lerp(lerp(x00, x10, t[1]), lerp(x01, x11, t[1]), t[2]);
-    ok = in & _mm512_cmp_ps_mask(d, c.far, _CMP_GT_OQ);
-    return d;
+    return _mm512_mask_mov_ps(none, in, lerp(lerp(x00, x10, t[1]), lerp(x01, x11, t[1]), t[2]));
   }
   __m512i ii[3];
   for (int a = 0; a < 3; ++a) {
@@ -282,22 +281,21 @@ VS_AVX512 VS_INLINE __m512 depth16(const Consts& c, const __m512 q[3], const __m
     ii[a] = _mm512_cvt_roundps_epi32(u[a], _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
     in &= _mm512_cmplt_epu32_mask(ii[a], c.dimi[a]);
   }
-  __m512 v;
-  if (kBricks) {
-    v = _mm512_mask_i32gather_ps(c.zero, in, brick_index(c, ii[0], ii[1], ii[2]), c.bricks, 4);
-  } else {
-    const __m512i idx = _mm512_add_epi32(
-        ii[0], _mm512_add_epi32(_mm512_mullo_epi32(ii[1], c.vsy), _mm512_mullo_epi32(ii[2], c.vsz)));
-    v = gather(c.values, c.f32, c.scale, c.v0, in, idx);
-  }
-  ok = in & _mm512_cmp_ps_mask(v, c.far, _CMP_GT_OQ);
-  // d = v + h sum_a ((i_a + 0.5) - u_a) (R N)_a
+  if (kBricks) return _mm512_mask_i32gather_ps(none, in, brick_index(c, ii[0], ii[1], ii[2]), c.bricks, 4);
+  const __m512i idx = _mm512_add_epi32(
+      ii[0], _mm512_add_epi32(_mm512_mullo_epi32(ii[1], c.vsy), _mm512_mullo_epi32(ii[2], c.vsz)));
+  return _mm512_mask_mov_ps(none, in, gather(c.values, c.f32, c.scale, c.v0, in, idx));
+}
+
+// Pass 2, nearest: the depth at the points from their voxels' value v (n the local normal):
+// d = v + h sum_a ((i_a + 0.5) - u_a) (R N)_a, where u_a - i_a is u_a's fraction (exact in float).
+VS_AVX512 VS_INLINE __m512 plane16(const Consts& c, __m512 v, const __m512 u[3], const __m512 n[3]) {
   __m512 plane = c.zero;
   for (int a = 0; a < 3; ++a) {
     const __m512 na =
         _mm512_fmadd_ps(c.R[a][0], n[0], _mm512_fmadd_ps(c.R[a][1], n[1], _mm512_mul_ps(c.R[a][2], n[2])));
-    const __m512 off = _mm512_sub_ps(_mm512_add_ps(_mm512_cvtepi32_ps(ii[a]), c.half), u[a]);
-    plane = _mm512_fmadd_ps(off, na, plane);
+    const __m512 frac = _mm512_reduce_ps(u[a], _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    plane = _mm512_fmadd_ps(_mm512_sub_ps(c.half, frac), na, plane);
   }
   return _mm512_fmadd_ps(plane, c.h, v);
 }
@@ -305,7 +303,8 @@ VS_AVX512 VS_INLINE __m512 depth16(const Consts& c, const __m512 q[3], const __m
 // Float sums per lane, flushed into the double sums every 16 steps (256 points).
 struct Acc {
   __m512 dn[3], dq[3], maxd;
-  uint32_t contacts = 0, evaluated = 0, steps = 0;
+  __m512i contacts, evaluated;  // per lane
+  uint32_t steps = 0;
 };
 
 VS_AVX512 VS_INLINE void flush(Acc& acc, ContactSums& S) {
@@ -319,12 +318,13 @@ VS_AVX512 VS_INLINE void flush(Acc& acc, ContactSums& S) {
 VS_AVX512 VS_INLINE void start(Acc& acc) {
   for (int a = 0; a < 3; ++a) acc.dn[a] = _mm512_setzero_ps(), acc.dq[a] = _mm512_setzero_ps();
   acc.maxd = _mm512_setzero_ps();
+  acc.contacts = acc.evaluated = _mm512_setzero_si512();
 }
 
 VS_AVX512 VS_INLINE void finish(Acc& acc, ContactSums& S) {
   flush(acc, S);
-  S.contacts += acc.contacts;
-  S.evaluated += acc.evaluated;
+  S.contacts += uint32_t(_mm512_reduce_add_epi32(acc.contacts));
+  S.evaluated += uint32_t(_mm512_reduce_add_epi32(acc.evaluated));
   const double md = _mm512_reduce_max_ps(acc.maxd);
   if (md > S.max_depth) S.max_depth = md;
 }
@@ -332,10 +332,11 @@ VS_AVX512 VS_INLINE void finish(Acc& acc, ContactSums& S) {
 // The points with depth > 0 add d N and d (q x N) (m, when the layout holds it, else computed).
 VS_AVX512 VS_INLINE void add16(Acc& acc, __m512 d, __mmask16 ok, const __m512 q[3], const __m512 n[3],
                                const __m512* m) {
-  acc.evaluated += uint32_t(__builtin_popcount(ok));
+  const __m512i minus_one = _mm512_set1_epi32(-1);
+  acc.evaluated = _mm512_mask_sub_epi32(acc.evaluated, ok, acc.evaluated, minus_one);
   const __mmask16 hit = ok & _mm512_cmp_ps_mask(d, _mm512_setzero_ps(), _CMP_GT_OQ);
   if (!hit) return;
-  acc.contacts += uint32_t(__builtin_popcount(hit));
+  acc.contacts = _mm512_mask_sub_epi32(acc.contacts, hit, acc.contacts, minus_one);
   const __m512 dm = _mm512_maskz_mov_ps(hit, d);
   acc.maxd = _mm512_max_ps(acc.maxd, dm);
   for (int a = 0; a < 3; ++a) acc.dn[a] = _mm512_fmadd_ps(dm, n[a], acc.dn[a]);
@@ -351,9 +352,14 @@ VS_AVX512 VS_INLINE void add16(Acc& acc, __m512 d, __mmask16 ok, const __m512 q[
   acc.dq[2] = _mm512_fmadd_ps(dm, cz, acc.dq[2]);
 }
 
-// One range in steps of 16 points: from the file's interleaved layout, transposed in registers, or (kSoa)
-// from the attached structure-of-arrays layout (vs_pointshell_attach_soa: q, N and q x N, 16 aligned lanes a
-// load, the lanes outside [first, first + count) masked off).
+// One range, in blocks of kBlock points and steps of 16: from the file's interleaved layout, transposed in
+// registers, or (kSoa) from the attached structure-of-arrays layout (vs_pointshell_attach_soa: q, N and q x N,
+// 16 aligned lanes a load, the lanes outside [first, first + count) masked off). Pass 1 reads the voxmap for
+// the whole block, pass 2 turns the values into forces: with the voxel reads of a block close together in the
+// instruction stream, many more of their cache misses are in flight at once than if every read were followed
+// by the arithmetic that uses it (the reads of a large grid mostly miss the second-level cache).
+constexpr uint32_t kBlock = 256;
+
 template <bool kTrilinear, bool kBricks, bool kSoa>
 VS_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
                        ContactSums& S) {
@@ -365,27 +371,44 @@ VS_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32
   const float* arr[9] = {};
   if (kSoa)
     for (int k = 0; k < 9; ++k) arr[k] = shell.soa + size_t(k) * shell.soa_stride;
+  alignas(64) float bu[3][kBlock], bq[3][kBlock], bv[kBlock];
   const uint32_t end = first + count;
-  for (uint32_t i = kSoa ? first & ~15u : first; i < end; i += 16) {
-    __mmask16 valid = end - i >= 16 ? __mmask16(0xFFFF) : first_bits(end - i);
-    if (kSoa && i < first) valid &= __mmask16(~first_bits(first - i));
-    __m512 q[3], nv[3], m[3];
-    if (kSoa) {
-      for (int a = 0; a < 3; ++a) {
-        q[a] = _mm512_load_ps(arr[a] + i);
-        nv[a] = _mm512_load_ps(arr[3 + a] + i);
-        m[a] = _mm512_load_ps(arr[6 + a] + i);
+  for (uint32_t b = kSoa ? first & ~15u : first; b < end; b += kBlock) {
+    const uint32_t bend = end - b > kBlock ? b + kBlock : end;
+    for (uint32_t i = b, s = 0; i < bend; i += 16, s += 16) {
+      __mmask16 valid = bend - i >= 16 ? __mmask16(0xFFFF) : first_bits(bend - i);
+      if (kSoa && i < first) valid &= __mmask16(~first_bits(first - i));
+      __m512 q[3], u[3];
+      if (kSoa) {
+        for (int a = 0; a < 3; ++a) q[a] = _mm512_load_ps(arr[a] + i);
+      } else {
+        __m512 p[3];
+        load16(shell.points + 3 * uint64_t(i), bend - i >= 16 ? 16 : bend - i, tr, p[0], p[1], p[2]);
+        for (int a = 0; a < 3; ++a) q[a] = _mm512_sub_ps(p[a], c.cl[a]), _mm512_store_ps(bq[a] + s, q[a]);
       }
-    } else {
-      const uint32_t n = end - i >= 16 ? 16 : end - i;
-      load16(shell.points + 3 * uint64_t(i), n, tr, q[0], q[1], q[2]);
-      load16(shell.normals + 3 * uint64_t(i), n, tr, nv[0], nv[1], nv[2]);
-      for (int a = 0; a < 3; ++a) q[a] = _mm512_sub_ps(q[a], c.cl[a]);
+      _mm512_store_ps(bv + s, lookup16<kTrilinear, kBricks>(c, q, valid, u));
+      if (!kTrilinear)
+        for (int a = 0; a < 3; ++a) _mm512_store_ps(bu[a] + s, u[a]);
     }
-    __mmask16 ok;
-    const __m512 d = depth16<kTrilinear, kBricks>(c, q, nv, valid, ok);
-    add16(acc, d, ok, q, nv, kSoa ? m : nullptr);
-    if (++acc.steps == 16) flush(acc, S);
+    for (uint32_t i = b, s = 0; i < bend; i += 16, s += 16) {
+      const __m512 v = _mm512_load_ps(bv + s);
+      const __mmask16 ok = _mm512_cmp_ps_mask(v, c.far, _CMP_GT_OQ);
+      __m512 q[3], nv[3], m[3];
+      if (kSoa) {
+        for (int a = 0; a < 3; ++a) nv[a] = _mm512_load_ps(arr[3 + a] + i), m[a] = _mm512_load_ps(arr[6 + a] + i);
+      } else {
+        load16(shell.normals + 3 * uint64_t(i), bend - i >= 16 ? 16 : bend - i, tr, nv[0], nv[1], nv[2]);
+        for (int a = 0; a < 3; ++a) q[a] = _mm512_load_ps(bq[a] + s);
+      }
+      __m512 d = v;
+      if (!kTrilinear) {
+        __m512 u[3];
+        for (int a = 0; a < 3; ++a) u[a] = _mm512_load_ps(bu[a] + s);
+        d = plane16(c, v, u, nv);
+      }
+      add16(acc, d, ok, q, nv, kSoa ? m : nullptr);
+      if (++acc.steps == 16) flush(acc, S);
+    }
   }
   finish(acc, S);
 }
