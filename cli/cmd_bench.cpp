@@ -130,10 +130,10 @@ struct BenchScene {
   std::unique_ptr<char, void (*)(void*)> map_bytes{nullptr, &std::free};
   size_t map_size = 0;
   std::string shell_bytes;
-  std::vector<unsigned char> soa;
+  std::vector<unsigned char> blocks;
   vs_voxmap map{}, bricked_map{};
   std::unique_ptr<char, void (*)(void*)> bricks{nullptr, &std::free};
-  vs_pointshell file_shell{}, soa_shell{};
+  vs_pointshell file_shell{}, blocks_shell{};
 };
 
 Status make_scene(size_t points, int grid, BenchScene& sc) {
@@ -165,9 +165,9 @@ Status make_scene(size_t points, int grid, BenchScene& sc) {
   if (vs_voxmap_open(sc.map_bytes.get(), sc.map_size, 0, &sc.map) != VS_OK ||
       vs_pointshell_open(sc.shell_bytes.data(), sc.shell_bytes.size(), 0, &sc.file_shell) != VS_OK)
     return Status{Code::kInvalidInput, "bench: could not open the synthetic scene"};
-  sc.soa_shell = sc.file_shell;
-  sc.soa.resize(vs_pointshell_soa_size(&sc.soa_shell));
-  vs_pointshell_attach_soa(&sc.soa_shell, sc.soa.data(), sc.soa.size());
+  sc.blocks_shell = sc.file_shell;
+  sc.blocks.resize(vs_pointshell_blocks_size(&sc.blocks_shell));
+  vs_pointshell_attach_blocks(&sc.blocks_shell, sc.blocks.data(), sc.blocks.size());
   sc.bricked_map = sc.map;
   const size_t bricks_size = vs_voxmap_bricks_size(&sc.map);
   sc.bricks.reset(huge_alloc(bricks_size));
@@ -208,7 +208,7 @@ Timing time_ticks(const vs_voxmap& map, const vs_pointshell& shell, vs_depth_mod
 struct KernelChoice {
   const char* name;
   uint32_t kernel;
-  bool soa, bricks;
+  bool blocks, bricks;
 };
 
 // How long this machine holds a spinning thread off the CPU: the largest gap between two readings of the
@@ -293,8 +293,9 @@ int run_bench(const Args& a) {
                                 : KernelChoice{"scalar", VS_KERNEL_SCALAR, false, false});
   for (const KernelChoice& k : {KernelChoice{"scalar", VS_KERNEL_SCALAR, false, false},
                                 KernelChoice{"simd", VS_KERNEL_SIMD, false, false},
-                                KernelChoice{"simd_soa", VS_KERNEL_SIMD, true, false},
-                                KernelChoice{"simd_bricks", VS_KERNEL_SIMD, false, true}})
+                                KernelChoice{"simd_blocks", VS_KERNEL_SIMD, true, false},
+                                KernelChoice{"simd_bricks", VS_KERNEL_SIMD, false, true},
+                                KernelChoice{"simd_blocks_bricks", VS_KERNEL_SIMD, true, true}})
     if (a.kernel == "all" || a.kernel == k.name) kernels.push_back(k);
   std::vector<size_t> point_counts{a.points};
   std::vector<int> grids{a.grid}, thread_counts{a.threads};
@@ -318,7 +319,7 @@ int run_bench(const Args& a) {
         for (const KernelChoice& k : kernels) {
           if (k.kernel == VS_KERNEL_SIMD && !have_simd) continue;
           vs_contact_set_kernel(k.kernel);
-          const vs_pointshell& shell = k.soa ? sc.soa_shell : sc.file_shell;
+          const vs_pointshell& shell = k.blocks ? sc.blocks_shell : sc.file_shell;
           const vs_voxmap& vm = k.bricks ? sc.bricked_map : sc.map;
           const Timing tn = time_ticks(vm, shell, VS_DEPTH_NEAREST, th, a.repeats);
           const Timing tt = time_ticks(vm, shell, VS_DEPTH_TRILINEAR, th, a.repeats);
@@ -399,10 +400,10 @@ void add_bench(CLI::App& app, Runner& run) {
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   c->add_option("--kernel", a->kernel,
-                "auto (the default kernel), scalar, simd (the file's layouts), simd_soa (the shell's "
-                "attached layout), simd_bricks (the voxmap's bricks) or all")
+                "auto (the default kernel), scalar, simd (the file's layouts), simd_blocks (the shell's "
+                "compact blocks), simd_bricks (the voxmap's bricks), simd_blocks_bricks (both) or all")
       ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "all", "scalar", "simd", "simd_soa", "simd_bricks"}));
+      ->check(CLI::IsMember({"auto", "all", "scalar", "simd", "simd_blocks", "simd_bricks", "simd_blocks_bricks"}));
   c->add_option("--repeats", a->repeats, "Ticks to time (the median is reported)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));

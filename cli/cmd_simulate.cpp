@@ -46,6 +46,14 @@ int run_simulate(const Args& a) {
   vs_voxmap map;
   vs_pointshell shell;
   if (int rc = open_voxmap_and_shell(a.map, a.shell, map_bytes, shell_bytes, map, shell)) return rc;
+  // The kernel's fast layouts, as a driver would attach them: the shell's compact blocks always, the voxmap's
+  // bricks once its values outgrow a core's second-level cache (a few MB).
+  std::vector<unsigned char> blocks(vs_pointshell_blocks_size(&shell)), bricks;
+  vs_pointshell_attach_blocks(&shell, blocks.data(), blocks.size());
+  if (map.voxel_count * sizeof(float) > (size_t(4) << 20)) {
+    bricks.resize(vs_voxmap_bricks_size(&map));
+    vs_voxmap_attach_bricks(&map, bricks.data(), bricks.size());
+  }
   vs_pose start;
   {
     std::istringstream in(a.start);

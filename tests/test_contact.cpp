@@ -20,13 +20,13 @@ namespace {
 // A voxmap and a point shell kept as bytes, with views into them, as a driver would hold them.
 struct Scene {
   std::string map_bytes, shell_bytes;
-  std::vector<unsigned char> soa;     // the kernel's layout of the shell, when attached
+  std::vector<unsigned char> blocks;  // the kernel's compact layout of the shell, when attached
   std::vector<unsigned char> bricks;  // and of the voxmap
   vs_voxmap map;
   vs_pointshell shell;
 };
 
-bool g_attach_soa = false;     // open_scene() attaches the structure-of-arrays layout
+bool g_attach_blocks = false;  // open_scene() attaches the shell's compact blocks
 bool g_attach_bricks = false;  // and the voxmap's bricks
 
 std::string voxmap_bytes(const TriangleMesh& mesh, double h, vs_method method = VS_METHOD_EXACT,
@@ -61,9 +61,9 @@ void open_scene(Scene& sc) {
   ASSERT_EQ(vs_voxmap_open(sc.map_bytes.data(), sc.map_bytes.size(), VS_VERIFY_PAYLOAD, &sc.map), VS_OK);
   ASSERT_EQ(vs_pointshell_open(sc.shell_bytes.data(), sc.shell_bytes.size(), VS_VERIFY_PAYLOAD, &sc.shell),
             VS_OK);
-  if (g_attach_soa) {
-    sc.soa.resize(vs_pointshell_soa_size(&sc.shell));
-    ASSERT_EQ(vs_pointshell_attach_soa(&sc.shell, sc.soa.data(), sc.soa.size()), VS_OK);
+  if (g_attach_blocks) {
+    sc.blocks.resize(vs_pointshell_blocks_size(&sc.shell));
+    ASSERT_EQ(vs_pointshell_attach_blocks(&sc.shell, sc.blocks.data(), sc.blocks.size()), VS_OK);
   }
   if (g_attach_bricks) {
     sc.bricks.resize(vs_voxmap_bricks_size(&sc.map));
@@ -94,35 +94,59 @@ vs_contact_result contact(const Scene& sc, vs_pose pose, double k, vs_depth_mode
 constexpr vs_pose kIdentity{{0, 0, 0}, {1, 0, 0, 0}};
 
 // Every contact test runs with each kernel: the portable scalar one (double), and the SIMD one (float, where
-// the CPU has it; elsewhere it is the scalar one again) over the file's layout and over the attached one.
-constexpr uint32_t kSimdSoa = 3;  // the test's name for the SIMD kernel over the structure-of-arrays layout
-constexpr uint32_t kSimdBricks = 4;  // and over the voxmap's bricks
+// the CPU has it; elsewhere it is the scalar one again) over the file's layout, the shell's compact blocks,
+// the voxmap's bricks, and both.
+constexpr uint32_t kSimdBlocks = 3;  // the test's names for the SIMD kernel over the attached layouts
+constexpr uint32_t kSimdBricks = 4;
+constexpr uint32_t kSimdBlocksBricks = 5;
 class Contact : public ::testing::TestWithParam<uint32_t> {
  protected:
   void SetUp() override {
-    vs_contact_set_kernel(GetParam() >= kSimdSoa ? uint32_t(VS_KERNEL_SIMD) : GetParam());
-    g_attach_soa = GetParam() == kSimdSoa;
-    g_attach_bricks = GetParam() == kSimdBricks;
+    vs_contact_set_kernel(GetParam() >= kSimdBlocks ? uint32_t(VS_KERNEL_SIMD) : GetParam());
+    g_attach_blocks = GetParam() == kSimdBlocks || GetParam() == kSimdBlocksBricks;
+    g_attach_bricks = GetParam() == kSimdBricks || GetParam() == kSimdBlocksBricks;
   }
   void TearDown() override {
     vs_contact_set_kernel(VS_KERNEL_AUTO);
-    g_attach_soa = false;
+    g_attach_blocks = false;
     g_attach_bricks = false;
   }
 };
 INSTANTIATE_TEST_SUITE_P(Kernels, Contact,
-                         ::testing::Values(uint32_t(VS_KERNEL_SCALAR), uint32_t(VS_KERNEL_SIMD), kSimdSoa,
-                                           kSimdBricks),
+                         ::testing::Values(uint32_t(VS_KERNEL_SCALAR), uint32_t(VS_KERNEL_SIMD), kSimdBlocks,
+                                           kSimdBricks, kSimdBlocksBricks),
                          [](const ::testing::TestParamInfo<uint32_t>& i) {
                            return std::string(i.param == VS_KERNEL_SCALAR ? "scalar"
                                               : i.param == VS_KERNEL_SIMD ? "simd"
-                                              : i.param == kSimdSoa       ? "simd_soa"
-                                                                          : "simd_bricks");
+                                              : i.param == kSimdBlocks    ? "simd_blocks"
+                                              : i.param == kSimdBricks    ? "simd_bricks"
+                                                                          : "simd_blocks_bricks");
                          });
 
 // Tolerance t for the double-precision kernel; float rounding (a few 1e-7 of the magnitude) for the SIMD one.
 double tol(double t, double magnitude) {
   return vs_contact_kernel() == VS_KERNEL_SIMD ? std::max(t, 2e-6 * (1 + std::fabs(magnitude))) : t;
+}
+
+// How far the shell's attached blocks may move a point (the largest block's rounding, scale / 2 per axis);
+// 0 without blocks.
+double block_slack(const vs_pointshell& shell) {
+  double worst = 0;
+  for (uint32_t b = 0; shell.blocks && b < shell.block_count; ++b)
+    worst = std::max(worst, 0.5 * std::sqrt(3.0) * double(shell.blocks[b].scale));
+  return worst;
+}
+
+// The shell that the blocks hold: the file's shell with every point and normal replaced by its rounding.
+PointShellData as_blocks_hold(PointShellData s, const vs_pointshell& view) {
+  for (size_t i = 0; i < s.points.size(); ++i) {
+    const vs_pointshell_block& bk = view.blocks[i / 16];
+    for (int a = 0; a < 3; ++a) {
+      s.points[i][a] = float(double(bk.origin[a]) + double(bk.scale) * bk.q16[a][i % 16] + view.center_of_mass[a]);
+      s.normals[i][a] = float(bk.n16[a][i % 16] / 32767.0);
+    }
+  }
+  return s;
 }
 
 TEST_P(Contact, OnePointUnderAFaceHasTheClosedFormForceAndTorque) {
@@ -201,7 +225,7 @@ TEST_P(Contact, CubeShellPressedIntoAFace) {
   const vs_contact_result r = contact(sc, vs_pose{{0, 0, 1 - delta}, {1, 0, 0, 0}}, k, VS_DEPTH_NEAREST);
   // Every bottom point is exactly delta deep; side points push sideways only; nothing else is inside.
   EXPECT_NEAR(r.force[2], k * delta * double(bottom), 1e-4 * k * delta * double(bottom));
-  EXPECT_NEAR(r.max_depth, delta, 1e-6);
+  EXPECT_NEAR(r.max_depth, delta, 1e-6 + block_slack(sc.shell));
   EXPECT_GE(r.contacts, bottom);
   // The clusters high above the face are skipped without touching their points.
   EXPECT_GT(r.skipped_clusters, 0u);
@@ -464,6 +488,53 @@ TEST(ContactPool, EachVoxmapGetsThePairsResult) {
 // voxmaps, both depth modes, a shell whose point count is no multiple of 16. Per point the two agree to float
 // rounding, so a contact decision may differ only for a point within rounding of a voxel face or of zero
 // depth.
+TEST(PointShellBlocks, HoldEveryPointWithinItsBlocksRounding) {
+  PointShellOptions o;
+  o.points = 1001;
+  auto shell = build_point_shell(test::make_icosphere({0.3, -0.2, 0.1}, 0.5, 3), o);
+  ASSERT_TRUE(shell.ok());
+  // Sixteen equal points: a block whose extent is zero along every axis.
+  for (int k = 0; k < 16; ++k) shell->points[16 + k] = shell->points[16];
+  Scene sc;
+  sc.shell_bytes = encode_pointshell(shell.value());
+  ASSERT_EQ(vs_pointshell_open(sc.shell_bytes.data(), sc.shell_bytes.size(), 0, &sc.shell), VS_OK);
+  const uint32_t n = sc.shell.point_count;
+  ASSERT_NE(n % 16, 0u);
+  std::vector<unsigned char> mem(vs_pointshell_blocks_size(&sc.shell));
+  EXPECT_EQ(vs_pointshell_attach_blocks(&sc.shell, mem.data(), mem.size() - 1), VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(sc.shell.blocks, nullptr);
+  ASSERT_EQ(vs_pointshell_attach_blocks(&sc.shell, mem.data(), mem.size()), VS_OK);
+  ASSERT_EQ(sc.shell.block_count, (n + 15) / 16);
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(sc.shell.blocks) % 64, 0u);
+  for (uint32_t b = 0; b < sc.shell.block_count; ++b) {
+    const vs_pointshell_block& bk = sc.shell.blocks[b];
+    double extent = 0;  // the block's largest side, in double
+    for (int a = 0; a < 3; ++a) {
+      double lo = HUGE_VAL, hi = -HUGE_VAL;
+      for (uint32_t i = 16 * b; i < std::min(n, 16 * b + 16); ++i)
+        lo = std::min(lo, double(sc.shell.points[3 * i + a])), hi = std::max(hi, double(sc.shell.points[3 * i + a]));
+      extent = std::max(extent, hi - lo);
+    }
+    EXPECT_LE(double(bk.scale), extent / 65534 * (1 + 1e-5) + 1e-12) << b;
+    for (uint32_t l = 0; l < 16; ++l) {
+      const uint32_t i = 16 * b + l;
+      for (int a = 0; a < 3; ++a) {
+        if (i >= n) {  // past the last point: zero, so that a stray lane adds nothing
+          EXPECT_EQ(bk.q16[a][l], 0);
+          EXPECT_EQ(bk.n16[a][l], 0);
+          continue;
+        }
+        const double q = double(sc.shell.points[3 * i + a]) - sc.shell.center_of_mass[a];
+        const double held = double(bk.origin[a]) + double(bk.scale) * bk.q16[a][l];
+        EXPECT_LE(std::fabs(held - q), 0.5 * double(bk.scale) + 1e-7 * (1 + std::fabs(q))) << i << " " << a;
+        EXPECT_LE(std::fabs(bk.n16[a][l] / 32767.0 - double(sc.shell.normals[3 * i + a])), 0.5 / 32767 + 1e-12);
+      }
+    }
+  }
+  // The block of equal points: no extent but the float origin's rounding.
+  EXPECT_LE(sc.shell.blocks[1].scale, 1e-7f * 0.5f / 32767);
+}
+
 TEST(ContactKernels, SimdAgreesWithScalar) {
   if (vs_contact_set_kernel(VS_KERNEL_SIMD) != VS_KERNEL_SIMD) GTEST_SKIP() << "no SIMD kernel on this CPU";
   vs_contact_set_kernel(VS_KERNEL_AUTO);
@@ -485,13 +556,17 @@ TEST(ContactKernels, SimdAgreesWithScalar) {
     sc.map_bytes = encode_voxmap(vm.value(), enc);
     sc.shell_bytes = encode_pointshell(shell.value());
     open_scene(sc);
-    Scene soa;
-    soa.map_bytes = sc.map_bytes;
-    soa.shell_bytes = sc.shell_bytes;
-    g_attach_soa = true;
-    open_scene(soa);
-    g_attach_soa = false;
-    ASSERT_NE(soa.shell.soa, nullptr);
+    Scene blocks;
+    blocks.map_bytes = sc.map_bytes;
+    blocks.shell_bytes = sc.shell_bytes;
+    g_attach_blocks = true;
+    open_scene(blocks);
+    g_attach_blocks = false;
+    ASSERT_NE(blocks.shell.blocks, nullptr);
+    Scene held;
+    held.map_bytes = sc.map_bytes;
+    held.shell_bytes = encode_pointshell(as_blocks_hold(shell.value(), blocks.shell));
+    open_scene(held);
     Scene bricked;
     bricked.map_bytes = sc.map_bytes;
     bricked.shell_bytes = sc.shell_bytes;
@@ -509,17 +584,22 @@ TEST(ContactKernels, SimdAgreesWithScalar) {
         vs_contact_set_kernel(VS_KERNEL_SIMD);
         const vs_contact_result b = contact(sc, pose, 7, mode);
         vs_contact_set_kernel(VS_KERNEL_AUTO);
-        // The attached layout gives the same per-point arithmetic but for q, q x N rounded once from double.
-        const vs_contact_result e = contact(soa, pose, 7, mode);
+        // The blocks give the scalar kernel's sums over the shell they hold (their 16-bit rounding of it):
+        // the same per-point arithmetic in float.
+        vs_contact_set_kernel(VS_KERNEL_SCALAR);
+        const vs_contact_result held_a = contact(held, pose, 7, mode);
+        vs_contact_set_kernel(VS_KERNEL_AUTO);
+        const vs_contact_result e = contact(blocks, pose, 7, mode);
         // The bricks hold the same values (int16 ones as float): the same sums as the file's layout.
         const vs_contact_result g = contact(bricked, pose, 7, mode);
         EXPECT_LE(std::abs(int(b.contacts) - int(g.contacts)), 1) << t;
         for (int i = 0; i < 3; ++i)
           EXPECT_NEAR(b.force[i], g.force[i], 1e-5 * (7 * a.max_depth * double(a.contacts) + 1e-6));
-        EXPECT_LE(std::abs(int(a.contacts) - int(e.contacts)), 1) << t;
+        EXPECT_LE(std::abs(int(held_a.contacts) - int(e.contacts)), 1) << t;
         for (int i = 0; i < 3; ++i) {
-          EXPECT_NEAR(a.force[i], e.force[i], 1e-5 * (7 * a.max_depth * double(a.contacts) + 1e-6)) << t;
-          EXPECT_NEAR(a.torque[i], e.torque[i], 1.5e-5 * (7 * a.max_depth * double(a.contacts) + 1e-6)) << t;
+          const double hs = 7 * held_a.max_depth * double(held_a.contacts) + 1e-6;
+          EXPECT_NEAR(held_a.force[i], e.force[i], 1e-5 * hs) << t;
+          EXPECT_NEAR(held_a.torque[i], e.torque[i], 1.5e-5 * hs) << t;
         }
         contacts += a.contacts;
         EXPECT_LE(std::abs(int(a.contacts) - int(b.contacts)), 1) << t;

@@ -1,7 +1,8 @@
 // Per-point VPS depths and force sums over a range of shell points (contact_kernel.h): McNeely, Puterbaugh
-// and Troy (1999) with the tangent-plane depth, or trilinear depth. The AVX-512 form keeps the points in the
-// file's interleaved layout and transposes 16 at a time in registers (two permutes per coordinate), reads the
-// voxmap with masked gathers, and accumulates in float per lane, flushed into double every 256 points.
+// and Troy (1999) with the tangent-plane depth, or trilinear depth. The AVX-512 form takes the points from
+// the file's interleaved layout (16 triples transposed in registers, two permutes per coordinate) or from the
+// shell's compact 16-bit blocks, reads the voxmap with masked gathers for a span of points before the
+// arithmetic on them, and accumulates in float per lane, flushed into double every 256 points.
 #include "contact_kernel.h"
 
 #include <cmath>
@@ -193,7 +194,8 @@ struct Consts {
   const float* bricks;
 };
 
-VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, Consts& c) {
+// nscale: the unit of the normals the kernel is given (1 / 32767 for the blocks' 16-bit ones), folded into R.
+VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, Consts& c) {
   const vs_voxmap& m = *F.map;
   c.values = m.values;
   c.f32 = m.encoding == VS_ENCODING_F32;
@@ -201,7 +203,7 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, Consts& c) {
   c.v0 = stored_value(m, 0);
   for (int r = 0; r < 3; ++r) {
     for (int k = 0; k < 3; ++k)
-      c.A[r][k] = _mm512_set1_ps(float(F.A[r][k])), c.R[r][k] = _mm512_set1_ps(float(F.R[r][k]));
+      c.A[r][k] = _mm512_set1_ps(float(F.A[r][k])), c.R[r][k] = _mm512_set1_ps(float(F.R[r][k] * nscale));
     c.b[r] = _mm512_set1_ps(float(F.b[r]));
     c.cl[r] = _mm512_set1_ps(float(F.c_local[r]));
     c.dimf[r] = _mm512_set1_ps(float(m.dims[r]));
@@ -300,16 +302,17 @@ VS_AVX512 VS_INLINE __m512 plane16(const Consts& c, __m512 v, const __m512 u[3],
   return _mm512_fmadd_ps(plane, c.h, v);
 }
 
-// Float sums per lane, flushed into the double sums every 16 steps (256 points).
+// Float sums per lane, flushed into the double sums every 16 steps (256 points); nscale as make_consts().
 struct Acc {
   __m512 dn[3], dq[3], maxd;
   __m512i contacts, evaluated;  // per lane
   uint32_t steps = 0;
+  double nscale = 1;
 };
 
 VS_AVX512 VS_INLINE void flush(Acc& acc, ContactSums& S) {
   for (int a = 0; a < 3; ++a) {
-    S.dn[a] += hsum(acc.dn[a]), S.dqn[a] += hsum(acc.dq[a]);
+    S.dn[a] += acc.nscale * hsum(acc.dn[a]), S.dqn[a] += acc.nscale * hsum(acc.dq[a]);
     acc.dn[a] = _mm512_setzero_ps(), acc.dq[a] = _mm512_setzero_ps();
   }
   acc.steps = 0;
@@ -329,9 +332,8 @@ VS_AVX512 VS_INLINE void finish(Acc& acc, ContactSums& S) {
   if (md > S.max_depth) S.max_depth = md;
 }
 
-// The points with depth > 0 add d N and d (q x N) (m, when the layout holds it, else computed).
-VS_AVX512 VS_INLINE void add16(Acc& acc, __m512 d, __mmask16 ok, const __m512 q[3], const __m512 n[3],
-                               const __m512* m) {
+// The points with depth > 0 add d N and d (q x N).
+VS_AVX512 VS_INLINE void add16(Acc& acc, __m512 d, __mmask16 ok, const __m512 q[3], const __m512 n[3]) {
   const __m512i minus_one = _mm512_set1_epi32(-1);
   acc.evaluated = _mm512_mask_sub_epi32(acc.evaluated, ok, acc.evaluated, minus_one);
   const __mmask16 hit = ok & _mm512_cmp_ps_mask(d, _mm512_setzero_ps(), _CMP_GT_OQ);
@@ -340,10 +342,6 @@ VS_AVX512 VS_INLINE void add16(Acc& acc, __m512 d, __mmask16 ok, const __m512 q[
   const __m512 dm = _mm512_maskz_mov_ps(hit, d);
   acc.maxd = _mm512_max_ps(acc.maxd, dm);
   for (int a = 0; a < 3; ++a) acc.dn[a] = _mm512_fmadd_ps(dm, n[a], acc.dn[a]);
-  if (m) {
-    for (int a = 0; a < 3; ++a) acc.dq[a] = _mm512_fmadd_ps(dm, m[a], acc.dq[a]);
-    return;
-  }
   const __m512 cx = _mm512_fmsub_ps(q[1], n[2], _mm512_mul_ps(q[2], n[1]));
   const __m512 cy = _mm512_fmsub_ps(q[2], n[0], _mm512_mul_ps(q[0], n[2]));
   const __m512 cz = _mm512_fmsub_ps(q[0], n[1], _mm512_mul_ps(q[1], n[0]));
@@ -352,40 +350,46 @@ VS_AVX512 VS_INLINE void add16(Acc& acc, __m512 d, __mmask16 ok, const __m512 q[
   acc.dq[2] = _mm512_fmadd_ps(dm, cz, acc.dq[2]);
 }
 
-// One range, in blocks of kBlock points and steps of 16: from the file's interleaved layout, transposed in
-// registers, or (kSoa) from the attached structure-of-arrays layout (vs_pointshell_attach_soa: q, N and q x N,
-// 16 aligned lanes a load, the lanes outside [first, first + count) masked off). Pass 1 reads the voxmap for
-// the whole block, pass 2 turns the values into forces: with the voxel reads of a block close together in the
+// One range, in spans of kSpan points and steps of 16: from the file's interleaved layout, transposed in
+// registers, or (kBlocks) from the attached compact layout (vs_pointshell_attach_blocks: 16-bit q and N, one
+// block a step, the lanes outside [first, first + count) masked off). Pass 1 reads the voxmap for the whole
+// span, pass 2 turns the values into forces: with the voxel reads of a span close together in the
 // instruction stream, many more of their cache misses are in flight at once than if every read were followed
 // by the arithmetic that uses it (the reads of a large grid mostly miss the second-level cache).
-constexpr uint32_t kBlock = 256;
+constexpr uint32_t kSpan = 256;
 
-template <bool kTrilinear, bool kBricks, bool kSoa>
+VS_AVX512 VS_INLINE __m512 load_i16(const int16_t* p) {
+  return _mm512_cvtepi32_ps(_mm512_cvtepi16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))));
+}
+
+template <bool kTrilinear, bool kBricks, bool kBlocks>
 VS_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
                        ContactSums& S) {
   const Transpose tr = load_transpose();
+  const double nscale = kBlocks ? 1.0 / 32767 : 1.0;
   Consts c;
-  make_consts(F, c);
+  make_consts(F, nscale, c);
   Acc acc;
   start(acc);
-  const float* arr[9] = {};
-  if (kSoa)
-    for (int k = 0; k < 9; ++k) arr[k] = shell.soa + size_t(k) * shell.soa_stride;
-  alignas(64) float bu[3][kBlock], bq[3][kBlock], bv[kBlock];
+  acc.nscale = nscale;
+  alignas(64) float bu[3][kSpan], bq[3][kSpan], bv[kSpan];
   const uint32_t end = first + count;
-  for (uint32_t b = kSoa ? first & ~15u : first; b < end; b += kBlock) {
-    const uint32_t bend = end - b > kBlock ? b + kBlock : end;
+  for (uint32_t b = kBlocks ? first & ~15u : first; b < end; b += kSpan) {
+    const uint32_t bend = end - b > kSpan ? b + kSpan : end;
     for (uint32_t i = b, s = 0; i < bend; i += 16, s += 16) {
       __mmask16 valid = bend - i >= 16 ? __mmask16(0xFFFF) : first_bits(bend - i);
-      if (kSoa && i < first) valid &= __mmask16(~first_bits(first - i));
       __m512 q[3], u[3];
-      if (kSoa) {
-        for (int a = 0; a < 3; ++a) q[a] = _mm512_load_ps(arr[a] + i);
+      if (kBlocks) {
+        if (i < first) valid &= __mmask16(~first_bits(first - i));
+        const vs_pointshell_block& bk = shell.blocks[i >> 4];
+        const __m512 scale = _mm512_set1_ps(bk.scale);
+        for (int a = 0; a < 3; ++a) q[a] = _mm512_fmadd_ps(load_i16(bk.q16[a]), scale, _mm512_set1_ps(bk.origin[a]));
       } else {
         __m512 p[3];
         load16(shell.points + 3 * uint64_t(i), bend - i >= 16 ? 16 : bend - i, tr, p[0], p[1], p[2]);
-        for (int a = 0; a < 3; ++a) q[a] = _mm512_sub_ps(p[a], c.cl[a]), _mm512_store_ps(bq[a] + s, q[a]);
+        for (int a = 0; a < 3; ++a) q[a] = _mm512_sub_ps(p[a], c.cl[a]);
       }
+      for (int a = 0; a < 3; ++a) _mm512_store_ps(bq[a] + s, q[a]);
       _mm512_store_ps(bv + s, lookup16<kTrilinear, kBricks>(c, q, valid, u));
       if (!kTrilinear)
         for (int a = 0; a < 3; ++a) _mm512_store_ps(bu[a] + s, u[a]);
@@ -393,41 +397,42 @@ VS_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32
     for (uint32_t i = b, s = 0; i < bend; i += 16, s += 16) {
       const __m512 v = _mm512_load_ps(bv + s);
       const __mmask16 ok = _mm512_cmp_ps_mask(v, c.far, _CMP_GT_OQ);
-      __m512 q[3], nv[3], m[3];
-      if (kSoa) {
-        for (int a = 0; a < 3; ++a) nv[a] = _mm512_load_ps(arr[3 + a] + i), m[a] = _mm512_load_ps(arr[6 + a] + i);
+      __m512 q[3], nv[3];
+      if (kBlocks) {
+        const vs_pointshell_block& bk = shell.blocks[i >> 4];
+        for (int a = 0; a < 3; ++a) nv[a] = load_i16(bk.n16[a]);
       } else {
         load16(shell.normals + 3 * uint64_t(i), bend - i >= 16 ? 16 : bend - i, tr, nv[0], nv[1], nv[2]);
-        for (int a = 0; a < 3; ++a) q[a] = _mm512_load_ps(bq[a] + s);
       }
+      for (int a = 0; a < 3; ++a) q[a] = _mm512_load_ps(bq[a] + s);
       __m512 d = v;
       if (!kTrilinear) {
         __m512 u[3];
         for (int a = 0; a < 3; ++a) u[a] = _mm512_load_ps(bu[a] + s);
         d = plane16(c, v, u, nv);
       }
-      add16(acc, d, ok, q, nv, kSoa ? m : nullptr);
+      add16(acc, d, ok, q, nv);
       if (++acc.steps == 16) flush(acc, S);
     }
   }
   finish(acc, S);
 }
 
-template <bool kSoa>
+template <bool kBlocks>
 VS_AVX512 void range_layout(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
                             ContactSums& S) {
   if (F.map->bricks)
-    F.trilinear ? range_t<true, true, kSoa>(F, shell, first, count, S)
-                : range_t<false, true, kSoa>(F, shell, first, count, S);
+    F.trilinear ? range_t<true, true, kBlocks>(F, shell, first, count, S)
+                : range_t<false, true, kBlocks>(F, shell, first, count, S);
   else
-    F.trilinear ? range_t<true, false, kSoa>(F, shell, first, count, S)
-                : range_t<false, false, kSoa>(F, shell, first, count, S);
+    F.trilinear ? range_t<true, false, kBlocks>(F, shell, first, count, S)
+                : range_t<false, false, kBlocks>(F, shell, first, count, S);
 }
 
 // The layouts attached to the shell and the voxmap pick the instance.
 VS_AVX512 void range_avx512(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
                             ContactSums& S) {
-  if (shell.soa && shell.soa_stride >= shell.point_count)
+  if (shell.blocks && uint64_t(shell.block_count) * 16 >= shell.point_count)
     range_layout<true>(F, shell, first, count, S);
   else
     range_layout<false>(F, shell, first, count, S);

@@ -1,6 +1,7 @@
 // Reader for the compact point-shell file (formats/VPS_SPEC.md). Every header field and every hierarchy index
 // is checked before a view is handed out, so that a truncated, corrupt or hostile file yields a status and
 // never an out-of-bounds read, a cycle or an infinite loop in a traversal.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -159,34 +160,44 @@ vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_p
 
 }  // extern "C"
 
-extern "C" size_t vs_pointshell_soa_size(const vs_pointshell* shell) {
+extern "C" size_t vs_pointshell_blocks_size(const vs_pointshell* shell) {
   if (!shell) return 0;
-  const size_t stride = (size_t(shell->point_count) + 15) / 16 * 16;
-  return 9 * stride * sizeof(float) + 64;
+  return (size_t(shell->point_count) + 15) / 16 * sizeof(vs_pointshell_block) + 64;
 }
 
-extern "C" vs_status vs_pointshell_attach_soa(vs_pointshell* shell, void* memory, size_t size) {
-  if (!shell || !memory || !shell->points || !shell->normals || size < vs_pointshell_soa_size(shell))
+extern "C" vs_status vs_pointshell_attach_blocks(vs_pointshell* shell, void* memory, size_t size) {
+  if (!shell || !memory || !shell->points || !shell->normals || size < vs_pointshell_blocks_size(shell))
     return VS_ERR_INVALID_ARGUMENT;
-  const uint32_t stride = (shell->point_count + 15) / 16 * 16;
-  float* base = reinterpret_cast<float*>((reinterpret_cast<uintptr_t>(memory) + 63) / 64 * 64);
-  float* a[9];
-  for (int k = 0; k < 9; ++k) a[k] = base + size_t(k) * stride;
-  for (uint32_t i = 0; i < stride; ++i) {
-    if (i >= shell->point_count) {
-      for (int k = 0; k < 9; ++k) a[k][i] = 0;
-      continue;
+  const uint32_t count = (shell->point_count + 15) / 16;
+  auto* blocks = reinterpret_cast<vs_pointshell_block*>((reinterpret_cast<uintptr_t>(memory) + 63) / 64 * 64);
+  for (uint32_t k = 0; k < count; ++k) {
+    vs_pointshell_block& bk = blocks[k];
+    std::memset(&bk, 0, sizeof bk);
+    const uint32_t first = 16 * k, n = std::min<uint32_t>(16, shell->point_count - first);
+    double q[16][3], lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    for (uint32_t l = 0; l < n; ++l)
+      for (int a = 0; a < 3; ++a) {
+        q[l][a] = double(shell->points[3 * size_t(first + l) + a]) - shell->center_of_mass[a];
+        lo[a] = std::min(lo[a], q[l][a]), hi[a] = std::max(hi[a], q[l][a]);
+      }
+    // The float origin and scale as the kernel will use them; the scale rounded up so that every point fits.
+    double half = 0;
+    for (int a = 0; a < 3; ++a) {
+      bk.origin[a] = float(0.5 * (lo[a] + hi[a]));
+      half = std::max({half, hi[a] - double(bk.origin[a]), double(bk.origin[a]) - lo[a]});
     }
-    const float* P = shell->points + 3 * size_t(i);
-    const float* N = shell->normals + 3 * size_t(i);
-    const double q[3] = {P[0] - shell->center_of_mass[0], P[1] - shell->center_of_mass[1],
-                         P[2] - shell->center_of_mass[2]};
-    const double n[3] = {N[0], N[1], N[2]};
-    const double m[3] = {q[1] * n[2] - q[2] * n[1], q[2] * n[0] - q[0] * n[2], q[0] * n[1] - q[1] * n[0]};
-    for (int c = 0; c < 3; ++c) a[c][i] = float(q[c]), a[3 + c][i] = N[c], a[6 + c][i] = float(m[c]);
+    bk.scale = float(half / 32767);
+    if (double(bk.scale) * 32767 < half) bk.scale = std::nextafter(bk.scale, HUGE_VALF);
+    for (uint32_t l = 0; l < n; ++l)
+      for (int a = 0; a < 3; ++a) {
+        const double t = bk.scale > 0 ? (q[l][a] - double(bk.origin[a])) / double(bk.scale) : 0;
+        bk.q16[a][l] = int16_t(std::clamp(std::lround(t), -32767L, 32767L));
+        const double nn = double(shell->normals[3 * size_t(first + l) + a]) * 32767;
+        bk.n16[a][l] = int16_t(std::clamp(std::lround(nn), -32767L, 32767L));
+      }
   }
-  shell->soa = base;
-  shell->soa_stride = stride;
+  shell->blocks = blocks;
+  shell->block_count = count;
   return VS_OK;
 }
 

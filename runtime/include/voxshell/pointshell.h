@@ -67,11 +67,23 @@ typedef struct vs_pointshell {
   const float* points;  /* 3 floats per point */
   const float* normals; /* 3 floats per point, unit, inward */
   const vs_pointshell_node* nodes;
-  /* Optional, set by vs_pointshell_attach_soa(): the kernel's layout (null after vs_pointshell_open). */
-  const float* soa;
-  uint32_t soa_stride; /* floats per array: point_count rounded up to a multiple of 16 */
+  /* Optional, set by vs_pointshell_attach_blocks(): the kernel's compact layout (null after
+   * vs_pointshell_open). */
+  const struct vs_pointshell_block* blocks;
+  uint32_t block_count; /* point_count / 16, rounded up */
   uint32_t reserved;
 } vs_pointshell;
+
+/* One block of the compact layout: points 16 b .. 16 b + 15 (lanes past point_count are zero), 208 bytes.
+ * q = P - C (C the centre of mass) is stored as q = origin + scale * q16, per block, so that it is within
+ * scale / 2 (1 / 65534 of the block's extent) of the double-precision value; the unit normal as N = n16 /
+ * 32767, within 1.6e-5 per component. */
+typedef struct vs_pointshell_block {
+  float origin[3];
+  float scale;
+  int16_t q16[3][16]; /* [axis][lane] */
+  int16_t n16[3][16];
+} vs_pointshell_block;
 
 /* Validate a point shell held in data[0..size) and fill *out with a view into it. The header and the
  * hierarchy (every index in range, children after their parent and covering its points) are always checked,
@@ -86,15 +98,16 @@ vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_p
 uint32_t vs_pointshell_subtrees(const vs_pointshell* shell, uint32_t at_least, uint32_t* nodes,
                                 uint32_t capacity);
 
-/* The SIMD contact kernel's layout of a shell, built once in caller-owned memory: nine float arrays of
- * soa_stride entries, 64-byte aligned, holding for every point q = P - C (C the centre of mass), its normal N
- * and the lever-arm product q x N, each computed in double and rounded once. With it, vs_contact_pair() reads
- * 16 points per step without transposing them and needs no cross product per point. Not needed for
- * correctness. vs_pointshell_soa_size() gives the bytes to provide (alignment slack included);
- * vs_pointshell_attach_soa() fills `memory` and points shell->soa into it. The memory must outlive every use
- * of the shell. */
-size_t vs_pointshell_soa_size(const vs_pointshell* shell);
-vs_status vs_pointshell_attach_soa(vs_pointshell* shell, void* memory, size_t size);
+/* The SIMD contact kernel's layout of a shell, built once in caller-owned memory: the points in blocks of 16
+ * (vs_pointshell_block), 13 bytes a point instead of the file's 24, so that a shell of 100k points and the
+ * voxels it touches stay in a core's second-level cache from one tick to the next (a tick then streams its
+ * points at that cache's bandwidth, not the last level's). The price is the 16-bit rounding described at
+ * vs_pointshell_block: depths within about 1e-4 of a voxel of the file's floats for blocks a few voxels
+ * across. Not needed for correctness. vs_pointshell_blocks_size() gives the bytes to provide (alignment slack
+ * included); vs_pointshell_attach_blocks() fills `memory` and points shell->blocks into it. The memory must
+ * outlive every use of the shell. */
+size_t vs_pointshell_blocks_size(const vs_pointshell* shell);
+vs_status vs_pointshell_attach_blocks(vs_pointshell* shell, void* memory, size_t size);
 
 #ifdef __cplusplus
 }
