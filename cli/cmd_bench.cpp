@@ -1,4 +1,5 @@
-// voxshell bench runtime [--points N] [--grid G] [--threads T] [--kernel K] [--repeats R] [--sweep] [--json]:
+// voxshell bench runtime [--points N] [--grid G] [--threads T] [--kernel K] [--encoding E] [--repeats R] [--sweep]
+// [--json]:
 // nanoseconds per shell point per tick of the runtime's contact kernels (voxshell/contact.h), side by side,
 // on a synthetic scene built in memory: a box voxmap of about G^3 voxels and an N-point sphere shell sunk
 // wholly inside it, so that every point is read and in contact. Medians of R ticks; with T threads the
@@ -71,6 +72,7 @@ struct Args {
   size_t points = 100000;
   int grid = 128, repeats = 200, threads = 1;
   std::string kernel = "auto";
+  std::string encoding = "f32";  // runtime: the voxmap's values
   bool json = false, sweep = false, csv = false, check = false, build_largest = false;
   double duration = 10;
   bool repeats_given = false, resolutions_given = false;
@@ -136,14 +138,14 @@ struct BenchScene {
   vs_pointshell file_shell{}, blocks_shell{};
 };
 
-Status make_scene(size_t points, int grid, BenchScene& sc) {
+Status make_scene(size_t points, int grid, vs_encoding encoding, BenchScene& sc) {
   VoxelizeOptions vo;
   vo.resolution = std::max(8, grid - 8);  // the margin brings the grid to about G
   vo.method = VS_METHOD_CHAMFER;
   auto map = voxelize(box_mesh(1.0), vo);
   if (!map.ok()) return map.status();
   {
-    const std::string bytes = encode_voxmap(map.value(), VS_ENCODING_F32);
+    const std::string bytes = encode_voxmap(map.value(), encoding);
     sc.map_bytes = std::unique_ptr<char, void (*)(void*)>(huge_copy(bytes), &std::free);
     sc.map_size = bytes.size();
   }
@@ -314,7 +316,8 @@ int run_bench(const Args& a) {
   for (int g : grids) {
     for (size_t np : point_counts) {
       BenchScene sc;
-      if (Status st = make_scene(np, g, sc); !st.ok()) return fail(st);
+      const vs_encoding enc = a.encoding == "i16" ? VS_ENCODING_I16 : VS_ENCODING_F32;
+      if (Status st = make_scene(np, g, enc, sc); !st.ok()) return fail(st);
       for (int th : thread_counts) {
         for (const KernelChoice& k : kernels) {
           if (k.kernel == VS_KERNEL_SIMD && !have_simd) continue;
@@ -328,6 +331,7 @@ int run_bench(const Args& a) {
                              {"grid", {sc.map.dims[0], sc.map.dims[1], sc.map.dims[2]}},
                              {"threads", th},
                              {"kernel", k.name},
+                             {"encoding", a.encoding},
                              {"ns_per_point", tn.ns_per_point},
                              {"contacts", tn.contacts},
                              {"nearest",
@@ -399,6 +403,9 @@ void add_bench(CLI::App& app, Runner& run) {
   c->add_option("--threads", a->threads, "Threads sharing each tick's subtrees")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
+  c->add_option("--encoding", a->encoding, "The voxmap's values: f32, or i16 (half the bytes, 4x4x2 bricks)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"f32", "i16"}));
   c->add_option("--kernel", a->kernel,
                 "auto (the default kernel), scalar, simd (the file's layouts), simd_blocks (the shell's "
                 "compact blocks), simd_bricks (the voxmap's bricks), simd_blocks_bricks (both) or all")

@@ -488,6 +488,42 @@ TEST(ContactPool, EachVoxmapGetsThePairsResult) {
 // voxmaps, both depth modes, a shell whose point count is no multiple of 16. Per point the two agree to float
 // rounding, so a contact decision may differ only for a point within rounding of a voxel face or of zero
 // depth.
+TEST(VoxmapBricks, HoldEveryVoxelWhereTheHeaderSays) {
+  VoxelizeOptions o;
+  o.voxel_size = 0.09;  // odd dimensions: every brick count rounds up, so padding is checked too
+  o.method = VS_METHOD_CHAMFER;
+  auto vm = voxelize(test::make_box({-0.41, -0.4, -0.3}, {0.5, 0.4, 0.3}), o);
+  ASSERT_TRUE(vm.ok());
+  for (vs_encoding enc : {VS_ENCODING_F32, VS_ENCODING_I16}) {
+    const std::string bytes = encode_voxmap(vm.value(), enc);
+    vs_voxmap m;
+    ASSERT_EQ(vs_voxmap_open(bytes.data(), bytes.size(), 0, &m), VS_OK);
+    ASSERT_TRUE(m.dims[0] % 4 && m.dims[1] % 4 && m.dims[2] % 2) << m.dims[0] << " " << m.dims[1] << " " << m.dims[2];
+    std::vector<unsigned char> mem(vs_voxmap_bricks_size(&m) + 1);
+    EXPECT_EQ(vs_voxmap_attach_bricks(&m, mem.data() + 1, vs_voxmap_bricks_size(&m) - 1), VS_ERR_INVALID_ARGUMENT);
+    ASSERT_EQ(vs_voxmap_attach_bricks(&m, mem.data() + 1, vs_voxmap_bricks_size(&m)), VS_OK);  // unaligned memory
+    ASSERT_EQ(reinterpret_cast<uintptr_t>(m.bricks) % 64, 0u);
+    // f32: 4 x 2 x 2 floats a brick; i16: 4 x 4 x 2 stored values.
+    const bool i16 = enc == VS_ENCODING_I16;
+    const uint32_t bx = (m.dims[0] + 3) / 4, by = i16 ? (m.dims[1] + 3) / 4 : (m.dims[1] + 1) / 2,
+                   bz = (m.dims[2] + 1) / 2;
+    auto at = [&](uint32_t i, uint32_t j, uint32_t k) {
+      const uint64_t b = (uint64_t(k / 2) * by + j / (i16 ? 4 : 2)) * bx + i / 4;
+      if (!i16) return double(static_cast<const float*>(m.bricks)[b * 16 + i % 4 + 4 * (j % 2) + 8 * (k % 2)]);
+      return static_cast<const int16_t*>(m.bricks)[b * 32 + i % 4 + 4 * (j % 4) + 16 * (k % 2)] * m.value_scale;
+    };
+    for (uint32_t k = 0; k < 2 * bz; ++k)
+      for (uint32_t j = 0; j < (i16 ? 4 : 2) * by; ++j)
+        for (uint32_t i = 0; i < 4 * bx; ++i) {
+          const bool inside = i < m.dims[0] && j < m.dims[1] && k < m.dims[2];
+          // Padding reads as the far exterior's stored value.
+          const double far = i16 ? std::nearbyint(m.value_min / m.value_scale) * m.value_scale : m.value_min;
+          const double want = inside ? double(vs_voxmap_value(&m, i, j, k)) : far;
+          ASSERT_NEAR(at(i, j, k), want, 1e-6 * (1 + std::fabs(want))) << i << " " << j << " " << k << " " << i16;
+        }
+  }
+}
+
 TEST(PointShellBlocks, HoldEveryPointWithinItsBlocksRounding) {
   PointShellOptions o;
   o.points = 1001;

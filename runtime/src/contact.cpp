@@ -70,7 +70,7 @@ voxshell::detail::ContactRangeFn kernel_for(const vs_voxmap* map, const vs_point
   const uint32_t k = g_kernel.load(std::memory_order_relaxed);
   // The SIMD kernel indexes voxels with 32-bit integers.
   if (k != VS_KERNEL_SCALAR && g_simd && map->voxel_count < (uint64_t(1) << 31) &&
-      (!map->bricks || vs_voxmap_bricks_size(map) / 4 < (uint64_t(1) << 31)))
+      (!map->bricks || vs_voxmap_bricks_size(map) / (map->encoding == VS_ENCODING_I16 ? 2 : 4) < (uint64_t(1) << 31)))
     return g_simd;
   return &voxshell::detail::contact_range_scalar;
 }
@@ -102,7 +102,14 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
   voxshell::detail::ContactFrame frame;
   frame.map = map;
   frame.trilinear = params->depth_mode == VS_DEPTH_TRILINEAR;
-  frame.far = float(map->value_min);  // as the values are read: float
+  // The far exterior as its values are read (float): an i16 map stores value_min's nearest code, which reads
+  // back a little above value_min itself.
+  double far = map->value_min;
+  if (map->encoding == VS_ENCODING_I16 && map->value_scale > 0) {
+    const double code = std::min(32767.0, std::max(-32767.0, std::nearbyint(far / map->value_scale)));
+    far = std::max(double(float(code * map->value_scale)), double(float(code) * float(map->value_scale)));
+  }
+  frame.far = float(far);
   double com[3];
   R.apply(shell->center_of_mass, com);
   for (int a = 0; a < 3; ++a) {

@@ -191,7 +191,7 @@ struct Consts {
   __m512 A[3][3], R[3][3], b[3], cl[3], dimf[3], dim_max[3], h, half, zero, far;
   __m512i dimi[3], dim_last[3], floor_max[3], vsy, vsz, bsy, bsz;
   int32_t stx, sty, stz;
-  const float* bricks;
+  const void* bricks;
 };
 
 // nscale: the unit of the normals the kernel is given (1 / 32767 for the blocks' 16-bit ones), folded into R.
@@ -217,21 +217,29 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, Const
   c.h = _mm512_set1_ps(float(m.voxel_size)), c.half = _mm512_set1_ps(0.5f), c.zero = _mm512_setzero_ps();
   c.far = _mm512_set1_ps(float(F.far));
   c.bricks = m.bricks;
-  const int32_t bx = int32_t((m.dims[0] + 3) / 4), by = int32_t((m.dims[1] + 1) / 2);
+  // Bricks of 4 x 2 x 2 floats or 4 x 4 x 2 int16 (vs_voxmap_attach_bricks).
+  const int32_t bx = int32_t((m.dims[0] + 3) / 4), by = int32_t((m.dims[1] + (c.f32 ? 1 : 3)) / (c.f32 ? 2 : 4));
   c.bsy = _mm512_set1_epi32(bx), c.bsz = _mm512_set1_epi32(bx * by);
   for (int r = 0; r < 3; ++r) c.dim_last[r] = _mm512_set1_epi32(int(m.dims[r]) - 1);
 }
 
-// Index of voxel (i, j, k) in the brick layout (vs_voxmap_attach_bricks): brick * 16 + place in the brick.
-VS_AVX512 VS_INLINE __m512i brick_index(const Consts& c, __m512i i, __m512i j, __m512i k) {
+// The values of voxels (i, j, k) from the bricks (vs_voxmap_attach_bricks), `none` in the lanes outside `in`.
+VS_AVX512 VS_INLINE __m512 brick_gather(const Consts& c, __m512i i, __m512i j, __m512i k, __mmask16 in,
+                                        __m512 none) {
+  const __m512i one = _mm512_set1_epi32(1), three = _mm512_set1_epi32(3);
+  const int jbits = c.f32 ? 1 : 2;  // a brick's rows: 2 of floats, 4 of int16
   const __m512i b = _mm512_add_epi32(_mm512_srli_epi32(i, 2),
-                                     _mm512_add_epi32(_mm512_mullo_epi32(_mm512_srli_epi32(j, 1), c.bsy),
+                                     _mm512_add_epi32(_mm512_mullo_epi32(_mm512_srli_epi32(j, jbits), c.bsy),
                                                       _mm512_mullo_epi32(_mm512_srli_epi32(k, 1), c.bsz)));
-  const __m512i one = _mm512_set1_epi32(1);
-  const __m512i off = _mm512_or_si512(_mm512_and_si512(i, _mm512_set1_epi32(3)),
-                                      _mm512_or_si512(_mm512_slli_epi32(_mm512_and_si512(j, one), 2),
-                                                      _mm512_slli_epi32(_mm512_and_si512(k, one), 3)));
-  return _mm512_or_si512(_mm512_slli_epi32(b, 4), off);
+  const __m512i jk = _mm512_or_si512(_mm512_slli_epi32(_mm512_and_si512(j, c.f32 ? one : three), 2),
+                                     _mm512_slli_epi32(_mm512_and_si512(k, one), 2 + jbits));
+  const __m512i idx = _mm512_or_si512(_mm512_slli_epi32(b, 4 + jbits - 1), _mm512_or_si512(_mm512_and_si512(i, three), jk));
+  if (c.f32) return _mm512_mask_i32gather_ps(none, in, idx, c.bricks, 4);
+  // int16 at idx as the low half of the 32 bits there (the bricks' slack covers the last one's upper half).
+  const __m512i raw = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), in, idx, c.bricks, 2);
+  const __m512 v = _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_srai_epi32(_mm512_slli_epi32(raw, 16), 16)),
+                                 _mm512_set1_ps(c.scale));
+  return _mm512_mask_mov_ps(none, in, v);
 }
 
 // Pass 1 of a block, 16 points (q = P - C local): their grid coordinates u, and what the voxmap gives them:
@@ -258,7 +266,7 @@ VS_AVX512 VS_INLINE __m512 lookup16(const Consts& c, const __m512 q[3], __mmask1
       __m512i hi[3];
       for (int a = 0; a < 3; ++a)
         hi[a] = _mm512_min_epi32(_mm512_add_epi32(fi[a], _mm512_set1_epi32(1)), c.dim_last[a]);
-#define VS_BR(x, y, z) _mm512_mask_i32gather_ps(c.zero, in, brick_index(c, x, y, z), c.bricks, 4)
+#define VS_BR(x, y, z) brick_gather(c, x, y, z, in, c.zero)
       v000 = VS_BR(fi[0], fi[1], fi[2]), v100 = VS_BR(hi[0], fi[1], fi[2]);
       v010 = VS_BR(fi[0], hi[1], fi[2]), v110 = VS_BR(hi[0], hi[1], fi[2]);
       v001 = VS_BR(fi[0], fi[1], hi[2]), v101 = VS_BR(hi[0], fi[1], hi[2]);
@@ -283,7 +291,7 @@ VS_AVX512 VS_INLINE __m512 lookup16(const Consts& c, const __m512 q[3], __mmask1
     ii[a] = _mm512_cvt_roundps_epi32(u[a], _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
     in &= _mm512_cmplt_epu32_mask(ii[a], c.dimi[a]);
   }
-  if (kBricks) return _mm512_mask_i32gather_ps(none, in, brick_index(c, ii[0], ii[1], ii[2]), c.bricks, 4);
+  if (kBricks) return brick_gather(c, ii[0], ii[1], ii[2], in, none);
   const __m512i idx = _mm512_add_epi32(
       ii[0], _mm512_add_epi32(_mm512_mullo_epi32(ii[1], c.vsy), _mm512_mullo_epi32(ii[2], c.vsz)));
   return _mm512_mask_mov_ps(none, in, gather(c.values, c.f32, c.scale, c.v0, in, idx));

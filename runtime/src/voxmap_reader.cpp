@@ -188,26 +188,55 @@ float vs_voxmap_sample_trilinear(const vs_voxmap* m, const double p[3]) {
 
 }  // extern "C"
 
+namespace {
+// Bricks along x, y, z: 4 x 2 x 2 voxels (f32) or 4 x 4 x 2 (i16), one cache line either way.
+void brick_counts(const vs_voxmap& m, uint64_t n[3]) {
+  n[0] = (uint64_t(m.dims[0]) + 3) / 4;
+  n[1] = m.encoding == VS_ENCODING_I16 ? (uint64_t(m.dims[1]) + 3) / 4 : (uint64_t(m.dims[1]) + 1) / 2;
+  n[2] = (uint64_t(m.dims[2]) + 1) / 2;
+}
+}  // namespace
+
 extern "C" size_t vs_voxmap_bricks_size(const vs_voxmap* map) {
   if (!map) return 0;
-  const uint64_t bx = (uint64_t(map->dims[0]) + 3) / 4, by = (uint64_t(map->dims[1]) + 1) / 2,
-                 bz = (uint64_t(map->dims[2]) + 1) / 2;
-  return size_t(bx * by * bz * 64 + 64);
+  uint64_t n[3];
+  brick_counts(*map, n);
+  // Slack: the alignment, and the kernel's 32-bit reads of the last int16.
+  return size_t(n[0] * n[1] * n[2] * 64 + 128);
 }
 
 extern "C" vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t size) {
   if (!map || !memory || !map->values || size < vs_voxmap_bricks_size(map)) return VS_ERR_INVALID_ARGUMENT;
   const uint32_t nx = map->dims[0], ny = map->dims[1], nz = map->dims[2];
-  const uint64_t bx = (uint64_t(nx) + 3) / 4, by = (uint64_t(ny) + 1) / 2, bz = (uint64_t(nz) + 1) / 2;
-  float* base = reinterpret_cast<float*>((reinterpret_cast<uintptr_t>(memory) + 63) / 64 * 64);
-  const float far = float(map->value_min);
-  for (uint64_t i = 0; i < bx * by * bz * 16; ++i) base[i] = far;
-  for (uint32_t k = 0; k < nz; ++k)
-    for (uint32_t j = 0; j < ny; ++j)
-      for (uint32_t i = 0; i < nx; ++i) {
-        const uint64_t b = (uint64_t(k >> 1) * by + (j >> 1)) * bx + (i >> 2);
-        base[b * 16 + ((i & 3) | ((j & 1) << 2) | ((k & 1) << 3))] = vs_voxmap_value(map, i, j, k);
-      }
+  uint64_t n[3];
+  brick_counts(*map, n);
+  const uint64_t bricks = n[0] * n[1] * n[2];
+  void* base = reinterpret_cast<void*>((reinterpret_cast<uintptr_t>(memory) + 63) / 64 * 64);
+  if (map->encoding == VS_ENCODING_I16) {
+    auto* out = static_cast<int16_t*>(base);
+    // Padding as the far exterior is stored: value_min's code.
+    const double code = map->value_scale > 0 ? std::nearbyint(map->value_min / map->value_scale) : 0;
+    const int16_t far = int16_t(code < -32767 ? -32767 : (code > 32767 ? 32767 : code));
+    for (uint64_t i = 0; i < bricks * 32 + 32; ++i) out[i] = far;
+    for (uint32_t k = 0; k < nz; ++k)
+      for (uint32_t j = 0; j < ny; ++j)
+        for (uint32_t i = 0; i < nx; ++i) {
+          const uint64_t b = (uint64_t(k >> 1) * n[1] + (j >> 2)) * n[0] + (i >> 2);
+          const uint64_t v = i + nx * (j + uint64_t(ny) * k);
+          const unsigned char* p = map->values + 2 * v;
+          out[b * 32 + ((i & 3) | ((j & 3) << 2) | ((k & 1) << 4))] = int16_t(uint16_t(p[0]) | uint16_t(p[1]) << 8);
+        }
+  } else {
+    auto* out = static_cast<float*>(base);
+    const float far = float(map->value_min);
+    for (uint64_t i = 0; i < bricks * 16; ++i) out[i] = far;
+    for (uint32_t k = 0; k < nz; ++k)
+      for (uint32_t j = 0; j < ny; ++j)
+        for (uint32_t i = 0; i < nx; ++i) {
+          const uint64_t b = (uint64_t(k >> 1) * n[1] + (j >> 1)) * n[0] + (i >> 2);
+          out[b * 16 + ((i & 3) | ((j & 1) << 2) | ((k & 1) << 3))] = vs_voxmap_value(map, i, j, k);
+        }
+  }
   map->bricks = base;
   return VS_OK;
 }

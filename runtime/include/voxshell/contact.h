@@ -25,7 +25,7 @@
  * (double). With the shell's compact blocks attached (vs_pointshell_attach_blocks) the SIMD kernel reads
  * their 16-bit rounding of the points instead (see vs_pointshell_block); with the voxmap's bricks attached
  * (vs_voxmap_attach_bricks), the same values in an order that a surface touches fewer cache lines of. For a
- * shell of 100k points against a 256^3 grid both together halve the time a point of the file's layouts.
+ * shell of 100k points against a 256^3 grid the two together take a third less time than the files' layouts.
  * - No allocation, locking, exceptions or logging; reentrant; the voxmap and shell views are only read.
  */
 #ifndef VOXSHELL_CONTACT_H

@@ -77,21 +77,22 @@ typedef struct vs_voxmap {
   uint32_t build_params_size;
   const unsigned char* values;  /* voxel_count values of the encoding, little-endian */
   const unsigned char* classes; /* 2 bits per voxel (vs_voxel_class), voxel v at bits 2*(v%4) of byte v/4 */
-  /* Optional, set by vs_voxmap_attach_bricks(): the values as float in bricks of 4 x 2 x 2 voxels, one cache
-   * line each (null after vs_voxmap_open). */
-  const float* bricks;
+  /* Optional, set by vs_voxmap_attach_bricks(): the values in bricks of one cache line each, float (f32
+   * voxmaps) or int16 (i16 voxmaps) as described there (null after vs_voxmap_open). */
+  const void* bricks;
 } vs_voxmap;
 
 /* Validate the header of a voxmap held in data[0..size) and fill *out with a view into it.
  * Returns VS_OK or the first problem found; *out is then zeroed. O(1) unless VS_VERIFY_PAYLOAD is set. */
 vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxmap* out);
 
-/* The SIMD contact kernel's layout of a large voxmap, built once in caller-owned memory: the values as float
- * in bricks of 4 x 2 x 2 voxels (x fastest inside a brick, bricks x fastest, then y, then z), each brick one
- * 64-byte cache line, padded with value_min. A point's voxel and its neighbours, and the eight corners of a
- * trilinear lookup, then mostly share a cache line; with the plain layout they sit in rows and planes far
- * apart in memory. It pays for grids larger than the last-level cache; an int16 voxmap's bricks take float
- * room. vs_voxmap_bricks_size() gives the bytes to provide (alignment slack included);
+/* The SIMD contact kernel's layout of a large voxmap, built once in caller-owned memory: the values in bricks
+ * of one 64-byte cache line, x fastest inside a brick, bricks x fastest, then y, then z, padded with
+ * value_min. An f32 voxmap's bricks hold 4 x 2 x 2 floats; an i16 voxmap's 4 x 4 x 2 of its stored int16 values
+ * (value = stored * value_scale, as in the file), so that a surface touches about a third fewer lines. A
+ * point's voxel and its neighbours, and the eight corners of a trilinear lookup, then mostly share a cache
+ * line; with the plain layout they sit in rows and planes far apart in memory. It pays for grids larger than
+ * a core's second-level cache. vs_voxmap_bricks_size() gives the bytes to provide (alignment slack included);
  * vs_voxmap_attach_bricks() fills `memory` and points map->bricks into it. The memory must outlive every use
  * of the map. */
 size_t vs_voxmap_bricks_size(const vs_voxmap* map);
