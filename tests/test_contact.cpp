@@ -569,6 +569,18 @@ TEST(PointShellBlocks, HoldEveryPointWithinItsBlocksRounding) {
   }
   // The block of equal points: no extent but the float origin's rounding.
   EXPECT_LE(sc.shell.blocks[1].scale, 1e-7f * 0.5f / 32767);
+  // What 16 bits cannot hold, from a file opened without checking its payload: refused.
+  for (int bad = 0; bad < 2; ++bad) {
+    PointShellData s = shell.value();
+    if (bad == 0) s.normals[5] = {2, 0, 0};
+    if (bad == 1) s.points[7] = {3e30f, 0, 0};
+    const std::string bytes = encode_pointshell(s);
+    vs_pointshell v;
+    ASSERT_EQ(vs_pointshell_open(bytes.data(), bytes.size(), 0, &v), VS_OK);
+    std::vector<unsigned char> m2(vs_pointshell_blocks_size(&v));
+    EXPECT_EQ(vs_pointshell_attach_blocks(&v, m2.data(), m2.size()), VS_ERR_INVALID_ARGUMENT) << bad;
+    EXPECT_EQ(v.blocks, nullptr);
+  }
 }
 
 TEST(ContactKernels, SimdAgreesWithScalar) {

@@ -4,6 +4,7 @@
 #include "voxshell/contact.h"
 
 #include <atomic>
+#include <cfloat>
 #include <cmath>
 #include <cstring>
 
@@ -109,7 +110,7 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
     const double code = std::min(32767.0, std::max(-32767.0, std::nearbyint(far / map->value_scale)));
     far = std::max(double(float(code * map->value_scale)), double(float(code) * float(map->value_scale)));
   }
-  frame.far = float(far);
+  frame.far = float(std::max(far, -double(FLT_MAX)));
   double com[3];
   R.apply(shell->center_of_mass, com);
   for (int a = 0; a < 3; ++a) {

@@ -168,6 +168,13 @@ extern "C" size_t vs_pointshell_blocks_size(const vs_pointshell* shell) {
 extern "C" vs_status vs_pointshell_attach_blocks(vs_pointshell* shell, void* memory, size_t size) {
   if (!shell || !memory || !shell->points || !shell->normals || size < vs_pointshell_blocks_size(shell))
     return VS_ERR_INVALID_ARGUMENT;
+  // Points and normals as read without VS_VERIFY_PAYLOAD may be anything: only what 16 bits can hold.
+  for (uint32_t i = 0; i < shell->point_count; ++i)
+    for (int a = 0; a < 3; ++a) {
+      const double q = double(shell->points[3 * size_t(i) + a]) - shell->center_of_mass[a];
+      if (!(std::fabs(q) < 1e30) || !(std::fabs(shell->normals[3 * size_t(i) + a]) <= 1.0f + 1e-3f))
+        return VS_ERR_INVALID_ARGUMENT;
+    }
   const uint32_t count = (shell->point_count + 15) / 16;
   auto* blocks = reinterpret_cast<vs_pointshell_block*>((reinterpret_cast<uintptr_t>(memory) + 63) / 64 * 64);
   for (uint32_t k = 0; k < count; ++k) {

@@ -105,7 +105,9 @@ uint32_t vs_pointshell_subtrees(const vs_pointshell* shell, uint32_t at_least, u
  * vs_pointshell_block: depths within about 1e-4 of a voxel of the file's floats for blocks a few voxels
  * across. Not needed for correctness. vs_pointshell_blocks_size() gives the bytes to provide (alignment slack
  * included); vs_pointshell_attach_blocks() fills `memory` and points shell->blocks into it. The memory must
- * outlive every use of the shell. */
+ * outlive every use of the shell. VS_ERR_INVALID_ARGUMENT for a too small `size`, and for points 1e30 or
+ * more from the centre of mass or normals longer than one (possible in a file opened without
+ * VS_VERIFY_PAYLOAD). */
 size_t vs_pointshell_blocks_size(const vs_pointshell* shell);
 vs_status vs_pointshell_attach_blocks(vs_pointshell* shell, void* memory, size_t size);
 
