@@ -5,6 +5,8 @@
 // wholly inside it, so that every point is read and in contact. Medians of R ticks; with T threads the
 // hierarchy's subtrees are shared out and a tick ends when the last thread is done.
 #include <sys/mman.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -215,32 +217,64 @@ struct KernelChoice {
 
 // How long this machine holds a spinning thread off the CPU: the largest gap between two readings of the
 // clock in a busy loop, and how many gaps pass 100 us and 1 ms. A haptic loop can do no better than this.
+// The machine's steal time so far (/proc/stat: time the hypervisor ran something else on our virtual CPUs),
+// in ms; -1 where the kernel does not say.
+double steal_ms() {
+  std::FILE* f = std::fopen("/proc/stat", "r");
+  if (!f) return -1;
+  unsigned long long v[8] = {};
+  const int n = std::fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3], &v[4],
+                            &v[5], &v[6], &v[7]);
+  std::fclose(f);
+  const long hz = sysconf(_SC_CLK_TCK);
+  return n == 8 && hz > 0 ? double(v[7]) * 1e3 / double(hz) : -1;
+}
+
+// Involuntary context switches of the calling thread: how often this (guest) kernel preempted it.
+long preemptions() {
+  rusage u{};
+  return getrusage(RUSAGE_THREAD, &u) == 0 ? u.ru_nivcsw : -1;
+}
+
 int run_stalls(const Args& a) {
   using clock = std::chrono::steady_clock;
+  const double steal0 = steal_ms();
+  const long preempted0 = preemptions();
   const clock::time_point t0 = clock::now();
   const clock::time_point end =
       t0 + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(a.duration));
   auto last = t0;
   double max_gap = 0;
   uint64_t over_100us = 0, over_1ms = 0, readings = 0;
+  double stalled = 0;  // the gaps over 100 us, summed
   for (auto t = clock::now(); t < end; t = clock::now(), ++readings) {
     const double g = std::chrono::duration<double>(t - last).count();
     max_gap = std::max(max_gap, g);
     over_100us += g > 100e-6;
     over_1ms += g > 1e-3;
+    stalled += g > 100e-6 ? g : 0;
     last = t;
   }
+  // Whose stalls they were: this kernel's preemptions of the thread, and the hypervisor's steal time (all
+  // virtual CPUs) over the same span.
+  const double steal1 = steal_ms();
+  const long preempted1 = preemptions();
   nlohmann::json j{{"duration_s", a.duration},
                    {"max_gap_us", max_gap * 1e6},
                    {"gaps_over_100us", over_100us},
                    {"gaps_over_1ms", over_1ms},
+                   {"stalled_ms", stalled * 1e3},
+                   {"steal_ms", steal0 >= 0 && steal1 >= 0 ? steal1 - steal0 : -1.0},
+                   {"preemptions", preempted0 >= 0 && preempted1 >= 0 ? preempted1 - preempted0 : -1L},
                    {"readings", readings}};
   if (a.json)
     std::printf("%s\n", j.dump(2).c_str());
   else
     std::printf(
-        "a spinning thread for %.1f s: largest stall %.1f us, %llu stalls over 100 us, %llu over 1 ms\n",
-        a.duration, max_gap * 1e6, (unsigned long long)over_100us, (unsigned long long)over_1ms);
+        "a spinning thread for %.1f s: largest stall %.1f us, %llu stalls over 100 us, %llu over 1 ms, %.1f ms "
+        "stalled; steal time %.1f ms, %ld preemptions\n",
+        a.duration, max_gap * 1e6, (unsigned long long)over_100us, (unsigned long long)over_1ms, stalled * 1e3,
+        j["steal_ms"].get<double>(), j["preemptions"].get<long>());
   return 0;
 }
 

@@ -233,7 +233,8 @@ VS_AVX512 VS_INLINE __m512 brick_gather(const Consts& c, __m512i i, __m512i j, _
                                                       _mm512_mullo_epi32(_mm512_srli_epi32(k, 1), c.bsz)));
   const __m512i jk = _mm512_or_si512(_mm512_slli_epi32(_mm512_and_si512(j, c.f32 ? one : three), 2),
                                      _mm512_slli_epi32(_mm512_and_si512(k, one), 2 + jbits));
-  const __m512i idx = _mm512_or_si512(_mm512_slli_epi32(b, 4 + jbits - 1), _mm512_or_si512(_mm512_and_si512(i, three), jk));
+  const __m512i idx =
+      _mm512_or_si512(_mm512_slli_epi32(b, 4 + jbits - 1), _mm512_or_si512(_mm512_and_si512(i, three), jk));
   if (c.f32) return _mm512_mask_i32gather_ps(none, in, idx, c.bricks, 4);
   // int16 at idx as the low half of the 32 bits there (the bricks' slack covers the last one's upper half).
   const __m512i raw = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), in, idx, c.bricks, 2);
