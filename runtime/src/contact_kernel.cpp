@@ -223,19 +223,25 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, Const
   for (int r = 0; r < 3; ++r) c.dim_last[r] = _mm512_set1_epi32(int(m.dims[r]) - 1);
 }
 
-// The values of voxels (i, j, k) from the bricks (vs_voxmap_attach_bricks), `none` in the lanes outside `in`.
+// Where the voxmap's values come from: its plain layout, or its bricks of floats or of int16
+// (vs_voxmap_attach_bricks), known at compile time so that the brick arithmetic has constant shifts.
+enum Layout { kPlain, kBricksF32, kBricksI16 };
+
+// The values of voxels (i, j, k) from the bricks, `none` in the lanes outside `in`.
+template <Layout kLayout>
 VS_AVX512 VS_INLINE __m512 brick_gather(const Consts& c, __m512i i, __m512i j, __m512i k, __mmask16 in,
                                         __m512 none) {
+  constexpr bool kF32 = kLayout == kBricksF32;
+  constexpr int kJBits = kF32 ? 1 : 2;  // a brick's rows: 2 of floats, 4 of int16
   const __m512i one = _mm512_set1_epi32(1), three = _mm512_set1_epi32(3);
-  const int jbits = c.f32 ? 1 : 2;  // a brick's rows: 2 of floats, 4 of int16
   const __m512i b = _mm512_add_epi32(_mm512_srli_epi32(i, 2),
-                                     _mm512_add_epi32(_mm512_mullo_epi32(_mm512_srli_epi32(j, jbits), c.bsy),
+                                     _mm512_add_epi32(_mm512_mullo_epi32(_mm512_srli_epi32(j, kJBits), c.bsy),
                                                       _mm512_mullo_epi32(_mm512_srli_epi32(k, 1), c.bsz)));
-  const __m512i jk = _mm512_or_si512(_mm512_slli_epi32(_mm512_and_si512(j, c.f32 ? one : three), 2),
-                                     _mm512_slli_epi32(_mm512_and_si512(k, one), 2 + jbits));
+  const __m512i jk = _mm512_or_si512(_mm512_slli_epi32(_mm512_and_si512(j, kF32 ? one : three), 2),
+                                     _mm512_slli_epi32(_mm512_and_si512(k, one), 2 + kJBits));
   const __m512i idx =
-      _mm512_or_si512(_mm512_slli_epi32(b, 4 + jbits - 1), _mm512_or_si512(_mm512_and_si512(i, three), jk));
-  if (c.f32) return _mm512_mask_i32gather_ps(none, in, idx, c.bricks, 4);
+      _mm512_or_si512(_mm512_slli_epi32(b, 3 + kJBits), _mm512_or_si512(_mm512_and_si512(i, three), jk));
+  if (kF32) return _mm512_mask_i32gather_ps(none, in, idx, c.bricks, 4);
   // int16 at idx as the low half of the 32 bits there (the bricks' slack covers the last one's upper half).
   const __m512i raw = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), in, idx, c.bricks, 2);
   const __m512 v = _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_srai_epi32(_mm512_slli_epi32(raw, 16), 16)),
@@ -246,7 +252,7 @@ VS_AVX512 VS_INLINE __m512 brick_gather(const Consts& c, __m512i i, __m512i j, _
 // Pass 1 of a block, 16 points (q = P - C local): their grid coordinates u, and what the voxmap gives them:
 // nearest, the value of the voxel; trilinear, the interpolated depth; -inf where a point is not read (invalid
 // lane, outside the grid).
-template <bool kTrilinear, bool kBricks>
+template <bool kTrilinear, Layout kLayout>
 VS_AVX512 VS_INLINE __m512 lookup16(const Consts& c, const __m512 q[3], __mmask16 valid, __m512 u[3]) {
   for (int a = 0; a < 3; ++a)
     u[a] = _mm512_fmadd_ps(c.A[a][0], q[0],
@@ -263,11 +269,11 @@ VS_AVX512 VS_INLINE __m512 lookup16(const Consts& c, const __m512 q[3], __mmask1
       t[a] = _mm512_sub_ps(cc, _mm512_cvtepi32_ps(fi[a]));
     }
     __m512 v000, v100, v010, v110, v001, v101, v011, v111;
-    if (kBricks) {
+    if (kLayout != kPlain) {
       __m512i hi[3];
       for (int a = 0; a < 3; ++a)
         hi[a] = _mm512_min_epi32(_mm512_add_epi32(fi[a], _mm512_set1_epi32(1)), c.dim_last[a]);
-#define VS_BR(x, y, z) brick_gather(c, x, y, z, in, c.zero)
+#define VS_BR(x, y, z) brick_gather<kLayout>(c, x, y, z, in, c.zero)
       v000 = VS_BR(fi[0], fi[1], fi[2]), v100 = VS_BR(hi[0], fi[1], fi[2]);
       v010 = VS_BR(fi[0], hi[1], fi[2]), v110 = VS_BR(hi[0], hi[1], fi[2]);
       v001 = VS_BR(fi[0], fi[1], hi[2]), v101 = VS_BR(hi[0], fi[1], hi[2]);
@@ -292,7 +298,7 @@ VS_AVX512 VS_INLINE __m512 lookup16(const Consts& c, const __m512 q[3], __mmask1
     ii[a] = _mm512_cvt_roundps_epi32(u[a], _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
     in &= _mm512_cmplt_epu32_mask(ii[a], c.dimi[a]);
   }
-  if (kBricks) return brick_gather(c, ii[0], ii[1], ii[2], in, none);
+  if (kLayout != kPlain) return brick_gather<kLayout>(c, ii[0], ii[1], ii[2], in, none);
   const __m512i idx = _mm512_add_epi32(
       ii[0], _mm512_add_epi32(_mm512_mullo_epi32(ii[1], c.vsy), _mm512_mullo_epi32(ii[2], c.vsz)));
   return _mm512_mask_mov_ps(none, in, gather(c.values, c.f32, c.scale, c.v0, in, idx));
@@ -371,7 +377,7 @@ VS_AVX512 VS_INLINE __m512 load_i16(const int16_t* p) {
   return _mm512_cvtepi32_ps(_mm512_cvtepi16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))));
 }
 
-template <bool kTrilinear, bool kBricks, bool kBlocks>
+template <bool kTrilinear, Layout kLayout, bool kBlocks>
 VS_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
                        ContactSums& S) {
   const Transpose tr = load_transpose();
@@ -399,7 +405,7 @@ VS_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32
         for (int a = 0; a < 3; ++a) q[a] = _mm512_sub_ps(p[a], c.cl[a]);
       }
       for (int a = 0; a < 3; ++a) _mm512_store_ps(bq[a] + s, q[a]);
-      _mm512_store_ps(bv + s, lookup16<kTrilinear, kBricks>(c, q, valid, u));
+      _mm512_store_ps(bv + s, lookup16<kTrilinear, kLayout>(c, q, valid, u));
       if (!kTrilinear)
         for (int a = 0; a < 3; ++a) _mm512_store_ps(bu[a] + s, u[a]);
     }
@@ -427,15 +433,22 @@ VS_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32
   finish(acc, S);
 }
 
+template <Layout kLayout, bool kBlocks>
+VS_AVX512 void range_mode(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
+                          ContactSums& S) {
+  F.trilinear ? range_t<true, kLayout, kBlocks>(F, shell, first, count, S)
+              : range_t<false, kLayout, kBlocks>(F, shell, first, count, S);
+}
+
 template <bool kBlocks>
 VS_AVX512 void range_layout(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
                             ContactSums& S) {
-  if (F.map->bricks)
-    F.trilinear ? range_t<true, true, kBlocks>(F, shell, first, count, S)
-                : range_t<false, true, kBlocks>(F, shell, first, count, S);
+  if (!F.map->bricks)
+    range_mode<kPlain, kBlocks>(F, shell, first, count, S);
+  else if (F.map->encoding == VS_ENCODING_I16)
+    range_mode<kBricksI16, kBlocks>(F, shell, first, count, S);
   else
-    F.trilinear ? range_t<true, false, kBlocks>(F, shell, first, count, S)
-                : range_t<false, false, kBlocks>(F, shell, first, count, S);
+    range_mode<kBricksF32, kBlocks>(F, shell, first, count, S);
 }
 
 // The layouts attached to the shell and the voxmap pick the instance.
