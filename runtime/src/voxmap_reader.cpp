@@ -1,5 +1,7 @@
 // Reader for the compact voxmap file (formats/VXM_SPEC.md). Validates every header field before exposing a
 // view, so that a truncated or corrupt file yields a status and never an out-of-bounds read.
+#include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -228,7 +230,7 @@ extern "C" vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_
         }
   } else {
     auto* out = static_cast<float*>(base);
-    const float far = float(map->value_min);
+    const float far = float(std::max(map->value_min, -double(FLT_MAX)));  // a float's range, whatever the file
     for (uint64_t i = 0; i < bricks * 16; ++i) out[i] = far;
     for (uint32_t k = 0; k < nz; ++k)
       for (uint32_t j = 0; j < ny; ++j)
