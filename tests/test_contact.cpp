@@ -71,6 +71,15 @@ void open_scene(Scene& sc) {
   }
 }
 
+// `to` as a copy of the bytes of `from`, opened with the layouts asked for attached.
+void open_like(const Scene& from, Scene& to, bool blocks, bool bricks) {
+  to.map_bytes = from.map_bytes;
+  to.shell_bytes = from.shell_bytes;
+  g_attach_blocks = blocks, g_attach_bricks = bricks;
+  open_scene(to);
+  g_attach_blocks = g_attach_bricks = false;
+}
+
 // The box [-1, 1]^3 as a voxmap of voxel size h, and a ball of the radius (icosphere level) as a shell of
 // that many points, opened.
 void ball_in_box(Scene& sc, double h, uint32_t points, double radius, int level) {
@@ -604,24 +613,15 @@ TEST(ContactKernels, SimdAgreesWithScalar) {
     sc.map_bytes = encode_voxmap(vm.value(), enc);
     sc.shell_bytes = encode_pointshell(shell.value());
     open_scene(sc);
-    Scene blocks;
-    blocks.map_bytes = sc.map_bytes;
-    blocks.shell_bytes = sc.shell_bytes;
-    g_attach_blocks = true;
-    open_scene(blocks);
-    g_attach_blocks = false;
+    // The same bytes with the shell's blocks attached, with the voxmap's bricks, and the shell the blocks hold.
+    Scene blocks, bricked, held;
+    open_like(sc, blocks, true, false);
     ASSERT_NE(blocks.shell.blocks, nullptr);
-    Scene held;
+    open_like(sc, bricked, false, true);
+    ASSERT_NE(bricked.map.bricks, nullptr);
     held.map_bytes = sc.map_bytes;
     held.shell_bytes = encode_pointshell(as_blocks_hold(shell.value(), blocks.shell));
     open_scene(held);
-    Scene bricked;
-    bricked.map_bytes = sc.map_bytes;
-    bricked.shell_bytes = sc.shell_bytes;
-    g_attach_bricks = true;
-    open_scene(bricked);
-    g_attach_bricks = false;
-    ASSERT_NE(bricked.map.bricks, nullptr);
     uint64_t contacts = 0;
     for (int t = 0; t < 60; ++t) {
       const double s = std::sin(0.7 * t), c = std::cos(0.45 * t);
