@@ -50,7 +50,7 @@ int run_simulate(const Args& a) {
   // bricks once its values outgrow a core's second-level cache (a few MB).
   std::vector<unsigned char> blocks(vs_pointshell_blocks_size(&shell)), bricks;
   vs_pointshell_attach_blocks(&shell, blocks.data(), blocks.size());
-  if (map.voxel_count * sizeof(float) > (size_t(4) << 20)) {
+  if (map.voxel_count * (map.encoding == VS_ENCODING_I16 ? 2 : 4) > (uint64_t(4) << 20)) {
     bricks.resize(vs_voxmap_bricks_size(&map));
     vs_voxmap_attach_bricks(&map, bricks.data(), bricks.size());
   }

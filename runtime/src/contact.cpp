@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "brick_layout.h"
 #include "contact_kernel.h"
 #include "quaternion.h"
 
@@ -103,11 +104,10 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
   voxshell::detail::ContactFrame frame;
   frame.map = map;
   frame.trilinear = params->depth_mode == VS_DEPTH_TRILINEAR;
-  // The far exterior as its values are read (float): an i16 map stores value_min's nearest code, which reads
-  // back a little above value_min itself.
+  // The far exterior as its values are read (float).
   double far = map->value_min;
-  if (map->encoding == VS_ENCODING_I16 && map->value_scale > 0) {
-    const double code = std::min(32767.0, std::max(-32767.0, std::nearbyint(far / map->value_scale)));
+  if (map->encoding == VS_ENCODING_I16) {
+    const double code = voxshell::detail::far_code(*map);  // read back by the scalar and the SIMD kernel
     far = std::max(double(float(code * map->value_scale)), double(float(code) * float(map->value_scale)));
   }
   frame.far = float(std::max(far, -double(FLT_MAX)));

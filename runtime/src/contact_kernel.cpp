@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "brick_layout.h"
+
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 // GCC 12 warns about the _mm512_undefined_* placeholders inside its own intrinsics (a known false positive).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -217,9 +219,9 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, Const
   c.h = _mm512_set1_ps(float(m.voxel_size)), c.half = _mm512_set1_ps(0.5f), c.zero = _mm512_setzero_ps();
   c.far = _mm512_set1_ps(float(F.far));
   c.bricks = m.bricks;
-  // Bricks of 4 x 2 x 2 floats or 4 x 4 x 2 int16 (vs_voxmap_attach_bricks).
-  const int32_t bx = int32_t((m.dims[0] + 3) / 4), by = int32_t((m.dims[1] + (c.f32 ? 1 : 3)) / (c.f32 ? 2 : 4));
-  c.bsy = _mm512_set1_epi32(bx), c.bsz = _mm512_set1_epi32(bx * by);
+  uint64_t n[3];
+  brick_counts(m, n);  // (only used with bricks: then their values number below 2^31)
+  c.bsy = _mm512_set1_epi32(int32_t(n[0])), c.bsz = _mm512_set1_epi32(int32_t(n[0] * n[1]));
   for (int r = 0; r < 3; ++r) c.dim_last[r] = _mm512_set1_epi32(int(m.dims[r]) - 1);
 }
 
@@ -227,12 +229,12 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, Const
 // (vs_voxmap_attach_bricks), known at compile time so that the brick arithmetic has constant shifts.
 enum Layout { kPlain, kBricksF32, kBricksI16 };
 
-// The values of voxels (i, j, k) from the bricks, `none` in the lanes outside `in`.
+// The values of voxels (i, j, k) from the bricks, `none` in the lanes outside `in`: brick_slot() 16 lanes wide.
 template <Layout kLayout>
 VS_AVX512 VS_INLINE __m512 brick_gather(const Consts& c, __m512i i, __m512i j, __m512i k, __mmask16 in,
                                         __m512 none) {
   constexpr bool kF32 = kLayout == kBricksF32;
-  constexpr int kJBits = kF32 ? 1 : 2;  // a brick's rows: 2 of floats, 4 of int16
+  constexpr int kJBits = kF32 ? 1 : 2;  // brick_row_bits(): a brick's rows, 2 of floats, 4 of int16
   const __m512i one = _mm512_set1_epi32(1), three = _mm512_set1_epi32(3);
   const __m512i b = _mm512_add_epi32(_mm512_srli_epi32(i, 2),
                                      _mm512_add_epi32(_mm512_mullo_epi32(_mm512_srli_epi32(j, kJBits), c.bsy),

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "brick_layout.h"
 #include "byte_order.h"
 #include "voxel_value.h"
 #include "voxshell/voxmap.h"
@@ -190,54 +191,41 @@ float vs_voxmap_sample_trilinear(const vs_voxmap* m, const double p[3]) {
 
 }  // extern "C"
 
-namespace {
-// Bricks along x, y, z: 4 x 2 x 2 voxels (f32) or 4 x 4 x 2 (i16), one cache line either way.
-void brick_counts(const vs_voxmap& m, uint64_t n[3]) {
-  n[0] = (uint64_t(m.dims[0]) + 3) / 4;
-  n[1] = m.encoding == VS_ENCODING_I16 ? (uint64_t(m.dims[1]) + 3) / 4 : (uint64_t(m.dims[1]) + 1) / 2;
-  n[2] = (uint64_t(m.dims[2]) + 1) / 2;
-}
-}  // namespace
-
 extern "C" size_t vs_voxmap_bricks_size(const vs_voxmap* map) {
   if (!map) return 0;
   uint64_t n[3];
-  brick_counts(*map, n);
+  voxshell::detail::brick_counts(*map, n);
   // Slack: the alignment, and the kernel's 32-bit reads of the last int16.
   return size_t(n[0] * n[1] * n[2] * 64 + 128);
 }
 
 extern "C" vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t size) {
+  using namespace voxshell::detail;
   if (!map || !memory || !map->values || size < vs_voxmap_bricks_size(map)) return VS_ERR_INVALID_ARGUMENT;
   const uint32_t nx = map->dims[0], ny = map->dims[1], nz = map->dims[2];
   uint64_t n[3];
   brick_counts(*map, n);
-  const uint64_t bricks = n[0] * n[1] * n[2];
+  const int row_bits = brick_row_bits(*map);
+  const uint64_t values = n[0] * n[1] * n[2] * (uint64_t(8) << row_bits);
   void* base = reinterpret_cast<void*>((reinterpret_cast<uintptr_t>(memory) + 63) / 64 * 64);
+  // Padding reads as the far exterior does.
   if (map->encoding == VS_ENCODING_I16) {
     auto* out = static_cast<int16_t*>(base);
-    // Padding as the far exterior is stored: value_min's code.
-    const double code = map->value_scale > 0 ? std::nearbyint(map->value_min / map->value_scale) : 0;
-    const int16_t far = int16_t(code < -32767 ? -32767 : (code > 32767 ? 32767 : code));
-    for (uint64_t i = 0; i < bricks * 32 + 32; ++i) out[i] = far;
+    const int16_t far = far_code(*map);
+    for (uint64_t i = 0; i < values + 32; ++i) out[i] = far;
     for (uint32_t k = 0; k < nz; ++k)
       for (uint32_t j = 0; j < ny; ++j)
         for (uint32_t i = 0; i < nx; ++i) {
-          const uint64_t b = (uint64_t(k >> 1) * n[1] + (j >> 2)) * n[0] + (i >> 2);
-          const uint64_t v = i + nx * (j + uint64_t(ny) * k);
-          const unsigned char* p = map->values + 2 * v;
-          out[b * 32 + ((i & 3) | ((j & 3) << 2) | ((k & 1) << 4))] = int16_t(uint16_t(p[0]) | uint16_t(p[1]) << 8);
+          const unsigned char* p = map->values + 2 * (i + nx * (j + uint64_t(ny) * k));
+          out[brick_slot(n, row_bits, i, j, k)] = int16_t(uint16_t(p[0]) | uint16_t(p[1]) << 8);
         }
   } else {
     auto* out = static_cast<float*>(base);
     const float far = float(std::max(map->value_min, -double(FLT_MAX)));  // a float's range, whatever the file
-    for (uint64_t i = 0; i < bricks * 16; ++i) out[i] = far;
+    for (uint64_t i = 0; i < values; ++i) out[i] = far;
     for (uint32_t k = 0; k < nz; ++k)
       for (uint32_t j = 0; j < ny; ++j)
-        for (uint32_t i = 0; i < nx; ++i) {
-          const uint64_t b = (uint64_t(k >> 1) * n[1] + (j >> 1)) * n[0] + (i >> 2);
-          out[b * 16 + ((i & 3) | ((j & 1) << 2) | ((k & 1) << 3))] = vs_voxmap_value(map, i, j, k);
-        }
+        for (uint32_t i = 0; i < nx; ++i) out[brick_slot(n, row_bits, i, j, k)] = vs_voxmap_value(map, i, j, k);
   }
   map->bricks = base;
   return VS_OK;
