@@ -499,7 +499,7 @@ TEST(ContactPool, EachVoxmapGetsThePairsResult) {
 // depth.
 TEST(VoxmapBricks, HoldEveryVoxelWhereTheHeaderSays) {
   VoxelizeOptions o;
-  o.voxel_size = 0.09;  // odd dimensions: every brick count rounds up, so padding is checked too
+  o.voxel_size = 0.09;  // odd dimensions: every brick and tile count rounds up, so padding is checked too
   o.method = VS_METHOD_CHAMFER;
   auto vm = voxelize(test::make_box({-0.41, -0.4, -0.3}, {0.5, 0.4, 0.3}), o);
   ASSERT_TRUE(vm.ok());
@@ -511,19 +511,20 @@ TEST(VoxmapBricks, HoldEveryVoxelWhereTheHeaderSays) {
     std::vector<unsigned char> mem(vs_voxmap_bricks_size(&m) + 1);
     EXPECT_EQ(vs_voxmap_attach_bricks(&m, mem.data() + 1, vs_voxmap_bricks_size(&m) - 1), VS_ERR_INVALID_ARGUMENT);
     ASSERT_EQ(vs_voxmap_attach_bricks(&m, mem.data() + 1, vs_voxmap_bricks_size(&m)), VS_OK);  // unaligned memory
-    ASSERT_EQ(reinterpret_cast<uintptr_t>(m.bricks) % 64, 0u);
-    // f32: 4 x 2 x 2 floats a brick; i16: 4 x 4 x 2 stored values.
+    ASSERT_EQ(reinterpret_cast<uintptr_t>(m.bricks) % 4096, 0u);  // a tile a page
+    // f32: 4 x 2 x 2 floats a brick; i16: 4 x 4 x 2 stored values; 4 x 4 x 4 bricks a tile of 4 KiB.
     const bool i16 = enc == VS_ENCODING_I16;
-    const uint32_t bx = (m.dims[0] + 3) / 4, by = i16 ? (m.dims[1] + 3) / 4 : (m.dims[1] + 1) / 2,
-                   bz = (m.dims[2] + 1) / 2;
+    const uint32_t by = i16 ? 4 : 2;  // a brick's rows
+    const uint32_t tx = (m.dims[0] + 15) / 16, ty = (m.dims[1] + 4 * by - 1) / (4 * by), tz = (m.dims[2] + 7) / 8;
     auto at = [&](uint32_t i, uint32_t j, uint32_t k) {
-      const uint64_t b = (uint64_t(k / 2) * by + j / (i16 ? 4 : 2)) * bx + i / 4;
-      if (!i16) return double(static_cast<const float*>(m.bricks)[b * 16 + i % 4 + 4 * (j % 2) + 8 * (k % 2)]);
-      return static_cast<const int16_t*>(m.bricks)[b * 32 + i % 4 + 4 * (j % 4) + 16 * (k % 2)] * m.value_scale;
+      const uint64_t tile = (uint64_t(k / 8) * ty + j / (4 * by)) * tx + i / 16;
+      const uint64_t brick = tile * 64 + (k / 2 % 4) * 16 + (j / by % 4) * 4 + i / 4 % 4;
+      if (!i16) return double(static_cast<const float*>(m.bricks)[brick * 16 + i % 4 + 4 * (j % 2) + 8 * (k % 2)]);
+      return static_cast<const int16_t*>(m.bricks)[brick * 32 + i % 4 + 4 * (j % 4) + 16 * (k % 2)] * m.value_scale;
     };
-    for (uint32_t k = 0; k < 2 * bz; ++k)
-      for (uint32_t j = 0; j < (i16 ? 4 : 2) * by; ++j)
-        for (uint32_t i = 0; i < 4 * bx; ++i) {
+    for (uint32_t k = 0; k < 8 * tz; ++k)
+      for (uint32_t j = 0; j < 4 * by * ty; ++j)
+        for (uint32_t i = 0; i < 16 * tx; ++i) {
           const bool inside = i < m.dims[0] && j < m.dims[1] && k < m.dims[2];
           // Padding reads as the far exterior's stored value.
           const double far = i16 ? std::nearbyint(m.value_min / m.value_scale) * m.value_scale : m.value_min;

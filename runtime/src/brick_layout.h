@@ -9,23 +9,29 @@
 namespace voxshell::detail {
 
 // A brick is one 64-byte cache line: 4 x 2 x 2 floats (f32 voxmaps) or 4 x 4 x 2 int16 (i16), x fastest.
+// 4 x 4 x 4 bricks, x fastest, make a tile of 4 KiB, one page: a surface then touches few pages, not one per
+// brick row it crosses (with rows of bricks, 10k points of a shell touched as many pages, more than a core's
+// TLB holds; each read then walked the page tables). Tiles run x fastest, then y, then z.
 inline int brick_row_bits(const vs_voxmap& m) {  // log2 of a brick's rows along y
   return m.encoding == VS_ENCODING_I16 ? 2 : 1;
 }
 
-// Bricks along x, y, z.
+// Tiles along x, y, z (16 x 8 x 8 voxels of an f32 voxmap, 16 x 16 x 8 of an i16 one).
 inline void brick_counts(const vs_voxmap& m, uint64_t n[3]) {
-  const uint64_t rows = uint64_t(1) << brick_row_bits(m);
-  n[0] = (uint64_t(m.dims[0]) + 3) / 4;
-  n[1] = (uint64_t(m.dims[1]) + rows - 1) / rows;
-  n[2] = (uint64_t(m.dims[2]) + 1) / 2;
+  const uint32_t ty = 4u << brick_row_bits(m);
+  n[0] = (uint64_t(m.dims[0]) + 15) / 16;
+  n[1] = (uint64_t(m.dims[1]) + ty - 1) / ty;
+  n[2] = (uint64_t(m.dims[2]) + 7) / 8;
 }
 
-// Where voxel (i, j, k) sits in the bricks, in values (floats or int16) from the first brick.
+// Where voxel (i, j, k) sits in the tiles (n from brick_counts), in values (floats or int16) from the first:
+// the tile, then in it the brick (x, y, z two bits each), then the voxel in the brick.
 inline uint64_t brick_slot(const uint64_t n[3], int row_bits, uint32_t i, uint32_t j, uint32_t k) {
-  const uint64_t b = (uint64_t(k >> 1) * n[1] + (j >> row_bits)) * n[0] + (i >> 2);
-  const uint32_t rows = 1u << row_bits;
-  return (b << (3 + row_bits)) | (i & 3) | ((j & (rows - 1)) << 2) | ((k & 1) << (2 + row_bits));
+  const uint64_t t = (uint64_t(k >> 3) * n[1] + (j >> (row_bits + 2))) * n[0] + (i >> 4);
+  const uint32_t rows = (1u << row_bits) - 1;
+  const uint32_t brick = ((i >> 2) & 3) | (((j >> row_bits) & 3) << 2) | (((k >> 1) & 3) << 4);
+  const uint32_t voxel = (i & 3) | ((j & rows) << 2) | ((k & 1) << (2 + row_bits));
+  return (t << (9 + row_bits)) | (uint64_t(brick) << (3 + row_bits)) | voxel;
 }
 
 // An i16 voxmap stores its far exterior as value_min's nearest code (the writer's rounding), which reads back

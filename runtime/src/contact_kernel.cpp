@@ -221,7 +221,7 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, Const
   c.bricks = m.bricks;
   uint64_t n[3];
   brick_counts(m, n);  // (only used with bricks: then their values number below 2^31)
-  c.bsy = _mm512_set1_epi32(int32_t(n[0])), c.bsz = _mm512_set1_epi32(int32_t(n[0] * n[1]));
+  c.bsy = _mm512_set1_epi32(int32_t(n[0])), c.bsz = _mm512_set1_epi32(int32_t(n[0] * n[1]));  // tiles
   for (int r = 0; r < 3; ++r) c.dim_last[r] = _mm512_set1_epi32(int(m.dims[r]) - 1);
 }
 
@@ -235,14 +235,19 @@ VS_AVX512 VS_INLINE __m512 brick_gather(const Consts& c, __m512i i, __m512i j, _
                                         __m512 none) {
   constexpr bool kF32 = kLayout == kBricksF32;
   constexpr int kJBits = kF32 ? 1 : 2;  // brick_row_bits(): a brick's rows, 2 of floats, 4 of int16
-  const __m512i one = _mm512_set1_epi32(1), three = _mm512_set1_epi32(3);
-  const __m512i b = _mm512_add_epi32(_mm512_srli_epi32(i, 2),
-                                     _mm512_add_epi32(_mm512_mullo_epi32(_mm512_srli_epi32(j, kJBits), c.bsy),
-                                                      _mm512_mullo_epi32(_mm512_srli_epi32(k, 1), c.bsz)));
-  const __m512i jk = _mm512_or_si512(_mm512_slli_epi32(_mm512_and_si512(j, kF32 ? one : three), 2),
-                                     _mm512_slli_epi32(_mm512_and_si512(k, one), 2 + kJBits));
-  const __m512i idx =
-      _mm512_or_si512(_mm512_slli_epi32(b, 3 + kJBits), _mm512_or_si512(_mm512_and_si512(i, three), jk));
+  const __m512i t = _mm512_add_epi32(_mm512_srli_epi32(i, 4),
+                                     _mm512_add_epi32(_mm512_mullo_epi32(_mm512_srli_epi32(j, kJBits + 2), c.bsy),
+                                                      _mm512_mullo_epi32(_mm512_srli_epi32(k, 3), c.bsz)));
+  // The brick's and the voxel's bits of each coordinate, moved to their places in the tile.
+  const __m512i xi = _mm512_or_si512(_mm512_and_si512(i, _mm512_set1_epi32(3)),
+                                     _mm512_slli_epi32(_mm512_and_si512(i, _mm512_set1_epi32(12)), 1 + kJBits));
+  const __m512i yj = _mm512_or_si512(
+      _mm512_slli_epi32(_mm512_and_si512(j, _mm512_set1_epi32((1 << kJBits) - 1)), 2),
+      _mm512_slli_epi32(_mm512_and_si512(j, _mm512_set1_epi32(3 << kJBits)), 5));
+  const __m512i zk = _mm512_or_si512(_mm512_slli_epi32(_mm512_and_si512(k, _mm512_set1_epi32(1)), 2 + kJBits),
+                                     _mm512_slli_epi32(_mm512_and_si512(k, _mm512_set1_epi32(6)), 6 + kJBits));
+  const __m512i idx = _mm512_or_si512(_mm512_slli_epi32(t, 9 + kJBits),
+                                      _mm512_ternarylogic_epi32(xi, yj, zk, 0xfe));
   if (kF32) return _mm512_mask_i32gather_ps(none, in, idx, c.bricks, 4);
   // int16 at idx as the low half of the 32 bits there (the bricks' slack covers the last one's upper half).
   const __m512i raw = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), in, idx, c.bricks, 2);

@@ -195,8 +195,8 @@ extern "C" size_t vs_voxmap_bricks_size(const vs_voxmap* map) {
   if (!map) return 0;
   uint64_t n[3];
   voxshell::detail::brick_counts(*map, n);
-  // Slack: the alignment, and the kernel's 32-bit reads of the last int16.
-  return size_t(n[0] * n[1] * n[2] * 64 + 128);
+  // Tiles of 4 KiB; slack: their alignment to a page, and the kernel's 32-bit reads of the last int16.
+  return size_t(n[0] * n[1] * n[2] * 4096 + 4096 + 64);
 }
 
 extern "C" vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t size) {
@@ -206,8 +206,8 @@ extern "C" vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_
   uint64_t n[3];
   brick_counts(*map, n);
   const int row_bits = brick_row_bits(*map);
-  const uint64_t values = n[0] * n[1] * n[2] * (uint64_t(8) << row_bits);
-  void* base = reinterpret_cast<void*>((reinterpret_cast<uintptr_t>(memory) + 63) / 64 * 64);
+  const uint64_t values = n[0] * n[1] * n[2] * (uint64_t(512) << row_bits);
+  void* base = reinterpret_cast<void*>((reinterpret_cast<uintptr_t>(memory) + 4095) / 4096 * 4096);
   // Padding reads as the far exterior does.
   if (map->encoding == VS_ENCODING_I16) {
     auto* out = static_cast<int16_t*>(base);

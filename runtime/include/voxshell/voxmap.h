@@ -87,14 +87,15 @@ typedef struct vs_voxmap {
 vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxmap* out);
 
 /* The SIMD contact kernel's layout of a large voxmap, built once in caller-owned memory: the values in bricks
- * of one 64-byte cache line, x fastest inside a brick, bricks x fastest, then y, then z, padded with
- * value_min. An f32 voxmap's bricks hold 4 x 2 x 2 floats; an i16 voxmap's 4 x 4 x 2 of its stored int16 values
- * (value = stored * value_scale, as in the file), so that a surface touches about a third fewer lines. A
+ * of one 64-byte cache line, x fastest inside a brick, and 4 x 4 x 4 bricks (x fastest) in a tile of 4 KiB,
+ * one page; tiles x fastest, then y, then z, padded with value_min. An f32 voxmap's bricks hold 4 x 2 x 2
+ * floats (tiles of 16 x 8 x 8 voxels); an i16 voxmap's 4 x 4 x 2 of its stored int16 values (value = stored *
+ * value_scale, as in the file; tiles of 16 x 16 x 8), so that a surface touches about a third fewer lines. A
  * point's voxel and its neighbours, and the eight corners of a trilinear lookup, then mostly share a cache
- * line; with the plain layout they sit in rows and planes far apart in memory. It pays for grids larger than
- * a core's second-level cache. vs_voxmap_bricks_size() gives the bytes to provide (alignment slack included);
- * vs_voxmap_attach_bricks() fills `memory` and points map->bricks into it. The memory must outlive every use
- * of the map. */
+ * line, and a surface touches few pages (few TLB entries); with the plain layout they sit in rows and planes
+ * far apart in memory. It pays for grids larger than a core's second-level cache.
+ * vs_voxmap_bricks_size() gives the bytes to provide (page-alignment slack included); vs_voxmap_attach_bricks()
+ * fills `memory` and points map->bricks into it. The memory must outlive every use of the map. */
 size_t vs_voxmap_bricks_size(const vs_voxmap* map);
 vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t size);
 
