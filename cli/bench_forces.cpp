@@ -83,7 +83,7 @@ Wrench reference(const ExactDepth& depth, const vs_pointshell& shell, const vs_p
 }
 
 Wrench vps(const vs_voxmap& map, const vs_pointshell& shell, const vs_pose& pose, double k, uint32_t mode) {
-  const vs_contact_params params{k, mode, 0};
+  const vs_contact_params params{k, mode, 0, 0};
   vs_contact_result r{};
   vs_contact_pair(&map, &shell, &pose, &params, &r);
   return {{r.force[0], r.force[1], r.force[2]}, {r.torque[0], r.torque[1], r.torque[2]}, r.contacts};

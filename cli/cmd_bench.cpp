@@ -188,7 +188,8 @@ struct Timing {
 // runtime's contact pool (the sim's), whose workers spin between ticks as a haptic pool does.
 Timing time_ticks(const vs_voxmap& map, const vs_pointshell& shell, vs_depth_mode mode, int threads,
                   int repeats) {
-  const vs_contact_params params{1000, uint32_t(mode), 0};
+  // The shell first to last and last to first in turn, as vs_sim does (VS_CONTACT_REVERSE).
+  const vs_contact_params forward{1000, uint32_t(mode), 0, 0}, reverse{1000, uint32_t(mode), 0, VS_CONTACT_REVERSE};
   const vs_pose pose{{0.01, -0.02, 0.03}, {1, 0, 0, 0}};
   std::vector<double> t;
   vs_contact_result total{};
@@ -197,6 +198,7 @@ Timing time_ticks(const vs_voxmap& map, const vs_pointshell& shell, vs_depth_mod
   const vs_voxmap* maps[1] = {&map};
   for (int k = 0; k < repeats; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
+    const vs_contact_params& params = k & 1 ? reverse : forward;
     if (pool)
       vs_contact_pool_run(pool, maps, &pose, 1, &params, &total);
     else

@@ -28,7 +28,7 @@ int run_force(const Args& a) {
   vs_voxmap map;
   vs_pointshell shell;
   if (int rc = open_voxmap_and_shell(a.map, a.shell, map_bytes, shell_bytes, map, shell)) return rc;
-  const vs_contact_params params{a.stiffness, a.interp == "trilinear" ? uint32_t(VS_DEPTH_TRILINEAR) : uint32_t(VS_DEPTH_NEAREST), 0};
+  const vs_contact_params params{a.stiffness, a.interp == "trilinear" ? uint32_t(VS_DEPTH_TRILINEAR) : uint32_t(VS_DEPTH_NEAREST), 0, 0};
   vs_contact_result r;
   const vs_status st = vs_contact_pair(&map, &shell, &pose, &params, &r);
   if (st != VS_OK) return fail("force: the pose is not a finite rotation and translation (a zero quaternion?)");

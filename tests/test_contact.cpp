@@ -94,7 +94,7 @@ void ball_in_box(Scene& sc, double h, uint32_t points, double radius, int level)
 
 
 vs_contact_result contact(const Scene& sc, vs_pose pose, double k, vs_depth_mode mode) {
-  const vs_contact_params params{k, uint32_t(mode), 0};
+  const vs_contact_params params{k, uint32_t(mode), 0, 0};
   vs_contact_result r;
   EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &pose, &params, &r), VS_OK);
   return r;
@@ -224,7 +224,9 @@ TEST_P(Contact, CubeShellPressedIntoAFace) {
   PointShellOptions o;
   o.method = VS_SAMPLING_VOXEL;
   o.spacing = 0.02;  // clusters big enough to be tested and skipped
-  auto shell = build_point_shell(test::make_box({-0.3, -0.25, 0}, {0.3, 0.25, 0.4}), o);
+  // Tall enough that the clusters at its top leave the grid (the field cannot clear a large cluster inside
+  // the grid: it stores no distance beyond its band).
+  auto shell = build_point_shell(test::make_box({-0.3, -0.25, 0}, {0.3, 0.25, 0.8}), o);
   ASSERT_TRUE(shell.ok());
   sc.shell_bytes = encode_pointshell(shell.value());
   open_scene(sc);
@@ -286,6 +288,45 @@ TEST_P(Contact, CullingNeverChangesTheResult) {
   }
 }
 
+// VS_CONTACT_REVERSE visits the clusters, runs and spans last to first: the same points, so the same counts
+// and largest depth, and sums equal to the rounding of their order; with and without a point budget.
+TEST_P(Contact, ReverseOrderGivesTheSameResult) {
+  auto mesh = load_mesh(test::mesh_path("fandisk.off"));
+  ASSERT_TRUE(mesh.ok());
+  PointShellOptions o;
+  o.points = 3001;  // no multiple of 16: the last span and block are partial
+  auto shell = build_point_shell(test::make_icosphere({0, 0, 0}, 0.6, 3), o);
+  ASSERT_TRUE(shell.ok());
+  ASSERT_GT(shell->nodes.size(), 8u);
+  Scene sc;
+  sc.map_bytes = voxmap_bytes(mesh.value(), 0.05, VS_METHOD_CHAMFER);
+  sc.shell_bytes = encode_pointshell(shell.value());
+  open_scene(sc);
+  int touching = 0;
+  for (int t = 0; t < 40; ++t) {
+    const double s = std::sin(0.3 * t), c = std::cos(0.3 * t);
+    const vs_pose pose{{0.3 * c, 0.2 * s, 0.05 * t - 1}, {c, 0.3 * s, 0.1, -0.2 * s}};
+    for (vs_depth_mode mode : {VS_DEPTH_NEAREST, VS_DEPTH_TRILINEAR})
+      for (uint32_t budget : {0u, 500u}) {
+        const vs_contact_params fwd{3, uint32_t(mode), budget, 0}, rev{3, uint32_t(mode), budget, VS_CONTACT_REVERSE};
+        vs_contact_result a, b;
+        ASSERT_EQ(vs_contact_pair(&sc.map, &sc.shell, &pose, &fwd, &a), VS_OK);
+        ASSERT_EQ(vs_contact_pair(&sc.map, &sc.shell, &pose, &rev, &b), VS_OK);
+        touching += a.contacts > 0;
+        EXPECT_EQ(a.contacts, b.contacts) << t;
+        EXPECT_EQ(a.evaluated, b.evaluated) << t;
+        EXPECT_EQ(a.skipped_clusters, b.skipped_clusters) << t;
+        EXPECT_EQ(a.represented, b.represented) << t;
+        EXPECT_EQ(a.max_depth, b.max_depth) << t;
+        for (int i = 0; i < 3; ++i) {
+          EXPECT_NEAR(a.force[i], b.force[i], 1e-12 * (1 + std::fabs(a.force[i]))) << t;
+          EXPECT_NEAR(a.torque[i], b.torque[i], 1e-12 * (1 + std::fabs(a.torque[i]))) << t;
+        }
+      }
+  }
+  EXPECT_GT(touching, 20);
+}
+
 TEST_P(Contact, DepthSaturatesAtTheStoredBand) {
   Scene sc;
   sc.map_bytes =
@@ -308,15 +349,17 @@ TEST_P(Contact, BadArgumentsAreRefused) {
   sc.shell_bytes = encode_pointshell(hand_shell({{0, 0, 0}}, {{0, 0, 1}}, {0, 0, 0}));
   open_scene(sc);
   vs_contact_result r;
-  const vs_contact_params ok{1, VS_DEPTH_NEAREST, 0};
+  const vs_contact_params ok{1, VS_DEPTH_NEAREST, 0, 0};
   vs_pose nan_pose = kIdentity;
   nan_pose.p[1] = NAN;
   EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &nan_pose, &ok, &r), VS_ERR_INVALID_ARGUMENT);
   const vs_pose zero_q{{0, 0, 0}, {0, 0, 0, 0}};
   EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &zero_q, &ok, &r), VS_ERR_INVALID_ARGUMENT);
-  const vs_contact_params bad_k{-1, VS_DEPTH_NEAREST, 0}, bad_mode{1, 7, 0};
+  const vs_contact_params bad_k{-1, VS_DEPTH_NEAREST, 0, 0}, bad_mode{1, 7, 0, 0};
   EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &kIdentity, &bad_k, &r), VS_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &kIdentity, &bad_mode, &r), VS_ERR_INVALID_ARGUMENT);
+  const vs_contact_params bad_flags{1, VS_DEPTH_NEAREST, 0, VS_CONTACT_REVERSE << 1};
+  EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &kIdentity, &bad_flags, &r), VS_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(vs_contact_pair(nullptr, &sc.shell, &kIdentity, &ok, &r), VS_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(r.contacts, 0u);
   EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &kIdentity, &ok, nullptr), VS_ERR_INVALID_ARGUMENT);
@@ -338,7 +381,7 @@ TEST_P(Contact, PointBudgetGoesCoarseToFine) {
   // The ball half sunk through the top face: about half its points in contact.
   const vs_pose pose{{0.05, -0.02, 1.0}, {1, 0, 0, 0}};
   auto run = [&](uint32_t budget) {
-    const vs_contact_params params{100, uint32_t(VS_DEPTH_NEAREST), budget};
+    const vs_contact_params params{100, uint32_t(VS_DEPTH_NEAREST), budget, 0};
     vs_contact_result r;
     EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &pose, &params, &r), VS_OK);
     return r;
@@ -385,7 +428,7 @@ TEST_P(Contact, SceneSumsPosedPairsAndCullsFarOnes) {
   // Shell 0 sunk into the top of voxmap 0; shell 1 sunk into the +y face of voxmap 1 (its local +x face).
   const vs_pointshell* shells[2] = {&box.shell, &ball.shell};
   const vs_pose shell_poses[2] = {{{0.1, 0, 1.1}, {1, 0, 0, 0}}, {{10.05, 1.1, 0.02}, {1, 0, 0, 0}}};
-  const vs_contact_params params{50, VS_DEPTH_NEAREST, 0};
+  const vs_contact_params params{50, VS_DEPTH_NEAREST, 0, 0};
   vs_contact_result res[2];
   uint32_t culled = 99;
   ASSERT_EQ(vs_contact_scene(maps, map_poses, 2, shells, shell_poses, 2, &params, res, &culled), VS_OK);
@@ -429,7 +472,7 @@ TEST(ContactKernels, SubtreesPartitionTheShellAndSumToThePair) {
     for (uint32_t i = 0; i < sc.shell.point_count; ++i)
       ASSERT_EQ(seen[i], 1) << "point " << i << ", " << want;
     const vs_pose pose{{0.05, 0.02, 0.8}, {1, 0, 0, 0}};
-    const vs_contact_params params{10, VS_DEPTH_NEAREST, 0};
+    const vs_contact_params params{10, VS_DEPTH_NEAREST, 0, 0};
     vs_contact_result whole, sum{};
     ASSERT_EQ(vs_contact_pair(&sc.map, &sc.shell, &pose, &params, &whole), VS_OK);
     for (uint32_t node : nodes) {
@@ -453,7 +496,7 @@ TEST(ContactPool, EachVoxmapGetsThePairsResult) {
   const vs_pose poses[3] = {{{0.05, 0.02, 0.8}, {1, 0, 0, 0}},
                             {{0, 0, 0}, {1, 0, 0, 0}},
                             {{-0.7, 0.1, 0.3}, {std::sqrt(0.5), 0, std::sqrt(0.5), 0}}};
-  const vs_contact_params params{10, VS_DEPTH_TRILINEAR, 0};
+  const vs_contact_params params{10, VS_DEPTH_TRILINEAR, 0, 0};
   vs_contact_result want[3];
   for (int m : {0, 2}) ASSERT_EQ(vs_contact_pair(&sc.map, &sc.shell, &poses[m], &params, &want[m]), VS_OK);
   ASSERT_GT(want[0].contacts, 0u);
@@ -464,7 +507,9 @@ TEST(ContactPool, EachVoxmapGetsThePairsResult) {
     EXPECT_EQ(vs_contact_pool_threads(pool), threads);
     for (int run = 0; run < 20; ++run) {
       vs_contact_result got[3];
-      ASSERT_EQ(vs_contact_pool_run(pool, maps, poses, 3, &params, got), VS_OK);
+      vs_contact_params p = params;
+      p.flags = run & 1 ? VS_CONTACT_REVERSE : 0;  // the subtrees last to first every other run, as vs_sim does
+      ASSERT_EQ(vs_contact_pool_run(pool, maps, poses, 3, &p, got), VS_OK);
       EXPECT_EQ(got[1].contacts, 0u);
       EXPECT_EQ(got[1].force[2], 0.0);
       for (int m : {0, 2}) {
@@ -478,7 +523,7 @@ TEST(ContactPool, EachVoxmapGetsThePairsResult) {
     }
     // A point budget is a whole-shell walk, and more voxmaps than the pool holds: refused, outputs zeroed.
     vs_contact_result got[3];
-    const vs_contact_params budget{10, VS_DEPTH_NEAREST, 100};
+    const vs_contact_params budget{10, VS_DEPTH_NEAREST, 100, 0};
     EXPECT_EQ(vs_contact_pool_run(pool, maps, poses, 3, &budget, got), VS_ERR_INVALID_ARGUMENT);
     EXPECT_EQ(got[0].contacts, 0u);
     EXPECT_EQ(vs_contact_pool_run(pool, maps, poses, VS_CONTACT_POOL_MAX_VOXMAPS + 1, &params, got),

@@ -92,7 +92,8 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
   if (!map || !shell || !pose || !params || !map->values || !shell->points || !shell->normals ||
       !shell->nodes || node >= shell->node_count)
     return VS_ERR_INVALID_ARGUMENT;
-  if (!std::isfinite(params->stiffness) || params->stiffness < 0 || params->depth_mode > VS_DEPTH_TRILINEAR)
+  if (!std::isfinite(params->stiffness) || params->stiffness < 0 || params->depth_mode > VS_DEPTH_TRILINEAR ||
+      (params->flags & ~uint32_t(VS_CONTACT_REVERSE)))
     return VS_ERR_INVALID_ARGUMENT;
   Rotation R;
   if (!rotation_of(pose->q, R) || !std::isfinite(pose->p[0]) || !std::isfinite(pose->p[1]) ||
@@ -104,6 +105,8 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
   voxshell::detail::ContactFrame frame;
   frame.map = map;
   frame.trilinear = params->depth_mode == VS_DEPTH_TRILINEAR;
+  const bool reverse = params->flags & VS_CONTACT_REVERSE;
+  frame.reverse = reverse;
   // The far exterior as its values are read (float).
   double far = map->value_min;
   if (map->encoding == VS_ENCODING_I16) {
@@ -129,11 +132,12 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
   voxshell::detail::ContactSums sums;
   uint32_t skipped = 0;
   // Points of the clusters that need them, in runs: sibling clusters hold adjacent ranges, which the kernel
-  // takes in one go.
+  // takes in one go (met in the order of the walk: the next range starts where the run ends, or in reverse
+  // ends where it starts).
   uint32_t run_first = 0, run_end = 0;
   auto take = [&](uint32_t first, uint32_t count) {
-    if (first == run_end && run_end > run_first) {
-      run_end += count;
+    if (run_end > run_first && (reverse ? first + count == run_first : first == run_end)) {
+      (reverse ? run_first : run_end) = reverse ? first : run_end + count;
       return;
     }
     if (run_end > run_first) kernel(frame, *shell, run_first, run_end - run_first, sums);
@@ -174,7 +178,7 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
       const Entry e = stack[--top];
       const vs_pointshell_node& nd = shell->nodes[e.node];
       // Small clusters are evaluated without a test: their points cost about what the test would.
-      const Verdict verdict = nd.count > kUntestedPoints || top == 0 ? classify(nd) : kStraddles;
+      const Verdict verdict = nd.count > kUntestedPoints || e.depth == 0 ? classify(nd) : kStraddles;
       if (verdict == kClear) {
         skipped += pass == 1;
         continue;
@@ -197,7 +201,9 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
         take(nd.first, nd.count);
         continue;
       }
-      for (uint32_t c = nd.child_count; c-- > 0;) stack[top++] = {nd.first_child + c, e.depth + 1};
+      // Children popped first to last (last to first in reverse).
+      for (uint32_t c = 0; c < nd.child_count; ++c)
+        stack[top++] = {nd.first_child + (reverse ? c : nd.child_count - 1 - c), e.depth + 1};
     }
     if (pass == 0) {
       // The deepest cut whose clusters and shallower runs fit the budget; none if everything fits.
@@ -215,7 +221,7 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
       }
     }
   }
-  take(0, 0);  // the last run
+  if (run_end > run_first) kernel(frame, *shell, run_first, run_end - run_first, sums);  // the last run
 
   double f_local[3], t_local[3];
   for (int a = 0; a < 3; ++a) f_local[a] = k * sums.dn[a], t_local[a] = k * sums.dqn[a];

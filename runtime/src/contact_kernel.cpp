@@ -28,7 +28,8 @@ void contact_range_scalar(const ContactFrame& F, const vs_pointshell& shell, uin
 
   const double h = m.voxel_size;
   const uint64_t stride[3] = {1, m.dims[0], uint64_t(m.dims[0]) * m.dims[1]};
-  for (uint32_t i = first; i < first + count; ++i) {
+  for (uint32_t visit = 0; visit < count; ++visit) {
+    const uint32_t i = F.reverse ? first + count - 1 - visit : first + visit;
     const float* P = points + 3 * uint64_t(i);
     const float* N = normals + 3 * uint64_t(i);
     const double q[3] = {P[0] - F.c_local[0], P[1] - F.c_local[1], P[2] - F.c_local[2]};
@@ -324,11 +325,10 @@ VS_AVX512 VS_INLINE __m512 plane16(const Consts& c, __m512 v, const __m512 u[3],
   return _mm512_fmadd_ps(plane, c.h, v);
 }
 
-// Float sums per lane, flushed into the double sums every 16 steps (256 points); nscale as make_consts().
+// Float sums per lane, flushed into the double sums after every span (256 points); nscale as make_consts().
 struct Acc {
   __m512 dn[3], dq[3], maxd;
   __m512i contacts, evaluated;  // per lane
-  uint32_t steps = 0;
   double nscale = 1;
 };
 
@@ -337,7 +337,6 @@ VS_AVX512 VS_INLINE void flush(Acc& acc, ContactSums& S) {
     S.dn[a] += acc.nscale * hsum(acc.dn[a]), S.dqn[a] += acc.nscale * hsum(acc.dq[a]);
     acc.dn[a] = _mm512_setzero_ps(), acc.dq[a] = _mm512_setzero_ps();
   }
-  acc.steps = 0;
 }
 
 VS_AVX512 VS_INLINE void start(Acc& acc) {
@@ -395,8 +394,12 @@ VS_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32
   start(acc);
   acc.nscale = nscale;
   alignas(64) float bu[3][kSpan], bq[3][kSpan], bv[kSpan];
-  const uint32_t end = first + count;
-  for (uint32_t b = kBlocks ? first & ~15u : first; b < end; b += kSpan) {
+  // Spans from the range's start (a block's), taken first to last or last to first (F.reverse); each span's
+  // float sums go to the double ones at its end, so that both orders add the same partial sums.
+  const uint32_t end = first + count, b0 = kBlocks ? first & ~15u : first;
+  const uint32_t spans = (end - b0 + kSpan - 1) / kSpan;
+  for (uint32_t sp = 0; sp < spans; ++sp) {
+    const uint32_t b = b0 + (F.reverse ? spans - 1 - sp : sp) * kSpan;
     const uint32_t bend = end - b > kSpan ? b + kSpan : end;
     for (uint32_t i = b, s = 0; i < bend; i += 16, s += 16) {
       __mmask16 valid = bend - i >= 16 ? __mmask16(0xFFFF) : first_bits(bend - i);
@@ -434,8 +437,8 @@ VS_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32
         d = plane16(c, v, u, nv);
       }
       add16(acc, d, ok, q, nv);
-      if (++acc.steps == 16) flush(acc, S);
     }
+    flush(acc, S);
   }
   finish(acc, S);
 }

@@ -22,6 +22,7 @@ struct ContactFrame {
   double c_local[3];  // the centre of mass, local
   double far;  // value_min rounded to float, as values are read: values at or below it are the far exterior
   bool trilinear;
+  bool reverse;  // VS_CONTACT_REVERSE: a range's points last to first
 };
 
 struct ContactSums {

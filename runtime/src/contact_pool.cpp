@@ -34,7 +34,10 @@ void work(vs_contact_pool* P, size_t w) {
     vs_contact_result& sum = P->parts[w * VS_CONTACT_POOL_MAX_VOXMAPS + m];
     std::memset(&sum, 0, sizeof sum);
     if (!P->maps[m]) continue;
-    for (uint32_t node : P->share[w]) {
+    const std::vector<uint32_t>& share = P->share[w];
+    const bool reverse = P->params.flags & VS_CONTACT_REVERSE;  // the subtrees too, last to first
+    for (size_t i = 0; i < share.size(); ++i) {
+      const uint32_t node = share[reverse ? share.size() - 1 - i : i];
       vs_contact_result r;
       if (vs_contact_subtree(P->maps[m], P->shell, node, &P->rel[m], &P->params, &r) != VS_OK) P->failed[w] = 1;
       vs_contact_accumulate(&sum, &r);

@@ -28,6 +28,7 @@ struct vs_sim {
   double last_force[3], last_torque[3];
   uint32_t error;
   vs_contact_pool* pool = nullptr;  // config.threads > 1: the shell's subtrees shared out among threads
+  uint32_t ticks = 0;  // parity: which way the contact pass visits the shell (VS_CONTACT_REVERSE)
 };
 
 namespace {
@@ -207,8 +208,9 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
   rotate(st.q, sim->shell->center_of_mass, c);
   for (int a = 0; a < 3; ++a) shell_t[a] = st.p[a] - c[a];
   double fc[3] = {0, 0, 0}, mc[3] = {0, 0, 0};
-  const vs_contact_params params{sim->config.contact_stiffness, sim->config.depth_mode,
-                                 sim->config.point_budget};
+  // Every other tick the shell last to first: a tick starts with what the one before read last, in cache.
+  const vs_contact_params params{sim->config.contact_stiffness, sim->config.depth_mode, sim->config.point_budget,
+                                 (sim->ticks++ & 1) ? uint32_t(VS_CONTACT_REVERSE) : 0u};
   vs_pose shell_pose;
   std::memcpy(shell_pose.p, shell_t, sizeof shell_pose.p);
   std::memcpy(shell_pose.q, st.q, sizeof shell_pose.q);

@@ -47,10 +47,21 @@ typedef struct vs_pose {
   double q[4]; /* rotation, unit quaternion w, x, y, z */
 } vs_pose;
 
+/* vs_contact_params.flags */
+enum {
+  /* Visit the shell's points last to first. The result is the same up to the rounding of the sums' order. A
+   * caller that evaluates the same shell tick after tick should flip it every tick: each tick then begins
+   * with the points and voxels the previous one read last, still in the core's caches (when they exceed the
+   * second-level cache: 100k points against 512^3 take about 15 % less time). vs_sim and the pool's callers
+   * in this library do. */
+  VS_CONTACT_REVERSE = 1u
+};
+
 typedef struct vs_contact_params {
   double stiffness;      /* k, force per unit depth per point (N/m) */
   uint32_t depth_mode;   /* vs_depth_mode */
   uint32_t point_budget; /* 0: every point; else at most about this many point reads (see below) */
+  uint32_t flags;        /* VS_CONTACT_* bits, 0 for none; other bits are VS_ERR_INVALID_ARGUMENT */
 } vs_contact_params;
 
 typedef struct vs_contact_result {
@@ -66,7 +77,7 @@ typedef struct vs_contact_result {
 
 /* The contact wrench of `shell` at pose `shell_in_map` against `map`. Returns VS_OK, or
  * VS_ERR_INVALID_ARGUMENT (null pointers, a non-finite or zero pose, non-finite or negative stiffness, an
- * unknown depth mode), with *out zeroed. */
+ * unknown depth mode or flag), with *out zeroed. */
 vs_status vs_contact_pair(const vs_voxmap* map, const vs_pointshell* shell, const vs_pose* shell_in_map,
                           const vs_contact_params* params, vs_contact_result* out);
 

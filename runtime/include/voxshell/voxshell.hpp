@@ -26,7 +26,7 @@ inline vs_status open(const void* data, std::size_t size, vs_pointshell& out,
 inline vs_contact_result contact(const vs_voxmap& map, const vs_pointshell& shell, const vs_pose& pose,
                                  double stiffness, vs_depth_mode mode = VS_DEPTH_NEAREST,
                                  vs_status* status = nullptr) {
-  const vs_contact_params params{stiffness, uint32_t(mode), 0};
+  const vs_contact_params params{stiffness, uint32_t(mode), 0, 0};
   vs_contact_result r;
   const vs_status s = vs_contact_pair(&map, &shell, &pose, &params, &r);
   if (status) *status = s;
