@@ -192,13 +192,17 @@ struct Consts {
   bool f32;
   float scale, v0;
   __m512 A[3][3], R[3][3], b[3], cl[3], dimf[3], dim_max[3], h, half, zero, far;
-  __m512i dimi[3], dim_last[3], floor_max[3], vsy, vsz, bsy, bsz;
+  __m512i dimi[3], dim_last[3], floor_max[3], vsy, vsz;
   int32_t stx, sty, stz;
-  const void* bricks;
+  // The bricks: a voxel's slot (brick_slot()) is the sum of one term per coordinate x, that term
+  // (x >> 4) * bstride + blow[x & 15]. An i16 voxmap's bricks are read in its codes (value / value_scale).
+  __m512i blow[3], bstride[3];
+  const char* bricks;  // an i16 voxmap's: 2 bytes before its first value (each read takes the upper half)
 };
 
 // nscale: the unit of the normals the kernel is given (1 / 32767 for the blocks' 16-bit ones), folded into R.
-VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, Consts& c) {
+// codes: values are read as an i16 voxmap's codes, so the voxel size and the far exterior are given in them.
+VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, bool codes, Consts& c) {
   const vs_voxmap& m = *F.map;
   c.values = m.values;
   c.f32 = m.encoding == VS_ENCODING_F32;
@@ -217,44 +221,48 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, Const
   const int32_t sy = int32_t(m.dims[0]), sz = int32_t(m.dims[0] * m.dims[1]);
   c.vsy = _mm512_set1_epi32(sy), c.vsz = _mm512_set1_epi32(sz);
   c.stx = m.dims[0] > 1 ? 1 : 0, c.sty = m.dims[1] > 1 ? sy : 0, c.stz = m.dims[2] > 1 ? sz : 0;
-  c.h = _mm512_set1_ps(float(m.voxel_size)), c.half = _mm512_set1_ps(0.5f), c.zero = _mm512_setzero_ps();
-  c.far = _mm512_set1_ps(float(F.far));
-  c.bricks = m.bricks;
-  uint64_t n[3];
-  brick_counts(m, n);  // (only used with bricks: then their values number below 2^31)
-  c.bsy = _mm512_set1_epi32(int32_t(n[0])), c.bsz = _mm512_set1_epi32(int32_t(n[0] * n[1]));  // tiles
+  c.h = _mm512_set1_ps(float(codes ? m.voxel_size / m.value_scale : m.voxel_size));
+  c.half = _mm512_set1_ps(0.5f), c.zero = _mm512_setzero_ps();
+  c.far = _mm512_set1_ps(codes ? float(far_code(m)) : float(F.far));
   for (int r = 0; r < 3; ++r) c.dim_last[r] = _mm512_set1_epi32(int(m.dims[r]) - 1);
+  c.bricks = static_cast<const char*>(m.bricks) - (m.encoding == VS_ENCODING_I16 ? 2 : 0);
+  if (!m.bricks) return;
+  // The terms from brick_slot() itself; their sum stays below 2^31 (kernel_for()), and a stride that would
+  // not fit only ever multiplies zero (a grid of at most 16 voxels along that axis).
+  uint64_t n[3];
+  brick_counts(m, n);
+  const int rb = brick_row_bits(m);
+  alignas(64) int32_t low[3][16];
+  for (uint32_t v = 0; v < 16; ++v) {
+    low[0][v] = int32_t(brick_slot(n, rb, v, 0, 0));
+    low[1][v] = int32_t(brick_slot(n, rb, 0, v, 0));
+    low[2][v] = int32_t(brick_slot(n, rb, 0, 0, v));
+  }
+  const uint64_t stride[3] = {brick_slot(n, rb, 16, 0, 0), brick_slot(n, rb, 0, 16, 0), brick_slot(n, rb, 0, 0, 16)};
+  for (int r = 0; r < 3; ++r) {
+    c.blow[r] = _mm512_load_si512(low[r]);
+    c.bstride[r] = _mm512_set1_epi32(stride[r] < (uint64_t(1) << 31) ? int32_t(stride[r]) : 0);
+  }
 }
 
 // Where the voxmap's values come from: its plain layout, or its bricks of floats or of int16
 // (vs_voxmap_attach_bricks), known at compile time so that the brick arithmetic has constant shifts.
 enum Layout { kPlain, kBricksF32, kBricksI16 };
 
-// The values of voxels (i, j, k) from the bricks, `none` in the lanes outside `in`: brick_slot() 16 lanes wide.
+// Coordinate x's term of the voxels' slots in the bricks, axis a (see Consts).
+VS_AVX512 VS_INLINE __m512i brick_term(const Consts& c, int a, __m512i x) {
+  return _mm512_add_epi32(_mm512_mullo_epi32(_mm512_srli_epi32(x, 4), c.bstride[a]),
+                          _mm512_permutexvar_epi32(x, c.blow[a]));
+}
+
+// The values at slots idx of the bricks, floats or an i16 voxmap's codes; in the lanes outside `in`, `none`
+// (f32) or -32768, below any code of the far exterior.
 template <Layout kLayout>
-VS_AVX512 VS_INLINE __m512 brick_gather(const Consts& c, __m512i i, __m512i j, __m512i k, __mmask16 in,
-                                        __m512 none) {
-  constexpr bool kF32 = kLayout == kBricksF32;
-  constexpr int kJBits = kF32 ? 1 : 2;  // brick_row_bits(): a brick's rows, 2 of floats, 4 of int16
-  const __m512i t = _mm512_add_epi32(_mm512_srli_epi32(i, 4),
-                                     _mm512_add_epi32(_mm512_mullo_epi32(_mm512_srli_epi32(j, kJBits + 2), c.bsy),
-                                                      _mm512_mullo_epi32(_mm512_srli_epi32(k, 3), c.bsz)));
-  // The brick's and the voxel's bits of each coordinate, moved to their places in the tile.
-  const __m512i xi = _mm512_or_si512(_mm512_and_si512(i, _mm512_set1_epi32(3)),
-                                     _mm512_slli_epi32(_mm512_and_si512(i, _mm512_set1_epi32(12)), 1 + kJBits));
-  const __m512i yj = _mm512_or_si512(
-      _mm512_slli_epi32(_mm512_and_si512(j, _mm512_set1_epi32((1 << kJBits) - 1)), 2),
-      _mm512_slli_epi32(_mm512_and_si512(j, _mm512_set1_epi32(3 << kJBits)), 5));
-  const __m512i zk = _mm512_or_si512(_mm512_slli_epi32(_mm512_and_si512(k, _mm512_set1_epi32(1)), 2 + kJBits),
-                                     _mm512_slli_epi32(_mm512_and_si512(k, _mm512_set1_epi32(6)), 6 + kJBits));
-  const __m512i idx = _mm512_or_si512(_mm512_slli_epi32(t, 9 + kJBits),
-                                      _mm512_ternarylogic_epi32(xi, yj, zk, 0xfe));
-  if (kF32) return _mm512_mask_i32gather_ps(none, in, idx, c.bricks, 4);
-  // int16 at idx as the low half of the 32 bits there (the bricks' slack covers the last one's upper half).
-  const __m512i raw = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), in, idx, c.bricks, 2);
-  const __m512 v = _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_srai_epi32(_mm512_slli_epi32(raw, 16), 16)),
-                                 _mm512_set1_ps(c.scale));
-  return _mm512_mask_mov_ps(none, in, v);
+VS_AVX512 VS_INLINE __m512 brick_gather(const Consts& c, __m512i idx, __mmask16 in, __m512 none) {
+  if (kLayout == kBricksF32) return _mm512_mask_i32gather_ps(none, in, idx, c.bricks, 4);
+  // The int16 at idx as the upper half of the 32 bits that end there: one shift extends its sign.
+  const __m512i raw = _mm512_mask_i32gather_epi32(_mm512_set1_epi32(INT32_MIN), in, idx, c.bricks, 2);
+  return _mm512_cvtepi32_ps(_mm512_srai_epi32(raw, 16));
 }
 
 // Pass 1 of a block, 16 points (q = P - C local): their grid coordinates u, and what the voxmap gives them:
@@ -281,11 +289,16 @@ VS_AVX512 VS_INLINE __m512 lookup16(const Consts& c, const __m512 q[3], __mmask1
       __m512i hi[3];
       for (int a = 0; a < 3; ++a)
         hi[a] = _mm512_min_epi32(_mm512_add_epi32(fi[a], _mm512_set1_epi32(1)), c.dim_last[a]);
-#define VS_BR(x, y, z) brick_gather<kLayout>(c, x, y, z, in, c.zero)
-      v000 = VS_BR(fi[0], fi[1], fi[2]), v100 = VS_BR(hi[0], fi[1], fi[2]);
-      v010 = VS_BR(fi[0], hi[1], fi[2]), v110 = VS_BR(hi[0], hi[1], fi[2]);
-      v001 = VS_BR(fi[0], fi[1], hi[2]), v101 = VS_BR(hi[0], fi[1], hi[2]);
-      v011 = VS_BR(fi[0], hi[1], hi[2]), v111 = VS_BR(hi[0], hi[1], hi[2]);
+      // Each axis's terms for the lower and the upper corner, once; the corners are their sums.
+      __m512i lo_t[3], hi_t[3];
+      for (int a = 0; a < 3; ++a) lo_t[a] = brick_term(c, a, fi[a]), hi_t[a] = brick_term(c, a, hi[a]);
+      const __m512i y0z0 = _mm512_add_epi32(lo_t[1], lo_t[2]), y1z0 = _mm512_add_epi32(hi_t[1], lo_t[2]);
+      const __m512i y0z1 = _mm512_add_epi32(lo_t[1], hi_t[2]), y1z1 = _mm512_add_epi32(hi_t[1], hi_t[2]);
+#define VS_BR(x, yz) brick_gather<kLayout>(c, _mm512_add_epi32(x, yz), in, c.zero)
+      v000 = VS_BR(lo_t[0], y0z0), v100 = VS_BR(hi_t[0], y0z0);
+      v010 = VS_BR(lo_t[0], y1z0), v110 = VS_BR(hi_t[0], y1z0);
+      v001 = VS_BR(lo_t[0], y0z1), v101 = VS_BR(hi_t[0], y0z1);
+      v011 = VS_BR(lo_t[0], y1z1), v111 = VS_BR(hi_t[0], y1z1);
 #undef VS_BR
     } else {
       const __m512i base = _mm512_add_epi32(
@@ -306,7 +319,11 @@ VS_AVX512 VS_INLINE __m512 lookup16(const Consts& c, const __m512 q[3], __mmask1
     ii[a] = _mm512_cvt_roundps_epi32(u[a], _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
     in &= _mm512_cmplt_epu32_mask(ii[a], c.dimi[a]);
   }
-  if (kLayout != kPlain) return brick_gather<kLayout>(c, ii[0], ii[1], ii[2], in, none);
+  if (kLayout != kPlain) {
+    const __m512i idx = _mm512_add_epi32(brick_term(c, 0, ii[0]),
+                                         _mm512_add_epi32(brick_term(c, 1, ii[1]), brick_term(c, 2, ii[2])));
+    return brick_gather<kLayout>(c, idx, in, none);
+  }
   const __m512i idx = _mm512_add_epi32(
       ii[0], _mm512_add_epi32(_mm512_mullo_epi32(ii[1], c.vsy), _mm512_mullo_epi32(ii[2], c.vsz)));
   return _mm512_mask_mov_ps(none, in, gather(c.values, c.f32, c.scale, c.v0, in, idx));
@@ -325,16 +342,17 @@ VS_AVX512 VS_INLINE __m512 plane16(const Consts& c, __m512 v, const __m512 u[3],
   return _mm512_fmadd_ps(plane, c.h, v);
 }
 
-// Float sums per lane, flushed into the double sums after every span (256 points); nscale as make_consts().
+// Float sums per lane, flushed into the double sums after every span (256 points), times the units of the
+// depths (dunit: value_scale when they are an i16 voxmap's codes) and of the normals (nscale, make_consts()).
 struct Acc {
   __m512 dn[3], dq[3], maxd;
   __m512i contacts, evaluated;  // per lane
-  double nscale = 1;
+  double dunit = 1, unit = 1;  // unit = dunit * nscale
 };
 
 VS_AVX512 VS_INLINE void flush(Acc& acc, ContactSums& S) {
   for (int a = 0; a < 3; ++a) {
-    S.dn[a] += acc.nscale * hsum(acc.dn[a]), S.dqn[a] += acc.nscale * hsum(acc.dq[a]);
+    S.dn[a] += acc.unit * hsum(acc.dn[a]), S.dqn[a] += acc.unit * hsum(acc.dq[a]);
     acc.dn[a] = _mm512_setzero_ps(), acc.dq[a] = _mm512_setzero_ps();
   }
 }
@@ -349,7 +367,7 @@ VS_AVX512 VS_INLINE void finish(Acc& acc, ContactSums& S) {
   flush(acc, S);
   S.contacts += uint32_t(_mm512_reduce_add_epi32(acc.contacts));
   S.evaluated += uint32_t(_mm512_reduce_add_epi32(acc.evaluated));
-  const double md = _mm512_reduce_max_ps(acc.maxd);
+  const double md = acc.dunit * _mm512_reduce_max_ps(acc.maxd);
   if (md > S.max_depth) S.max_depth = md;
 }
 
@@ -388,11 +406,13 @@ VS_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32
                        ContactSums& S) {
   const Transpose tr = load_transpose();
   const double nscale = kBlocks ? 1.0 / 32767 : 1.0;
+  constexpr bool kCodes = kLayout == kBricksI16;
   Consts c;
-  make_consts(F, nscale, c);
+  make_consts(F, nscale, kCodes, c);
   Acc acc;
   start(acc);
-  acc.nscale = nscale;
+  acc.dunit = kCodes ? F.map->value_scale : 1.0;
+  acc.unit = acc.dunit * nscale;
   alignas(64) float bu[3][kSpan], bq[3][kSpan], bv[kSpan];
   // Spans from the range's start (a block's), taken first to last or last to first (F.reverse); each span's
   // float sums go to the double ones at its end, so that both orders add the same partial sums.
@@ -453,9 +473,12 @@ VS_AVX512 void range_mode(const ContactFrame& F, const vs_pointshell& shell, uin
 template <bool kBlocks>
 VS_AVX512 void range_layout(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
                             ContactSums& S) {
-  if (!F.map->bricks)
+  // An i16 voxmap's bricks are read in its codes: not for a scale that float cannot carry (a hostile file).
+  const vs_voxmap& m = *F.map;
+  const bool codes_fit = m.value_scale >= 1e-30 && m.voxel_size / m.value_scale <= 1e30;
+  if (!m.bricks || (m.encoding == VS_ENCODING_I16 && !codes_fit))
     range_mode<kPlain, kBlocks>(F, shell, first, count, S);
-  else if (F.map->encoding == VS_ENCODING_I16)
+  else if (m.encoding == VS_ENCODING_I16)
     range_mode<kBricksI16, kBlocks>(F, shell, first, count, S);
   else
     range_mode<kBricksF32, kBlocks>(F, shell, first, count, S);

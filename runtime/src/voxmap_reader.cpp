@@ -195,7 +195,8 @@ extern "C" size_t vs_voxmap_bricks_size(const vs_voxmap* map) {
   if (!map) return 0;
   uint64_t n[3];
   voxshell::detail::brick_counts(*map, n);
-  // Tiles of 4 KiB; slack: their alignment to a page, and the kernel's 32-bit reads of the last int16.
+  // Tiles of 4 KiB; slack: their alignment to a page, after 64 bytes for the kernel's 32-bit reads that end
+  // at an int16 (the first one's start 2 bytes before the tiles).
   return size_t(n[0] * n[1] * n[2] * 4096 + 4096 + 64);
 }
 
@@ -207,12 +208,12 @@ extern "C" vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_
   brick_counts(*map, n);
   const int row_bits = brick_row_bits(*map);
   const uint64_t values = n[0] * n[1] * n[2] * (uint64_t(512) << row_bits);
-  void* base = reinterpret_cast<void*>((reinterpret_cast<uintptr_t>(memory) + 4095) / 4096 * 4096);
+  void* base = reinterpret_cast<void*>((reinterpret_cast<uintptr_t>(memory) + 64 + 4095) / 4096 * 4096);
   // Padding reads as the far exterior does.
   if (map->encoding == VS_ENCODING_I16) {
     auto* out = static_cast<int16_t*>(base);
     const int16_t far = far_code(*map);
-    for (uint64_t i = 0; i < values + 32; ++i) out[i] = far;
+    for (uint64_t i = 0; i < values; ++i) out[i] = far;
     for (uint32_t k = 0; k < nz; ++k)
       for (uint32_t j = 0; j < ny; ++j)
         for (uint32_t i = 0; i < nx; ++i) {
