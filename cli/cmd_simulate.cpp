@@ -216,6 +216,7 @@ int run_simulate(const Args& a) {
     if (a.json) {
       nlohmann::json j{{"ticks", st.ticks},
                        {"misses", st.misses},
+                       {"overruns", st.overruns},
                        {"dropped", st.dropped},
                        {"rate_hz", a.rate},
                        {"duration_s", a.duration},
@@ -234,12 +235,13 @@ int run_simulate(const Args& a) {
       std::printf("%s\n", j.dump(2).c_str());
     } else {
       std::printf(
-          "ran %llu ticks at %.0f Hz for %.3f s (%s device, %u points): %llu deadline misses, %llu ticks dropped; "
+          "ran %llu ticks at %.0f Hz for %.3f s (%s device, %u points): %llu deadline misses (%llu overruns), %llu "
+          "ticks dropped; "
           "tick p50 %.1f "
           "us, "
           "p99 %.1f us, p99.9 %.1f us, max %.1f us; longest period %.1f us; final contacts %u; %s%s\n",
           (unsigned long long)st.ticks, a.rate, a.duration, a.device.c_str(), shell.point_count,
-          (unsigned long long)st.misses, (unsigned long long)st.dropped, st.p50_tick_us, st.p99_tick_us, st.p999_tick_us, st.max_tick_us,
+          (unsigned long long)st.misses, (unsigned long long)st.overruns, (unsigned long long)st.dropped, st.p50_tick_us, st.p99_tick_us, st.p999_tick_us, st.max_tick_us,
           st.max_period_us, o.contacts,
           st.realtime ? "real-time priority" : "time-shared (no real-time priority)",
           o.error ? ", ERROR" : "");

@@ -354,10 +354,15 @@ TEST(HapticLoop, DropsTheTicksAStallPassedOnlyWhenAsked) {
     vs_loop_stop(loop);
     const vs_loop_stats st = vs_loop_get_stats(loop);
     EXPECT_GE(st.misses, 1u) << "drop " << drop;
-    if (drop)
+    // The stalled tick overran its period; without dropping, the ticks that fell due meanwhile run late.
+    EXPECT_GE(st.overruns, 1u) << "drop " << drop;
+    EXPECT_LE(st.overruns, st.misses);
+    if (drop) {
       EXPECT_GE(st.dropped, 29u);
-    else
+    } else {
       EXPECT_EQ(st.dropped, 0u);
+      EXPECT_GE(st.misses, st.overruns + 20) << "the catch-up ticks started late";
+    }
     vs_loop_destroy(loop);
     vs_sim_destroy(sim);
   }

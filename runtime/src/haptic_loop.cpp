@@ -28,7 +28,7 @@ struct vs_loop {
   voxshell::TripleBuffer<vs_scene_update> scene;
   voxshell::TripleBuffer<vs_sim_output> latest;
   std::atomic<uint64_t> ticks{0}, misses{0}, dropped{0}, updates{0}, read_failures{0}, max_tick_ns{0}, sum_tick_ns{0},
-      max_period_ns{0};
+      max_period_ns{0}, overruns{0};
   // Tick times in log-spaced bins (32 per octave of nanoseconds, about 2 % wide): percentiles without storing
   // every tick, written only by the loop's thread.
   static constexpr int kSub = 32, kBins = 64 * kSub;
@@ -133,6 +133,7 @@ void run(vs_loop* L) {
     L->tick_hist[bin_of(ns)].fetch_add(1, std::memory_order_relaxed);
     if (t1 > start + L->period * (k + 1)) {
       L->misses.fetch_add(1, std::memory_order_relaxed);
+      if (t1 - t0 > L->period) L->overruns.fetch_add(1, std::memory_order_relaxed);
       if (L->options.drop_missed) {
         // Go on at the first tick boundary still ahead: the ones passed meanwhile are not run.
         const uint64_t passed = uint64_t((t1 - start) / L->period);
@@ -212,6 +213,7 @@ vs_loop_stats vs_loop_get_stats(const vs_loop* L) {
   s.ticks = L->ticks.load(std::memory_order_acquire);
   s.realtime = L->realtime.load();
   s.misses = L->misses.load(std::memory_order_relaxed);
+  s.overruns = L->overruns.load(std::memory_order_relaxed);
   s.dropped = L->dropped.load(std::memory_order_relaxed);
   s.updates = L->updates.load(std::memory_order_relaxed);
   s.read_failures = L->read_failures.load(std::memory_order_relaxed);

@@ -65,6 +65,10 @@ typedef struct vs_loop_stats {
   double mean_tick_us;
   double max_period_us;                          /* largest time between two tick starts */
   double p50_tick_us, p99_tick_us, p999_tick_us; /* tick compute time percentiles (bins about 2 % wide) */
+  /* Misses whose own tick took longer than a period: the scene is too heavy for the rate, or the thread was
+   * held off during the tick. The other misses started too late to finish in time: the thread was held off
+   * before the tick, or it was catching up on the ticks a stall passed (drop_missed 0). */
+  uint64_t overruns;
 } vs_loop_stats;
 
 /* How the loop's thread is scheduled (set before vs_loop_start). Haptic loops usually run at a real-time
