@@ -46,10 +46,13 @@ int run_simulate(const Args& a) {
   vs_voxmap map;
   vs_pointshell shell;
   if (int rc = open_voxmap_and_shell(a.map, a.shell, map_bytes, shell_bytes, map, shell)) return rc;
-  // The kernel's fast layouts, as a driver would attach them: the shell's compact blocks always, the voxmap's
-  // bricks once its values outgrow a core's second-level cache (a few MB).
+  // The kernel's fast layouts, as a driver would attach them: the shell's compact blocks and the voxmap's
+  // clearance (the walk skips what is far from it) always, the voxmap's bricks once its values outgrow a
+  // core's second-level cache (a few MB).
   std::vector<unsigned char> blocks(vs_pointshell_blocks_size(&shell)), bricks;
   vs_pointshell_attach_blocks(&shell, blocks.data(), blocks.size());
+  std::vector<uint8_t> clearance(vs_voxmap_clearance_size(&map));
+  vs_voxmap_attach_clearance(&map, clearance.data(), clearance.size());
   if (map.voxel_count * (map.encoding == VS_ENCODING_I16 ? 2 : 4) > (uint64_t(4) << 20)) {
     bricks.resize(vs_voxmap_bricks_size(&map));
     vs_voxmap_attach_bricks(&map, bricks.data(), bricks.size());

@@ -10,6 +10,7 @@ endif()
 add_library(voxshell_runtime
   src/xxhash64.cpp
   src/voxmap_reader.cpp
+  src/voxmap_clearance.cpp
   src/pointshell_reader.cpp
   src/contact.cpp
   src/contact_kernel.cpp

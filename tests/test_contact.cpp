@@ -327,6 +327,52 @@ TEST_P(Contact, ReverseOrderGivesTheSameResult) {
   EXPECT_GT(touching, 20);
 }
 
+// The voxmap's clearance (vs_voxmap_attach_clearance): the same results, and a shell in the far exterior
+// between two boxes, inside the grid but far from both, skipped whole (without it the walk must read it:
+// the field stores no distance beyond its band, three voxels).
+TEST_P(Contact, ClearanceSkipsTheFarExteriorAndChangesNothing) {
+  TriangleMesh two = test::make_box({-3, -1, -1}, {-2.5, 1, 1});
+  test::append(two, test::make_box({2.5, -1, -1}, {3, 1, 1}));
+  PointShellOptions o;
+  o.points = 2000;
+  auto shell = build_point_shell(test::make_icosphere({0, 0, 0}, 0.5, 3), o);
+  ASSERT_TRUE(shell.ok());
+  Scene plain, cleared;
+  plain.map_bytes = cleared.map_bytes = voxmap_bytes(two, 0.05, VS_METHOD_CHAMFER);
+  plain.shell_bytes = cleared.shell_bytes = encode_pointshell(shell.value());
+  open_scene(plain);
+  open_scene(cleared);
+  std::vector<uint8_t> cells(vs_voxmap_clearance_size(&cleared.map));
+  EXPECT_EQ(vs_voxmap_attach_clearance(&cleared.map, cells.data(), cells.size() - 1), VS_ERR_INVALID_ARGUMENT);
+  ASSERT_EQ(vs_voxmap_attach_clearance(&cleared.map, cells.data(), cells.size()), VS_OK);
+  const vs_contact_result gap = contact(cleared, kIdentity, 10, VS_DEPTH_NEAREST);
+  EXPECT_EQ(gap.skipped_clusters, 1u);  // the root
+  EXPECT_EQ(gap.evaluated, 0u);
+  // Without it no cluster there is clear by its centre's depth (far exterior: at least the band, no more),
+  // so every point is read (and found in the far exterior).
+  EXPECT_EQ(contact(plain, kIdentity, 10, VS_DEPTH_NEAREST).skipped_clusters, 0u);
+  int touching = 0;
+  for (int t = 0; t < 30; ++t) {
+    const double s = std::sin(0.4 * t), c = std::cos(0.4 * t);
+    const vs_pose pose{{2.4 * s, 0.3 * c, 0.2 * s}, {c, 0.2 * s, 0.1, 0.3 * c}};
+    for (vs_depth_mode mode : {VS_DEPTH_NEAREST, VS_DEPTH_TRILINEAR}) {
+      const vs_contact_result a = contact(plain, pose, 3, mode), b = contact(cleared, pose, 3, mode);
+      touching += a.contacts > 0;
+      EXPECT_EQ(a.contacts, b.contacts) << t;
+      EXPECT_EQ(a.evaluated, b.evaluated) << t;
+      EXPECT_EQ(a.max_depth, b.max_depth) << t;
+      const double fs = std::fabs(a.force[0]) + std::fabs(a.force[1]) + std::fabs(a.force[2]);
+      const double ts = std::fabs(a.torque[0]) + std::fabs(a.torque[1]) + std::fabs(a.torque[2]);
+      for (int i = 0; i < 3; ++i) {
+        // Other runs of points: the SIMD kernel's float sums per 256 points round differently.
+        EXPECT_NEAR(a.force[i], b.force[i], tol(1e-9 * (1 + std::fabs(a.force[i])), fs)) << t;
+        EXPECT_NEAR(a.torque[i], b.torque[i], tol(1e-9 * (1 + std::fabs(a.torque[i])), ts)) << t;
+      }
+    }
+  }
+  EXPECT_GT(touching, 10);
+}
+
 TEST_P(Contact, DepthSaturatesAtTheStoredBand) {
   Scene sc;
   sc.map_bytes =
@@ -576,6 +622,58 @@ TEST(VoxmapBricks, HoldEveryVoxelWhereTheHeaderSays) {
           const double want = inside ? double(vs_voxmap_value(&m, i, j, k)) : far;
           ASSERT_NEAR(at(i, j, k), want, 1e-6 * (1 + std::fabs(want))) << i << " " << j << " " << k << " " << i16;
         }
+  }
+}
+
+// Each cell's clearance is the chessboard distance (in cells, at most 255) to the nearest cell with a voxel
+// above the far exterior, by brute force; for both encodings, odd dimensions (partial cells).
+TEST(VoxmapClearance, IsTheCellDistanceToWhatTheKernelsRead) {
+  VoxelizeOptions o;
+  o.voxel_size = 0.03;
+  o.method = VS_METHOD_CHAMFER;
+  o.band_out = 2;
+  TriangleMesh mesh = test::make_box({-1.2, -0.3, -0.2}, {-0.9, 0.4, 0.2});
+  test::append(mesh, test::make_icosphere({0.8, 0.1, 0}, 0.3, 2));
+  auto vm = voxelize(mesh, o);
+  ASSERT_TRUE(vm.ok());
+  for (vs_encoding enc : {VS_ENCODING_F32, VS_ENCODING_I16}) {
+    const std::string bytes = encode_voxmap(vm.value(), enc);
+    vs_voxmap m;
+    ASSERT_EQ(vs_voxmap_open(bytes.data(), bytes.size(), 0, &m), VS_OK);
+    constexpr uint32_t C = VS_CLEARANCE_CELL;
+    const uint32_t n[3] = {(m.dims[0] + C - 1) / C, (m.dims[1] + C - 1) / C, (m.dims[2] + C - 1) / C};
+    ASSERT_TRUE(m.dims[0] % C || m.dims[1] % C || m.dims[2] % C);
+    ASSERT_EQ(vs_voxmap_clearance_size(&m), size_t(n[0]) * n[1] * n[2]);
+    std::vector<uint8_t> cells(vs_voxmap_clearance_size(&m));
+    ASSERT_EQ(vs_voxmap_attach_clearance(&m, cells.data(), cells.size()), VS_OK);
+    ASSERT_EQ(m.clearance, cells.data());
+    // The far exterior as read: value_min, or for i16 its nearest code.
+    const double far = enc == VS_ENCODING_I16 ? std::nearbyint(m.value_min / m.value_scale) * m.value_scale
+                                              : m.value_min;
+    std::vector<uint8_t> near(cells.size(), 0);
+    for (uint32_t k = 0; k < m.dims[2]; ++k)
+      for (uint32_t j = 0; j < m.dims[1]; ++j)
+        for (uint32_t i = 0; i < m.dims[0]; ++i)
+          if (double(vs_voxmap_value(&m, i, j, k)) > far + 1e-6 * (1 + std::fabs(far)))
+            near[(k / C * n[1] + j / C) * n[0] + i / C] = 1;
+    size_t zeros = 0, far_cells = 0;
+    for (uint32_t z = 0; z < n[2]; ++z)
+      for (uint32_t y = 0; y < n[1]; ++y)
+        for (uint32_t x = 0; x < n[0]; ++x) {
+          uint32_t want = 255;
+          for (uint32_t Z = 0; Z < n[2]; ++Z)
+            for (uint32_t Y = 0; Y < n[1]; ++Y)
+              for (uint32_t X = 0; X < n[0]; ++X)
+                if (near[(Z * n[1] + Y) * n[0] + X]) {
+                  const uint32_t d = std::max({x > X ? x - X : X - x, y > Y ? y - Y : Y - y, z > Z ? z - Z : Z - z});
+                  want = std::min(want, d);
+                }
+          const uint8_t got = cells[(z * n[1] + y) * n[0] + x];
+          ASSERT_EQ(got, want) << x << " " << y << " " << z << " enc " << enc;
+          zeros += got == 0, far_cells += got >= 2;
+        }
+    EXPECT_GT(zeros, 0u);
+    EXPECT_GT(far_cells, 0u);  // the gap between the two shapes
   }
 }
 

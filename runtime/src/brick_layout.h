@@ -1,6 +1,8 @@
 // The voxmap's bricks (vs_voxmap_attach_bricks) and its far exterior as stored: the one description the
 // reader that builds the bricks, the contact frame and the SIMD kernel share.
 #pragma once
+#include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 
@@ -39,6 +41,16 @@ inline uint64_t brick_slot(const uint64_t n[3], int row_bits, uint32_t i, uint32
 inline int16_t far_code(const vs_voxmap& m) {
   const double code = m.value_scale > 0 ? std::nearbyint(m.value_min / m.value_scale) : 0;
   return int16_t(code < -32767 ? -32767 : (code > 32767 ? 32767 : code));
+}
+
+// The far exterior as the kernels read it (float): values at or below it contribute nothing.
+inline float far_as_read(const vs_voxmap& m) {
+  double far = m.value_min;
+  if (m.encoding == VS_ENCODING_I16) {
+    const double code = far_code(m);  // read back by the scalar and the SIMD kernel
+    far = std::max(double(float(code * m.value_scale)), double(float(code) * float(m.value_scale)));
+  }
+  return float(std::max(far, -double(FLT_MAX)));
 }
 
 }  // namespace voxshell::detail

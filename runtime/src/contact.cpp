@@ -14,7 +14,8 @@
 
 namespace {
 
-// Clusters of at most this many points are evaluated without a culling test.
+// Clusters of at most this many points are evaluated without a culling test (also with the voxmap's
+// clearance: testing smaller ones cost more than it saved, 103k points of spot against fandisk).
 constexpr uint32_t kUntestedPoints = 64;
 
 struct Rotation {
@@ -39,12 +40,12 @@ struct Map {
   bool f32;
   double inv_h, h;
   float value(uint64_t index) const { return voxshell::detail::stored_value(*v, index); }
-  // Voxel holding p; false outside the grid.
-  bool voxel(const double p[3], uint32_t ijk[3]) const {
+  // The voxel nearest p: its own inside the grid, else the grid's voxel closest to it; false for NaN.
+  bool nearest_voxel(const double p[3], uint32_t ijk[3]) const {
     for (int a = 0; a < 3; ++a) {
       const double u = (p[a] - v->origin[a]) * inv_h;
-      if (!(u >= 0 && u < double(v->dims[a]))) return false;  // also false for NaN
-      ijk[a] = uint32_t(u);
+      if (!(u == u)) return false;
+      ijk[a] = u < 1 ? 0 : (u >= double(v->dims[a]) ? v->dims[a] - 1 : uint32_t(u));
     }
     return true;
   }
@@ -107,13 +108,7 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
   frame.trilinear = params->depth_mode == VS_DEPTH_TRILINEAR;
   const bool reverse = params->flags & VS_CONTACT_REVERSE;
   frame.reverse = reverse;
-  // The far exterior as its values are read (float).
-  double far = map->value_min;
-  if (map->encoding == VS_ENCODING_I16) {
-    const double code = voxshell::detail::far_code(*map);  // read back by the scalar and the SIMD kernel
-    far = std::max(double(float(code * map->value_scale)), double(float(code) * float(map->value_scale)));
-  }
-  frame.far = float(std::max(far, -double(FLT_MAX)));
+  frame.far = voxshell::detail::far_as_read(*map);
   double com[3];
   R.apply(shell->center_of_mass, com);
   for (int a = 0; a < 3; ++a) {
@@ -129,6 +124,8 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
   const double relative_slack = exact ? 0.0 : 0.11;
 
   const voxshell::detail::ContactRangeFn kernel = kernel_for(map, shell);
+  uint64_t cells[2];  // the clearance's, along x and y
+  for (int a = 0; a < 2; ++a) cells[a] = (uint64_t(map->dims[a]) + VS_CLEARANCE_CELL - 1) / VS_CLEARANCE_CELL;
   voxshell::detail::ContactSums sums;
   uint32_t skipped = 0;
   // Points of the clusters that need them, in runs: sibling clusters hold adjacent ranges, which the kernel
@@ -143,10 +140,12 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
     if (run_end > run_first) kernel(frame, *shell, run_first, run_end - run_first, sums);
     run_first = first, run_end = first + count;
   };
-  // A cluster is clear of the obstacle when its sphere misses the grid, or when the depth at its centre is
-  // more negative than its radius plus the lookup's slack (signed distance is 1-Lipschitz). It is inside
-  // when that depth is more positive than the same margin: then no cluster under it can be clear, and its
-  // points are taken in one run without testing any of them.
+  // A cluster is clear of the obstacle when its sphere misses the grid, when the voxmap's clearance keeps
+  // every voxel its points can read in the far exterior, or when the depth at its centre is more negative
+  // than its radius plus the lookup's slack (signed distance is 1-Lipschitz). It is inside when that depth
+  // is more positive than the same margin: then no cluster under it can be clear, and its points are taken
+  // in one run without testing any of them. A centre outside the grid is tested at the grid's point nearest
+  // it: the points of the sphere inside the grid (the only ones that count) are as close to that point.
   enum Verdict { kStraddles, kClear, kInside };
   auto classify = [&](const vs_pointshell_node& nd) {
     const double cl[3] = {nd.centre[0], nd.centre[1], nd.centre[2]};
@@ -155,7 +154,15 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
     for (int a = 0; a < 3; ++a) c[a] += pose->p[a];
     if (m.outside(c) > nd.radius) return kClear;
     uint32_t ijk[3];
-    if (!m.voxel(c, ijk)) return kStraddles;
+    if (!m.nearest_voxel(c, ijk)) return kStraddles;
+    if (map->clearance) {
+      // Every cell fewer than `reach` cells away (chessboard) is far exterior. A point within r of c reads
+      // voxels within r + 1.5 voxels of it (trilinear), in cells at most (r / h + 1.5) / cell + 1 away: all
+      // far when that is below reach (2 voxels for the rounding).
+      constexpr uint32_t C = VS_CLEARANCE_CELL;
+      const uint32_t reach = map->clearance[(uint64_t(ijk[2] / C) * cells[1] + ijk[1] / C) * cells[0] + ijk[0] / C];
+      if (reach >= 2 && double(reach - 1) * C * m.h > double(nd.radius) + 2 * m.h) return kClear;
+    }
     const double v = m.value(m.index(ijk)) * (1 - relative_slack), margin = double(nd.radius) + lookup_slack;
     return -v >= margin ? kClear : (v >= margin ? kInside : kStraddles);
   };

@@ -1,5 +1,5 @@
 // libFuzzer target: the runtime's .vxm reader must return a status for any bytes, never read out of bounds, and
-// an accepted voxmap's bricks must build.
+// an accepted voxmap's bricks and clearance must build.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -18,6 +18,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (vs_voxmap_bricks_size(&m) < (size_t(1) << 24)) {
       std::vector<unsigned char> bricks(vs_voxmap_bricks_size(&m));
       if (vs_voxmap_attach_bricks(&m, bricks.data(), bricks.size()) != VS_OK) __builtin_trap();
+      // And the walk's clearance (a 64th of the bricks' bytes).
+      std::vector<uint8_t> cells(vs_voxmap_clearance_size(&m));
+      if (vs_voxmap_attach_clearance(&m, cells.data(), cells.size()) != VS_OK) __builtin_trap();
     }
   }
   (void)vs_voxmap_open(data, size, 0, &m);
