@@ -225,8 +225,9 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, bool 
   c.half = _mm512_set1_ps(0.5f), c.zero = _mm512_setzero_ps();
   c.far = _mm512_set1_ps(codes ? float(far_code(m)) : float(F.far));
   for (int r = 0; r < 3; ++r) c.dim_last[r] = _mm512_set1_epi32(int(m.dims[r]) - 1);
-  c.bricks = static_cast<const char*>(m.bricks) - (m.encoding == VS_ENCODING_I16 ? 2 : 0);
+  c.bricks = nullptr;
   if (!m.bricks) return;
+  c.bricks = static_cast<const char*>(m.bricks) - (m.encoding == VS_ENCODING_I16 ? 2 : 0);
   // The terms from brick_slot() itself; their sum stays below 2^31 (kernel_for()), and a stride that would
   // not fit only ever multiplies zero (a grid of at most 16 voxels along that axis).
   uint64_t n[3];
@@ -238,7 +239,8 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, bool 
     low[1][v] = int32_t(brick_slot(n, rb, 0, v, 0));
     low[2][v] = int32_t(brick_slot(n, rb, 0, 0, v));
   }
-  const uint64_t stride[3] = {brick_slot(n, rb, 16, 0, 0), brick_slot(n, rb, 0, 16, 0), brick_slot(n, rb, 0, 0, 16)};
+  const uint64_t stride[3] = {brick_slot(n, rb, 16, 0, 0), brick_slot(n, rb, 0, 16, 0),
+                              brick_slot(n, rb, 0, 0, 16)};
   for (int r = 0; r < 3; ++r) {
     c.blow[r] = _mm512_load_si512(low[r]);
     c.bstride[r] = _mm512_set1_epi32(stride[r] < (uint64_t(1) << 31) ? int32_t(stride[r]) : 0);
@@ -246,7 +248,7 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, bool 
 }
 
 // Where the voxmap's values come from: its plain layout, or its bricks of floats or of int16
-// (vs_voxmap_attach_bricks), known at compile time so that the brick arithmetic has constant shifts.
+// (vs_voxmap_attach_bricks), known at compile time (the reads' width, the values' units).
 enum Layout { kPlain, kBricksF32, kBricksI16 };
 
 // Coordinate x's term of the voxels' slots in the bricks, axis a (see Consts).

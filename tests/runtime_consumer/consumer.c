@@ -32,6 +32,12 @@ int main(void) {
     fprintf(stderr, "a null voxmap must be refused\n");
     return 1;
   }
+  params.flags = VS_CONTACT_REVERSE;
+  if (vs_voxmap_clearance_size(NULL) != 0 ||
+      vs_voxmap_attach_clearance(NULL, &result, sizeof result) != VS_ERR_INVALID_ARGUMENT) {
+    fprintf(stderr, "a null voxmap's clearance must be refused\n");
+    return 1;
+  }
   vs_contact_pool* pool = NULL;
   if (vs_contact_pool_create(NULL, 2, &pool) != VS_ERR_INVALID_ARGUMENT || pool != NULL) {
     fprintf(stderr, "a pool without a shell must be refused\n");

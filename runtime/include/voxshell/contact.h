@@ -24,8 +24,11 @@
  * depths within about 1e-5 voxel of the double-precision scalar kernel), else by the portable scalar kernel
  * (double). With the shell's compact blocks attached (vs_pointshell_attach_blocks) the SIMD kernel reads
  * their 16-bit rounding of the points instead (see vs_pointshell_block); with the voxmap's bricks attached
- * (vs_voxmap_attach_bricks), the same values in an order that a surface touches fewer cache lines of. For a
- * shell of 100k points against a 256^3 grid the two together take a third less time than the files' layouts.
+ * (vs_voxmap_attach_bricks), the same values in an order that a surface touches fewer cache lines and pages
+ * of. For a shell of 100k points against a 256^3 grid the two together take half the time of the files'
+ * layouts (1.3-1.4 ns a point on one core, benchmarks/RESULTS.md); flip VS_CONTACT_REVERSE every tick too.
+ * With the voxmap's clearance attached (vs_voxmap_attach_clearance) the walk also skips clusters in the
+ * grid's far exterior that are larger than the stored band.
  * - No allocation, locking, exceptions or logging; reentrant; the voxmap and shell views are only read.
  */
 #ifndef VOXSHELL_CONTACT_H

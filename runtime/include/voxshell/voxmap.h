@@ -109,8 +109,9 @@ vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t size);
  * grid, only clusters of a shell smaller than the band; with it, any cluster whose sphere keeps a cell's
  * clearance away from every such voxel, whatever its size. The results are the same, with fewer points read
  * (103k points of a shell pressed into a 126 x 74 x 136 voxmap: 25k read a tick instead of 33k, a tick 20 %
- * shorter with the kernel's layouts attached, 40 % without). O(voxels) to build. vs_voxmap_clearance_size() gives the bytes to provide; vs_voxmap_attach_clearance()
- * fills `memory` and points map->clearance into it. The memory must outlive every use of the map. */
+ * shorter with the kernel's layouts attached, 40 % without). O(voxels) to build. vs_voxmap_clearance_size()
+ * gives the bytes to provide; vs_voxmap_attach_clearance() fills `memory` and points map->clearance into it.
+ * The memory must outlive every use of the map. */
 #define VS_CLEARANCE_CELL 4
 size_t vs_voxmap_clearance_size(const vs_voxmap* map);
 vs_status vs_voxmap_attach_clearance(vs_voxmap* map, void* memory, size_t size);
