@@ -13,6 +13,7 @@
 #include "voxelizer/voxelize.h"
 #include "voxshell/contact.h"
 #include "voxshell/contact_pool.h"
+#include "voxshell/vxm_layout.h"
 
 namespace voxshell {
 namespace {
@@ -675,6 +676,56 @@ TEST(VoxmapClearance, IsTheCellDistanceToWhatTheKernelsRead) {
     EXPECT_GT(zeros, 0u);
     EXPECT_GT(far_cells, 0u);  // the gap between the two shapes
   }
+}
+
+// An i16 voxmap whose scale float cannot carry in codes (a hostile header: value_scale 1e-45, the voxel size
+// 5e43 codes, beyond float): with its bricks attached the kernel reads the plain layout instead, the same
+// finite sums.
+TEST(VoxmapBricks, AScaleTooSmallForCodesReadsThePlainLayout) {
+  std::string bytes = [] {
+    VoxelizeOptions o;
+    o.voxel_size = 0.05;
+    o.method = VS_METHOD_CHAMFER;
+    auto vm = voxelize(test::make_box({-1, -1, -1}, {1, 1, 1}), o);
+    EXPECT_TRUE(vm.ok());
+    return encode_voxmap(vm.value(), VS_ENCODING_I16);
+  }();
+  const double tiny = 1e-45;
+  auto* h = reinterpret_cast<unsigned char*>(bytes.data());
+  std::memcpy(h + VS_VXM_OFF_VALUE_SCALE, &tiny, sizeof tiny);  // little-endian hosts (the tests' own)
+  uint32_t header_size;
+  std::memcpy(&header_size, h + VS_VXM_OFF_HEADER_SIZE, sizeof header_size);
+  const uint64_t hash = vs_vxm_header_hash(h, header_size);
+  std::memcpy(h + VS_VXM_OFF_HEADER_HASH, &hash, sizeof hash);
+  vs_voxmap plain, bricked;
+  ASSERT_EQ(vs_voxmap_open(bytes.data(), bytes.size(), 0, &plain), VS_OK);
+  bricked = plain;
+  std::vector<unsigned char> mem(vs_voxmap_bricks_size(&bricked));
+  ASSERT_EQ(vs_voxmap_attach_bricks(&bricked, mem.data(), mem.size()), VS_OK);
+  PointShellOptions po;
+  po.points = 500;
+  auto shell = build_point_shell(test::make_icosphere({0, 0, 0}, 0.5, 2), po);
+  ASSERT_TRUE(shell.ok());
+  const std::string sb = encode_pointshell(shell.value());
+  vs_pointshell s;
+  ASSERT_EQ(vs_pointshell_open(sb.data(), sb.size(), 0, &s), VS_OK);
+  vs_contact_set_kernel(VS_KERNEL_SIMD);
+  for (vs_depth_mode mode : {VS_DEPTH_NEAREST, VS_DEPTH_TRILINEAR}) {
+    const vs_contact_params params{1e30, uint32_t(mode), 0, 0};
+    const vs_pose pose{{0.6, 0.1, 0}, {1, 0, 0, 0}};
+    vs_contact_result a, b;
+    ASSERT_EQ(vs_contact_pair(&plain, &s, &pose, &params, &a), VS_OK);
+    ASSERT_EQ(vs_contact_pair(&bricked, &s, &pose, &params, &b), VS_OK);
+    EXPECT_GT(a.contacts, 0u);
+    EXPECT_EQ(a.contacts, b.contacts);
+    EXPECT_EQ(a.max_depth, b.max_depth);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(std::isfinite(b.force[i]) && std::isfinite(b.torque[i]));
+      EXPECT_EQ(a.force[i], b.force[i]);
+      EXPECT_EQ(a.torque[i], b.torque[i]);
+    }
+  }
+  vs_contact_set_kernel(VS_KERNEL_AUTO);
 }
 
 TEST(PointShellBlocks, HoldEveryPointWithinItsBlocksRounding) {
