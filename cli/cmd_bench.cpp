@@ -25,6 +25,7 @@
 #include "cli/bench_forces.h"
 #include "cli/bench_stability.h"
 #include "cli/common.h"
+#include "formats/atomic_file.h"
 #include "formats/pointshell_file.h"
 #include "formats/voxmap_file.h"
 #include "pointshell/point_shell.h"
@@ -75,6 +76,7 @@ struct Args {
   int grid = 128, repeats = 200, threads = 1;
   std::string kernel = "auto";
   std::string encoding = "f32";  // runtime: the voxmap's values
+  std::string save_scene;         // runtime: also write each scene's voxmap and shell into this folder
   bool json = false, sweep = false, csv = false, check = false, build_largest = false;
   double duration = 10;
   bool repeats_given = false, resolutions_given = false;
@@ -354,6 +356,14 @@ int run_bench(const Args& a) {
       BenchScene sc;
       const vs_encoding enc = a.encoding == "i16" ? VS_ENCODING_I16 : VS_ENCODING_F32;
       if (Status st = make_scene(np, g, enc, sc); !st.ok()) return fail(st);
+      if (!a.save_scene.empty()) {
+        // The scene as files, for benchmarks/ab (one build against another on the same bytes).
+        const std::string stem = a.save_scene + "/scene_" + std::to_string(g) + "_" + std::to_string(np) + "_" +
+                                 a.encoding;
+        if (Status st = write_file_atomic(stem + ".vxm", sc.map_bytes.get(), sc.map_size); !st.ok()) return fail(st);
+        if (Status st = write_file_atomic(stem + ".vps", sc.shell_bytes.data(), sc.shell_bytes.size()); !st.ok())
+          return fail(st);
+      }
       for (int th : thread_counts) {
         for (const KernelChoice& k : kernels) {
           if (k.kernel == VS_KERNEL_SIMD && !have_simd) continue;
@@ -451,6 +461,8 @@ void add_bench(CLI::App& app, Runner& run) {
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
   c->add_flag("--sweep", a->sweep, "1k to 1M points against 64^3 to 512^3 grids, one thread and all threads");
+  c->add_option("--save-scene", a->save_scene,
+                "runtime: also write each scene as DIR/scene_G_N_E.vxm and .vps (for benchmarks/ab)");
   c->add_flag("--json", a->json, "Machine-readable output");
   c->callback([a, c, &run] {
     a->repeats_given = c->count("--repeats") > 0;
