@@ -1,5 +1,5 @@
-// The voxmap's bricks (vs_voxmap_attach_bricks) and its far exterior as stored: the one description the
-// reader that builds the bricks, the contact frame and the SIMD kernel share.
+// The voxmap's bricks (vs_voxmap_attach_bricks), its clearance's cells and its far exterior as stored: the one
+// description that the code building them, the contact walk and the SIMD kernel share.
 #pragma once
 #include <algorithm>
 #include <cfloat>
@@ -41,6 +41,15 @@ inline uint64_t brick_slot(const uint64_t n[3], int row_bits, uint32_t i, uint32
 inline int16_t far_code(const vs_voxmap& m) {
   const double code = m.value_scale > 0 ? std::nearbyint(m.value_min / m.value_scale) : 0;
   return int16_t(code < -32767 ? -32767 : (code > 32767 ? 32767 : code));
+}
+
+// The clearance's cells (vs_voxmap_attach_clearance) along x, y, z, and the cell that holds voxel (i, j, k).
+inline void clearance_counts(const vs_voxmap& m, uint64_t n[3]) {
+  for (int a = 0; a < 3; ++a) n[a] = (uint64_t(m.dims[a]) + VS_CLEARANCE_CELL - 1) / VS_CLEARANCE_CELL;
+}
+inline uint64_t clearance_cell(const uint64_t n[3], uint32_t i, uint32_t j, uint32_t k) {
+  constexpr uint32_t C = VS_CLEARANCE_CELL;
+  return (uint64_t(k / C) * n[1] + j / C) * n[0] + i / C;
 }
 
 // The far exterior as the kernels read it (float): values at or below it contribute nothing.

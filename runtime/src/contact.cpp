@@ -124,8 +124,8 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
   const double relative_slack = exact ? 0.0 : 0.11;
 
   const voxshell::detail::ContactRangeFn kernel = kernel_for(map, shell);
-  uint64_t cells[2];  // the clearance's, along x and y
-  for (int a = 0; a < 2; ++a) cells[a] = (uint64_t(map->dims[a]) + VS_CLEARANCE_CELL - 1) / VS_CLEARANCE_CELL;
+  uint64_t cells[3];
+  voxshell::detail::clearance_counts(*map, cells);
   voxshell::detail::ContactSums sums;
   uint32_t skipped = 0;
   // Points of the clusters that need them, in runs: sibling clusters hold adjacent ranges, which the kernel
@@ -159,9 +159,8 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
       // Every cell fewer than `reach` cells away (chessboard) is far exterior. A point within r of c reads
       // voxels within r + 1.5 voxels of it (trilinear), in cells at most (r / h + 1.5) / cell + 1 away: all
       // far when that is below reach (2 voxels for the rounding).
-      constexpr uint32_t C = VS_CLEARANCE_CELL;
-      const uint32_t reach = map->clearance[(uint64_t(ijk[2] / C) * cells[1] + ijk[1] / C) * cells[0] + ijk[0] / C];
-      if (reach >= 2 && double(reach - 1) * C * m.h > double(nd.radius) + 2 * m.h) return kClear;
+      const uint32_t reach = map->clearance[voxshell::detail::clearance_cell(cells, ijk[0], ijk[1], ijk[2])];
+      if (reach >= 2 && double(reach - 1) * VS_CLEARANCE_CELL * m.h > double(nd.radius) + 2 * m.h) return kClear;
     }
     const double v = m.value(m.index(ijk)) * (1 - relative_slack), margin = double(nd.radius) + lookup_slack;
     return -v >= margin ? kClear : (v >= margin ? kInside : kStraddles);

@@ -11,10 +11,6 @@
 
 namespace {
 
-void cell_counts(const vs_voxmap& m, uint64_t n[3]) {
-  for (int a = 0; a < 3; ++a) n[a] = (uint64_t(m.dims[a]) + VS_CLEARANCE_CELL - 1) / VS_CLEARANCE_CELL;
-}
-
 // One pass: every cell takes the smallest of itself and each neighbour before it in the pass's order plus
 // one (sign +1: the raster order, neighbours at lower indices; -1: the reverse).
 void pass(uint8_t* d, const uint64_t n[3], int sign) {
@@ -41,14 +37,14 @@ void pass(uint8_t* d, const uint64_t n[3], int sign) {
 extern "C" size_t vs_voxmap_clearance_size(const vs_voxmap* map) {
   if (!map) return 0;
   uint64_t n[3];
-  cell_counts(*map, n);
+  voxshell::detail::clearance_counts(*map, n);
   return size_t(n[0] * n[1] * n[2]);
 }
 
 extern "C" vs_status vs_voxmap_attach_clearance(vs_voxmap* map, void* memory, size_t size) {
   if (!map || !memory || !map->values || size < vs_voxmap_clearance_size(map)) return VS_ERR_INVALID_ARGUMENT;
   uint64_t n[3];
-  cell_counts(*map, n);
+  voxshell::detail::clearance_counts(*map, n);
   auto* d = static_cast<uint8_t*>(memory);
   std::memset(d, 255, size_t(n[0] * n[1] * n[2]));
   // Cells with a voxel the kernels would not skip (NaN, as they read it, is skipped too).
@@ -58,7 +54,7 @@ extern "C" vs_status vs_voxmap_attach_clearance(vs_voxmap* map, void* memory, si
     for (uint32_t j = 0; j < ny; ++j)
       for (uint32_t i = 0; i < nx; ++i)
         if (voxshell::detail::stored_value(*map, i + uint64_t(nx) * (j + uint64_t(ny) * k)) > far)
-          d[(k / VS_CLEARANCE_CELL * n[1] + j / VS_CLEARANCE_CELL) * n[0] + i / VS_CLEARANCE_CELL] = 0;
+          d[voxshell::detail::clearance_cell(n, i, j, k)] = 0;
   pass(d, n, 1);
   pass(d, n, -1);
   map->clearance = d;
