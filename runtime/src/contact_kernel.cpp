@@ -110,7 +110,7 @@ void contact_point_weighted(const ContactFrame& F, const vs_pointshell& shell, u
 #if VOXSHELL_HAVE_AVX512_KERNEL
 namespace {
 
-#define VS_AVX512 __attribute__((target("avx512f,avx512dq")))
+#define VS_AVX512 __attribute__((target("avx512f,avx512dq,avx512bw")))
 #define VS_INLINE inline __attribute__((always_inline))
 
 // Lane i of coordinate comp of 16 interleaved xyz triples held in registers a (floats 0..15), b (16..31) and
@@ -197,6 +197,14 @@ struct Consts {
   // The bricks: a voxel's slot (brick_slot()) is the sum of one term per coordinate x, that term
   // (x >> 4) * bstride + blow[x & 15]. An i16 voxmap's bricks are read in its codes (value / value_scale).
   __m512i blow[3], bstride[3];
+  // Nearest mode's form of the same sum, without 32-bit multiplies (two micro-ops each, on the ports the
+  // rest of the kernel is bound by): x >> 4 plus one vpmaddwd of the 16-bit pair (y >> 4, z >> 4) with
+  // tile_yz, all in tiles, shifted left by tile_bits, plus the three table terms. Where a stride in tiles
+  // exceeds 16 bits (grids of more than about 2,900 x 2,900 voxels in x and y), tile_yz is unset and the
+  // kernel takes the terms above.
+  __m512i tile_yz;
+  bool tile_madd;
+  int tile_bits;
   const char* bricks;  // an i16 voxmap's: 2 bytes before its first value (each read takes the upper half)
 };
 
@@ -245,6 +253,11 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, bool 
     c.blow[r] = _mm512_load_si512(low[r]);
     c.bstride[r] = _mm512_set1_epi32(stride[r] < (uint64_t(1) << 31) ? int32_t(stride[r]) : 0);
   }
+  // A tile's values (stride[0], one tile along x) is a power of two; y's and z's strides are whole tiles.
+  c.tile_bits = 9 + rb;
+  const uint64_t ty = stride[1] >> c.tile_bits, tz = stride[2] >> c.tile_bits;
+  c.tile_madd = stride[0] == (uint64_t(1) << c.tile_bits) && ty <= 32767 && tz <= 32767;
+  c.tile_yz = _mm512_set1_epi32(c.tile_madd ? int32_t(ty | (tz << 16)) : 0);
 }
 
 // Where the voxmap's values come from: its plain layout, or its bricks of floats or of int16
@@ -322,8 +335,19 @@ VS_AVX512 VS_INLINE __m512 lookup16(const Consts& c, const __m512 q[3], __mmask1
     in &= _mm512_cmplt_epu32_mask(ii[a], c.dimi[a]);
   }
   if (kLayout != kPlain) {
-    const __m512i idx = _mm512_add_epi32(brick_term(c, 0, ii[0]),
-                                         _mm512_add_epi32(brick_term(c, 1, ii[1]), brick_term(c, 2, ii[2])));
+    __m512i idx;
+    if (c.tile_madd) {
+      // (y >> 4) in the low 16 bits, (z >> 4) in the high ones (lanes outside the grid are masked off).
+      const __m512i yz = _mm512_ternarylogic_epi32(_mm512_srli_epi32(ii[1], 4), _mm512_slli_epi32(ii[2], 12),
+                                                   _mm512_set1_epi32(int32_t(0xFFFF0000u)), 0xF8);  // a | (b & c)
+      const __m512i tiles = _mm512_add_epi32(_mm512_srli_epi32(ii[0], 4), _mm512_madd_epi16(yz, c.tile_yz));
+      idx = _mm512_add_epi32(
+          _mm512_add_epi32(_mm512_slli_epi32(tiles, c.tile_bits), _mm512_permutexvar_epi32(ii[0], c.blow[0])),
+          _mm512_add_epi32(_mm512_permutexvar_epi32(ii[1], c.blow[1]), _mm512_permutexvar_epi32(ii[2], c.blow[2])));
+    } else {
+      idx = _mm512_add_epi32(brick_term(c, 0, ii[0]),
+                             _mm512_add_epi32(brick_term(c, 1, ii[1]), brick_term(c, 2, ii[2])));
+    }
     return brick_gather<kLayout>(c, idx, in, none);
   }
   const __m512i idx = _mm512_add_epi32(
@@ -380,15 +404,15 @@ VS_AVX512 VS_INLINE void add16(Acc& acc, __m512 d, __mmask16 ok, const __m512 q[
   const __mmask16 hit = ok & _mm512_cmp_ps_mask(d, _mm512_setzero_ps(), _CMP_GT_OQ);
   if (!hit) return;
   acc.contacts = _mm512_mask_sub_epi32(acc.contacts, hit, acc.contacts, minus_one);
-  const __m512 dm = _mm512_maskz_mov_ps(hit, d);
-  acc.maxd = _mm512_max_ps(acc.maxd, dm);
-  for (int a = 0; a < 3; ++a) acc.dn[a] = _mm512_fmadd_ps(dm, n[a], acc.dn[a]);
+  // Merge-masked: the lanes outside `hit` keep their sums (one micro-op less than zeroing d first).
+  acc.maxd = _mm512_mask_max_ps(acc.maxd, hit, acc.maxd, d);
+  for (int a = 0; a < 3; ++a) acc.dn[a] = _mm512_mask3_fmadd_ps(d, n[a], acc.dn[a], hit);
   const __m512 cx = _mm512_fmsub_ps(q[1], n[2], _mm512_mul_ps(q[2], n[1]));
   const __m512 cy = _mm512_fmsub_ps(q[2], n[0], _mm512_mul_ps(q[0], n[2]));
   const __m512 cz = _mm512_fmsub_ps(q[0], n[1], _mm512_mul_ps(q[1], n[0]));
-  acc.dq[0] = _mm512_fmadd_ps(dm, cx, acc.dq[0]);
-  acc.dq[1] = _mm512_fmadd_ps(dm, cy, acc.dq[1]);
-  acc.dq[2] = _mm512_fmadd_ps(dm, cz, acc.dq[2]);
+  acc.dq[0] = _mm512_mask3_fmadd_ps(d, cx, acc.dq[0], hit);
+  acc.dq[1] = _mm512_mask3_fmadd_ps(d, cy, acc.dq[1], hit);
+  acc.dq[2] = _mm512_mask3_fmadd_ps(d, cz, acc.dq[2], hit);
 }
 
 // One range, in spans of kSpan points and steps of 16: from the file's interleaved layout, transposed in
@@ -497,7 +521,8 @@ VS_AVX512 void range_avx512(const ContactFrame& F, const vs_pointshell& shell, u
 
 bool have_avx512() {
   __builtin_cpu_init();
-  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+         __builtin_cpu_supports("avx512bw");
 }
 
 }  // namespace
