@@ -585,44 +585,129 @@ TEST(ContactPool, EachVoxmapGetsThePairsResult) {
   vs_contact_pool_destroy(nullptr);
 }
 
-// The SIMD kernel against the double-precision scalar one over many poses of a real scene: float and int16
-// voxmaps, both depth modes, a shell whose point count is no multiple of 16. Per point the two agree to float
-// rounding, so a contact decision may differ only for a point within rounding of a voxel face or of zero
-// depth.
+// Bricks of each encoding a voxmap can have: its own, and int16 ones of an f32 voxmap (rounded to the codes
+// the i16 file encoding would store, values above the far exterior kept above its code).
 TEST(VoxmapBricks, HoldEveryVoxelWhereTheHeaderSays) {
   VoxelizeOptions o;
   o.voxel_size = 0.09;  // odd dimensions: every brick and tile count rounds up, so padding is checked too
   o.method = VS_METHOD_CHAMFER;
   auto vm = voxelize(test::make_box({-0.41, -0.4, -0.3}, {0.5, 0.4, 0.3}), o);
   ASSERT_TRUE(vm.ok());
-  for (vs_encoding enc : {VS_ENCODING_F32, VS_ENCODING_I16}) {
-    const std::string bytes = encode_voxmap(vm.value(), enc);
+  const std::string i16_bytes = encode_voxmap(vm.value(), VS_ENCODING_I16);
+  vs_voxmap i16_file;  // the codes `voxelize --encoding i16` stores
+  ASSERT_EQ(vs_voxmap_open(i16_bytes.data(), i16_bytes.size(), 0, &i16_file), VS_OK);
+  const struct {
+    vs_encoding file, bricks;
+  } cases[] = {{VS_ENCODING_F32, VS_ENCODING_F32}, {VS_ENCODING_I16, VS_ENCODING_I16}, {VS_ENCODING_F32, VS_ENCODING_I16}};
+  for (const auto& c : cases) {
+    const std::string bytes = encode_voxmap(vm.value(), c.file);
+    const bool rounded = c.file != c.bricks;
     vs_voxmap m;
     ASSERT_EQ(vs_voxmap_open(bytes.data(), bytes.size(), 0, &m), VS_OK);
     ASSERT_TRUE(m.dims[0] % 4 && m.dims[1] % 4 && m.dims[2] % 2) << m.dims[0] << " " << m.dims[1] << " " << m.dims[2];
-    std::vector<unsigned char> mem(vs_voxmap_bricks_size(&m) + 1);
-    EXPECT_EQ(vs_voxmap_attach_bricks(&m, mem.data() + 1, vs_voxmap_bricks_size(&m) - 1), VS_ERR_INVALID_ARGUMENT);
-    ASSERT_EQ(vs_voxmap_attach_bricks(&m, mem.data() + 1, vs_voxmap_bricks_size(&m)), VS_OK);  // unaligned memory
+    const size_t size = vs_voxmap_bricks_size_as(&m, c.bricks);
+    if (!rounded) {
+      EXPECT_EQ(size, vs_voxmap_bricks_size(&m));
+    }
+    std::vector<unsigned char> mem(size + 1);
+    EXPECT_EQ(vs_voxmap_attach_bricks_as(&m, c.bricks, mem.data() + 1, size - 1), VS_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(m.bricks, nullptr);
+    ASSERT_EQ(vs_voxmap_attach_bricks_as(&m, c.bricks, mem.data() + 1, size), VS_OK);  // unaligned memory
     ASSERT_EQ(reinterpret_cast<uintptr_t>(m.bricks) % 4096, 0u);  // a tile a page
+    EXPECT_EQ(m.bricks_encoding, uint32_t(c.bricks));
+    EXPECT_EQ(m.bricks_scale, rounded ? i16_file.value_scale : m.value_scale);
+    if (rounded) {
+      EXPECT_GT(m.bricks_error, 0);
+      EXPECT_LE(m.bricks_error, m.bricks_scale);  // half a code, or one just above the far exterior
+    } else {
+      EXPECT_EQ(m.bricks_error, 0);
+    }
     // f32: 4 x 2 x 2 floats a brick; i16: 4 x 4 x 2 stored values; 4 x 4 x 4 bricks a tile of 4 KiB.
-    const bool i16 = enc == VS_ENCODING_I16;
+    const bool i16 = c.bricks == VS_ENCODING_I16;
     const uint32_t by = i16 ? 4 : 2;  // a brick's rows
     const uint32_t tx = (m.dims[0] + 15) / 16, ty = (m.dims[1] + 4 * by - 1) / (4 * by), tz = (m.dims[2] + 7) / 8;
-    auto at = [&](uint32_t i, uint32_t j, uint32_t k) {
+    auto code_at = [&](uint32_t i, uint32_t j, uint32_t k) {
       const uint64_t tile = (uint64_t(k / 8) * ty + j / (4 * by)) * tx + i / 16;
       const uint64_t brick = tile * 64 + (k / 2 % 4) * 16 + (j / by % 4) * 4 + i / 4 % 4;
       if (!i16) return double(static_cast<const float*>(m.bricks)[brick * 16 + i % 4 + 4 * (j % 2) + 8 * (k % 2)]);
-      return static_cast<const int16_t*>(m.bricks)[brick * 32 + i % 4 + 4 * (j % 4) + 16 * (k % 2)] * m.value_scale;
+      return double(static_cast<const int16_t*>(m.bricks)[brick * 32 + i % 4 + 4 * (j % 4) + 16 * (k % 2)]);
     };
+    const double far_code = std::nearbyint(m.value_min / m.bricks_scale);
+    double largest = 0;
     for (uint32_t k = 0; k < 8 * tz; ++k)
       for (uint32_t j = 0; j < 4 * by * ty; ++j)
         for (uint32_t i = 0; i < 16 * tx; ++i) {
           const bool inside = i < m.dims[0] && j < m.dims[1] && k < m.dims[2];
           // Padding reads as the far exterior's stored value.
-          const double far = i16 ? std::nearbyint(m.value_min / m.value_scale) * m.value_scale : m.value_min;
+          const double far = i16 ? far_code * m.bricks_scale : m.value_min;
           const double want = inside ? double(vs_voxmap_value(&m, i, j, k)) : far;
-          ASSERT_NEAR(at(i, j, k), want, 1e-6 * (1 + std::fabs(want))) << i << " " << j << " " << k << " " << i16;
+          const double held = i16 ? code_at(i, j, k) * m.bricks_scale : code_at(i, j, k);
+          if (!rounded) {
+            ASSERT_NEAR(held, want, 1e-6 * (1 + std::fabs(want))) << i << " " << j << " " << k << " " << i16;
+            continue;
+          }
+          if (!inside) {
+            ASSERT_EQ(code_at(i, j, k), far_code);
+            continue;
+          }
+          largest = std::max(largest, std::fabs(held - want));
+          // The i16 file's code, but never the far exterior's for a value above it.
+          const double file_code = std::round(vs_voxmap_value(&i16_file, i, j, k) / i16_file.value_scale);
+          if (want > double(float(m.value_min))) {  // the far exterior as the kernels read an f32 voxmap
+            ASSERT_GT(code_at(i, j, k), far_code) << i << " " << j << " " << k;
+            ASSERT_EQ(code_at(i, j, k), std::max(file_code, far_code + 1)) << i << " " << j << " " << k;
+          } else {
+            ASSERT_EQ(code_at(i, j, k), far_code);
+          }
         }
+    if (rounded) {
+      EXPECT_NEAR(largest, m.bricks_error, 1e-12);
+    }
+  }
+  // Float bricks of an i16 voxmap would only be larger: refused.
+  std::vector<unsigned char> mem(vs_voxmap_bricks_size_as(&i16_file, VS_ENCODING_F32));
+  EXPECT_EQ(vs_voxmap_attach_bricks_as(&i16_file, VS_ENCODING_F32, mem.data(), mem.size()), VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(vs_voxmap_attach_bricks_as(&i16_file, vs_encoding(7), mem.data(), mem.size()), VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(vs_voxmap_bricks_size_as(&i16_file, vs_encoding(7)), 0u);
+}
+
+// Bricks only where the kernel can index them: their y and z strides (in tiles) and y >> 4, z >> 4 in
+// 15 bits; headers only, nothing is read.
+TEST(VoxmapBricks, OnlyWhereTheKernelCanIndexThem) {
+  const float dummy = 0;
+  auto map_of = [&](uint32_t x, uint32_t y, uint32_t z, vs_encoding enc) {
+    vs_voxmap m{};
+    m.dims[0] = x, m.dims[1] = y, m.dims[2] = z;
+    m.voxel_count = uint64_t(x) * y * z;
+    m.encoding = enc;
+    m.value_scale = 1, m.value_max = 1, m.voxel_size = 1;
+    m.values = reinterpret_cast<const unsigned char*>(&dummy);
+    return m;
+  };
+  const struct {
+    uint32_t x, y, z;
+    vs_encoding enc;
+    bool fits;
+  } cases[] = {
+      {2000, 2000, 20, VS_ENCODING_I16, true},     // z stride 125 * 125 tiles
+      {3000, 3000, 20, VS_ENCODING_I16, false},    // 188 * 188
+      {3000, 3000, 16, VS_ENCODING_I16, true},     // z >> 4 is always 0: its stride unused
+      {2000, 2000, 20, VS_ENCODING_F32, false},    // 2 * 125 * 250
+      {1400, 1400, 20, VS_ENCODING_F32, true},     // 2 * 88 * 175
+      {600000, 16, 1, VS_ENCODING_I16, true},      // y's stride unused
+      {600000, 17, 1, VS_ENCODING_I16, false},     // 37,500 tiles
+      {16, 600000, 1, VS_ENCODING_I16, false},     // y >> 4 beyond 15 bits
+      {16, 524288, 1, VS_ENCODING_I16, true},
+      {4096, 4096, 4096, VS_ENCODING_I16, false},  // 2^31 values and more
+  };
+  for (const auto& c : cases) {
+    vs_voxmap m = map_of(c.x, c.y, c.z, c.enc);
+    const size_t size = vs_voxmap_bricks_size(&m);
+    EXPECT_EQ(size != 0, c.fits) << c.x << " " << c.y << " " << c.z << " " << c.enc;
+    if (c.fits) continue;
+    std::vector<unsigned char> mem(8192);
+    EXPECT_EQ(vs_voxmap_attach_bricks(&m, mem.data(), mem.size()), VS_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(m.bricks, nullptr);
   }
 }
 
@@ -787,6 +872,10 @@ TEST(PointShellBlocks, HoldEveryPointWithinItsBlocksRounding) {
   }
 }
 
+// The SIMD kernel against the double-precision scalar one over many poses of a real scene: float and int16
+// voxmaps, both depth modes, a shell whose point count is no multiple of 16. Per point the two agree to float
+// rounding, so a contact decision may differ only for a point within rounding of a voxel face or of zero
+// depth.
 TEST(ContactKernels, SimdAgreesWithScalar) {
   if (vs_contact_set_kernel(VS_KERNEL_SIMD) != VS_KERNEL_SIMD) GTEST_SKIP() << "no SIMD kernel on this CPU";
   vs_contact_set_kernel(VS_KERNEL_AUTO);
@@ -817,6 +906,22 @@ TEST(ContactKernels, SimdAgreesWithScalar) {
     held.map_bytes = sc.map_bytes;
     held.shell_bytes = encode_pointshell(as_blocks_hold(shell.value(), blocks.shell));
     open_scene(held);
+    // An f32 voxmap with int16 bricks (vs_voxmap_attach_bricks_as), and the i16 file of the same voxmap with
+    // its own bricks: the same codes, so the same sums.
+    Scene rounded, i16_file;
+    std::vector<unsigned char> rounded_bricks;
+    if (enc == VS_ENCODING_F32) {
+      open_like(sc, rounded, false, false);
+      rounded_bricks.resize(vs_voxmap_bricks_size_as(&rounded.map, VS_ENCODING_I16));
+      ASSERT_EQ(vs_voxmap_attach_bricks_as(&rounded.map, VS_ENCODING_I16, rounded_bricks.data(), rounded_bricks.size()),
+                VS_OK);
+      ASSERT_GT(rounded.map.bricks_error, 0);
+      i16_file.map_bytes = encode_voxmap(vm.value(), VS_ENCODING_I16);
+      i16_file.shell_bytes = sc.shell_bytes;
+      g_attach_bricks = true;
+      open_scene(i16_file);
+      g_attach_bricks = false;
+    }
     uint64_t contacts = 0;
     for (int t = 0; t < 60; ++t) {
       const double s = std::sin(0.7 * t), c = std::cos(0.45 * t);
@@ -854,6 +959,19 @@ TEST(ContactKernels, SimdAgreesWithScalar) {
           EXPECT_NEAR(a.torque[i], b.torque[i], 1e-5 * fs * 1.5) << t << " " << i;
         }
         EXPECT_NEAR(a.max_depth, b.max_depth, 1e-5 * vo.voxel_size);
+        if (enc == VS_ENCODING_F32) {
+          const vs_contact_result r = contact(rounded, pose, 7, mode), f = contact(i16_file, pose, 7, mode);
+          EXPECT_LE(std::abs(int(r.contacts) - int(f.contacts)), 1) << t;
+          EXPECT_LE(std::abs(int(r.evaluated) - int(a.evaluated)), 1) << t;  // the file's floats' far exterior
+          // Against the file's floats: each depth within the bricks' rounding (trilinear: a weighted mean).
+          const double err = rounded.map.bricks_error;
+          EXPECT_NEAR(r.max_depth, a.max_depth, err + 1e-5 * vo.voxel_size) << t;
+          for (int i = 0; i < 3; ++i) {
+            EXPECT_NEAR(r.force[i], f.force[i], 1e-5 * fs) << t << " " << i;
+            EXPECT_NEAR(r.torque[i], f.torque[i], 1.5e-5 * fs) << t << " " << i;
+            EXPECT_NEAR(r.force[i], a.force[i], 7 * err * double(a.contacts) + 1e-5 * fs) << t << " " << i;
+          }
+        }
       }
     }
     EXPECT_GT(contacts, 20000u);  // the poses do press the shell in

@@ -73,7 +73,9 @@ voxshell::detail::ContactRangeFn kernel_for(const vs_voxmap* map, const vs_point
   const uint32_t k = g_kernel.load(std::memory_order_relaxed);
   // The SIMD kernel indexes voxels with 32-bit integers.
   if (k != VS_KERNEL_SCALAR && g_simd && map->voxel_count < (uint64_t(1) << 31) &&
-      (!map->bricks || vs_voxmap_bricks_size(map) / (map->encoding == VS_ENCODING_I16 ? 2 : 4) < (uint64_t(1) << 31)))
+      (!map->bricks || vs_voxmap_bricks_size_as(map, vs_encoding(map->bricks_encoding)) /
+                               (map->bricks_encoding == VS_ENCODING_I16 ? 2 : 4) <
+                           (uint64_t(1) << 31)))
     return g_simd;
   return &voxshell::detail::contact_range_scalar;
 }

@@ -195,21 +195,19 @@ struct Consts {
   __m512i dimi[3], dim_last[3], floor_max[3], vsy, vsz;
   int32_t stx, sty, stz;
   // The bricks: a voxel's slot (brick_slot()) is the sum of one term per coordinate x, that term
-  // (x >> 4) * bstride + blow[x & 15]. An i16 voxmap's bricks are read in its codes (value / value_scale).
+  // (x >> 4) * bstride + blow[x & 15]. Int16 bricks are read in their codes (value / bricks_scale).
   __m512i blow[3], bstride[3];
   // Nearest mode's form of the same sum, without 32-bit multiplies (two micro-ops each, on the ports the
   // rest of the kernel is bound by): x >> 4 plus one vpmaddwd of the 16-bit pair (y >> 4, z >> 4) with
-  // tile_yz, all in tiles, shifted left by tile_bits, plus the three table terms. Where a stride in tiles
-  // exceeds 16 bits (grids of more than about 2,900 x 2,900 voxels in x and y), tile_yz is unset and the
-  // kernel takes the terms above.
+  // tile_yz, all in tiles, shifted left by tile_bits, plus the three table terms. Bricks are attached only
+  // where the strides fit 16 bits (bricks_indexable()).
   __m512i tile_yz;
-  bool tile_madd;
   int tile_bits;
-  const char* bricks;  // an i16 voxmap's: 2 bytes before its first value (each read takes the upper half)
+  const char* bricks;  // int16 ones: 2 bytes before their first value (each read takes the upper half)
 };
 
 // nscale: the unit of the normals the kernel is given (1 / 32767 for the blocks' 16-bit ones), folded into R.
-// codes: values are read as an i16 voxmap's codes, so the voxel size and the far exterior are given in them.
+// codes: values are read as int16 bricks' codes, so the voxel size and the far exterior are given in them.
 VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, bool codes, Consts& c) {
   const vs_voxmap& m = *F.map;
   c.values = m.values;
@@ -229,18 +227,18 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, bool 
   const int32_t sy = int32_t(m.dims[0]), sz = int32_t(m.dims[0] * m.dims[1]);
   c.vsy = _mm512_set1_epi32(sy), c.vsz = _mm512_set1_epi32(sz);
   c.stx = m.dims[0] > 1 ? 1 : 0, c.sty = m.dims[1] > 1 ? sy : 0, c.stz = m.dims[2] > 1 ? sz : 0;
-  c.h = _mm512_set1_ps(float(codes ? m.voxel_size / m.value_scale : m.voxel_size));
+  c.h = _mm512_set1_ps(float(codes ? m.voxel_size / m.bricks_scale : m.voxel_size));
   c.half = _mm512_set1_ps(0.5f), c.zero = _mm512_setzero_ps();
-  c.far = _mm512_set1_ps(codes ? float(far_code(m)) : float(F.far));
+  c.far = _mm512_set1_ps(codes ? float(far_code(m, m.bricks_scale)) : float(F.far));
   for (int r = 0; r < 3; ++r) c.dim_last[r] = _mm512_set1_epi32(int(m.dims[r]) - 1);
   c.bricks = nullptr;
   if (!m.bricks) return;
-  c.bricks = static_cast<const char*>(m.bricks) - (m.encoding == VS_ENCODING_I16 ? 2 : 0);
+  c.bricks = static_cast<const char*>(m.bricks) - (m.bricks_encoding == VS_ENCODING_I16 ? 2 : 0);
   // The terms from brick_slot() itself; their sum stays below 2^31 (kernel_for()), and a stride that would
   // not fit only ever multiplies zero (a grid of at most 16 voxels along that axis).
   uint64_t n[3];
-  brick_counts(m, n);
-  const int rb = brick_row_bits(m);
+  brick_counts(m, m.bricks_encoding, n);
+  const int rb = brick_row_bits(m.bricks_encoding);
   alignas(64) int32_t low[3][16];
   for (uint32_t v = 0; v < 16; ++v) {
     low[0][v] = int32_t(brick_slot(n, rb, v, 0, 0));
@@ -253,11 +251,11 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, bool 
     c.blow[r] = _mm512_load_si512(low[r]);
     c.bstride[r] = _mm512_set1_epi32(stride[r] < (uint64_t(1) << 31) ? int32_t(stride[r]) : 0);
   }
-  // A tile's values (stride[0], one tile along x) is a power of two; y's and z's strides are whole tiles.
+  // One tile along x is 2^tile_bits values; y's and z's strides are whole tiles (an unused one, along an
+  // axis of at most 16 voxels, only ever multiplies zero).
   c.tile_bits = 9 + rb;
-  const uint64_t ty = stride[1] >> c.tile_bits, tz = stride[2] >> c.tile_bits;
-  c.tile_madd = stride[0] == (uint64_t(1) << c.tile_bits) && ty <= 32767 && tz <= 32767;
-  c.tile_yz = _mm512_set1_epi32(c.tile_madd ? int32_t(ty | (tz << 16)) : 0);
+  const uint32_t ty = uint32_t(stride[1] >> c.tile_bits) & 0xFFFF, tz = uint32_t(stride[2] >> c.tile_bits) & 0xFFFF;
+  c.tile_yz = _mm512_set1_epi32(int32_t(ty | (tz << 16)));
 }
 
 // Where the voxmap's values come from: its plain layout, or its bricks of floats or of int16
@@ -270,7 +268,7 @@ VS_AVX512 VS_INLINE __m512i brick_term(const Consts& c, int a, __m512i x) {
                           _mm512_permutexvar_epi32(x, c.blow[a]));
 }
 
-// The values at slots idx of the bricks, floats or an i16 voxmap's codes; in the lanes outside `in`, `none`
+// The values at slots idx of the bricks, floats or int16 bricks' codes; in the lanes outside `in`, `none`
 // (f32) or -32768, below any code of the far exterior.
 template <Layout kLayout>
 VS_AVX512 VS_INLINE __m512 brick_gather(const Consts& c, __m512i idx, __mmask16 in, __m512 none) {
@@ -335,19 +333,13 @@ VS_AVX512 VS_INLINE __m512 lookup16(const Consts& c, const __m512 q[3], __mmask1
     in &= _mm512_cmplt_epu32_mask(ii[a], c.dimi[a]);
   }
   if (kLayout != kPlain) {
-    __m512i idx;
-    if (c.tile_madd) {
-      // (y >> 4) in the low 16 bits, (z >> 4) in the high ones (lanes outside the grid are masked off).
-      const __m512i yz = _mm512_ternarylogic_epi32(_mm512_srli_epi32(ii[1], 4), _mm512_slli_epi32(ii[2], 12),
-                                                   _mm512_set1_epi32(int32_t(0xFFFF0000u)), 0xF8);  // a | (b & c)
-      const __m512i tiles = _mm512_add_epi32(_mm512_srli_epi32(ii[0], 4), _mm512_madd_epi16(yz, c.tile_yz));
-      idx = _mm512_add_epi32(
-          _mm512_add_epi32(_mm512_slli_epi32(tiles, c.tile_bits), _mm512_permutexvar_epi32(ii[0], c.blow[0])),
-          _mm512_add_epi32(_mm512_permutexvar_epi32(ii[1], c.blow[1]), _mm512_permutexvar_epi32(ii[2], c.blow[2])));
-    } else {
-      idx = _mm512_add_epi32(brick_term(c, 0, ii[0]),
-                             _mm512_add_epi32(brick_term(c, 1, ii[1]), brick_term(c, 2, ii[2])));
-    }
+    // (y >> 4) in the low 16 bits, (z >> 4) in the high ones (lanes outside the grid are masked off).
+    const __m512i yz = _mm512_ternarylogic_epi32(_mm512_srli_epi32(ii[1], 4), _mm512_slli_epi32(ii[2], 12),
+                                                 _mm512_set1_epi32(int32_t(0xFFFF0000u)), 0xF8);  // a | (b & c)
+    const __m512i tiles = _mm512_add_epi32(_mm512_srli_epi32(ii[0], 4), _mm512_madd_epi16(yz, c.tile_yz));
+    const __m512i idx = _mm512_add_epi32(
+        _mm512_add_epi32(_mm512_slli_epi32(tiles, c.tile_bits), _mm512_permutexvar_epi32(ii[0], c.blow[0])),
+        _mm512_add_epi32(_mm512_permutexvar_epi32(ii[1], c.blow[1]), _mm512_permutexvar_epi32(ii[2], c.blow[2])));
     return brick_gather<kLayout>(c, idx, in, none);
   }
   const __m512i idx = _mm512_add_epi32(
@@ -369,7 +361,7 @@ VS_AVX512 VS_INLINE __m512 plane16(const Consts& c, __m512 v, const __m512 u[3],
 }
 
 // Float sums per lane, flushed into the double sums after every span (256 points), times the units of the
-// depths (dunit: value_scale when they are an i16 voxmap's codes) and of the normals (nscale, make_consts()).
+// depths (dunit: bricks_scale when they are int16 bricks' codes) and of the normals (nscale, make_consts()).
 struct Acc {
   __m512 dn[3], dq[3], maxd;
   __m512i contacts, evaluated;  // per lane
@@ -437,7 +429,7 @@ VS_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32
   make_consts(F, nscale, kCodes, c);
   Acc acc;
   start(acc);
-  acc.dunit = kCodes ? F.map->value_scale : 1.0;
+  acc.dunit = kCodes ? F.map->bricks_scale : 1.0;
   acc.unit = acc.dunit * nscale;
   alignas(64) float bu[3][kSpan], bq[3][kSpan], bv[kSpan];
   // Spans from the range's start (a block's), taken first to last or last to first (F.reverse); each span's
@@ -499,12 +491,12 @@ VS_AVX512 void range_mode(const ContactFrame& F, const vs_pointshell& shell, uin
 template <bool kBlocks>
 VS_AVX512 void range_layout(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
                             ContactSums& S) {
-  // An i16 voxmap's bricks are read in its codes: not for a scale that float cannot carry (a hostile file).
+  // Int16 bricks are read in their codes: not for a scale that float cannot carry (a hostile file).
   const vs_voxmap& m = *F.map;
-  const bool codes_fit = m.value_scale >= 1e-30 && m.voxel_size / m.value_scale <= 1e30;
-  if (!m.bricks || (m.encoding == VS_ENCODING_I16 && !codes_fit))
+  const bool codes_fit = m.bricks_scale >= 1e-30 && m.voxel_size / m.bricks_scale <= 1e30;
+  if (!m.bricks || (m.bricks_encoding == VS_ENCODING_I16 && !codes_fit))
     range_mode<kPlain, kBlocks>(F, shell, first, count, S);
-  else if (m.encoding == VS_ENCODING_I16)
+  else if (m.bricks_encoding == VS_ENCODING_I16)
     range_mode<kBricksI16, kBlocks>(F, shell, first, count, S);
   else
     range_mode<kBricksF32, kBlocks>(F, shell, first, count, S);

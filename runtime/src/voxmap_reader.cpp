@@ -191,26 +191,36 @@ float vs_voxmap_sample_trilinear(const vs_voxmap* m, const double p[3]) {
 
 }  // extern "C"
 
-extern "C" size_t vs_voxmap_bricks_size(const vs_voxmap* map) {
-  if (!map) return 0;
+extern "C" size_t vs_voxmap_bricks_size_as(const vs_voxmap* map, vs_encoding bricks) {
+  if (!map || (bricks != VS_ENCODING_F32 && bricks != VS_ENCODING_I16)) return 0;
+  if (!voxshell::detail::bricks_indexable(*map, bricks)) return 0;
   uint64_t n[3];
-  voxshell::detail::brick_counts(*map, n);
+  voxshell::detail::brick_counts(*map, bricks, n);
   // Tiles of 4 KiB; slack: their alignment to a page, after 64 bytes for the kernel's 32-bit reads that end
   // at an int16 (the first one's start 2 bytes before the tiles).
   return size_t(n[0] * n[1] * n[2] * 4096 + 4096 + 64);
 }
 
-extern "C" vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t size) {
+extern "C" size_t vs_voxmap_bricks_size(const vs_voxmap* map) {
+  return map ? vs_voxmap_bricks_size_as(map, vs_encoding(map->encoding)) : 0;
+}
+
+extern "C" vs_status vs_voxmap_attach_bricks_as(vs_voxmap* map, vs_encoding bricks, void* memory, size_t size) {
   using namespace voxshell::detail;
-  if (!map || !memory || !map->values || size < vs_voxmap_bricks_size(map)) return VS_ERR_INVALID_ARGUMENT;
+  if (!map || !memory || !map->values) return VS_ERR_INVALID_ARGUMENT;
+  // f32 bricks of an i16 voxmap would only be larger.
+  const bool rounded = map->encoding == VS_ENCODING_F32 && bricks == VS_ENCODING_I16;
+  const size_t need = vs_voxmap_bricks_size_as(map, bricks);
+  if (!(bricks == map->encoding || rounded) || need == 0 || size < need) return VS_ERR_INVALID_ARGUMENT;
   const uint32_t nx = map->dims[0], ny = map->dims[1], nz = map->dims[2];
   uint64_t n[3];
-  brick_counts(*map, n);
-  const int row_bits = brick_row_bits(*map);
+  brick_counts(*map, bricks, n);
+  const int row_bits = brick_row_bits(bricks);
   const uint64_t values = n[0] * n[1] * n[2] * (uint64_t(512) << row_bits);
   void* base = reinterpret_cast<void*>((reinterpret_cast<uintptr_t>(memory) + 64 + 4095) / 4096 * 4096);
+  double scale = map->value_scale, error = 0;
   // Padding reads as the far exterior does.
-  if (map->encoding == VS_ENCODING_I16) {
+  if (bricks == VS_ENCODING_I16 && !rounded) {
     auto* out = static_cast<int16_t*>(base);
     const int16_t far = far_code(*map);
     for (uint64_t i = 0; i < values; ++i) out[i] = far;
@@ -219,6 +229,30 @@ extern "C" vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_
         for (uint32_t i = 0; i < nx; ++i) {
           const unsigned char* p = map->values + 2 * (i + nx * (j + uint64_t(ny) * k));
           out[brick_slot(n, row_bits, i, j, k)] = int16_t(uint16_t(p[0]) | uint16_t(p[1]) << 8);
+        }
+  } else if (rounded) {
+    // The writer's scale (formats' i16 encoding: the largest magnitude at code 32767), so that these bricks
+    // hold what `voxelize --encoding i16` would have stored. What is above the far exterior stays above its
+    // code (the kernels' test of it is then the file's), at the price of up to one scale for the values just
+    // above it; what is not (NaN too) reads as far.
+    const double top = std::max(std::fabs(map->value_min), std::fabs(map->value_max));
+    scale = std::isfinite(top) ? std::max(top, 1e-300) / 32767.0 : 0;
+    if (!(scale > 0)) return VS_ERR_INVALID_ARGUMENT;  // a header no code can hold
+    auto* out = static_cast<int16_t*>(base);
+    const int16_t far = far_code(*map, scale);
+    const double far_value = far_as_read(*map);  // what the kernels compare the file's floats with
+    for (uint64_t i = 0; i < values; ++i) out[i] = far;
+    for (uint32_t k = 0; k < nz; ++k)
+      for (uint32_t j = 0; j < ny; ++j)
+        for (uint32_t i = 0; i < nx; ++i) {
+          const double v = vs_voxmap_value(map, i, j, k);
+          int16_t code = far;
+          if (v > far_value) {
+            const double c = std::nearbyint(std::min(std::max(v / scale, -32767.0), 32767.0));
+            code = int16_t(std::max(c, double(far) + 1));
+            error = std::max(error, std::fabs(code * scale - v));  // inf for an infinite v
+          }
+          out[brick_slot(n, row_bits, i, j, k)] = code;
         }
   } else {
     auto* out = static_cast<float*>(base);
@@ -229,5 +263,12 @@ extern "C" vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_
         for (uint32_t i = 0; i < nx; ++i) out[brick_slot(n, row_bits, i, j, k)] = vs_voxmap_value(map, i, j, k);
   }
   map->bricks = base;
+  map->bricks_encoding = bricks;
+  map->bricks_scale = scale;
+  map->bricks_error = error;
   return VS_OK;
+}
+
+extern "C" vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t size) {
+  return map ? vs_voxmap_attach_bricks_as(map, vs_encoding(map->encoding), memory, size) : VS_ERR_INVALID_ARGUMENT;
 }

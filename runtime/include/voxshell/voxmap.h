@@ -83,6 +83,12 @@ typedef struct vs_voxmap {
   /* Optional, set by vs_voxmap_attach_clearance(): per cell of VS_CLEARANCE_CELL^3 voxels, how far the
    * obstacle is, as described there (null after vs_voxmap_open). */
   const uint8_t* clearance;
+  /* Set with bricks: how they hold the values (vs_encoding; int16 ones are value = stored * bricks_scale),
+   * and the largest difference between a value as they hold it and as the file does, mesh units (0 unless
+   * an f32 voxmap's bricks were rounded to int16 by vs_voxmap_attach_bricks_as). */
+  uint32_t bricks_encoding;
+  double bricks_scale;
+  double bricks_error;
 } vs_voxmap;
 
 /* Validate the header of a voxmap held in data[0..size) and fill *out with a view into it.
@@ -97,10 +103,27 @@ vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxma
  * point's voxel and its neighbours, and the eight corners of a trilinear lookup, then mostly share a cache
  * line, and a surface touches few pages (few TLB entries); with the plain layout they sit in rows and planes
  * far apart in memory. It pays for grids larger than a core's second-level cache.
- * vs_voxmap_bricks_size() gives the bytes to provide (page-alignment slack included); vs_voxmap_attach_bricks()
- * fills `memory` and points map->bricks into it. The memory must outlive every use of the map. */
+ * vs_voxmap_bricks_size() gives the bytes to provide (page-alignment slack included), 0 for a grid whose bricks
+ * the kernel cannot index (2^31 values or more in them; or, along y or z, more than 2^19 voxels or than 32767
+ * tiles from one 16 voxels to the next: an i16 voxmap of more than about 2,900 x 2,900 voxels in x and y, an f32
+ * one of more than about 1,450 x 1,450); vs_voxmap_attach_bricks() fills `memory` and points map->bricks into
+ * it, or refuses such a grid (VS_ERR_INVALID_ARGUMENT; the kernel then reads the plain layout). The memory must
+ * outlive every use of the map. */
 size_t vs_voxmap_bricks_size(const vs_voxmap* map);
 vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t size);
+
+/* The same with the bricks' encoding chosen: the voxmap's own (as above), or VS_ENCODING_I16 for an f32
+ * voxmap, whose values the bricks then hold rounded to int16 codes of the scale the i16 file encoding would
+ * use (the largest magnitude at code 32767): 32 voxels a cache line instead of 16, so that a surface touches
+ * about a third fewer lines (100k points against 512^3 on one core: about 1.8 ns a point instead of 2.2,
+ * benchmarks/RESULTS.md), for a rounding of up to one code, map->bricks_error (about 1/250 of a voxel for a
+ * 512^3 grid whose largest depth is half of it; the nearest mode's own step between voxels is up to one).
+ * The kernels read the bricks; the walk and the scalar kernel read the file's values. A value above the far
+ * exterior stays above its code, so the same points are evaluated. VS_ERR_INVALID_ARGUMENT for f32 bricks of
+ * an i16 voxmap and for a header whose values no code can hold. vs_voxmap_bricks_size_as() gives the bytes
+ * to provide for that encoding. */
+size_t vs_voxmap_bricks_size_as(const vs_voxmap* map, vs_encoding bricks);
+vs_status vs_voxmap_attach_bricks_as(vs_voxmap* map, vs_encoding bricks, void* memory, size_t size);
 
 /* The contact walk's coarse map of the grid's far exterior, built once in caller-owned memory (one byte per
  * cell of VS_CLEARANCE_CELL^3 voxels, cells x fastest): per cell the chessboard distance, in cells and at
