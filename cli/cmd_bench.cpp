@@ -137,8 +137,8 @@ struct BenchScene {
   size_t map_size = 0;
   std::string shell_bytes;
   std::vector<unsigned char> blocks;
-  vs_voxmap map{}, bricked_map{};
-  std::unique_ptr<char, void (*)(void*)> bricks{nullptr, &std::free};
+  vs_voxmap map{}, bricked_map{}, rounded_map{};  // rounded: an f32 voxmap's values in int16 bricks
+  std::unique_ptr<char, void (*)(void*)> bricks{nullptr, &std::free}, rounded_bricks{nullptr, &std::free};
   vs_pointshell file_shell{}, blocks_shell{};
 };
 
@@ -178,6 +178,12 @@ Status make_scene(size_t points, int grid, vs_encoding encoding, BenchScene& sc)
   const size_t bricks_size = vs_voxmap_bricks_size(&sc.map);
   sc.bricks.reset(huge_alloc(bricks_size));
   vs_voxmap_attach_bricks(&sc.bricked_map, sc.bricks.get(), bricks_size);
+  if (encoding == VS_ENCODING_F32) {
+    sc.rounded_map = sc.map;
+    const size_t rounded_size = vs_voxmap_bricks_size_as(&sc.map, VS_ENCODING_I16);
+    sc.rounded_bricks.reset(huge_alloc(rounded_size));
+    vs_voxmap_attach_bricks_as(&sc.rounded_map, VS_ENCODING_I16, sc.rounded_bricks.get(), rounded_size);
+  }
   return Status{};
 }
 
@@ -216,7 +222,7 @@ Timing time_ticks(const vs_voxmap& map, const vs_pointshell& shell, vs_depth_mod
 struct KernelChoice {
   const char* name;
   uint32_t kernel;
-  bool blocks, bricks;
+  bool blocks, bricks, rounded = false;  // rounded: int16 bricks of an f32 voxmap (vs_voxmap_attach_bricks_as)
 };
 
 // How long this machine holds a spinning thread off the CPU: the largest gap between two readings of the
@@ -335,7 +341,8 @@ int run_bench(const Args& a) {
                                 KernelChoice{"simd", VS_KERNEL_SIMD, false, false},
                                 KernelChoice{"simd_blocks", VS_KERNEL_SIMD, true, false},
                                 KernelChoice{"simd_bricks", VS_KERNEL_SIMD, false, true},
-                                KernelChoice{"simd_blocks_bricks", VS_KERNEL_SIMD, true, true}})
+                                KernelChoice{"simd_blocks_bricks", VS_KERNEL_SIMD, true, true},
+                                KernelChoice{"simd_blocks_bricks_i16", VS_KERNEL_SIMD, true, true, true}})
     if (a.kernel == "all" || a.kernel == k.name) kernels.push_back(k);
   std::vector<size_t> point_counts{a.points};
   std::vector<int> grids{a.grid}, thread_counts{a.threads};
@@ -367,9 +374,10 @@ int run_bench(const Args& a) {
       for (int th : thread_counts) {
         for (const KernelChoice& k : kernels) {
           if (k.kernel == VS_KERNEL_SIMD && !have_simd) continue;
+          if (k.rounded && !sc.rounded_map.bricks) continue;  // an i16 voxmap's bricks are int16 already
           vs_contact_set_kernel(k.kernel);
           const vs_pointshell& shell = k.blocks ? sc.blocks_shell : sc.file_shell;
-          const vs_voxmap& vm = k.bricks ? sc.bricked_map : sc.map;
+          const vs_voxmap& vm = k.rounded ? sc.rounded_map : k.bricks ? sc.bricked_map : sc.map;
           const Timing tn = time_ticks(vm, shell, VS_DEPTH_NEAREST, th, a.repeats);
           const Timing tt = time_ticks(vm, shell, VS_DEPTH_TRILINEAR, th, a.repeats);
           vs_contact_set_kernel(VS_KERNEL_AUTO);
@@ -380,6 +388,7 @@ int run_bench(const Args& a) {
                              {"encoding", a.encoding},
                              {"ns_per_point", tn.ns_per_point},
                              {"contacts", tn.contacts},
+                             {"bricks_error_voxels", vm.bricks ? vm.bricks_error / vm.voxel_size : 0.0},
                              {"nearest",
                               {{"ns_per_point", tn.ns_per_point},
                                {"tick_us_median", tn.tick_us_median},
@@ -398,6 +407,14 @@ int run_bench(const Args& a) {
         }
       }
     }
+  }
+  if (!a.json) {
+    double worst = -1;  // the int16 bricks' rounding, when measured
+    for (const auto& r : rows)
+      if (r["kernel"] == "simd_blocks_bricks_i16") worst = std::max(worst, r["bricks_error_voxels"].get<double>());
+    if (worst >= 0)
+      std::printf("\nsimd_blocks_bricks_i16: the f32 voxmap's values rounded to int16 codes, within %.2g of a voxel\n",
+                  worst);
   }
   if (a.json) {
     // One row: its fields at the top level (ns_per_point is the nearest mode's); several: {"rows": [...]}.
@@ -454,9 +471,11 @@ void add_bench(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"f32", "i16"}));
   c->add_option("--kernel", a->kernel,
                 "auto (the default kernel), scalar, simd (the file's layouts), simd_blocks (the shell's "
-                "compact blocks), simd_bricks (the voxmap's bricks), simd_blocks_bricks (both) or all")
+                "compact blocks), simd_bricks (the voxmap's bricks), simd_blocks_bricks (both), "
+                "simd_blocks_bricks_i16 (both, an f32 voxmap's bricks rounded to int16) or all")
       ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "all", "scalar", "simd", "simd_blocks", "simd_bricks", "simd_blocks_bricks"}));
+      ->check(CLI::IsMember(
+          {"auto", "all", "scalar", "simd", "simd_blocks", "simd_bricks", "simd_blocks_bricks", "simd_blocks_bricks_i16"}));
   c->add_option("--repeats", a->repeats, "Ticks to time (the median is reported)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));

@@ -30,7 +30,7 @@ struct Args {
   std::string map, shell, push, path, csv, start = "0 0 0 1 0 0 0";
   double duration = 1, rate = 1000, stiffness = 0, max_force = 10, max_torque = 1, max_stiffness = 2000,
          max_force_rate = 5000, hand_mass = 0.1, hand_stiffness = 300;
-  std::string interp = "nearest", device = "impedance";
+  std::string interp = "nearest", device = "impedance", bricks = "exact";
   double handle_mass = 0.2, handle_damping = 20;
   bool realtime = false, json = false, drop_missed = false;
   int priority = 80;
@@ -53,9 +53,15 @@ int run_simulate(const Args& a) {
   vs_pointshell_attach_blocks(&shell, blocks.data(), blocks.size());
   std::vector<uint8_t> clearance(vs_voxmap_clearance_size(&map));
   vs_voxmap_attach_clearance(&map, clearance.data(), clearance.size());
+  // --bricks i16: an f32 voxmap's bricks rounded to int16 codes (fewer cache lines a tick, the rounding
+  // reported in the statistics).
   if (map.voxel_count * (map.encoding == VS_ENCODING_I16 ? 2 : 4) > (uint64_t(4) << 20)) {
-    bricks.resize(vs_voxmap_bricks_size(&map));
-    vs_voxmap_attach_bricks(&map, bricks.data(), bricks.size());
+    const vs_encoding be = a.bricks == "i16" ? VS_ENCODING_I16 : vs_encoding(map.encoding);
+    bricks.resize(vs_voxmap_bricks_size_as(&map, be));
+    vs_voxmap_attach_bricks_as(&map, be, bricks.data(), bricks.size());  // refuses a grid it cannot index
+    if (map.bricks && map.bricks_error > 0)
+      std::fprintf(stderr, "simulate: the voxmap's bricks round its values to int16, within %.3g (%.2g of a voxel)\n",
+                   map.bricks_error, map.bricks_error / map.voxel_size);
   }
   vs_pose start;
   {
@@ -234,7 +240,9 @@ int run_simulate(const Args& a) {
                        {"max_period_us", st.max_period_us},
                        {"final_contacts", o.contacts},
                        {"error", o.error},
-                       {"realtime_priority", st.realtime != 0}};
+                       {"realtime_priority", st.realtime != 0},
+                       {"bricks", map.bricks ? (map.bricks_encoding == VS_ENCODING_I16 ? "i16" : "f32") : "none"},
+                       {"bricks_error", map.bricks ? map.bricks_error : 0.0}};
       std::printf("%s\n", j.dump(2).c_str());
     } else {
       std::printf(
@@ -324,6 +332,10 @@ void add_simulate(CLI::App& app, Runner& run) {
                 "Write every tick: t, handle pose, object pose, force, torque, contacts, tick_us");
   c->add_option("--stiffness", a->stiffness,
                 "Contact stiffness of the whole shell, N/m (default: 10 x --max-stiffness)");
+  c->add_option("--bricks", a->bricks,
+                "The kernel's bricks of a voxmap over 4 MB: exact (its own values) or i16 (an f32 voxmap's "
+                "values rounded to int16 codes, about 1/32767 of its largest depth: fewer cache lines a tick)")
+      ->check(CLI::IsMember({"exact", "i16"}));
   c->add_option("--interp", a->interp, "Depth: nearest or trilinear")
       ->check(CLI::IsMember({"nearest", "trilinear"}))
       ->capture_default_str();

@@ -2,6 +2,8 @@
 // output path on failure, and the documented JSON.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -314,6 +316,30 @@ TEST(Cli, SimulateAdmittanceDeviceAndTheRealTimeLoop) {
   for (const char* k : {"p50", "p99", "p999", "max"}) EXPECT_GT(j["tick_us"][k].get<double>(), 0) << k;
   EXPECT_LE(j["tick_us"]["p99"].get<double>(), j["tick_us"]["max"].get<double>());
   EXPECT_TRUE(j.contains("misses"));
+  EXPECT_EQ(j["bricks"], "none");  // a voxmap under 4 MB: no bricks
+  // A voxmap over 4 MB gets bricks; with --bricks i16 its floats rounded to int16, within one code.
+  const std::string big = tmp.file("big.vxm");
+  ASSERT_EQ(voxshell(tmp, "voxelize " + test::mesh_path("fandisk.off") + " -o " + big + " --resolution 128").code, 0);
+  for (const char* b : {"exact", "i16"}) {
+    r = voxshell(tmp, "simulate " + big + " " + vps + " --realtime --duration 0.05 --json --bricks " + b);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto jb = nlohmann::json::parse(r.out);
+    EXPECT_EQ(jb["bricks"], std::string(b) == "exact" ? "f32" : "i16") << b;
+    auto vm = read_voxmap(big);
+    ASSERT_TRUE(vm.ok());
+    double top = 0;
+    for (float v : vm->values) top = std::max(top, std::fabs(double(v)));
+    top = std::max(top, std::fabs(vm->value_min()));
+    const double err = jb["bricks_error"].get<double>();
+    if (std::string(b) == "exact") {
+      EXPECT_EQ(err, 0);
+    } else {
+      EXPECT_GT(err, 0);
+      EXPECT_LE(err, top / 32767 * 1.000001);
+      EXPECT_NE(r.err.find("int16"), std::string::npos) << r.err;
+    }
+  }
+  EXPECT_EQ(voxshell(tmp, "simulate " + big + " " + vps + " --duration 0.01 --bricks f16").code, 2);
   // --csv records simulated time only; an unstable handle damping is refused.
   EXPECT_EQ(
       voxshell(tmp, "simulate " + vxm + " " + vps + " --realtime --duration 0.1 --csv " + tmp.file("x.csv"))
