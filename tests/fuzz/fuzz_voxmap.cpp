@@ -14,10 +14,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     (void)vs_voxmap_sample_trilinear(&m, p);
     (void)vs_voxmap_value(&m, m.dims[0] - 1, m.dims[1] - 1, m.dims[2] - 1);
     (void)vs_voxmap_class(&m, 0, 0, 0);
-    // The kernel's bricks of an accepted (small) grid: every voxel copied, the padding filled.
-    if (vs_voxmap_bricks_size(&m) < (size_t(1) << 24)) {
-      std::vector<unsigned char> bricks(vs_voxmap_bricks_size(&m));
+    // The kernel's bricks of an accepted (small) grid: every voxel copied, the padding filled (0 bytes: a
+    // grid the kernel cannot index in bricks).
+    const size_t bricks_size = vs_voxmap_bricks_size(&m);
+    if (bricks_size > 0 && bricks_size < (size_t(1) << 24)) {
+      std::vector<unsigned char> bricks(bricks_size);
       if (vs_voxmap_attach_bricks(&m, bricks.data(), bricks.size()) != VS_OK) __builtin_trap();
+      // An f32 voxmap's values rounded to int16 bricks: refused only for a header no code can hold.
+      if (m.encoding == VS_ENCODING_F32) {
+        vs_voxmap r = m;
+        std::vector<unsigned char> rounded(vs_voxmap_bricks_size_as(&r, VS_ENCODING_I16));
+        const vs_status st = vs_voxmap_attach_bricks_as(&r, VS_ENCODING_I16, rounded.data(), rounded.size());
+        if (st != VS_OK && st != VS_ERR_INVALID_ARGUMENT) __builtin_trap();
+        if (st == VS_OK && !(r.bricks_error >= 0)) __builtin_trap();  // never NaN
+      }
       // And the walk's clearance (a 64th of the bricks' bytes).
       std::vector<uint8_t> cells(vs_voxmap_clearance_size(&m));
       if (vs_voxmap_attach_clearance(&m, cells.data(), cells.size()) != VS_OK) __builtin_trap();

@@ -38,6 +38,11 @@ int main(void) {
     fprintf(stderr, "a null voxmap's clearance must be refused\n");
     return 1;
   }
+  if (vs_voxmap_bricks_size_as(NULL, VS_ENCODING_I16) != 0 ||
+      vs_voxmap_attach_bricks_as(NULL, VS_ENCODING_I16, &result, sizeof result) != VS_ERR_INVALID_ARGUMENT) {
+    fprintf(stderr, "a null voxmap's int16 bricks must be refused\n");
+    return 1;
+  }
   vs_contact_pool* pool = NULL;
   if (vs_contact_pool_create(NULL, 2, &pool) != VS_ERR_INVALID_ARGUMENT || pool != NULL) {
     fprintf(stderr, "a pool without a shell must be refused\n");
