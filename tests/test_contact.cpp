@@ -277,7 +277,7 @@ TEST_P(Contact, CullingNeverChangesTheResult) {
         const vs_contact_result ra = contact(a, pose, 3, mode), rb = contact(b, pose, 3, mode);
         EXPECT_EQ(ra.contacts, rb.contacts) << method_name(method) << " " << t;
         for (int i = 0; i < 3; ++i) {
-          // The SIMD kernel sums in float per 256 points, so a different split of the points rounds
+          // The SIMD kernel sums in float per 512 points, so a different split of the points rounds
           // differently.
           const double fs = std::fabs(rb.force[0]) + std::fabs(rb.force[1]) + std::fabs(rb.force[2]);
           const double ts = std::fabs(rb.torque[0]) + std::fabs(rb.torque[1]) + std::fabs(rb.torque[2]);
@@ -365,7 +365,7 @@ TEST_P(Contact, ClearanceSkipsTheFarExteriorAndChangesNothing) {
       const double fs = std::fabs(a.force[0]) + std::fabs(a.force[1]) + std::fabs(a.force[2]);
       const double ts = std::fabs(a.torque[0]) + std::fabs(a.torque[1]) + std::fabs(a.torque[2]);
       for (int i = 0; i < 3; ++i) {
-        // Other runs of points: the SIMD kernel's float sums per 256 points round differently.
+        // Other runs of points: the SIMD kernel's float sums per 512 points round differently.
         EXPECT_NEAR(a.force[i], b.force[i], tol(1e-9 * (1 + std::fabs(a.force[i])), fs)) << t;
         EXPECT_NEAR(a.torque[i], b.torque[i], tol(1e-9 * (1 + std::fabs(a.torque[i])), ts)) << t;
       }

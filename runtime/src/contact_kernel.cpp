@@ -2,7 +2,7 @@
 // and Troy (1999) with the tangent-plane depth, or trilinear depth. The AVX-512 form takes the points from
 // the file's interleaved layout (16 triples transposed in registers, two permutes per coordinate) or from the
 // shell's compact 16-bit blocks, reads the voxmap with masked gathers for a span of points before the
-// arithmetic on them, and accumulates in float per lane, flushed into double every 256 points.
+// arithmetic on them, and accumulates in float per lane, flushed into double every 512 points.
 #include "contact_kernel.h"
 
 #include <cmath>
@@ -360,7 +360,7 @@ VS_AVX512 VS_INLINE __m512 plane16(const Consts& c, __m512 v, const __m512 u[3],
   return _mm512_fmadd_ps(plane, c.h, v);
 }
 
-// Float sums per lane, flushed into the double sums after every span (256 points), times the units of the
+// Float sums per lane, flushed into the double sums after every span (512 points), times the units of the
 // depths (dunit: bricks_scale when they are int16 bricks' codes) and of the normals (nscale, make_consts()).
 struct Acc {
   __m512 dn[3], dq[3], maxd;
@@ -413,7 +413,7 @@ VS_AVX512 VS_INLINE void add16(Acc& acc, __m512 d, __mmask16 ok, const __m512 q[
 // span, pass 2 turns the values into forces: with the voxel reads of a span close together in the
 // instruction stream, many more of their cache misses are in flight at once than if every read were followed
 // by the arithmetic that uses it (the reads of a large grid mostly miss the second-level cache).
-constexpr uint32_t kSpan = 256;
+constexpr uint32_t kSpan = 512;  // 256 took 2-4 % longer; 1024 no less than 512
 
 VS_AVX512 VS_INLINE __m512 load_i16(const int16_t* p) {
   return _mm512_cvtepi32_ps(_mm512_cvtepi16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))));
