@@ -26,7 +26,7 @@
  * their 16-bit rounding of the points instead (see vs_pointshell_block); with the voxmap's bricks attached
  * (vs_voxmap_attach_bricks), the same values in an order that a surface touches fewer cache lines and pages
  * of. For a shell of 100k points against a 256^3 grid the two together take half the time of the files'
- * layouts (1.3-1.4 ns a point on one core, benchmarks/RESULTS.md); flip VS_CONTACT_REVERSE every tick too.
+ * layouts (1.2-1.3 ns a point on one core, benchmarks/RESULTS.md); flip VS_CONTACT_REVERSE every tick too.
  * With the voxmap's clearance attached (vs_voxmap_attach_clearance) the walk also skips clusters in the
  * grid's far exterior that are larger than the stored band.
  * - No allocation, locking, exceptions or logging; reentrant; the voxmap and shell views are only read.
