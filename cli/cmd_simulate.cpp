@@ -33,7 +33,8 @@ struct Args {
   std::string interp = "nearest", device = "impedance", bricks = "exact";
   double handle_mass = 0.2, handle_damping = 20;
   bool realtime = false, json = false, drop_missed = false;
-  int priority = 80;
+  int priority = 80, cpu = -1;
+  unsigned spin_us = 200;
   unsigned threads = 1;
 };
 
@@ -79,6 +80,10 @@ int run_simulate(const Args& a) {
       return fail("simulate: --handle-damping must be below 2 x --handle-mass x --rate for a stable handle",
                   2);
   }
+  if (a.cpu >= 0 && unsigned(a.cpu) >= std::max(1u, std::thread::hardware_concurrency()))
+    return fail("simulate: --cpu " + std::to_string(a.cpu) + " is not a CPU of this machine (it has " +
+                    std::to_string(std::max(1u, std::thread::hardware_concurrency())) + ")",
+                2);
   if (a.realtime && !a.csv.empty())
     return fail("simulate: --csv records simulated time; leave it out with --realtime", 2);
   cfg.limits = {a.max_force, a.max_torque, a.max_stiffness, a.max_force_rate, 0, {0, 0, 0}};
@@ -209,7 +214,7 @@ int run_simulate(const Args& a) {
     };
     dev.write_pose = [](void* u, const vs_body_state* h) { static_cast<Hand*>(u)->handle = *h; };
     vs_loop* loop = nullptr;
-    const vs_loop_options lo{a.priority, 200, -1, a.drop_missed ? 1u : 0u};
+    const vs_loop_options lo{a.priority, a.spin_us, a.cpu, a.drop_missed ? 1u : 0u};
     if (vs_loop_create(sim, &dev, a.rate, &loop) != VS_OK || vs_loop_set_options(loop, &lo) != VS_OK ||
         vs_loop_start(loop) != VS_OK) {
       vs_loop_destroy(loop);
@@ -241,6 +246,8 @@ int run_simulate(const Args& a) {
                        {"final_contacts", o.contacts},
                        {"error", o.error},
                        {"realtime_priority", st.realtime != 0},
+                       {"spin_us", a.spin_us},
+                       {"cpu", a.cpu},
                        {"bricks", map.bricks ? (map.bricks_encoding == VS_ENCODING_I16 ? "i16" : "f32") : "none"},
                        {"bricks_error", map.bricks ? map.bricks_error : 0.0}};
       std::printf("%s\n", j.dump(2).c_str());
@@ -376,6 +383,14 @@ void add_simulate(CLI::App& app, Runner& run) {
                 "With --realtime: SCHED_FIFO priority of the loop thread (0: none)")
       ->capture_default_str()
       ->check(CLI::Range(0, 99));
+  c->add_option("--spin-us", a->spin_us,
+                "With --realtime: wake this long before each tick and spin to it (a period or more: never "
+                "sleep; Linux then takes 50 ms a second from a CPU a real-time thread holds)")
+      ->capture_default_str()
+      ->check(CLI::Range(0u, 100000u));
+  c->add_option("--cpu", a->cpu, "With --realtime: pin the loop thread to this CPU (-1: any)")
+      ->capture_default_str()
+      ->check(CLI::Range(-1, 1023));
   c->callback([a, &run] { run = [a] { return run_simulate(*a); }; });
 }
 

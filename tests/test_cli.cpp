@@ -340,6 +340,16 @@ TEST(Cli, SimulateAdmittanceDeviceAndTheRealTimeLoop) {
     }
   }
   EXPECT_EQ(voxshell(tmp, "simulate " + big + " " + vps + " --duration 0.01 --bricks f16").code, 2);
+  // The loop thread's scheduling as asked, reported back; a CPU the machine lacks is refused.
+  r = voxshell(tmp, "simulate " + vxm + " " + vps + " --realtime --duration 0.05 --json --spin-us 0 --cpu 0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto js = nlohmann::json::parse(r.out);
+  EXPECT_EQ(js["spin_us"], 0);
+  EXPECT_EQ(js["cpu"], 0);
+  r = voxshell(tmp, "simulate " + vxm + " " + vps + " --realtime --duration 0.05 --cpu 1023");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--cpu 1023"), std::string::npos) << r.err;
+  EXPECT_EQ(voxshell(tmp, "simulate " + vxm + " " + vps + " --realtime --duration 0.05 --spin-us 200000").code, 2);
   // --csv records simulated time only; an unstable handle damping is refused.
   EXPECT_EQ(
       voxshell(tmp, "simulate " + vxm + " " + vps + " --realtime --duration 0.1 --csv " + tmp.file("x.csv"))
