@@ -671,6 +671,39 @@ TEST(VoxmapBricks, HoldEveryVoxelWhereTheHeaderSays) {
   EXPECT_EQ(vs_voxmap_bricks_size_as(&i16_file, vs_encoding(7)), 0u);
 }
 
+// A header whose far exterior is its largest value (value_min = value_max = 1 mm, above most of the values:
+// possible in a file opened without checking its payload): every code is the far exterior's, 32767, and the
+// rounding says how far the values are from it; nothing wraps around.
+TEST(VoxmapBricks, RoundedBricksOfAHeaderPastEveryCode) {
+  VoxelizeOptions o;
+  o.voxel_size = 0.1;
+  o.method = VS_METHOD_CHAMFER;
+  auto vm = voxelize(test::make_box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5}), o);
+  ASSERT_TRUE(vm.ok());
+  std::string bytes = encode_voxmap(vm.value(), VS_ENCODING_F32);
+  auto* h = reinterpret_cast<unsigned char*>(bytes.data());
+  const double mm = 1e-3;
+  std::memcpy(h + VS_VXM_OFF_VALUE_MIN, &mm, sizeof mm);
+  std::memcpy(h + VS_VXM_OFF_VALUE_MAX, &mm, sizeof mm);
+  uint32_t header_size;
+  std::memcpy(&header_size, h + VS_VXM_OFF_HEADER_SIZE, sizeof header_size);
+  const uint64_t hash = vs_vxm_header_hash(h, header_size);
+  std::memcpy(h + VS_VXM_OFF_HEADER_HASH, &hash, sizeof hash);
+  vs_voxmap m;
+  ASSERT_EQ(vs_voxmap_open(bytes.data(), bytes.size(), 0, &m), VS_OK);
+  std::vector<unsigned char> mem(vs_voxmap_bricks_size_as(&m, VS_ENCODING_I16));
+  ASSERT_EQ(vs_voxmap_attach_bricks_as(&m, VS_ENCODING_I16, mem.data(), mem.size()), VS_OK);
+  EXPECT_DOUBLE_EQ(m.bricks_scale, mm / 32767);
+  const auto* codes = static_cast<const int16_t*>(m.bricks);
+  double deepest = 0;
+  for (uint32_t k = 0; k < m.dims[2]; ++k)
+    for (uint32_t j = 0; j < m.dims[1]; ++j)
+      for (uint32_t i = 0; i < m.dims[0]; ++i) deepest = std::max(deepest, double(vs_voxmap_value(&m, i, j, k)));
+  ASSERT_GT(deepest, 2 * mm);
+  for (size_t v = 0; v < mem.size() / 2 - 4096; ++v) ASSERT_EQ(codes[v], 32767) << v;
+  EXPECT_NEAR(m.bricks_error, deepest - mm, 1e-9);
+}
+
 // Bricks only where the kernel can index them: their y and z strides (in tiles) and y >> 4, z >> 4 in
 // 15 bits; headers only, nothing is read.
 TEST(VoxmapBricks, OnlyWhereTheKernelCanIndexThem) {

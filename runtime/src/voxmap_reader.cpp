@@ -241,6 +241,7 @@ extern "C" vs_status vs_voxmap_attach_bricks_as(vs_voxmap* map, vs_encoding bric
     auto* out = static_cast<int16_t*>(base);
     const int16_t far = far_code(*map, scale);
     const double far_value = far_as_read(*map);  // what the kernels compare the file's floats with
+    const double above = std::min(double(far) + 1, 32767.0);  // far itself only for a header past every code
     for (uint64_t i = 0; i < values; ++i) out[i] = far;
     for (uint32_t k = 0; k < nz; ++k)
       for (uint32_t j = 0; j < ny; ++j)
@@ -249,7 +250,7 @@ extern "C" vs_status vs_voxmap_attach_bricks_as(vs_voxmap* map, vs_encoding bric
           int16_t code = far;
           if (v > far_value) {
             const double c = std::nearbyint(std::min(std::max(v / scale, -32767.0), 32767.0));
-            code = int16_t(std::max(c, double(far) + 1));
+            code = int16_t(std::max(c, above));
             error = std::max(error, std::fabs(code * scale - v));  // inf for an infinite v
           }
           out[brick_slot(n, row_bits, i, j, k)] = code;
