@@ -115,7 +115,7 @@ vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t size);
 /* The same with the bricks' encoding chosen: the voxmap's own (as above), or VS_ENCODING_I16 for an f32
  * voxmap, whose values the bricks then hold rounded to int16 codes of the scale the i16 file encoding would
  * use (the largest magnitude at code 32767): 32 voxels a cache line instead of 16, so that a surface touches
- * about a third fewer lines (100k points against 512^3 on one core: 1.7-1.8 ns a point instead of 2.2-2.3,
+ * about a third fewer lines (100k points against 512^3 on one core: 1.7-2.0 ns a point instead of 2.2-2.3,
  * benchmarks/RESULTS.md), for a rounding of up to one code, map->bricks_error (about 1/250 of a voxel for a
  * 512^3 grid whose largest depth is half of it; the nearest mode's own step between voxels is up to one).
  * The kernels read the bricks; the walk and the scalar kernel read the file's values. A value above the far
