@@ -10,6 +10,9 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 
 #include "formats/mesh.h"
 
@@ -239,6 +242,63 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
   return true;
 }
 
+// tinygltf (Debian 12's) decodes KHR_draco_mesh_compression while it parses the meshes, before it checks the
+// indices that the extension names: a bufferView or a buffer out of range, a view past its buffer or an
+// accessor out of range is then read out of bounds (found by tests/fuzz/fuzz_mesh). The same references are
+// checked here first, on the file's own JSON; an empty string means nothing wrong was found (what tinygltf
+// rejects by itself is left to it).
+std::string check_draco_references(const std::string& path, bool binary) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (binary) {  // GLB: a 12-byte header, then the JSON chunk (length, type, text)
+    if (bytes.size() < 20) return {};
+    uint32_t length;
+    std::memcpy(&length, bytes.data() + 12, 4);
+    if (length > bytes.size() - 20) return {};
+    bytes = bytes.substr(20, length);
+  }
+  const nlohmann::json j = nlohmann::json::parse(bytes, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return {};
+  auto array = [&](const char* key) {
+    const auto it = j.find(key);
+    return it != j.end() && it->is_array() ? *it : nlohmann::json::array();
+  };
+  const nlohmann::json buffers = array("buffers"), views = array("bufferViews"), accessors = array("accessors");
+  auto index = [](const nlohmann::json& v, size_t n) { return v.is_number_integer() && v.get<int64_t>() >= 0 &&
+                                                                uint64_t(v.get<int64_t>()) < n; };
+  auto integer_or = [](const nlohmann::json& o, const char* key, int64_t fallback) {
+    const auto it = o.find(key);
+    return it == o.end() ? fallback : it->is_number_integer() ? it->get<int64_t>() : -1;
+  };
+  for (const auto& mesh : array("meshes")) {
+    if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+    for (const auto& prim : mesh["primitives"]) {
+      if (!prim.is_object() || !prim.contains("extensions") || !prim["extensions"].is_object()) continue;
+      const auto ext = prim["extensions"].find("KHR_draco_mesh_compression");
+      if (ext == prim["extensions"].end()) continue;
+      if (!ext->is_object() || !ext->contains("bufferView") || !index((*ext)["bufferView"], views.size()))
+        return "a Draco-compressed primitive names a bufferView that does not exist";
+      const auto& view = views[(*ext)["bufferView"].get<size_t>()];
+      if (!view.is_object() || !view.contains("buffer") || !index(view["buffer"], buffers.size()))
+        return "a Draco-compressed primitive's bufferView names a buffer that does not exist";
+      const int64_t offset = integer_or(view, "byteOffset", 0), size = integer_or(view, "byteLength", -1);
+      const int64_t buffer_size = integer_or(buffers[view["buffer"].get<size_t>()], "byteLength", -1);
+      if (offset < 0 || size < 0 || buffer_size < 0 || offset > buffer_size || size > buffer_size - offset)
+        return "a Draco-compressed primitive's bufferView lies outside its buffer";
+      if (prim.contains("indices") && !index(prim["indices"], accessors.size()))
+        return "a Draco-compressed primitive names an indices accessor that does not exist";
+      if (ext->contains("attributes") && (*ext)["attributes"].is_object())
+        for (const auto& [name, id] : (*ext)["attributes"].items()) {
+          (void)id;
+          if (!prim.contains("attributes") || !prim["attributes"].is_object() || !prim["attributes"].contains(name) ||
+              !index(prim["attributes"][name], accessors.size()))
+            return "a Draco-compressed primitive's attribute " + name + " has no accessor";
+        }
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 StatusOr<TriangleMesh> load_mesh_gltf(const std::string& path) {
@@ -250,7 +310,9 @@ StatusOr<TriangleMesh> load_mesh_gltf(const std::string& path) {
                                            path.compare(path.size() - 4, 4, ".GLB") == 0);
   bool ok = false;
   try {
-    ok = binary ? gltf.LoadBinaryFromFile(&model, &err, &warn, path) : gltf.LoadASCIIFromFile(&model, &err, &warn, path);
+    err = check_draco_references(path, binary);
+    if (err.empty())
+      ok = binary ? gltf.LoadBinaryFromFile(&model, &err, &warn, path) : gltf.LoadASCIIFromFile(&model, &err, &warn, path);
   } catch (const std::exception& e) {
     err = e.what();
   }

@@ -140,6 +140,45 @@ TEST(SharedMeshes, HolesAreDetectedAndWindingSignClassifiesThem) {
   EXPECT_EQ(wrong, 0u) << "of " << checked;
 }
 
+// A Draco-compressed primitive whose references point nowhere (tinygltf decodes it before checking them; the
+// fuzzer found the first of these reading out of bounds): each a clear error naming the file, never a crash.
+TEST(SharedMeshes, DracoReferencesOutOfRangeAreErrors) {
+  test::TempDir tmp;
+  // The glTF's JSON from its parts, appended (GCC 12 warns falsely about `"literal" + std::string`).
+  auto gltf = [](const char* bv, const char* idx, const char* rest) {
+    std::string j = R"({"asset":{"version":"2.0"},"extensionsUsed":["KHR_draco_mesh_compression"],)";
+    j += R"("meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":)";
+    j += idx;
+    j += R"(,"extensions":{"KHR_draco_mesh_compression":{"bufferView":)";
+    j += bv;
+    j += R"(,"attributes":{"POSITION":0}}}}]}],"accessors":[{"componentType":5126,"count":3,"type":"VEC3"}],)";
+    j += rest;
+    j += "}";
+    return j;
+  };
+  const char* buffer = R"("buffers":[{"byteLength":4,"uri":"data:application/octet-stream;base64,AAAAAA=="}],)";
+  const struct {
+    std::string json;
+    const char* says;
+  } cases[] = {
+      {gltf("0", "0", R"("bufferViews":[{"buffer":0,"byteLength":8}])"), "buffer that does not exist"},
+      {gltf("3", "0", R"("bufferViews":[])"), "bufferView that does not exist"},
+      {gltf("0", "0", (std::string(buffer) + R"("bufferViews":[{"buffer":0,"byteOffset":2,"byteLength":8}])").c_str()),
+       "outside its buffer"},
+      {gltf("0", "7", (std::string(buffer) + R"("bufferViews":[{"buffer":0,"byteLength":4}])").c_str()),
+       "indices accessor"},
+  };
+  int n = 0;
+  for (const auto& c : cases) {
+    const std::string path = tmp.file("bad" + std::to_string(n++) + ".gltf");
+    std::ofstream(path) << c.json;
+    auto m = load_mesh(path);
+    ASSERT_FALSE(m.ok()) << c.says;
+    EXPECT_NE(m.status().message().find(c.says), std::string::npos) << m.status().message();
+    EXPECT_NE(m.status().message().find(path), std::string::npos) << m.status().message();
+  }
+}
+
 TEST(SharedMeshes, DegenerateTrianglesGiveNoNaN) {
   for (const char* f : {"2CylinderEngine.glb", "2CylinderEngine.gltf"}) {
     auto m = load_mesh(mesh_path(f));
