@@ -245,25 +245,26 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
 // tinygltf (Debian 12's) decodes KHR_draco_mesh_compression while it parses the meshes, before it checks the
 // indices that the extension names: a bufferView or a buffer out of range, a view past its buffer or an
 // accessor out of range is then read out of bounds (found by tests/fuzz/fuzz_mesh). The same references are
-// checked here first, on the file's own JSON; an empty string means nothing wrong was found (what tinygltf
-// rejects by itself is left to it).
-std::string check_draco_references(const std::string& path, bool binary) {
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+// checked here first, on the file's own JSON (the bytes tinygltf then parses); an empty string means nothing
+// wrong was found (what tinygltf rejects by itself is left to it).
+std::string check_draco_references(const std::string& bytes, bool binary) {
+  const char* text = bytes.data();
+  size_t size = bytes.size();
   if (binary) {  // GLB: a 12-byte header, then the JSON chunk (length, type, text)
-    if (bytes.size() < 20) return {};
+    if (size < 20) return {};
     uint32_t length;
-    std::memcpy(&length, bytes.data() + 12, 4);
-    if (length > bytes.size() - 20) return {};
-    bytes = bytes.substr(20, length);
+    std::memcpy(&length, text + 12, 4);
+    if (length > size - 20) return {};
+    text += 20, size = length;
   }
-  const nlohmann::json j = nlohmann::json::parse(bytes, nullptr, false);
+  const nlohmann::json j = nlohmann::json::parse(text, text + size, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return {};
-  auto array = [&](const char* key) {
+  static const nlohmann::json none = nlohmann::json::array();
+  auto array = [&](const char* key) -> const nlohmann::json& {
     const auto it = j.find(key);
-    return it != j.end() && it->is_array() ? *it : nlohmann::json::array();
+    return it != j.end() && it->is_array() ? *it : none;
   };
-  const nlohmann::json buffers = array("buffers"), views = array("bufferViews"), accessors = array("accessors");
+  const nlohmann::json &buffers = array("buffers"), &views = array("bufferViews"), &accessors = array("accessors");
   auto index = [](const nlohmann::json& v, size_t n) { return v.is_number_integer() && v.get<int64_t>() >= 0 &&
                                                                 uint64_t(v.get<int64_t>()) < n; };
   auto integer_or = [](const nlohmann::json& o, const char* key, int64_t fallback) {
@@ -310,9 +311,20 @@ StatusOr<TriangleMesh> load_mesh_gltf(const std::string& path) {
                                            path.compare(path.size() - 4, 4, ".GLB") == 0);
   bool ok = false;
   try {
-    err = check_draco_references(path, binary);
+    // Read once: the references are checked on the same bytes tinygltf parses.
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in.good() && !in.eof())
+      err = "cannot read the file";
+    else if (bytes.empty())
+      err = "empty file";
+    else
+      err = check_draco_references(bytes, binary);
+    const std::string base = tinygltf::GetBaseDir(path);  // where external buffers are looked up
+    const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
     if (err.empty())
-      ok = binary ? gltf.LoadBinaryFromFile(&model, &err, &warn, path) : gltf.LoadASCIIFromFile(&model, &err, &warn, path);
+      ok = binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, data, unsigned(bytes.size()), base)
+                  : gltf.LoadASCIIFromString(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base);
   } catch (const std::exception& e) {
     err = e.what();
   }
