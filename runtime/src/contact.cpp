@@ -71,11 +71,9 @@ std::atomic<uint32_t> g_kernel{VS_KERNEL_AUTO};
 
 voxshell::detail::ContactRangeFn kernel_for(const vs_voxmap* map, const vs_pointshell* shell) {
   const uint32_t k = g_kernel.load(std::memory_order_relaxed);
-  // The SIMD kernel indexes voxels with 32-bit integers.
+  // The SIMD kernel indexes voxels with 32-bit integers, and bricks as bricks_indexable() says.
   if (k != VS_KERNEL_SCALAR && g_simd && map->voxel_count < (uint64_t(1) << 31) &&
-      (!map->bricks || vs_voxmap_bricks_size_as(map, vs_encoding(map->bricks_encoding)) /
-                               (map->bricks_encoding == VS_ENCODING_I16 ? 2 : 4) <
-                           (uint64_t(1) << 31)))
+      (!map->bricks || voxshell::detail::bricks_indexable(*map, map->bricks_encoding)))
     return g_simd;
   return &voxshell::detail::contact_range_scalar;
 }

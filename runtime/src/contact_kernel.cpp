@@ -234,7 +234,7 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, bool 
   c.bricks = nullptr;
   if (!m.bricks) return;
   c.bricks = static_cast<const char*>(m.bricks) - (m.bricks_encoding == VS_ENCODING_I16 ? 2 : 0);
-  // The terms from brick_slot() itself; their sum stays below 2^31 (kernel_for()), and a stride that would
+  // The terms from brick_slot() itself; their sum stays below 2^31 (bricks_indexable()), and a stride that would
   // not fit only ever multiplies zero (a grid of at most 16 voxels along that axis).
   uint64_t n[3];
   brick_counts(m, m.bricks_encoding, n);
