@@ -1,4 +1,6 @@
 find_package(GTest REQUIRED)
+set(VOXSHELL_MESH_DIR "${PROJECT_SOURCE_DIR}/../shared/data/meshes" CACHE PATH
+  "The shared test meshes (the environment variable VOXSHELL_MESH_DIR overrides it when the tests run)")
 find_library(XXHASH_LIB xxhash REQUIRED)
 
 add_executable(voxshell_tests
@@ -15,7 +17,7 @@ target_link_libraries(voxshell_tests PRIVATE voxshell_pointshell voxshell_voxeli
   nlohmann_json::nlohmann_json)
 add_dependencies(voxshell_tests voxshell)
 target_compile_definitions(voxshell_tests PRIVATE
-  VOXSHELL_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes"
+  VOXSHELL_MESH_DIR="${VOXSHELL_MESH_DIR}"
   VOXSHELL_CLI="$<TARGET_FILE:voxshell>")
 voxshell_warnings(voxshell_tests)
 target_include_directories(voxshell_tests PRIVATE /usr/include/draco)
@@ -25,9 +27,18 @@ gtest_discover_tests(voxshell_tests DISCOVERY_TIMEOUT 60)
 # The haptic tick in its own program: it replaces the global allocation functions to count them.
 add_executable(voxshell_sim_tests test_simulation.cpp)
 target_link_libraries(voxshell_sim_tests PRIVATE voxshell_pointshell voxshell_voxelizer voxshell_formats GTest::gtest_main TBB::tbb)
-target_compile_definitions(voxshell_sim_tests PRIVATE VOXSHELL_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
+target_compile_definitions(voxshell_sim_tests PRIVATE VOXSHELL_MESH_DIR="${VOXSHELL_MESH_DIR}")
 voxshell_warnings(voxshell_sim_tests)
 gtest_discover_tests(voxshell_sim_tests DISCOVERY_TIMEOUT 60)
 
 # The numerical extremes (issue 5): every case of `voxshell bench stability` must meet its stated expectation.
 add_test(NAME BenchStability.EveryCaseMeetsItsExpectation COMMAND voxshell bench stability --check)
+
+# Reference outputs, pinned by hash (tests/reference_outputs.txt), on the portable code paths.
+add_executable(voxshell_reference_tests test_reference_outputs.cpp)
+target_link_libraries(voxshell_reference_tests PRIVATE voxshell_pointshell voxshell_voxelizer voxshell_formats
+  GTest::gtest_main TBB::tbb)
+target_compile_definitions(voxshell_reference_tests PRIVATE VOXSHELL_MESH_DIR="${VOXSHELL_MESH_DIR}"
+  VOXSHELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+voxshell_warnings(voxshell_reference_tests)
+gtest_discover_tests(voxshell_reference_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT VOXSHELL_ISA=portable)

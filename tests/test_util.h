@@ -13,8 +13,16 @@
 
 namespace voxshell::test {
 
-inline std::string mesh_dir() { return VOXSHELL_MESH_DIR; }
+// The shared test meshes (../shared/data/meshes, see its SOURCES.md): the folder named by the environment
+// variable VOXSHELL_MESH_DIR, else the CMake cache entry VOXSHELL_MESH_DIR. Tests that need one skip, saying
+// so, when it is absent (require_mesh()).
+inline std::string mesh_dir() {
+  const char* env = std::getenv("VOXSHELL_MESH_DIR");
+  return env && *env ? std::string(env) : std::string(VOXSHELL_MESH_DIR);
+}
 inline std::string mesh_path(const std::string& name) { return mesh_dir() + "/" + name; }
+inline constexpr const char* kMeshDirHint =
+    "the shared test meshes are missing; set VOXSHELL_MESH_DIR (environment or CMake cache) to their folder";
 
 // A fresh temporary folder per test, removed at the end.
 class TempDir {
