@@ -116,7 +116,9 @@ VS_AVX512 double masked_gather_ns(int mask_kind) {
     const auto t0 = clock_type::now();
     for (int i = 0; i < n; ++i) {
       const __m512i ix = _mm512_loadu_si512(idx.data() + 16 * i);
-      const __mmask16 k = mask_kind == 0 ? __mmask16(0xFFFF) : mask_kind == 1 ? masks[size_t(i)] : __mmask16(0);
+      const __mmask16 k = mask_kind == 0   ? __mmask16(0xFFFF)
+                          : mask_kind == 1 ? masks[size_t(i)]
+                                           : __mmask16(0);
       acc = _mm512_add_epi32(acc, _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), k, ix, data.data(), 4));
     }
     t.push_back(std::chrono::duration<double>(clock_type::now() - t0).count());
@@ -149,7 +151,8 @@ int main() {
   if (!huge || !small) return 1;
   for (int pages : {157, 500, 1000, 1500, 2000, 3000, 8000}) {
     const std::vector<int32_t> off = line_offsets(big, lines, pages, rng);
-    std::printf("| over %d pages of 512 MB | %.2f | %.2f |\n", pages, gather_ns(huge, off), gather_ns(small, off));
+    std::printf("| over %d pages of 512 MB | %.2f | %.2f |\n", pages, gather_ns(huge, off),
+                gather_ns(small, off));
   }
   for (size_t mb : {4, 16, 64, 256, 512}) {
     const std::vector<int32_t> off = line_offsets(mb << 20, lines, 0, rng);
@@ -159,8 +162,8 @@ int main() {
   std::free(small);
 
   std::printf("\n### One 16-lane gather from the first-level cache, ns\n\n| lanes on | ns |\n|---|---:|\n");
-  std::printf("| 16 | %.2f |\n| about 4 | %.2f |\n| none | %.2f |\n", masked_gather_ns(0), masked_gather_ns(1),
-              masked_gather_ns(2));
+  std::printf("| 16 | %.2f |\n| about 4 | %.2f |\n| none | %.2f |\n", masked_gather_ns(0),
+              masked_gather_ns(1), masked_gather_ns(2));
 #else
   std::printf("bench_memory: x86-64 only; nothing measured\n");
 #endif

@@ -1,6 +1,6 @@
-// Point-shell build time and point count per method and size on shared meshes, with the coverage that the build
-// proves and an independent check of it (random surface points against the shell). Medians of --repeats runs.
-// Output: a Markdown table.
+// Point-shell build time and point count per method and size on shared meshes, with the coverage that the
+// build proves and an independent check of it (random surface points against the shell). Medians of --repeats
+// runs. Output: a Markdown table.
 //
 //   bench_pointshell [--meshes a.off,b.off] [--points 10000,30000,100000] [--repeats 3]
 #include <algorithm>
@@ -37,11 +37,13 @@ double random_gap(const TriangleMesh& m, const PointShellData& s, size_t n) {
   std::uniform_real_distribution<double> u(0, 1);
   double worst = 0;
   for (size_t i = 0; i < n; ++i) {
-    const size_t t = std::min(cdf.size() - 1, size_t(std::lower_bound(cdf.begin(), cdf.end(), u(rng) * a) - cdf.begin()));
+    const size_t t =
+        std::min(cdf.size() - 1, size_t(std::lower_bound(cdf.begin(), cdf.end(), u(rng) * a) - cdf.begin()));
     double r1 = u(rng), r2 = u(rng);
     if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
     const auto& f = m.triangles[t];
-    const Vec3 q = m.vertices[f[0]] + (m.vertices[f[1]] - m.vertices[f[0]]) * r1 + (m.vertices[f[2]] - m.vertices[f[0]]) * r2;
+    const Vec3 q = m.vertices[f[0]] + (m.vertices[f[1]] - m.vertices[f[0]]) * r1 +
+                   (m.vertices[f[2]] - m.vertices[f[0]]) * r2;
     worst = std::max(worst, std::sqrt(grid.nearest2_within(q, 2 * s.spacing)));
   }
   return worst;
@@ -56,15 +58,19 @@ int main(int argc, char** argv) {
   std::string mesh_dir = VOXSHELL_MESH_DIR;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--meshes") meshes = split(v);
+    if (a == "--meshes")
+      meshes = split(v);
     else if (a == "--points") {
       counts.clear();
       for (const auto& c : split(v)) counts.push_back(std::stoul(c));
-    } else if (a == "--repeats") repeats = std::stoi(v);
-    else if (a == "--mesh-dir") mesh_dir = v;
+    } else if (a == "--repeats")
+      repeats = std::stoi(v);
+    else if (a == "--mesh-dir")
+      mesh_dir = v;
   }
-  std::printf("| mesh | triangles | method | points asked | spacing | points (sampled + added) | median s | "
-              "k points/s | coverage bound / S | probe gap / S | random gap / S | on-surface error |\n");
+  std::printf(
+      "| mesh | triangles | method | points asked | spacing | points (sampled + added) | median s | "
+      "k points/s | coverage bound / S | probe gap / S | random gap / S | on-surface error |\n");
   std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& name : meshes) {
     auto mesh = load_mesh(mesh_dir + "/" + name);
@@ -94,10 +100,11 @@ int main(int argc, char** argv) {
         }
         const double med = bench::median(t);
         const double gap = random_gap(mesh.value(), s, 200000);
-        std::printf("| %s | %zu | %s | %zu | %.4g | %zu (%zu + %zu) | %.3f | %.0f | %.3f | %.3f | %.3f | %.2g |\n",
-                    name.c_str(), mesh->triangles.size(), sampling_name(method), n, s.spacing, s.points.size(),
-                    rep.sampled, rep.added, med, double(s.points.size()) / med / 1000, s.coverage / s.spacing,
-                    rep.probe_gap / s.spacing, gap / s.spacing, s.surface_error);
+        std::printf(
+            "| %s | %zu | %s | %zu | %.4g | %zu (%zu + %zu) | %.3f | %.0f | %.3f | %.3f | %.3f | %.2g |\n",
+            name.c_str(), mesh->triangles.size(), sampling_name(method), n, s.spacing, s.points.size(),
+            rep.sampled, rep.added, med, double(s.points.size()) / med / 1000, s.coverage / s.spacing,
+            rep.probe_gap / s.spacing, gap / s.spacing, s.surface_error);
         std::fflush(stdout);
       }
   }

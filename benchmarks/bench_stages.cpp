@@ -9,8 +9,8 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -35,16 +35,21 @@ int main(int argc, char** argv) {
   int resolution = 256, repeats = 15;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--meshes") meshes = split(v);
-    else if (a == "--resolution") resolution = std::stoi(v);
-    else if (a == "--repeats") repeats = std::max(1, std::stoi(v));
+    if (a == "--meshes")
+      meshes = split(v);
+    else if (a == "--resolution")
+      resolution = std::stoi(v);
+    else if (a == "--repeats")
+      repeats = std::max(1, std::stoi(v));
   }
   std::printf(
-      "| mesh | N | grid | surface voxels | scan conversion ms | flood fill ms | surface distances ms | checksum | "
+      "| mesh | N | grid | surface voxels | scan conversion ms | flood fill ms | surface distances ms | "
+      "checksum | "
       "chamfer region voxels | chamfer ms | chamfer 1 thread ms | chamfer checksum |\n");
   std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const std::string& name : meshes) {
-    const std::string path = name.find('/') == std::string::npos ? std::string(VOXSHELL_MESH_DIR) + "/" + name : name;
+    const std::string path =
+        name.find('/') == std::string::npos ? std::string(VOXSHELL_MESH_DIR) + "/" + name : name;
     auto mesh = load_mesh(path);
     if (!mesh.ok()) {
       std::fprintf(stderr, "%s\n", mesh.status().message().c_str());
@@ -78,8 +83,8 @@ int main(int argc, char** argv) {
       checksum = 0;
       for (const auto& h : hits) checksum += h.dist2;
     }
-    // The chamfer pass as voxelize() runs it with the default exterior band of 3: seeds at their exact distance,
-    // the rest unknown, relaxed in each row's stretch within band + 2 of the solid.
+    // The chamfer pass as voxelize() runs it with the default exterior band of 3: seeds at their exact
+    // distance, the rest unknown, relaxed in each row's stretch within band + 2 of the solid.
     const auto hits = surface_voxel_distance(g, tris, nullptr, seeds, row_start, progress);
     const std::vector<RowSpan> spans = solid_row_spans(g, state, 3 + 2);
     GridVector<float> values(g.count());
@@ -104,10 +109,10 @@ int main(int argc, char** argv) {
         }
       chamfer_sum = sum;
     }
-    std::printf("| %s | %d | %ux%ux%u | %zu | %.1f | %.1f | %.1f | %.10g | %zu | %.1f | %.1f | %.6f |\n", name.c_str(),
-                resolution, g.nx, g.ny, g.nz, seeds.size(), 1e3 * median(scan), 1e3 * median(flood),
-                1e3 * median(distance), checksum, region, 1e3 * median(chamfer[0]), 1e3 * median(chamfer[1]),
-                chamfer_sum);
+    std::printf("| %s | %d | %ux%ux%u | %zu | %.1f | %.1f | %.1f | %.10g | %zu | %.1f | %.1f | %.6f |\n",
+                name.c_str(), resolution, g.nx, g.ny, g.nz, seeds.size(), 1e3 * median(scan),
+                1e3 * median(flood), 1e3 * median(distance), checksum, region, 1e3 * median(chamfer[0]),
+                1e3 * median(chamfer[1]), chamfer_sum);
   }
   return 0;
 }

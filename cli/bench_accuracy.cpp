@@ -1,20 +1,22 @@
 // voxshell bench accuracy MESH... [--resolutions ...] [--methods ...] [--samples N] [--repeats R]
-// [--sign flood|winding] [--json|--csv]: for each mesh, resolution and method, the build time (median of R runs), the peak memory of
-// a run, and the error of the stored distances against the exact signed distance to the triangles, computed
-// here in double (a BVH in grid-local coordinates, the sign from the generalized winding number):
+// [--sign flood|winding] [--json|--csv]: for each mesh, resolution and method, the build time (median of R
+// runs), the peak memory of a run, and the error of the stored distances against the exact signed distance to
+// the triangles, computed here in double (a BVH in grid-local coordinates, the sign from the generalized
+// winding number):
 //   - at N random voxel centres of the stored region (the interior and the exterior band): maximum, RMS and
 //   p99,
 //     in voxels and in mesh units, the fraction on the wrong side, and the error against depth in bins;
-//   - at N random points of that region (uniform in its voxels), looked up as the runtime does (nearest voxel,
+//   - at N random points of that region (uniform in its voxels), looked up as the runtime does (nearest
+//   voxel,
 //     and trilinear).
 // OpenVDB's meshToSignedDistanceField on the same mesh and grid is a row of the same table, timed in the same
 // run.
 // An assembly of overlapping parts is measured to the boundary of their union (see Reference below); samples
-// whose reference is unresolved are left out and counted (unresolved_fraction). With closed parts the envelopes
-// widen by 0.02 voxel (the contact tolerance, voxelizer/union_boundary.h); with open parts none is stated. A void that the parts enclose (or
-// seal off through gaps thinner than a voxel) is outside every part but unreachable by the flood fill, so the
-// voxmap holds it interior, as VPS does: such samples (voxmap inside, reference outside) are counted
-// (sealed_fraction) and measured by their distance to the void's wall.
+// whose reference is unresolved are left out and counted (unresolved_fraction). With closed parts the
+// envelopes widen by 0.02 voxel (the contact tolerance, voxelizer/union_boundary.h); with open parts none is
+// stated. A void that the parts enclose (or seal off through gaps thinner than a voxel) is outside every part
+// but unreachable by the flood fill, so the voxmap holds it interior, as VPS does: such samples (voxmap
+// inside, reference outside) are counted (sealed_fraction) and measured by their distance to the void's wall.
 // --check holds each method to the envelope it states, at every sampled centre (d the exact depth in voxels):
 //   exact within 1e-4 voxel; edt within sqrt(3) voxels (never below exact by more than rounding);
 //   chamfer within sqrt(3) + 0.106 (|d| + sqrt(3)/2) voxels, chamfer5 within sqrt(3) + 0.049 (|d| +
@@ -24,19 +26,18 @@
 #include "cli/bench_accuracy.h"
 
 #include <malloc.h>
-
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <functional>
-#include <numeric>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <random>
 #include <sstream>
 
@@ -44,10 +45,10 @@
 #include "formats/mesh.h"
 #include "formats/voxmap_file.h"
 #include "voxelizer/closest_triangle_bvh.h"
+#include "voxelizer/edge_runs.h"
 #include "voxelizer/fast_winding_number.h"
 #include "voxelizer/grid.h"
 #include "voxelizer/openvdb_reference.h"
-#include "voxelizer/edge_runs.h"
 #include "voxelizer/union_boundary.h"
 #include "voxelizer/voxelize.h"
 #include "voxshell/voxmap.h"
@@ -93,8 +94,8 @@ Stats stats_of(std::vector<double>& e) {
 // An assembly of overlapping parts is measured to the boundary of their union: outside the union that is the
 // distance to the nearest triangle (the nearest point of the union lies on some part's surface, outside the
 // others); inside, the nearest triangle point q is the answer when it lies on the union's boundary (inside no
-// other part), since every boundary point lies on some triangle. When q is buried inside another part the true
-// depth is larger and not known here: such a sample is "unresolved" and left out (the rows count them).
+// other part), since every boundary point lies on some triangle. When q is buried inside another part the
+// true depth is larger and not known here: such a sample is "unresolved" and left out (the rows count them).
 enum class Assembly { kNone, kClosedParts, kOpenParts };
 
 struct Reference {
@@ -109,7 +110,8 @@ struct Reference {
         winding(verts, mesh.triangles),
         h(g.voxel_size) {
     if (has_overlapping_components(verts, mesh.triangles))
-      kind_ = edge_runs(verts.size(), mesh.triangles).closed_mod2() ? Assembly::kClosedParts : Assembly::kOpenParts;
+      kind_ = edge_runs(verts.size(), mesh.triangles).closed_mod2() ? Assembly::kClosedParts
+                                                                    : Assembly::kOpenParts;
   }
   Assembly kind() const { return kind_; }
   static std::vector<Vec3> local_vertices(const TriangleMesh& mesh, const GridSpec& g) {
@@ -142,10 +144,10 @@ struct Reference {
     }
     *out = d;
     if (hit.triangle == TriangleBvh::kNone || !(hit.dist2 > 0)) return false;
-    // The open ball about `local` through q holds no surface, so it lies inside the union; q is on the union's
-    // boundary when the point just beyond q along the ray from `local` is outside every part. (A face that
-    // touches another part's face is buried: the ray goes on into that part. The winding number on such a
-    // face itself is 1/2 and would decide nothing.)
+    // The open ball about `local` through q holds no surface, so it lies inside the union; q is on the
+    // union's boundary when the point just beyond q along the ray from `local` is outside every part. (A face
+    // that touches another part's face is buried: the ray goes on into that part. The winding number on such
+    // a face itself is 1/2 and would decide nothing.)
     const Vec3 dir = (hit.point - local) / std::sqrt(hit.dist2);
     return winding(hit.point + dir * 1e-3) < 0.5;
   }
@@ -161,7 +163,7 @@ struct Row {
   Stats centre, nearest, trilinear;
   double wrong_side;
   double unresolved = 0;  // assemblies: the share of samples whose reference is unresolved (left out)
-  double sealed = 0;      // assemblies: the share of samples in sealed voids (outside every part, held interior)
+  double sealed = 0;  // assemblies: the share of samples in sealed voids (outside every part, held interior)
   nlohmann::json by_depth;
   size_t violations = 0;
   std::string first_violation;
@@ -212,15 +214,17 @@ int run_bench_accuracy(const AccuracyArgs& a) {
       const double h = g.voxel_size, lo = -a.band_out * h;
       const Reference ref(mesh.value(), g);
       // Samples of the stored region: voxel centres whose exact value is above the far exterior, and points
-      // uniform in the region's voxels kept where the exact distance is (so a thin or flat mesh in a large box
-      // costs no more). The references are evaluated in parallel, in batches drawn in order from one seed.
+      // uniform in the region's voxels kept where the exact distance is (so a thin or flat mesh in a large
+      // box costs no more). The references are evaluated in parallel, in batches drawn in order from one
+      // seed.
       std::mt19937_64 rng(1);
       std::vector<size_t> region;
       for (size_t v = 0; v < ex.count(); ++v)
         if (ex.values[v] > float(lo)) region.push_back(v);
       std::uniform_int_distribution<size_t> pick(0, std::max<size_t>(region.size(), 1) - 1);
       std::uniform_real_distribution<double> jitter(-0.5, 0.5);
-      // Draws candidates in batches until `want` are kept or `budget` were drawn; returns how many were drawn.
+      // Draws candidates in batches until `want` are kept or `budget` were drawn; returns how many were
+      // drawn.
       auto sample = [&](size_t want, size_t budget, const std::function<Vec3()>& draw,
                         const std::function<bool(bool, double)>& keep, std::vector<Vec3>& kept_p,
                         std::vector<double>& kept_r, size_t* rejected_unresolved) {
@@ -252,11 +256,14 @@ int run_bench_accuracy(const AccuracyArgs& a) {
       size_t unresolved = 0;
       const size_t drawn = sample(
           std::min(a.samples, region.size()), 4 * a.samples,
-          [&] { return g.corner_local(region[pick(rng)]) + Vec3{0.5, 0.5, 0.5}; },
+          [&] {
+            return g.corner_local(region[pick(rng)]) + Vec3{0.5, 0.5, 0.5};
+          },
           [](bool resolved, double) { return resolved; }, centre_p, centre_ref, &unresolved);
       std::vector<size_t> centres(centre_p.size());
       for (size_t s = 0; s < centres.size(); ++s)
-        centres[s] = size_t(centre_p[s].x) + size_t(g.nx) * (size_t(centre_p[s].y) + size_t(g.ny) * size_t(centre_p[s].z));
+        centres[s] = size_t(centre_p[s].x) +
+                     size_t(g.nx) * (size_t(centre_p[s].y) + size_t(g.ny) * size_t(centre_p[s].z));
       const double unresolved_share = drawn ? double(unresolved) / double(drawn) : 0;
       std::vector<Vec3> points;
       std::vector<double> point_ref;
@@ -271,10 +278,11 @@ int run_bench_accuracy(const AccuracyArgs& a) {
           },
           [&](bool resolved, double r) { return resolved && r > lo; }, points, point_ref, nullptr);
       if (ref.assembly() && !a.json && !a.csv)
-        std::fprintf(stderr,
-                     "bench accuracy: %s is an assembly: measured to its union's boundary; %.1f%% of the sampled "
-                     "centres are unresolved (their nearest face point is buried) and left out\n",
-                     name.c_str(), 100 * unresolved_share);
+        std::fprintf(
+            stderr,
+            "bench accuracy: %s is an assembly: measured to its union's boundary; %.1f%% of the sampled "
+            "centres are unresolved (their nearest face point is buried) and left out\n",
+            name.c_str(), 100 * unresolved_share);
       for (const std::string& m : a.methods) {
         VoxmapData map;
         Row row;

@@ -14,7 +14,7 @@ struct AccuracyArgs {
   size_t samples = 100000;
   double band_out = 3;
   bool json = false, csv = false;
-  bool check = false;  // exit 1 if a method leaves its stated error envelope (see bench_accuracy.cpp)
+  bool check = false;    // exit 1 if a method leaves its stated error envelope (see bench_accuracy.cpp)
   bool winding = false;  // our methods' inside from the winding number (--sign winding), for open meshes
 };
 

@@ -228,8 +228,10 @@ std::vector<Row> voxmap_cases(bool build_largest) {
   {
     Row r{"voxmap", "largest grid that fits, and one that does not",
           build_largest
-              ? "the largest resolution the memory estimate admits builds, its peak memory within the estimate and "
-                "a sample of 2 million voxels within 1e-5 voxel (plus float32 rounding) of the closed form; twice it is refused with an "
+              ? "the largest resolution the memory estimate admits builds, its peak memory within the "
+                "estimate and "
+                "a sample of 2 million voxels within 1e-5 voxel (plus float32 rounding) of the closed form; "
+                "twice it is refused with an "
                 "error that gives the estimate, without allocating"
               : "the largest resolution the memory estimate admits is reported (built with --build-largest); "
                 "twice it is refused with an error that gives the estimate, without allocating",
@@ -290,11 +292,12 @@ std::vector<Row> voxmap_cases(bool build_largest) {
           wrong += std::fabs(want) > 1e-6 * hv && (got > 0) != (want > 0);
         }
         r.ok = r.ok && beyond == 0 && wrong == 0 && peak <= rep.memory_estimate;
-        built = fmt("built %ux%ux%u (%.2f G voxels) in %.0f s, peak memory %.1f GiB of the estimated %.1f; "
-                    "%zu sampled voxels within %.1e voxel (%zu beyond 1e-5 + float32 rounding), %zu on the "
-                    "wrong side",
-                    map.dims[0], map.dims[1], map.dims[2], double(count) / 1e9, secs, double(peak) / (1 << 30),
-                    double(rep.memory_estimate) / (1 << 30), sampled, worst, beyond, wrong);
+        built =
+            fmt("built %ux%ux%u (%.2f G voxels) in %.0f s, peak memory %.1f GiB of the estimated %.1f; "
+                "%zu sampled voxels within %.1e voxel (%zu beyond 1e-5 + float32 rounding), %zu on the "
+                "wrong side",
+                map.dims[0], map.dims[1], map.dims[2], double(count) / 1e9, secs, double(peak) / (1 << 30),
+                double(rep.memory_estimate) / (1 << 30), sampled, worst, beyond, wrong);
       }
     } else {
       built = "not built";

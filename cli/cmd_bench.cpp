@@ -1,4 +1,5 @@
-// voxshell bench runtime [--points N] [--grid G] [--threads T] [--kernel K] [--encoding E] [--repeats R] [--sweep]
+// voxshell bench runtime [--points N] [--grid G] [--threads T] [--kernel K] [--encoding E] [--repeats R]
+// [--sweep]
 // [--json]:
 // nanoseconds per shell point per tick of the runtime's contact kernels (voxshell/contact.h), side by side,
 // on a synthetic scene built in memory: a box voxmap of about G^3 voxels and an N-point sphere shell sunk
@@ -76,13 +77,13 @@ struct Args {
   int grid = 128, repeats = 200, threads = 1;
   std::string kernel = "auto";
   std::string encoding = "f32";  // runtime: the voxmap's values
-  std::string save_scene;         // runtime: also write each scene's voxmap and shell into this folder
+  std::string save_scene;        // runtime: also write each scene's voxmap and shell into this folder
   bool json = false, sweep = false, csv = false, check = false, build_largest = false;
   double duration = 10;
   bool repeats_given = false, resolutions_given = false;
-  std::vector<std::string> meshes;  // accuracy; forces: the static and the dynamic mesh
+  std::vector<std::string> meshes;             // accuracy; forces: the static and the dynamic mesh
   std::string spacings = "0.05,0.025,0.0125";  // forces
-  int poses = 200;                              // forces
+  int poses = 200;                             // forces
   std::string resolutions = "32,64,128,256", methods = "exact,edt,chamfer,chamfer5,openvdb";
   std::string sign = "flood";  // accuracy
   size_t samples = 100000;
@@ -197,7 +198,8 @@ struct Timing {
 Timing time_ticks(const vs_voxmap& map, const vs_pointshell& shell, vs_depth_mode mode, int threads,
                   int repeats) {
   // The shell first to last and last to first in turn, as vs_sim does (VS_CONTACT_REVERSE).
-  const vs_contact_params forward{1000, uint32_t(mode), 0, 0}, reverse{1000, uint32_t(mode), 0, VS_CONTACT_REVERSE};
+  const vs_contact_params forward{1000, uint32_t(mode), 0, 0},
+      reverse{1000, uint32_t(mode), 0, VS_CONTACT_REVERSE};
   const vs_pose pose{{0.01, -0.02, 0.03}, {1, 0, 0, 0}};
   std::vector<double> t;
   vs_contact_result total{};
@@ -222,7 +224,8 @@ Timing time_ticks(const vs_voxmap& map, const vs_pointshell& shell, vs_depth_mod
 struct KernelChoice {
   const char* name;
   uint32_t kernel;
-  bool blocks, bricks, rounded = false;  // rounded: int16 bricks of an f32 voxmap (vs_voxmap_attach_bricks_as)
+  bool blocks, bricks,
+      rounded = false;  // rounded: int16 bricks of an f32 voxmap (vs_voxmap_attach_bricks_as)
 };
 
 // How long this machine holds a spinning thread off the CPU: the largest gap between two readings of the
@@ -233,8 +236,8 @@ double steal_ms() {
   std::FILE* f = std::fopen("/proc/stat", "r");
   if (!f) return -1;
   unsigned long long v[8] = {};
-  const int n = std::fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3], &v[4],
-                            &v[5], &v[6], &v[7]);
+  const int n = std::fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3],
+                            &v[4], &v[5], &v[6], &v[7]);
   std::fclose(f);
   const long hz = sysconf(_SC_CLK_TCK);
   return n == 8 && hz > 0 ? double(v[7]) * 1e3 / double(hz) : -1;
@@ -281,10 +284,11 @@ int run_stalls(const Args& a) {
     std::printf("%s\n", j.dump(2).c_str());
   else
     std::printf(
-        "a spinning thread for %.1f s: largest stall %.1f us, %llu stalls over 100 us, %llu over 1 ms, %.1f ms "
+        "a spinning thread for %.1f s: largest stall %.1f us, %llu stalls over 100 us, %llu over 1 ms, %.1f "
+        "ms "
         "stalled; steal time %.1f ms, %ld preemptions\n",
-        a.duration, max_gap * 1e6, (unsigned long long)over_100us, (unsigned long long)over_1ms, stalled * 1e3,
-        j["steal_ms"].get<double>(), j["preemptions"].get<long>());
+        a.duration, max_gap * 1e6, (unsigned long long)over_100us, (unsigned long long)over_1ms,
+        stalled * 1e3, j["steal_ms"].get<double>(), j["preemptions"].get<long>());
   return 0;
 }
 
@@ -308,9 +312,9 @@ int run_bench(const Args& a) {
       char* end = nullptr;
       const double v = std::strtod(r.c_str(), &end);
       if (*end || !(v >= 0.002 && v <= 0.5))
-        return fail("bench forces: --spacings takes fractions 0.002..0.5 of the object's diagonal, got \"" + r +
-                        "\"",
-                    2);
+        return fail(
+            "bench forces: --spacings takes fractions 0.002..0.5 of the object's diagonal, got \"" + r + "\"",
+            2);
       fa.spacings.push_back(v);
     }
     if (fa.spacings.empty() || fa.resolutions.empty()) return fail("bench forces: empty list", 2);
@@ -365,10 +369,12 @@ int run_bench(const Args& a) {
       if (Status st = make_scene(np, g, enc, sc); !st.ok()) return fail(st);
       if (!a.save_scene.empty()) {
         // The scene as files, for benchmarks/ab (one build against another on the same bytes).
-        const std::string stem = a.save_scene + "/scene_" + std::to_string(g) + "_" + std::to_string(np) + "_" +
-                                 a.encoding;
-        if (Status st = write_file_atomic(stem + ".vxm", sc.map_bytes.get(), sc.map_size); !st.ok()) return fail(st);
-        if (Status st = write_file_atomic(stem + ".vps", sc.shell_bytes.data(), sc.shell_bytes.size()); !st.ok())
+        const std::string stem =
+            a.save_scene + "/scene_" + std::to_string(g) + "_" + std::to_string(np) + "_" + a.encoding;
+        if (Status st = write_file_atomic(stem + ".vxm", sc.map_bytes.get(), sc.map_size); !st.ok())
+          return fail(st);
+        if (Status st = write_file_atomic(stem + ".vps", sc.shell_bytes.data(), sc.shell_bytes.size());
+            !st.ok())
           return fail(st);
       }
       for (int th : thread_counts) {
@@ -411,10 +417,13 @@ int run_bench(const Args& a) {
   if (!a.json) {
     double worst = -1;  // the int16 bricks' rounding, when measured
     for (const auto& r : rows)
-      if (r["kernel"] == "simd_blocks_bricks_i16") worst = std::max(worst, r["bricks_error_voxels"].get<double>());
+      if (r["kernel"] == "simd_blocks_bricks_i16")
+        worst = std::max(worst, r["bricks_error_voxels"].get<double>());
     if (worst >= 0)
-      std::printf("\nsimd_blocks_bricks_i16: the f32 voxmap's values rounded to int16 codes, within %.2g of a voxel\n",
-                  worst);
+      std::printf(
+          "\nsimd_blocks_bricks_i16: the f32 voxmap's values rounded to int16 codes, within %.2g of a "
+          "voxel\n",
+          worst);
   }
   if (a.json) {
     // One row: its fields at the top level (ns_per_point is the nearest mode's); several: {"rows": [...]}.
@@ -440,7 +449,9 @@ void add_bench(CLI::App& app, Runner& run) {
   c->add_option("meshes", a->meshes, "accuracy: the meshes; forces: the static mesh, then the dynamic one");
   c->add_option("--spacings", a->spacings, "forces: shell spacings, fractions of the dynamic mesh's diagonal")
       ->capture_default_str();
-  c->add_option("--poses", a->poses, "forces: random contact poses")->capture_default_str()->check(CLI::Range(1, 100000));
+  c->add_option("--poses", a->poses, "forces: random contact poses")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   c->add_option("--resolutions", a->resolutions, "accuracy: grid resolutions")->capture_default_str();
   c->add_option("--methods", a->methods, "accuracy: methods (exact, edt, chamfer, chamfer5, openvdb)")
       ->capture_default_str();
@@ -448,12 +459,16 @@ void add_bench(CLI::App& app, Runner& run) {
       ->capture_default_str()
       ->check(CLI::Range(size_t(100), size_t(100000000)));
   c->add_flag("--csv", a->csv, "accuracy: CSV output");
-  c->add_option("--sign", a->sign, "accuracy: inside/outside of our methods, flood or winding (for open meshes)")
+  c->add_option("--sign", a->sign,
+                "accuracy: inside/outside of our methods, flood or winding (for open meshes)")
       ->capture_default_str()
       ->check(CLI::IsMember({"flood", "winding"}));
-  c->add_flag("--check", a->check, "accuracy: exit 1 if a method leaves its stated error envelope; stability: if a case misses its expectation");
-  c->add_flag("--build-largest", a->build_largest,
-              "stability: build the largest grid that fits in memory (minutes, most of the machine's memory)");
+  c->add_flag("--check", a->check,
+              "accuracy: exit 1 if a method leaves its stated error envelope; stability: if a case misses "
+              "its expectation");
+  c->add_flag(
+      "--build-largest", a->build_largest,
+      "stability: build the largest grid that fits in memory (minutes, most of the machine's memory)");
   c->add_option("--duration", a->duration, "stalls: seconds to watch")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 3600.0));
@@ -474,8 +489,8 @@ void add_bench(CLI::App& app, Runner& run) {
                 "compact blocks), simd_bricks (the voxmap's bricks), simd_blocks_bricks (both), "
                 "simd_blocks_bricks_i16 (both, an f32 voxmap's bricks rounded to int16) or all")
       ->capture_default_str()
-      ->check(CLI::IsMember(
-          {"auto", "all", "scalar", "simd", "simd_blocks", "simd_bricks", "simd_blocks_bricks", "simd_blocks_bricks_i16"}));
+      ->check(CLI::IsMember({"auto", "all", "scalar", "simd", "simd_blocks", "simd_bricks",
+                             "simd_blocks_bricks", "simd_blocks_bricks_i16"}));
   c->add_option("--repeats", a->repeats, "Ticks to time (the median is reported)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));

@@ -1,7 +1,6 @@
 // voxshell check MESH [--json]: is this mesh fit to voxelize? (voxelizer/mesh_check.h)
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
+#include <nlohmann/json.hpp>
 
 #include "cli/common.h"
 #include "formats/mesh.h"
@@ -20,7 +19,8 @@ int run_check(const std::string& path, bool json) {
   j["triangles"] = c.triangles;
   j["vertices"] = c.vertices;
   j["polygons_triangulated"] = mesh->polygons_triangulated;
-  j["bbox"] = {{"min", {c.bbox_min.x, c.bbox_min.y, c.bbox_min.z}}, {"max", {c.bbox_max.x, c.bbox_max.y, c.bbox_max.z}}};
+  j["bbox"] = {{"min", {c.bbox_min.x, c.bbox_min.y, c.bbox_min.z}},
+               {"max", {c.bbox_max.x, c.bbox_max.y, c.bbox_max.z}}};
   j["components"] = c.components;
   j["watertight"] = c.watertight;
   j["boundary_edges"] = c.boundary_edges;
@@ -35,17 +35,19 @@ int run_check(const std::string& path, bool json) {
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
-  std::printf("%s: %llu triangles, %llu vertices, %llu components\n", path.c_str(), (unsigned long long)c.triangles,
-              (unsigned long long)c.vertices, (unsigned long long)c.components);
-  std::printf("  bbox          (%.9g, %.9g, %.9g) .. (%.9g, %.9g, %.9g)\n", c.bbox_min.x, c.bbox_min.y, c.bbox_min.z,
-              c.bbox_max.x, c.bbox_max.y, c.bbox_max.z);
+  std::printf("%s: %llu triangles, %llu vertices, %llu components\n", path.c_str(),
+              (unsigned long long)c.triangles, (unsigned long long)c.vertices,
+              (unsigned long long)c.components);
+  std::printf("  bbox          (%.9g, %.9g, %.9g) .. (%.9g, %.9g, %.9g)\n", c.bbox_min.x, c.bbox_min.y,
+              c.bbox_min.z, c.bbox_max.x, c.bbox_max.y, c.bbox_max.z);
   std::printf("  watertight    %s (%llu boundary, %llu non-manifold edges)\n", c.watertight ? "yes" : "no",
               (unsigned long long)c.boundary_edges, (unsigned long long)c.non_manifold_edges);
   std::printf("  orientation   %llu edges traversed the same way by both faces\n",
               (unsigned long long)c.inconsistent_edges);
-  std::printf("  degenerate    %llu zero-area, %llu duplicate triangles\n", (unsigned long long)c.degenerate_triangles,
-              (unsigned long long)c.duplicate_triangles);
-  std::printf("  self-intersections  %llu pairs, %llu triangles\n", (unsigned long long)c.self_intersecting_pairs,
+  std::printf("  degenerate    %llu zero-area, %llu duplicate triangles\n",
+              (unsigned long long)c.degenerate_triangles, (unsigned long long)c.duplicate_triangles);
+  std::printf("  self-intersections  %llu pairs, %llu triangles\n",
+              (unsigned long long)c.self_intersecting_pairs,
               (unsigned long long)c.self_intersecting_triangles);
   if (c.watertight) std::printf("  volume        %.9g\n", c.volume);
   return 0;

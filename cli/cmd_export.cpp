@@ -1,5 +1,5 @@
-// voxshell export FILE ...: a voxmap as an OpenVDB level set (negative inside; formats/vdb_file.h), or a point
-// shell as a PLY point cloud with normals or a Draco point cloud.
+// voxshell export FILE ...: a voxmap as an OpenVDB level set (negative inside; formats/vdb_file.h), or a
+// point shell as a PLY point cloud with normals or a Draco point cloud.
 #include <cstdio>
 
 #include "cli/common.h"
@@ -23,7 +23,8 @@ void add_export(CLI::App& app, Runner& run) {
     run = [a] {
       const bool shell = is_pointshell_file(a->in);
       if (shell) {
-        if (!a->vdb.empty()) return fail(a->in + ": --vdb exports voxmaps; a point shell goes to --ply or --drc", 2);
+        if (!a->vdb.empty())
+          return fail(a->in + ": --vdb exports voxmaps; a point shell goes to --ply or --drc", 2);
         if (a->ply.empty() && a->drc.empty()) return fail("export: give --ply OUT.ply or --drc OUT.drc", 2);
         auto s = read_pointshell(a->in);
         if (!s.ok()) return fail(s.status());

@@ -1,8 +1,7 @@
 // voxshell force VOXMAP POINTSHELL --pose ... --stiffness K: the VPS contact wrench of one pose
 // (runtime/include/voxshell/contact.h), as a haptic loop would compute it in one tick.
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli/common.h"
@@ -28,10 +27,12 @@ int run_force(const Args& a) {
   vs_voxmap map;
   vs_pointshell shell;
   if (int rc = open_voxmap_and_shell(a.map, a.shell, map_bytes, shell_bytes, map, shell)) return rc;
-  const vs_contact_params params{a.stiffness, a.interp == "trilinear" ? uint32_t(VS_DEPTH_TRILINEAR) : uint32_t(VS_DEPTH_NEAREST), 0, 0};
+  const vs_contact_params params{
+      a.stiffness, a.interp == "trilinear" ? uint32_t(VS_DEPTH_TRILINEAR) : uint32_t(VS_DEPTH_NEAREST), 0, 0};
   vs_contact_result r;
   const vs_status st = vs_contact_pair(&map, &shell, &pose, &params, &r);
-  if (st != VS_OK) return fail("force: the pose is not a finite rotation and translation (a zero quaternion?)");
+  if (st != VS_OK)
+    return fail("force: the pose is not a finite rotation and translation (a zero quaternion?)");
   if (a.json) {
     nlohmann::json j;
     j["force"] = {r.force[0], r.force[1], r.force[2]};
@@ -45,10 +46,10 @@ int run_force(const Args& a) {
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
-  std::printf("force     %.9g %.9g %.9g\ntorque    %.9g %.9g %.9g (about the shell's centre of mass)\n", r.force[0],
-              r.force[1], r.force[2], r.torque[0], r.torque[1], r.torque[2]);
-  std::printf("contacts  %u of %u points (%u evaluated, %u clusters skipped), largest depth %.9g\n", r.contacts,
-              shell.point_count, r.evaluated, r.skipped_clusters, r.max_depth);
+  std::printf("force     %.9g %.9g %.9g\ntorque    %.9g %.9g %.9g (about the shell's centre of mass)\n",
+              r.force[0], r.force[1], r.force[2], r.torque[0], r.torque[1], r.torque[2]);
+  std::printf("contacts  %u of %u points (%u evaluated, %u clusters skipped), largest depth %.9g\n",
+              r.contacts, shell.point_count, r.evaluated, r.skipped_clusters, r.max_depth);
   return 0;
 }
 
@@ -56,12 +57,17 @@ int run_force(const Args& a) {
 
 void add_force(CLI::App& app, Runner& run) {
   auto a = std::make_shared<Args>();
-  CLI::App* c = app.add_subcommand("force", "The contact force and torque of a point shell at a pose in a voxmap");
+  CLI::App* c =
+      app.add_subcommand("force", "The contact force and torque of a point shell at a pose in a voxmap");
   c->add_option("voxmap", a->map, "The static object (.vxm)")->required();
   c->add_option("pointshell", a->shell, "The dynamic object (.vps)")->required();
-  c->add_option("--pose", a->pose, "Shell frame to voxmap frame: \"tx ty tz qw qx qy qz\"")->capture_default_str();
-  c->add_option("--stiffness", a->stiffness, "Force per unit depth per point (N/m)")->required()->check(CLI::NonNegativeNumber);
-  c->add_option("--interp", a->interp, "Depth: nearest (voxel depth plus the tangent-plane term) or trilinear")
+  c->add_option("--pose", a->pose, "Shell frame to voxmap frame: \"tx ty tz qw qx qy qz\"")
+      ->capture_default_str();
+  c->add_option("--stiffness", a->stiffness, "Force per unit depth per point (N/m)")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--interp", a->interp,
+                "Depth: nearest (voxel depth plus the tangent-plane term) or trilinear")
       ->check(CLI::IsMember({"nearest", "trilinear"}))
       ->capture_default_str();
   c->add_flag("--json", a->json, "Machine-readable output");

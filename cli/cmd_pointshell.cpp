@@ -38,19 +38,23 @@ int run_pointshell(const Args& a) {
   PointShellReport rep;
   auto shell = build_point_shell(mesh.value(), opt, &rep);
   if (!shell.ok()) return fail(Status{shell.status().code(), a.mesh + ": " + shell.status().message()});
-  for (const auto& w : rep.warnings) std::fprintf(stderr, "voxshell: warning: %s: %s\n", a.mesh.c_str(), w.c_str());
+  for (const auto& w : rep.warnings)
+    std::fprintf(stderr, "voxshell: warning: %s: %s\n", a.mesh.c_str(), w.c_str());
   if (Status s = write_pointshell(shell.value(), a.out); !s.ok()) return fail(s);
   if (!a.quiet) {
     const PointShellData& s = shell.value();
-    std::printf("%s: %zu points (%s sampling %zu, coverage fill %zu), spacing %.6g\n", a.out.c_str(), s.points.size(),
-                sampling_name(s.method), rep.sampled, rep.added, s.spacing);
-    std::printf("  coverage      every surface point within %.6g of a point (largest gap at %zu probes %.6g)\n",
-                rep.coverage_bound, rep.probes, rep.probe_gap);
+    std::printf("%s: %zu points (%s sampling %zu, coverage fill %zu), spacing %.6g\n", a.out.c_str(),
+                s.points.size(), sampling_name(s.method), rep.sampled, rep.added, s.spacing);
+    std::printf(
+        "  coverage      every surface point within %.6g of a point (largest gap at %zu probes %.6g)\n",
+        rep.coverage_bound, rep.probes, rep.probe_gap);
     std::printf("  on surface    largest distance from a point to the mesh %.3g\n", rep.surface_error);
     std::printf("  mass          %.6g (volume %.6g, density %.6g, %s)\n", s.mass, s.volume, s.density,
                 s.mass_from_closed_mesh ? "closed mesh" : "voxelized");
-    std::printf("  centre        %.6g %.6g %.6g\n", s.center_of_mass.x, s.center_of_mass.y, s.center_of_mass.z);
-    std::printf("  principal     %.6g %.6g %.6g\n", s.principal_moments[0], s.principal_moments[1], s.principal_moments[2]);
+    std::printf("  centre        %.6g %.6g %.6g\n", s.center_of_mass.x, s.center_of_mass.y,
+                s.center_of_mass.z);
+    std::printf("  principal     %.6g %.6g %.6g\n", s.principal_moments[0], s.principal_moments[1],
+                s.principal_moments[2]);
     std::printf("  hierarchy     %zu spheres\n", s.nodes.size());
   }
   if (a.verbose) {
@@ -68,22 +72,29 @@ int run_pointshell(const Args& a) {
 
 void add_pointshell(CLI::App& app, Runner& run) {
   auto a = std::make_shared<Args>();
-  CLI::App* c = app.add_subcommand("pointshell", "Sample a dynamic object into a point shell with inward normals (.vps)");
+  CLI::App* c = app.add_subcommand("pointshell",
+                                   "Sample a dynamic object into a point shell with inward normals (.vps)");
   c->add_option("mesh", a->mesh, "Input mesh (.obj .stl .ply .off .gltf .glb)")->required();
   c->add_option("-o,--output", a->out, "Output point shell (.vps)")->required();
-  auto* sp = c->add_option("--spacing", a->spacing, "Every surface point gets a shell point within this, mesh units")
-                 ->check(CLI::PositiveNumber);
-  auto* np = c->add_option("--points", a->points, "About this many points (the spacing follows from the area)")
-                 ->check(CLI::Range(size_t(1), size_t(50000000)));
+  auto* sp =
+      c->add_option("--spacing", a->spacing, "Every surface point gets a shell point within this, mesh units")
+          ->check(CLI::PositiveNumber);
+  auto* np =
+      c->add_option("--points", a->points, "About this many points (the spacing follows from the area)")
+          ->check(CLI::Range(size_t(1), size_t(50000000)));
   sp->excludes(np);
-  c->add_option("--method", a->method, "voxel (one point per surface voxel, McNeely 1999) or poisson (blue noise)")
+  c->add_option("--method", a->method,
+                "voxel (one point per surface voxel, McNeely 1999) or poisson (blue noise)")
       ->check(CLI::IsMember({"voxel", "poisson"}))
       ->capture_default_str();
-  auto* de = c->add_option("--density", a->density, "Mass per unit volume (default 1)")->check(CLI::PositiveNumber);
-  auto* ma = c->add_option("--mass", a->mass, "Total mass (the density follows from the volume)")->check(CLI::PositiveNumber);
+  auto* de =
+      c->add_option("--density", a->density, "Mass per unit volume (default 1)")->check(CLI::PositiveNumber);
+  auto* ma = c->add_option("--mass", a->mass, "Total mass (the density follows from the volume)")
+                 ->check(CLI::PositiveNumber);
   de->excludes(ma);
   c->add_option("--seed", a->seed, "Random seed of the poisson sampling")->capture_default_str();
-  c->add_option("--threads", a->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  c->add_option("--threads", a->threads, "Worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
   c->add_flag("-q,--quiet", a->quiet, "Print nothing but warnings and errors");
   c->add_flag("-v,--verbose", a->verbose, "Print the time each stage took");
   c->callback([a, &run] {

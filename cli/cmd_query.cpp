@@ -1,4 +1,5 @@
-// voxshell query VOXMAP --points FILE|- [--interp nearest|trilinear]: depth at points, "x y z depth" per line.
+// voxshell query VOXMAP --points FILE|- [--interp nearest|trilinear]: depth at points, "x y z depth" per
+// line.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -58,7 +59,8 @@ void add_query(CLI::App& app, Runner& run) {
     std::string map, points, interp = "nearest";
   };
   auto a = std::make_shared<A>();
-  CLI::App* c = app.add_subcommand("query", "Signed distance of a voxmap at points (lines 'x y z', mesh units)");
+  CLI::App* c =
+      app.add_subcommand("query", "Signed distance of a voxmap at points (lines 'x y z', mesh units)");
   c->add_option("voxmap", a->map, "A .vxm voxmap")->required();
   c->add_option("--points", a->points, "File of 'x y z' lines, or - for standard input")->required();
   c->add_option("--interp", a->interp, "nearest (the voxel that contains the point) or trilinear")

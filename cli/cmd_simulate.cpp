@@ -61,7 +61,8 @@ int run_simulate(const Args& a) {
     bricks.resize(vs_voxmap_bricks_size_as(&map, be));
     vs_voxmap_attach_bricks_as(&map, be, bricks.data(), bricks.size());  // refuses a grid it cannot index
     if (map.bricks && map.bricks_error > 0)
-      std::fprintf(stderr, "simulate: the voxmap's bricks round its values to int16, within %.3g (%.2g of a voxel)\n",
+      std::fprintf(stderr,
+                   "simulate: the voxmap's bricks round its values to int16, within %.3g (%.2g of a voxel)\n",
                    map.bricks_error, map.bricks_error / map.voxel_size);
   }
   vs_pose start;
@@ -228,39 +229,41 @@ int run_simulate(const Args& a) {
     vs_loop_destroy(loop);
     vs_sim_destroy(sim);
     if (a.json) {
-      nlohmann::json j{{"ticks", st.ticks},
-                       {"misses", st.misses},
-                       {"overruns", st.overruns},
-                       {"dropped", st.dropped},
-                       {"rate_hz", a.rate},
-                       {"duration_s", a.duration},
-                       {"points", shell.point_count},
-                       {"device", a.device},
-                       {"tick_us",
-                        {{"p50", st.p50_tick_us},
-                         {"p99", st.p99_tick_us},
-                         {"p999", st.p999_tick_us},
-                         {"max", st.max_tick_us},
-                         {"mean", st.mean_tick_us}}},
-                       {"max_period_us", st.max_period_us},
-                       {"final_contacts", o.contacts},
-                       {"error", o.error},
-                       {"realtime_priority", st.realtime != 0},
-                       {"spin_us", a.spin_us},
-                       {"cpu", a.cpu},
-                       {"bricks", map.bricks ? (map.bricks_encoding == VS_ENCODING_I16 ? "i16" : "f32") : "none"},
-                       {"bricks_error", map.bricks ? map.bricks_error : 0.0}};
+      nlohmann::json j{
+          {"ticks", st.ticks},
+          {"misses", st.misses},
+          {"overruns", st.overruns},
+          {"dropped", st.dropped},
+          {"rate_hz", a.rate},
+          {"duration_s", a.duration},
+          {"points", shell.point_count},
+          {"device", a.device},
+          {"tick_us",
+           {{"p50", st.p50_tick_us},
+            {"p99", st.p99_tick_us},
+            {"p999", st.p999_tick_us},
+            {"max", st.max_tick_us},
+            {"mean", st.mean_tick_us}}},
+          {"max_period_us", st.max_period_us},
+          {"final_contacts", o.contacts},
+          {"error", o.error},
+          {"realtime_priority", st.realtime != 0},
+          {"spin_us", a.spin_us},
+          {"cpu", a.cpu},
+          {"bricks", map.bricks ? (map.bricks_encoding == VS_ENCODING_I16 ? "i16" : "f32") : "none"},
+          {"bricks_error", map.bricks ? map.bricks_error : 0.0}};
       std::printf("%s\n", j.dump(2).c_str());
     } else {
       std::printf(
-          "ran %llu ticks at %.0f Hz for %.3f s (%s device, %u points): %llu deadline misses (%llu overruns), %llu "
+          "ran %llu ticks at %.0f Hz for %.3f s (%s device, %u points): %llu deadline misses (%llu "
+          "overruns), %llu "
           "ticks dropped; "
           "tick p50 %.1f "
           "us, "
           "p99 %.1f us, p99.9 %.1f us, max %.1f us; longest period %.1f us; final contacts %u; %s%s\n",
           (unsigned long long)st.ticks, a.rate, a.duration, a.device.c_str(), shell.point_count,
-          (unsigned long long)st.misses, (unsigned long long)st.overruns, (unsigned long long)st.dropped, st.p50_tick_us, st.p99_tick_us, st.p999_tick_us, st.max_tick_us,
-          st.max_period_us, o.contacts,
+          (unsigned long long)st.misses, (unsigned long long)st.overruns, (unsigned long long)st.dropped,
+          st.p50_tick_us, st.p99_tick_us, st.p999_tick_us, st.max_tick_us, st.max_period_us, o.contacts,
           st.realtime ? "real-time priority" : "time-shared (no real-time priority)",
           o.error ? ", ERROR" : "");
     }
@@ -339,9 +342,10 @@ void add_simulate(CLI::App& app, Runner& run) {
                 "Write every tick: t, handle pose, object pose, force, torque, contacts, tick_us");
   c->add_option("--stiffness", a->stiffness,
                 "Contact stiffness of the whole shell, N/m (default: 10 x --max-stiffness)");
-  c->add_option("--bricks", a->bricks,
-                "The kernel's bricks of a voxmap over 4 MB: exact (its own values) or i16 (an f32 voxmap's "
-                "values rounded to int16 codes, about 1/32767 of its largest depth: fewer cache lines a tick)")
+  c->add_option(
+       "--bricks", a->bricks,
+       "The kernel's bricks of a voxmap over 4 MB: exact (its own values) or i16 (an f32 voxmap's "
+       "values rounded to int16 codes, about 1/32767 of its largest depth: fewer cache lines a tick)")
       ->check(CLI::IsMember({"exact", "i16"}));
   c->add_option("--interp", a->interp, "Depth: nearest or trilinear")
       ->check(CLI::IsMember({"nearest", "trilinear"}))
@@ -376,9 +380,10 @@ void add_simulate(CLI::App& app, Runner& run) {
                 "Threads for each tick's contacts (the extra ones spin between ticks)")
       ->capture_default_str()
       ->check(CLI::Range(1u, 64u));
-  c->add_flag("--drop-missed", a->drop_missed,
-              "With --realtime: after an overrun go on at the next tick boundary instead of running the ticks "
-              "that fell due back to back");
+  c->add_flag(
+      "--drop-missed", a->drop_missed,
+      "With --realtime: after an overrun go on at the next tick boundary instead of running the ticks "
+      "that fell due back to back");
   c->add_option("--priority", a->priority,
                 "With --realtime: SCHED_FIFO priority of the loop thread (0: none)")
       ->capture_default_str()

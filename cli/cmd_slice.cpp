@@ -48,7 +48,8 @@ int run_slice(const std::string& path, const std::string& axis, double at, const
     vmax = std::max(vmax, double(v));
   }
   const int bar_w = 24, margin = 12, label_w = 90;
-  const int img_w = w * scale + margin * 3 + bar_w + label_w, img_h = std::max(h * scale, 256) + 2 * margin + 24;
+  const int img_w = w * scale + margin * 3 + bar_w + label_w,
+            img_h = std::max(h * scale, 256) + 2 * margin + 24;
   RgbImage img(img_w, img_h);
   std::fill(img.rgb.begin(), img.rgb.end(), uint8_t(255));
   uint32_t idx[3];
@@ -78,7 +79,8 @@ int run_slice(const std::string& path, const std::string& axis, double at, const
                               "  inside +, outside -, surface green";
   img.text(margin, img_h - 20, caption, 1, 0, 0, 0);
   if (Status s = write_png(img, out); !s.ok()) return fail(s);
-  std::printf("%s: %s slice %u of %u, %dx%d pixels\n", out.c_str(), axis.c_str(), slice, m.dims[ax], img_w, img_h);
+  std::printf("%s: %s slice %u of %u, %dx%d pixels\n", out.c_str(), axis.c_str(), slice, m.dims[ax], img_w,
+              img_h);
   return 0;
 }
 
@@ -92,8 +94,12 @@ void add_slice(CLI::App& app, Runner& run) {
   auto a = std::make_shared<A>();
   CLI::App* c = app.add_subcommand("slice", "Render one slice of a voxmap as a colour-mapped PNG");
   c->add_option("voxmap", a->map, "A .vxm voxmap")->required();
-  c->add_option("--axis", a->axis, "Slice normal: x, y or z")->check(CLI::IsMember({"x", "y", "z"}))->capture_default_str();
-  c->add_option("--at", a->at, "Position in 0..1 of the grid's extent")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  c->add_option("--axis", a->axis, "Slice normal: x, y or z")
+      ->check(CLI::IsMember({"x", "y", "z"}))
+      ->capture_default_str();
+  c->add_option("--at", a->at, "Position in 0..1 of the grid's extent")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   c->add_option("-o,--output", a->out, "Output PNG")->required();
   c->callback([a, &run] { run = [a] { return run_slice(a->map, a->axis, a->at, a->out); }; });
 }

@@ -28,7 +28,8 @@ int run_voxelize(const Args& a) {
   opt.band_in = a.band_in;
   opt.band_out = a.band_out;
   opt.sign = a.sign == "winding" ? SignMode::kWinding : SignMode::kFlood;
-  opt.union_mode = a.union_mode == "on" ? UnionMode::kOn : (a.union_mode == "off" ? UnionMode::kOff : UnionMode::kAuto);
+  opt.union_mode =
+      a.union_mode == "on" ? UnionMode::kOn : (a.union_mode == "off" ? UnionMode::kOff : UnionMode::kAuto);
   opt.progress = a.quiet ? nullptr : terminal_progress();
   std::unique_ptr<tbb::global_control> threads;
   if (a.threads > 0)
@@ -39,15 +40,17 @@ int run_voxelize(const Args& a) {
   VoxelizeReport report;
   auto map = voxelize(mesh.value(), opt, &report);
   if (!map.ok()) return fail(Status{map.status().code(), a.mesh + ": " + map.status().message()});
-  for (const auto& w : report.warnings) std::fprintf(stderr, "voxshell: warning: %s: %s\n", a.mesh.c_str(), w.c_str());
+  for (const auto& w : report.warnings)
+    std::fprintf(stderr, "voxshell: warning: %s: %s\n", a.mesh.c_str(), w.c_str());
   const vs_encoding enc = a.encoding == "i16" ? VS_ENCODING_I16 : VS_ENCODING_F32;
   if (Status s = write_voxmap(map.value(), enc, a.out); !s.ok()) return fail(s);
   if (!a.quiet) {
     const auto& m = map.value();
     std::printf("%s: %ux%ux%u voxels of %.6g, method %s, %s; exterior %llu, surface %llu, interior %llu%s\n",
                 a.out.c_str(), m.dims[0], m.dims[1], m.dims[2], m.voxel_size, method_name(m.method),
-                a.encoding.c_str(), (unsigned long long)report.counts[0], (unsigned long long)report.counts[1],
-                (unsigned long long)report.counts[2], report.union_used ? " (union of overlapping parts)" : "");
+                a.encoding.c_str(), (unsigned long long)report.counts[0],
+                (unsigned long long)report.counts[1], (unsigned long long)report.counts[2],
+                report.union_used ? " (union of overlapping parts)" : "");
   }
   if (a.verbose) {
     double total = 0;
@@ -61,11 +64,14 @@ int run_voxelize(const Args& a) {
       std::fprintf(stderr, "  leak check: %llu of %llu sampled voxels disagree with the winding number\n",
                    (unsigned long long)report.leak_mismatches, (unsigned long long)report.leak_samples);
     if (report.leak_check_skipped)
-      std::fprintf(stderr, "  leak check: not needed, the surface is closed (every edge has an even number of faces)\n");
+      std::fprintf(
+          stderr,
+          "  leak check: not needed, the surface is closed (every edge has an even number of faces)\n");
     if (report.union_used)
-      std::fprintf(stderr, "  union: %llu buried surface voxels, %llu contested triangles, %llu fragments%s\n",
-                   (unsigned long long)report.buried_surface_voxels, (unsigned long long)report.contested_triangles,
-                   (unsigned long long)report.union_fragments,
+      std::fprintf(stderr,
+                   "  union: %llu buried surface voxels, %llu contested triangles, %llu fragments%s\n",
+                   (unsigned long long)report.buried_surface_voxels,
+                   (unsigned long long)report.contested_triangles, (unsigned long long)report.union_fragments,
                    report.union_pseudonormal_signs ? "; surface voxels signed by pseudonormals" : "");
   }
   return 0;
@@ -78,9 +84,11 @@ void add_voxelize(CLI::App& app, Runner& run) {
   CLI::App* c = app.add_subcommand("voxelize", "Turn a static mesh into a voxmap of signed distances (.vxm)");
   c->add_option("mesh", a->mesh, "Input mesh (.obj .stl .ply .off .gltf .glb)")->required();
   c->add_option("-o,--output", a->out, "Output voxmap (.vxm)")->required();
-  auto* vs = c->add_option("--voxel-size", a->voxel_size, "Voxel edge length, mesh units")->check(CLI::PositiveNumber);
-  auto* res = c->add_option("--resolution", a->resolution, "Voxels along the longest side of the bounding box")
-                  ->check(CLI::Range(1, 1 << 20));
+  auto* vs = c->add_option("--voxel-size", a->voxel_size, "Voxel edge length, mesh units")
+                 ->check(CLI::PositiveNumber);
+  auto* res =
+      c->add_option("--resolution", a->resolution, "Voxels along the longest side of the bounding box")
+          ->check(CLI::Range(1, 1 << 20));
   vs->excludes(res);
   c->add_option("--method", a->method, "Interior distance: exact, chamfer (<3,4,5>), chamfer5 (5x5x5) or edt")
       ->check(CLI::IsMember({"exact", "chamfer", "chamfer5", "edt"}))
@@ -89,7 +97,8 @@ void add_voxelize(CLI::App& app, Runner& run) {
   c->add_option("--band-out", a->band_out, "Voxels of negative distance stored outside the surface")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  c->add_option("--sign", a->sign, "Inside/outside: flood (exterior flood fill) or winding (fast winding number)")
+  c->add_option("--sign", a->sign,
+                "Inside/outside: flood (exterior flood fill) or winding (fast winding number)")
       ->check(CLI::IsMember({"flood", "winding"}))
       ->capture_default_str();
   c->add_option("--union", a->union_mode,
@@ -99,12 +108,14 @@ void add_voxelize(CLI::App& app, Runner& run) {
   c->add_option("--encoding", a->encoding, "Stored values: f32 or i16 (quantized, scale in the header)")
       ->check(CLI::IsMember({"f32", "i16"}))
       ->capture_default_str();
-  c->add_option("--threads", a->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  c->add_option("--threads", a->threads, "Worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
   c->add_flag("-q,--quiet", a->quiet, "Print nothing but warnings and errors");
   c->add_flag("-v,--verbose", a->verbose, "Print the time each stage took");
   c->callback([a, &run] {
     run = [a] {
-      if (a->voxel_size <= 0 && a->resolution <= 0) return fail("voxelize: give --voxel-size S or --resolution N", 2);
+      if (a->voxel_size <= 0 && a->resolution <= 0)
+        return fail("voxelize: give --voxel-size S or --resolution N", 2);
       return run_voxelize(*a);
     };
   });

@@ -1,14 +1,13 @@
 // Shared glue for the subcommands: one-line errors, progress on a terminal.
 #pragma once
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <string>
 
 #include "formats/status.h"
+#include "voxelizer/progress.h"
 #include "voxshell/pointshell.h"
 #include "voxshell/voxmap.h"
-#include "voxelizer/progress.h"
 
 namespace voxshell::cli {
 

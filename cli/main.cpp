@@ -16,7 +16,9 @@ int fail(const std::string& message, int code) {
   return code;
 }
 
-int fail(const Status& s) { return fail(s.message(), s.code() == Code::kCancelled ? 130 : 1); }
+int fail(const Status& s) {
+  return fail(s.message(), s.code() == Code::kCancelled ? 130 : 1);
+}
 
 int open_voxmap_and_shell(const std::string& map_path, const std::string& shell_path, std::string& map_bytes,
                           std::string& shell_bytes, vs_voxmap& map, vs_pointshell& shell) {

@@ -21,7 +21,8 @@ AtomicFile::~AtomicFile() {
 
 Status AtomicFile::commit() {
   int fd = ::open(temp_.c_str(), O_RDONLY);
-  if (fd < 0) return {Code::kIoError, target_ + ": cannot reopen the temporary output: " + std::strerror(errno)};
+  if (fd < 0)
+    return {Code::kIoError, target_ + ": cannot reopen the temporary output: " + std::strerror(errno)};
   ::fsync(fd);
   ::close(fd);
   if (std::rename(temp_.c_str(), target_.c_str()) != 0)

@@ -1,5 +1,5 @@
-// Outputs are written to a temporary file beside the target and renamed over it, so that an interrupted or failed
-// write never leaves a half-written file at the output path.
+// Outputs are written to a temporary file beside the target and renamed over it, so that an interrupted or
+// failed write never leaves a half-written file at the output path.
 #pragma once
 #include <string>
 

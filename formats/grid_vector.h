@@ -6,9 +6,9 @@
 
 namespace voxshell {
 
-// std::allocator, except that resize() leaves new elements uninitialised: grids of tens of millions of voxels are
-// filled (in parallel) right after they are sized, and a serial zero-fill first would only cost time. Whoever
-// resizes writes every element.
+// std::allocator, except that resize() leaves new elements uninitialised: grids of tens of millions of voxels
+// are filled (in parallel) right after they are sized, and a serial zero-fill first would only cost time.
+// Whoever resizes writes every element.
 template <class T>
 struct UninitAllocator : std::allocator<T> {
   template <class U>

@@ -96,18 +96,21 @@ StatusOr<TriangleMesh> load_mesh(const std::string& path) {
   } else if (ext == "gltf" || ext == "glb") {
     r = load_mesh_gltf(path);
   } else {
-    return Status{Code::kUnsupported, path + ": unknown mesh format '." + ext +
-                                          "'; supported: .obj .stl .ply .off .gltf .glb"};
+    return Status{Code::kUnsupported,
+                  path + ": unknown mesh format '." + ext + "'; supported: .obj .stl .ply .off .gltf .glb"};
   }
   if (!r.ok()) return r;
   TriangleMesh& mesh = r.value();
   for (const auto& v : mesh.vertices)
     if (!all_finite(v))
-      return Status{Code::kInvalidInput, path + ": a vertex has a non-finite coordinate (NaN or infinity); the file "
-                                                "is corrupt"};
+      return Status{Code::kInvalidInput,
+                    path +
+                        ": a vertex has a non-finite coordinate (NaN or infinity); the file "
+                        "is corrupt"};
   weld_identical_vertices(mesh);
   if (mesh.triangles.empty())
-    return Status{Code::kInvalidInput, path + ": the file holds no triangles (a point cloud, or an empty mesh)"};
+    return Status{Code::kInvalidInput,
+                  path + ": the file holds no triangles (a point cloud, or an empty mesh)"};
   mesh.source_hash = hash_file(path);
   return r;
 }

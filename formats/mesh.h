@@ -11,10 +11,11 @@
 namespace voxshell {
 
 struct TriangleMesh {
-  std::vector<Vec3> vertices;                      // mesh units, double
-  std::vector<std::array<uint32_t, 3>> triangles;  // counter-clockwise seen from outside, where the file says so
-  uint64_t source_hash = 0;                        // XXH64 of the source file's bytes (0 when built in memory)
-  uint32_t polygons_triangulated = 0;              // faces with more than 3 corners that were fanned
+  std::vector<Vec3> vertices;  // mesh units, double
+  std::vector<std::array<uint32_t, 3>>
+      triangles;                       // counter-clockwise seen from outside, where the file says so
+  uint64_t source_hash = 0;            // XXH64 of the source file's bytes (0 when built in memory)
+  uint32_t polygons_triangulated = 0;  // faces with more than 3 corners that were fanned
 
   Vec3 bbox_min() const;
   Vec3 bbox_max() const;
@@ -22,11 +23,11 @@ struct TriangleMesh {
 
 // Reads OBJ, STL (ASCII or binary), PLY (ASCII or binary), OFF (through OpenMesh), glTF 2.0 and GLB (through
 // tinygltf, with Draco-compressed primitives and node transforms applied). The format is chosen by the file's
-// extension. Vertices with bit-identical positions are merged (UV and normal seams split them in OBJ and glTF)
-// and unreferenced vertices dropped; faces are kept as they are, degenerate or not. Polygons are fanned from
-// their first corner (exact for convex polygons). Known limit: OpenMesh 9 parses coordinates as float32, so OBJ,
-// STL, PLY and OFF positions carry float precision (about 1e-7 relative) from the file on; all later geometry is
-// double. glTF positions are float32 by the format.
+// extension. Vertices with bit-identical positions are merged (UV and normal seams split them in OBJ and
+// glTF) and unreferenced vertices dropped; faces are kept as they are, degenerate or not. Polygons are fanned
+// from their first corner (exact for convex polygons). Known limit: OpenMesh 9 parses coordinates as float32,
+// so OBJ, STL, PLY and OFF positions carry float precision (about 1e-7 relative) from the file on; all later
+// geometry is double. glTF positions are float32 by the format.
 StatusOr<TriangleMesh> load_mesh(const std::string& path);
 
 // Merges bit-identical vertices and drops unused ones, in place. Used by the readers; exposed for tests.

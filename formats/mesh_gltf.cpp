@@ -1,6 +1,6 @@
 // glTF 2.0 and GLB through tinygltf, with KHR_draco_mesh_compression decoded by Draco. The scene graph is
-// flattened: every mesh instance is transformed by its node's world matrix (column-major, as glTF stores it), in
-// double precision. Images are never decoded.
+// flattened: every mesh instance is transformed by its node's world matrix (column-major, as glTF stores it),
+// in double precision. Images are never decoded.
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_NO_STB_IMAGE
 #define TINYGLTF_NO_STB_IMAGE_WRITE
@@ -21,7 +21,9 @@ namespace {
 
 using Mat4 = std::array<double, 16>;  // column-major
 
-Mat4 identity() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }
+Mat4 identity() {
+  return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+}
 
 Mat4 mul(const Mat4& a, const Mat4& b) {
   Mat4 r{};
@@ -137,7 +139,8 @@ struct Loader {
         int8_t v = int8_t(*p);
         return normalized ? std::fmax(v / 127.0, -1.0) : v;
       }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? *p / 255.0 : *p;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return normalized ? *p / 255.0 : *p;
       case TINYGLTF_COMPONENT_TYPE_SHORT: {
         int16_t v;
         std::memcpy(&v, p, 2);
@@ -264,9 +267,11 @@ std::string check_draco_references(const std::string& bytes, bool binary) {
     const auto it = j.find(key);
     return it != j.end() && it->is_array() ? *it : none;
   };
-  const nlohmann::json &buffers = array("buffers"), &views = array("bufferViews"), &accessors = array("accessors");
-  auto index = [](const nlohmann::json& v, size_t n) { return v.is_number_integer() && v.get<int64_t>() >= 0 &&
-                                                                uint64_t(v.get<int64_t>()) < n; };
+  const nlohmann::json &buffers = array("buffers"), &views = array("bufferViews"),
+                       &accessors = array("accessors");
+  auto index = [](const nlohmann::json& v, size_t n) {
+    return v.is_number_integer() && v.get<int64_t>() >= 0 && uint64_t(v.get<int64_t>()) < n;
+  };
   auto integer_or = [](const nlohmann::json& o, const char* key, int64_t fallback) {
     const auto it = o.find(key);
     return it == o.end() ? fallback : it->is_number_integer() ? it->get<int64_t>() : -1;
@@ -291,8 +296,8 @@ std::string check_draco_references(const std::string& bytes, bool binary) {
       if (ext->contains("attributes") && (*ext)["attributes"].is_object())
         for (const auto& [name, id] : (*ext)["attributes"].items()) {
           (void)id;
-          if (!prim.contains("attributes") || !prim["attributes"].is_object() || !prim["attributes"].contains(name) ||
-              !index(prim["attributes"][name], accessors.size()))
+          if (!prim.contains("attributes") || !prim["attributes"].is_object() ||
+              !prim["attributes"].contains(name) || !index(prim["attributes"][name], accessors.size()))
             return "a Draco-compressed primitive's attribute " + name + " has no accessor";
         }
     }
@@ -332,12 +337,14 @@ StatusOr<TriangleMesh> load_mesh_gltf(const std::string& path) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     for (char& c : err)
       if (c == '\n') c = ' ';
-    return Status{Code::kInvalidInput, path + ": not a readable glTF file: " + (err.empty() ? "parse error" : err)};
+    return Status{Code::kInvalidInput,
+                  path + ": not a readable glTF file: " + (err.empty() ? "parse error" : err)};
   }
   Loader loader{model, path, {}, {}};
   std::vector<int> roots;
   if (!model.scenes.empty()) {
-    int s = model.defaultScene >= 0 && size_t(model.defaultScene) < model.scenes.size() ? model.defaultScene : 0;
+    int s =
+        model.defaultScene >= 0 && size_t(model.defaultScene) < model.scenes.size() ? model.defaultScene : 0;
     roots = model.scenes[s].nodes;
   } else {
     std::vector<char> is_child(model.nodes.size(), 0);

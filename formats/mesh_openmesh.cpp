@@ -1,15 +1,14 @@
-// OBJ, STL, PLY and OFF through OpenMesh's readers. A raw importer collects vertices and faces as the file lists
-// them: OpenMesh's half-edge meshes refuse non-manifold faces, and CAD exports have plenty, so nothing may be
-// dropped on the way in.
+// OBJ, STL, PLY and OFF through OpenMesh's readers. A raw importer collects vertices and faces as the file
+// lists them: OpenMesh's half-edge meshes refuse non-manifold faces, and CAD exports have plenty, so nothing
+// may be dropped on the way in.
+#include "formats/mesh.h"
+
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 #include <OpenMesh/Core/System/omstream.hh>
-
 #include <algorithm>
 #include <cctype>
 #include <fstream>
-
-#include "formats/mesh.h"
 
 namespace voxshell {
 namespace {
@@ -114,13 +113,16 @@ StatusOr<TriangleMesh> load_mesh_openmesh(const std::string& path, const std::st
   RawImporter importer(mesh);
   OpenMesh::IO::Options opt;
   if (!OpenMesh::IO::IOManager().read(path, importer, opt))
-    return Status{Code::kInvalidInput, path + ": the mesh reader could not parse this file (corrupt or not the format "
-                                              "its extension says); check the file or convert it"};
+    return Status{Code::kInvalidInput,
+                  path +
+                      ": the mesh reader could not parse this file (corrupt or not the format "
+                      "its extension says); check the file or convert it"};
   if (importer.bad_index())
-    return Status{Code::kInvalidInput, path + ": a face refers to a vertex that does not exist; the file is corrupt"};
+    return Status{Code::kInvalidInput,
+                  path + ": a face refers to a vertex that does not exist; the file is corrupt"};
   if (expected >= 0 && importer.faces() != expected)
-    return Status{Code::kInvalidInput, path + ": the header declares " + std::to_string(expected) + " faces but " +
-                                           std::to_string(importer.faces()) +
+    return Status{Code::kInvalidInput, path + ": the header declares " + std::to_string(expected) +
+                                           " faces but " + std::to_string(importer.faces()) +
                                            " could be read; the file is truncated or corrupt"};
   return mesh;
 }

@@ -1,6 +1,6 @@
-// Checks a mesh file's header before OpenMesh parses it, and what the header promises afterwards. OpenMesh 9's
-// readers can hang on a truncated PLY header and silently read part of a truncated file; this catches both, so
-// that a bad file gets a clear error naming the problem.
+// Checks a mesh file's header before OpenMesh parses it, and what the header promises afterwards. OpenMesh
+// 9's readers can hang on a truncated PLY header and silently read part of a truncated file; this catches
+// both, so that a bad file gets a clear error naming the problem.
 #include <sys/stat.h>
 
 #include <cstring>
@@ -32,8 +32,8 @@ Status sniff_mesh_file(const std::string& path, const std::string& ext, int64_t*
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) return bad(path, "cannot open the mesh");
   const uint64_t size = uint64_t(st.st_size);
-  // OpenMesh reserves memory for, and loops over, every element a header declares: refuse counts that cannot fit
-  // in the file (each ASCII vertex takes at least 6 bytes, "0 0 0\n"; a binary one 12).
+  // OpenMesh reserves memory for, and loops over, every element a header declares: refuse counts that cannot
+  // fit in the file (each ASCII vertex takes at least 6 bytes, "0 0 0\n"; a binary one 12).
   auto plausible_counts = [size](int64_t nv, int64_t nf, uint64_t vbytes, uint64_t fbytes) {
     return nv >= 0 && nf >= 0 && uint64_t(nv) <= size / vbytes && uint64_t(nf) <= size / fbytes;
   };
@@ -68,7 +68,9 @@ Status sniff_mesh_file(const std::string& path, const std::string& ext, int64_t*
     }
     if (!format) return bad(path, "the PLY header has no format line");
     if (!plausible_counts(vertices, *expected_faces, binary ? 12 : 6, binary ? 13 : 8))
-      return bad(path, "the PLY header declares more vertices or faces than the file can hold; truncated or corrupt");
+      return bad(
+          path,
+          "the PLY header declares more vertices or faces than the file can hold; truncated or corrupt");
   } else if (ext == "stl") {
     const std::string head = read_prefix(path, 1024);
     uint32_t count = 0;
@@ -110,7 +112,9 @@ Status sniff_mesh_file(const std::string& path, const std::string& ext, int64_t*
       in >> nf;
       if (nv < 0 || nf < 0) return bad(path, "the OFF header has no vertex and face counts");
       if (!plausible_counts(nv, nf, 6, 8))
-        return bad(path, "the OFF header declares more vertices or faces than the file can hold; truncated or corrupt");
+        return bad(
+            path,
+            "the OFF header declares more vertices or faces than the file can hold; truncated or corrupt");
       *expected_faces = nf;
     }
   }

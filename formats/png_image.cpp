@@ -13,7 +13,8 @@ namespace voxshell {
 void RgbImage::text(int x, int y, const std::string& s, int scale, uint8_t r, uint8_t g, uint8_t b) {
   // stb_easy_font emits axis-aligned quads (4 vertices of 16 bytes: x, y, z floats and a colour).
   std::vector<char> buf(s.size() * 300 + 64);
-  const int quads = stb_easy_font_print(0, 0, const_cast<char*>(s.c_str()), nullptr, buf.data(), int(buf.size()));
+  const int quads =
+      stb_easy_font_print(0, 0, const_cast<char*>(s.c_str()), nullptr, buf.data(), int(buf.size()));
   for (int q = 0; q < quads; ++q) {
     const float* v0 = reinterpret_cast<const float*>(buf.data() + q * 64);
     const float* v2 = reinterpret_cast<const float*>(buf.data() + q * 64 + 32);
@@ -25,7 +26,8 @@ void RgbImage::text(int x, int y, const std::string& s, int scale, uint8_t r, ui
 
 Status write_png(const RgbImage& image, const std::string& path) {
   int len = 0;
-  unsigned char* png = stbi_write_png_to_mem(image.rgb.data(), image.width * 3, image.width, image.height, 3, &len);
+  unsigned char* png =
+      stbi_write_png_to_mem(image.rgb.data(), image.width * 3, image.width, image.height, 3, &len);
   if (!png) return {Code::kInternal, path + ": PNG encoding failed"};
   Status s = write_file_atomic(path, png, size_t(len));
   STBIW_FREE(png);

@@ -1,5 +1,5 @@
-// Draco point-cloud export of a point shell (positions and normals), in its own translation unit: Draco's headers
-// are heavy.
+// Draco point-cloud export of a point shell (positions and normals), in its own translation unit: Draco's
+// headers are heavy.
 #include <draco/compression/encode.h>
 #include <draco/point_cloud/point_cloud_builder.h>
 
@@ -21,8 +21,8 @@ Status write_points_draco(const PointShellData& m, const std::string& path) {
   draco::Encoder encoder;
   encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, 14);
   encoder.SetAttributeQuantization(draco::GeometryAttribute::NORMAL, 10);
-  // Sequential coding keeps the points in the shell's order (point i of the .drc is point i of the .vps), which
-  // the kd-tree coder would not.
+  // Sequential coding keeps the points in the shell's order (point i of the .drc is point i of the .vps),
+  // which the kd-tree coder would not.
   encoder.SetEncodingMethod(draco::POINT_CLOUD_SEQUENTIAL_ENCODING);
   draco::EncoderBuffer buffer;
   const draco::Status st = encoder.EncodePointCloudToBuffer(*pc, &buffer);

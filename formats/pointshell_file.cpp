@@ -10,7 +10,9 @@
 namespace voxshell {
 namespace {
 
-size_t align_up(size_t v) { return (v + VS_VPS_ALIGN - 1) / VS_VPS_ALIGN * VS_VPS_ALIGN; }
+size_t align_up(size_t v) {
+  return (v + VS_VPS_ALIGN - 1) / VS_VPS_ALIGN * VS_VPS_ALIGN;
+}
 
 }  // namespace
 
@@ -83,7 +85,8 @@ StatusOr<PointShellData> read_pointshell(const std::string& path) {
   vs_pointshell v;
   const vs_status st = vs_pointshell_open(bytes->data(), bytes->size(), VS_VERIFY_PAYLOAD, &v);
   if (st != VS_OK)
-    return Status{Code::kInvalidInput, path + ": " + vs_status_message(st) + " (not a valid .vps point shell)"};
+    return Status{Code::kInvalidInput,
+                  path + ": " + vs_status_message(st) + " (not a valid .vps point shell)"};
   PointShellData m;
   m.method = vs_sampling(v.method);
   m.mass_from_closed_mesh = v.flags & VS_VPS_FLAG_CLOSED_MESH;
@@ -93,7 +96,8 @@ StatusOr<PointShellData> read_pointshell(const std::string& path) {
     m.bbox_min[a] = v.bbox_min[a], m.bbox_max[a] = v.bbox_max[a];
     m.center_of_mass[a] = v.center_of_mass[a];
     m.principal_moments[a] = v.principal_moments[a];
-    for (int c = 0; c < 3; ++c) m.inertia[a][c] = v.inertia[a][c], m.principal_axes[a][c] = v.principal_axes[a][c];
+    for (int c = 0; c < 3; ++c)
+      m.inertia[a][c] = v.inertia[a][c], m.principal_axes[a][c] = v.principal_axes[a][c];
   }
   m.source_hash = v.source_hash;
   m.build_params.assign(v.build_params, v.build_params_size);
@@ -115,7 +119,8 @@ bool is_pointshell_file(const std::string& path) {
 Status write_points_ply(const PointShellData& m, const std::string& path) {
   std::string s = "ply\nformat binary_little_endian 1.0\ncomment voxshell point shell: inward unit normals\n";
   s += "element vertex " + std::to_string(m.points.size()) + "\n";
-  s += "property float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\n";
+  s += "property float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty "
+       "float nz\n";
   s += "end_header\n";
   const size_t head = s.size();
   s.resize(head + 24 * m.points.size());

@@ -20,7 +20,7 @@ struct PointShellData {
   Vec3 center_of_mass;
   double inertia[3][3] = {}, principal_moments[3] = {}, principal_axes[3][3] = {};
   uint64_t source_hash = 0;
-  std::string build_params;  // JSON
+  std::string build_params;                           // JSON
   std::vector<std::array<float, 3>> points, normals;  // object frame, mesh units; unit inward normals
   std::vector<vs_pointshell_node> nodes;              // root first, breadth-first
 };

@@ -7,7 +7,16 @@
 
 namespace voxshell {
 
-enum class Code { kOk = 0, kNotFound, kInvalidInput, kUnsupported, kIoError, kTooLarge, kCancelled, kInternal };
+enum class Code {
+  kOk = 0,
+  kNotFound,
+  kInvalidInput,
+  kUnsupported,
+  kIoError,
+  kTooLarge,
+  kCancelled,
+  kInternal
+};
 
 class Status {
  public:

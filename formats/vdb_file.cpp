@@ -66,7 +66,8 @@ StatusOr<VoxmapData> read_vdb(const std::string& path, const uint32_t dims[3]) {
   size_t v = 0;
   for (uint32_t k = 0; k < dims[2]; ++k)
     for (uint32_t j = 0; j < dims[1]; ++j)
-      for (uint32_t i = 0; i < dims[0]; ++i, ++v) m.values[v] = -acc.getValue(openvdb::Coord(int(i), int(j), int(k)));
+      for (uint32_t i = 0; i < dims[0]; ++i, ++v)
+        m.values[v] = -acc.getValue(openvdb::Coord(int(i), int(j), int(k)));
   return m;
 }
 

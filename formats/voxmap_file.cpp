@@ -8,11 +8,12 @@
 #include "formats/byte_writer.h"
 #include "voxshell/vxm_layout.h"
 
-
 namespace voxshell {
 namespace {
 
-size_t align_up(size_t v) { return (v + VS_VXM_ALIGN - 1) / VS_VXM_ALIGN * VS_VXM_ALIGN; }
+size_t align_up(size_t v) {
+  return (v + VS_VXM_ALIGN - 1) / VS_VXM_ALIGN * VS_VXM_ALIGN;
+}
 
 }  // namespace
 
@@ -94,7 +95,8 @@ StatusOr<VoxmapData> read_voxmap(const std::string& path, vs_encoding* encoding)
   if (!bytes.ok()) return bytes.status();
   vs_voxmap v;
   vs_status st = vs_voxmap_open(bytes->data(), bytes->size(), VS_VERIFY_PAYLOAD, &v);
-  if (st != VS_OK) return Status{Code::kInvalidInput, path + ": " + vs_status_message(st) + " (not a valid .vxm voxmap)"};
+  if (st != VS_OK)
+    return Status{Code::kInvalidInput, path + ": " + vs_status_message(st) + " (not a valid .vxm voxmap)"};
   VoxmapData m;
   for (int a = 0; a < 3; ++a) {
     m.dims[a] = v.dims[a];

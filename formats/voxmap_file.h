@@ -1,5 +1,6 @@
 // The compact voxmap file (.vxm): writer, and a reader that returns the offline representation. The format is
-// specified in formats/VXM_SPEC.md; the runtime (runtime/include/voxshell/voxmap.h) reads the same bytes in place.
+// specified in formats/VXM_SPEC.md; the runtime (runtime/include/voxshell/voxmap.h) reads the same bytes in
+// place.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -21,9 +22,9 @@ struct VoxmapData {
   double band_in = -1;  // voxels; negative: the whole interior
   double band_out = 0;  // voxels
   uint64_t source_hash = 0;
-  std::string build_params;    // JSON
-  GridVector<float> values;      // signed distance at voxel centres, mesh units, x fastest
-  GridVector<uint8_t> classes;   // vs_voxel_class per voxel
+  std::string build_params;     // JSON
+  GridVector<float> values;     // signed distance at voxel centres, mesh units, x fastest
+  GridVector<uint8_t> classes;  // vs_voxel_class per voxel
 
   size_t count() const { return size_t(dims[0]) * dims[1] * dims[2]; }
   double value_min() const { return -band_out * voxel_size; }

@@ -20,7 +20,8 @@ void for_each_probe(const TriangleMesh& mesh, size_t t, double delta, Fn&& fn) {
   const Vec3 a = mesh.vertices[f[0]], b = mesh.vertices[f[1]], c = mesh.vertices[f[2]];
   const double longest = std::sqrt(std::max({norm2(b - a), norm2(c - b), norm2(a - c)}));
   // The caller bounds the point count, and with it the probe count; the cap only keeps the arithmetic finite.
-  const int64_t m = std::clamp<int64_t>(int64_t(std::ceil(longest / (std::sqrt(3.0) * delta))), 1, int64_t(1) << 24);
+  const int64_t m =
+      std::clamp<int64_t>(int64_t(std::ceil(longest / (std::sqrt(3.0) * delta))), 1, int64_t(1) << 24);
   const double inv = 1.0 / double(m);
   for (int64_t i = 0; i <= m; ++i) {
     const Vec3 row = a + (b - a) * (double(i) * inv);
@@ -85,8 +86,10 @@ CoverageReport ensure_coverage(const TriangleMesh& mesh, double spacing, std::ve
       for_each_probe(mesh, t, delta, [&](Vec3 q) {
         ++l.probes;
         const double d2 = grid.nearest2_within(q, reach);
-        if (d2 > reach * reach) uncovered = true;
-        else l.gap = std::max(l.gap, d2);
+        if (d2 > reach * reach)
+          uncovered = true;
+        else
+          l.gap = std::max(l.gap, d2);
       });
       if (uncovered) l.gaps.push_back(uint32_t(t));
     }

@@ -8,8 +8,8 @@ namespace voxshell {
 namespace {
 
 // Eberly's subexpressions for one coordinate of a triangle's vertices.
-void subexpressions(double w0, double w1, double w2, double& f1, double& f2, double& f3, double& g0, double& g1,
-                    double& g2) {
+void subexpressions(double w0, double w1, double w2, double& f1, double& f2, double& f3, double& g0,
+                    double& g1, double& g2) {
   const double t0 = w0 + w1;
   f1 = t0 + w2;
   const double t1 = w0 * w0;
@@ -61,7 +61,8 @@ MassProperties mesh_mass_properties(const std::vector<Vec3>& vertices,
     in[8] += d.y * (p0.z * g0y + p1.z * g1y + p2.z * g2y);
     in[9] += d.z * (p0.x * g0z + p1.x * g1z + p2.x * g2z);
   }
-  const double mult[10] = {1.0 / 6, 1.0 / 24, 1.0 / 24, 1.0 / 24, 1.0 / 60, 1.0 / 60, 1.0 / 60, 1.0 / 120, 1.0 / 120, 1.0 / 120};
+  const double mult[10] = {1.0 / 6,  1.0 / 24, 1.0 / 24,  1.0 / 24,  1.0 / 60,
+                           1.0 / 60, 1.0 / 60, 1.0 / 120, 1.0 / 120, 1.0 / 120};
   for (int i = 0; i < 10; ++i) in[i] *= mult[i];
   // Inward-facing triangles flip every integral's sign together.
   if (in[0] < 0)
@@ -151,7 +152,8 @@ MassProperties with_density(MassProperties m, double density) {
   for (auto& row : m.inertia)
     for (double& v : row) v *= f;
   symmetric_eigen(m.inertia, m.principal_moments, m.principal_axes);
-  for (double& v : m.principal_moments) v = std::max(v, 0.0);  // rounding can leave -0 or -tiny on flat solids
+  for (double& v : m.principal_moments)
+    v = std::max(v, 0.0);  // rounding can leave -0 or -tiny on flat solids
   return m;
 }
 

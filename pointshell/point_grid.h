@@ -1,5 +1,5 @@
-// A uniform grid over a fixed set of points for fixed-radius neighbour queries: points sorted by cell, cells found
-// through an open-addressing hash table, so memory follows the points and not the bounding box.
+// A uniform grid over a fixed set of points for fixed-radius neighbour queries: points sorted by cell, cells
+// found through an open-addressing hash table, so memory follows the points and not the bounding box.
 #pragma once
 #include <algorithm>
 #include <cmath>

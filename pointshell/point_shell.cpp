@@ -41,7 +41,9 @@ class Clock {
 
 }  // namespace
 
-const char* sampling_name(vs_sampling m) { return m == VS_SAMPLING_VOXEL ? "voxel" : "poisson"; }
+const char* sampling_name(vs_sampling m) {
+  return m == VS_SAMPLING_VOXEL ? "voxel" : "poisson";
+}
 
 bool parse_sampling(const std::string& s, vs_sampling* m) {
   if (s == "voxel") return *m = VS_SAMPLING_VOXEL, true;
@@ -66,10 +68,12 @@ StatusOr<PointShellData> build_point_shell(const TriangleMesh& input, const Poin
   TriangleMesh mesh;
   mesh.vertices = input.vertices;
   for (const auto& t : input.triangles)
-    if (!is_degenerate(input.vertices[t[0]], input.vertices[t[1]], input.vertices[t[2]])) mesh.triangles.push_back(t);
+    if (!is_degenerate(input.vertices[t[0]], input.vertices[t[1]], input.vertices[t[2]]))
+      mesh.triangles.push_back(t);
   if (mesh.triangles.empty()) return Status{Code::kInvalidInput, "every triangle of the mesh is degenerate"};
   for (const auto& t : mesh.triangles)
-    rep.area += 0.5 * norm(cross(mesh.vertices[t[1]] - mesh.vertices[t[0]], mesh.vertices[t[2]] - mesh.vertices[t[0]]));
+    rep.area += 0.5 * norm(cross(mesh.vertices[t[1]] - mesh.vertices[t[0]],
+                                 mesh.vertices[t[2]] - mesh.vertices[t[0]]));
 
   const MeshCheck check = check_mesh(input, false);
   rep.closed = check.watertight;
@@ -80,15 +84,19 @@ StatusOr<PointShellData> build_point_shell(const TriangleMesh& input, const Poin
   double spacing = opt.spacing;
   size_t count = opt.points;
   if (opt.method == VS_SAMPLING_POISSON) {
-    if (count == 0) count = size_t(std::ceil(2.0 * rep.area / (std::sqrt(3.0) * spacing * spacing)));
-    else spacing = poisson_spacing(rep.area, double(count));
+    if (count == 0)
+      count = size_t(std::ceil(2.0 * rep.area / (std::sqrt(3.0) * spacing * spacing)));
+    else
+      spacing = poisson_spacing(rep.area, double(count));
   } else if (spacing == 0) {
     spacing = std::sqrt(kVoxelsPerArea * rep.area / double(count));
   }
-  const double expected = opt.method == VS_SAMPLING_POISSON ? double(count) : kVoxelsPerArea * rep.area / (spacing * spacing);
+  const double expected =
+      opt.method == VS_SAMPLING_POISSON ? double(count) : kVoxelsPerArea * rep.area / (spacing * spacing);
   if (!(expected <= kMaxPoints))
-    return Status{Code::kTooLarge, "the spacing asks for about " + std::to_string(uint64_t(expected)) +
-                                       " points (at most 50 million); use a larger --spacing or fewer --points"};
+    return Status{Code::kTooLarge,
+                  "the spacing asks for about " + std::to_string(uint64_t(expected)) +
+                      " points (at most 50 million); use a larger --spacing or fewer --points"};
 
   // Samples.
   std::vector<SurfaceSample> samples;
@@ -134,18 +142,19 @@ StatusOr<PointShellData> build_point_shell(const TriangleMesh& input, const Poin
     }
     const TriangleBvh bvh(std::move(tris));
     std::atomic<uint64_t> worst{0};  // bits of a non-negative double: ordered like the values
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, samples.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
-      double local_worst = 0;
-      for (size_t i = r.begin(); i != r.end(); ++i) {
-        const Vec3 p{out.points[i][0], out.points[i][1], out.points[i][2]};
-        local_worst = std::max(local_worst, bvh.nearest(p, HUGE_VAL, samples[i].triangle).dist2);
-      }
-      uint64_t bits;
-      std::memcpy(&bits, &local_worst, 8);
-      uint64_t cur = worst.load();
-      while (bits > cur && !worst.compare_exchange_weak(cur, bits)) {
-      }
-    });
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, samples.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
+          double local_worst = 0;
+          for (size_t i = r.begin(); i != r.end(); ++i) {
+            const Vec3 p{out.points[i][0], out.points[i][1], out.points[i][2]};
+            local_worst = std::max(local_worst, bvh.nearest(p, HUGE_VAL, samples[i].triangle).dist2);
+          }
+          uint64_t bits;
+          std::memcpy(&bits, &local_worst, 8);
+          uint64_t cur = worst.load();
+          while (bits > cur && !worst.compare_exchange_weak(cur, bits)) {
+          }
+        });
     const uint64_t bits = worst.load();
     double w2;
     std::memcpy(&w2, &bits, 8);
@@ -159,9 +168,10 @@ StatusOr<PointShellData> build_point_shell(const TriangleMesh& input, const Poin
     unit = mesh_mass_properties(input.vertices, input.triangles);
   }
   if (!rep.closed || !(unit.volume > 0)) {
-    rep.warnings.push_back(rep.closed ? "the mesh encloses no volume; mass properties come from its voxelization"
-                                      : "the mesh is not closed; mass properties come from its voxelization "
-                                        "(winding-number inside test), not from the surface");
+    rep.warnings.push_back(rep.closed
+                               ? "the mesh encloses no volume; mass properties come from its voxelization"
+                               : "the mesh is not closed; mass properties come from its voxelization "
+                                 "(winding-number inside test), not from the surface");
     VoxelizeOptions vo;
     vo.resolution = 96;
     vo.method = VS_METHOD_CHAMFER;
@@ -178,7 +188,8 @@ StatusOr<PointShellData> build_point_shell(const TriangleMesh& input, const Poin
         for (uint32_t i = 0; i < vm->dims[0]; ++i, ++v)
           if (vm->values[v] > 0) inside.push_back(vm->origin + Vec3{i + 0.5, j + 0.5, k + 0.5} * h);
     unit = voxel_mass_properties(inside, h);
-    if (!(unit.volume > 0)) return Status{Code::kInvalidInput, "the mesh encloses no volume: no mass properties"};
+    if (!(unit.volume > 0))
+      return Status{Code::kInvalidInput, "the mesh encloses no volume: no mass properties"};
   }
   const double density = opt.density > 0 ? opt.density : opt.mass > 0 ? opt.mass / unit.volume : 1.0;
   if (opt.density == 0 && opt.mass == 0)
@@ -189,7 +200,8 @@ StatusOr<PointShellData> build_point_shell(const TriangleMesh& input, const Poin
   out.center_of_mass = mp.center_of_mass;
   for (int a = 0; a < 3; ++a) {
     out.principal_moments[a] = mp.principal_moments[a];
-    for (int c = 0; c < 3; ++c) out.inertia[a][c] = mp.inertia[a][c], out.principal_axes[a][c] = mp.principal_axes[a][c];
+    for (int c = 0; c < 3; ++c)
+      out.inertia[a][c] = mp.inertia[a][c], out.principal_axes[a][c] = mp.principal_axes[a][c];
   }
   clock.lap("mass properties");
 
@@ -206,8 +218,8 @@ StatusOr<PointShellData> build_point_shell(const TriangleMesh& input, const Poin
   std::snprintf(params, sizeof params,
                 "{\"tool\":\"voxshell 0.1.0\",\"method\":\"%s\",\"spacing\":%.17g,\"points_requested\":%zu,"
                 "\"density\":%.17g,\"seed\":%llu,\"sampled\":%zu,\"added\":%zu,\"triangles\":%zu}",
-                sampling_name(opt.method), spacing, opt.points, density, (unsigned long long)opt.seed, rep.sampled,
-                rep.added, input.triangles.size());
+                sampling_name(opt.method), spacing, opt.points, density, (unsigned long long)opt.seed,
+                rep.sampled, rep.added, input.triangles.size());
   out.build_params = params;
   progress.finish();
   return out;

@@ -26,10 +26,10 @@ struct PointShellOptions {
 
 struct PointShellReport {
   std::vector<std::string> warnings;
-  bool closed = false;         // watertight mesh: mass properties from it, else from a voxelization
+  bool closed = false;  // watertight mesh: mass properties from it, else from a voxelization
   double area = 0;
-  size_t sampled = 0;          // points from the sampling method
-  size_t added = 0;            // points added by the coverage fill
+  size_t sampled = 0;  // points from the sampling method
+  size_t added = 0;    // points added by the coverage fill
   size_t probes = 0;
   double probe_gap = 0, coverage_bound = 0, surface_error = 0;
   std::vector<std::pair<std::string, double>> stage_seconds;

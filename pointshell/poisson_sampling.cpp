@@ -10,11 +10,11 @@
 
 namespace voxshell {
 
-double poisson_spacing(double area, double count) { return 2.0 * std::sqrt(area / (2.0 * std::sqrt(3.0) * count)); }
+double poisson_spacing(double area, double count) {
+  return 2.0 * std::sqrt(area / (2.0 * std::sqrt(3.0) * count));
+}
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 StatusOr<std::vector<SurfaceSample>> poisson_samples(const TriangleMesh& mesh, size_t count, uint64_t seed,
                                                      Progress& progress) {
@@ -23,33 +23,35 @@ StatusOr<std::vector<SurfaceSample>> poisson_samples(const TriangleMesh& mesh, s
   double area = 0;
   for (size_t t = 0; t < cdf.size(); ++t) {
     const auto& f = mesh.triangles[t];
-    area += 0.5 * norm(cross(mesh.vertices[f[1]] - mesh.vertices[f[0]], mesh.vertices[f[2]] - mesh.vertices[f[0]]));
+    area += 0.5 *
+            norm(cross(mesh.vertices[f[1]] - mesh.vertices[f[0]], mesh.vertices[f[2]] - mesh.vertices[f[0]]));
     cdf[t] = area;
   }
   if (!(area > 0)) return Status{Code::kInvalidInput, "the mesh has no area to sample"};
   if (count == 0) return Status{Code::kInvalidInput, "no points requested"};
   const size_t m = std::max<size_t>(5 * count, count + 1);
   if (m > (size_t(1) << 31)) return Status{Code::kTooLarge, "too many points requested"};
-  // In chunks with their own generators (seeded from the seed and the chunk), so that the result does not depend
-  // on the number of threads.
+  // In chunks with their own generators (seeded from the seed and the chunk), so that the result does not
+  // depend on the number of threads.
   std::vector<SurfaceSample> cand(m);
   constexpr size_t kChunk = 1 << 14;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, (m + kChunk - 1) / kChunk, 1), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t chunk = r.begin(); chunk != r.end(); ++chunk) {
-      std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + chunk);
-      std::uniform_real_distribution<double> u(0, 1);
-      for (size_t i = chunk * kChunk; i < std::min(m, (chunk + 1) * kChunk); ++i) {
-        const double target = u(rng) * area;
-        const uint32_t t = uint32_t(
-            std::min<size_t>(cdf.size() - 1, size_t(std::lower_bound(cdf.begin(), cdf.end(), target) - cdf.begin())));
-        double r1 = u(rng), r2 = u(rng);
-        if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
-        const auto& f = mesh.triangles[t];
-        const Vec3 a = mesh.vertices[f[0]], b = mesh.vertices[f[1]], c = mesh.vertices[f[2]];
-        cand[i] = {a + (b - a) * r1 + (c - a) * r2, t};
-      }
-    }
-  });
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, (m + kChunk - 1) / kChunk, 1), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t chunk = r.begin(); chunk != r.end(); ++chunk) {
+          std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + chunk);
+          std::uniform_real_distribution<double> u(0, 1);
+          for (size_t i = chunk * kChunk; i < std::min(m, (chunk + 1) * kChunk); ++i) {
+            const double target = u(rng) * area;
+            const uint32_t t = uint32_t(std::min<size_t>(
+                cdf.size() - 1, size_t(std::lower_bound(cdf.begin(), cdf.end(), target) - cdf.begin())));
+            double r1 = u(rng), r2 = u(rng);
+            if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
+            const auto& f = mesh.triangles[t];
+            const Vec3 a = mesh.vertices[f[0]], b = mesh.vertices[f[1]], c = mesh.vertices[f[2]];
+            cand[i] = {a + (b - a) * r1 + (c - a) * r2, t};
+          }
+        }
+      });
   if (count >= m) return cand;
 
   const double d_max = poisson_spacing(area, double(count));
@@ -59,8 +61,9 @@ StatusOr<std::vector<SurfaceSample>> poisson_samples(const TriangleMesh& mesh, s
     const double x2 = x * x, x4 = x2 * x2;
     return x4 * x4;
   };
-  // Candidates in Morton order of their d_max cells, so that neighbours have nearby indices and the elimination's
-  // scattered updates stay in cache; then neighbours within d_max, through a grid of d_max cells.
+  // Candidates in Morton order of their d_max cells, so that neighbours have nearby indices and the
+  // elimination's scattered updates stay in cache; then neighbours within d_max, through a grid of d_max
+  // cells.
   {
     Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL};
     for (const auto& c : cand) lo = vmin(lo, c.p);
@@ -77,7 +80,8 @@ StatusOr<std::vector<SurfaceSample>> poisson_samples(const TriangleMesh& mesh, s
     tbb::parallel_for(tbb::blocked_range<size_t>(0, m, 4096), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t i = r.begin(); i != r.end(); ++i) {
         const Vec3 q = (cand[i].p - lo) / d_max;
-        key[i] = {spread(uint64_t(q.x)) | spread(uint64_t(q.y)) << 1 | spread(uint64_t(q.z)) << 2, uint32_t(i)};
+        key[i] = {spread(uint64_t(q.x)) | spread(uint64_t(q.y)) << 1 | spread(uint64_t(q.z)) << 2,
+                  uint32_t(i)};
       }
     });
     std::sort(key.begin(), key.end());
@@ -88,8 +92,8 @@ StatusOr<std::vector<SurfaceSample>> poisson_samples(const TriangleMesh& mesh, s
   std::vector<Vec3> pos(m);
   for (size_t i = 0; i < m; ++i) pos[i] = cand[i].p;
   const PointGrid grid(pos, d_max);
-  // Neighbour lists in one flat array: found in parallel per chunk of candidates into the chunk's buffer, then
-  // placed in candidate order.
+  // Neighbour lists in one flat array: found in parallel per chunk of candidates into the chunk's buffer,
+  // then placed in candidate order.
   constexpr size_t kNearChunk = 4096;
   const size_t chunks = (m + kNearChunk - 1) / kNearChunk;
   std::vector<std::vector<std::pair<uint32_t, float>>> found(chunks);
@@ -125,9 +129,9 @@ StatusOr<std::vector<SurfaceSample>> poisson_samples(const TriangleMesh& mesh, s
   });
   if (progress.cancelled()) return Status{Code::kCancelled, "cancelled while sampling"};
   // Elimination, most crowded first, through a bucket queue: weights quantized to 2^16 levels, each level an
-  // intrusive list, so that a weight's fall is an O(1) move between lists and finding the most crowded candidate is
-  // a scan down from the last level used (weights only fall). Candidates within one level (1/65536 of the largest
-  // weight apart) go in a fixed order: the result is deterministic.
+  // intrusive list, so that a weight's fall is an O(1) move between lists and finding the most crowded
+  // candidate is a scan down from the last level used (weights only fall). Candidates within one level
+  // (1/65536 of the largest weight apart) go in a fixed order: the result is deterministic.
   constexpr uint32_t kLevels = 1u << 16;
   constexpr uint32_t kNil = 0xFFFFFFFFu;
   double w_top = 0;
@@ -143,8 +147,10 @@ StatusOr<std::vector<SurfaceSample>> poisson_samples(const TriangleMesh& mesh, s
     head[l] = i;
   };
   auto unlink = [&](uint32_t i) {
-    if (prev[i] != kNil) next[prev[i]] = next[i];
-    else head[lev[i]] = next[i];
+    if (prev[i] != kNil)
+      next[prev[i]] = next[i];
+    else
+      head[lev[i]] = next[i];
     if (next[i] != kNil) prev[next[i]] = prev[i];
   };
   for (uint32_t i = uint32_t(m); i-- > 0;) link(i, level(w[i]));

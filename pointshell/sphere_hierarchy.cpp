@@ -16,16 +16,20 @@ struct Range {
 };
 
 // Splits order[r) at the median of its longest box side; returns the two halves.
-void split(const std::vector<std::array<float, 3>>& pts, std::vector<uint32_t>& order, Range r, Range out[2]) {
+void split(const std::vector<std::array<float, 3>>& pts, std::vector<uint32_t>& order, Range r,
+           Range out[2]) {
   float lo[3] = {FLT_MAX, FLT_MAX, FLT_MAX}, hi[3] = {-FLT_MAX, -FLT_MAX, -FLT_MAX};
   for (uint32_t k = r.first; k < r.first + r.count; ++k)
-    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], pts[order[k]][a]), hi[a] = std::max(hi[a], pts[order[k]][a]);
+    for (int a = 0; a < 3; ++a)
+      lo[a] = std::min(lo[a], pts[order[k]][a]), hi[a] = std::max(hi[a], pts[order[k]][a]);
   int axis = 0;
   for (int a = 1; a < 3; ++a)
     if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
   const uint32_t mid = r.first + r.count / 2;
   std::nth_element(order.begin() + r.first, order.begin() + mid, order.begin() + r.first + r.count,
-                   [&](uint32_t x, uint32_t y) { return pts[x][axis] < pts[y][axis] || (pts[x][axis] == pts[y][axis] && x < y); });
+                   [&](uint32_t x, uint32_t y) {
+                     return pts[x][axis] < pts[y][axis] || (pts[x][axis] == pts[y][axis] && x < y);
+                   });
   out[0] = {r.first, mid - r.first};
   out[1] = {mid, r.first + r.count - mid};
 }
@@ -62,7 +66,8 @@ std::vector<vs_pointshell_node> build_sphere_hierarchy(std::vector<std::array<fl
   std::vector<vs_pointshell_node> nodes(ranges.size());
   for (size_t i = 0; i < ranges.size(); ++i) {
     const Range r = ranges[i];
-    double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}, mean[3] = {0, 0, 0};
+    double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL},
+           mean[3] = {0, 0, 0};
     for (uint32_t k = r.first; k < r.first + r.count; ++k)
       for (int a = 0; a < 3; ++a) {
         lo[a] = std::min(lo[a], double(points[k][a])), hi[a] = std::max(hi[a], double(points[k][a]));

@@ -18,8 +18,9 @@ StatusOr<std::vector<SurfaceSample>> voxel_samples(const TriangleMesh& mesh, dou
   if (!grid_or.ok()) return grid_or.status();
   const GridSpec g = grid_or.value();
   if (g.count() > (uint64_t(1) << 31))
-    return Status{Code::kTooLarge, "the spacing asks for a " + std::to_string(g.nx) + "x" + std::to_string(g.ny) +
-                                       "x" + std::to_string(g.nz) + " voxel grid; use a larger --spacing or fewer --points"};
+    return Status{Code::kTooLarge, "the spacing asks for a " + std::to_string(g.nx) + "x" +
+                                       std::to_string(g.ny) + "x" + std::to_string(g.nz) +
+                                       " voxel grid; use a larger --spacing or fewer --points"};
   std::vector<Triangle> tris = grid_triangles(g, mesh.vertices, mesh.triangles);
   VoxelStates state(g.count(), kOpen);
   if (Status s = scan_convert(g, tris, state, nullptr, progress); !s.ok()) return s;
@@ -30,23 +31,29 @@ StatusOr<std::vector<SurfaceSample>> voxel_samples(const TriangleMesh& mesh, dou
   const TriangleBvh bvh(std::move(tris));
   std::vector<SurfaceSample> out(surface.size());
   progress.stage("closest points", surface.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, surface.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-    uint32_t hint = TriangleBvh::kNone;
-    for (size_t s = r.begin(); s != r.end(); ++s) {
-      const Vec3 c = g.corner_local(surface[s]) + Vec3{0.5, 0.5, 0.5};
-      const TriangleBvh::Hit hit = bvh.nearest(c, HUGE_VAL, hint);
-      hint = hit.triangle;
-      out[s] = {g.origin + hit.point * g.voxel_size, bvh.triangles()[hit.triangle].source};
-    }
-    progress.advance(r.size());
-  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, surface.size(), 256),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      uint32_t hint = TriangleBvh::kNone;
+                      for (size_t s = r.begin(); s != r.end(); ++s) {
+                        const Vec3 c = g.corner_local(surface[s]) + Vec3{0.5, 0.5, 0.5};
+                        const TriangleBvh::Hit hit = bvh.nearest(c, HUGE_VAL, hint);
+                        hint = hit.triangle;
+                        out[s] = {g.origin + hit.point * g.voxel_size, bvh.triangles()[hit.triangle].source};
+                      }
+                      progress.advance(r.size());
+                    });
   if (progress.cancelled()) return Status{Code::kCancelled, "cancelled while sampling"};
   // One point per distinct position (bit-identical closest points come from the same vertex or edge point).
   std::sort(out.begin(), out.end(), [](const SurfaceSample& a, const SurfaceSample& b) {
-    return a.p.x != b.p.x ? a.p.x < b.p.x : a.p.y != b.p.y ? a.p.y < b.p.y : a.p.z != b.p.z ? a.p.z < b.p.z : a.triangle < b.triangle;
+    return a.p.x != b.p.x   ? a.p.x < b.p.x
+           : a.p.y != b.p.y ? a.p.y < b.p.y
+           : a.p.z != b.p.z ? a.p.z < b.p.z
+                            : a.triangle < b.triangle;
   });
   out.erase(std::unique(out.begin(), out.end(),
-                        [](const SurfaceSample& a, const SurfaceSample& b) { return a.p.x == b.p.x && a.p.y == b.p.y && a.p.z == b.p.z; }),
+                        [](const SurfaceSample& a, const SurfaceSample& b) {
+                          return a.p.x == b.p.x && a.p.y == b.p.y && a.p.z == b.p.z;
+                        }),
             out.end());
   return out;
 }

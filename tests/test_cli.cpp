@@ -319,7 +319,9 @@ TEST(Cli, SimulateAdmittanceDeviceAndTheRealTimeLoop) {
   EXPECT_EQ(j["bricks"], "none");  // a voxmap under 4 MB: no bricks
   // A voxmap over 4 MB gets bricks; with --bricks i16 its floats rounded to int16, within one code.
   const std::string big = tmp.file("big.vxm");
-  ASSERT_EQ(voxshell(tmp, "voxelize " + test::mesh_path("fandisk.off") + " -o " + big + " --resolution 128").code, 0);
+  ASSERT_EQ(
+      voxshell(tmp, "voxelize " + test::mesh_path("fandisk.off") + " -o " + big + " --resolution 128").code,
+      0);
   for (const char* b : {"exact", "i16"}) {
     r = voxshell(tmp, "simulate " + big + " " + vps + " --realtime --duration 0.05 --json --bricks " + b);
     ASSERT_EQ(r.code, 0) << r.err;
@@ -349,7 +351,8 @@ TEST(Cli, SimulateAdmittanceDeviceAndTheRealTimeLoop) {
   r = voxshell(tmp, "simulate " + vxm + " " + vps + " --realtime --duration 0.05 --cpu 1023");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--cpu 1023"), std::string::npos) << r.err;
-  EXPECT_EQ(voxshell(tmp, "simulate " + vxm + " " + vps + " --realtime --duration 0.05 --spin-us 200000").code, 2);
+  EXPECT_EQ(
+      voxshell(tmp, "simulate " + vxm + " " + vps + " --realtime --duration 0.05 --spin-us 200000").code, 2);
   // --csv records simulated time only; an unstable handle damping is refused.
   EXPECT_EQ(
       voxshell(tmp, "simulate " + vxm + " " + vps + " --realtime --duration 0.1 --csv " + tmp.file("x.csv"))
@@ -364,7 +367,8 @@ TEST(Cli, SimulateAdmittanceDeviceAndTheRealTimeLoop) {
 // The accuracy benchmark: the documented JSON rows, exact within 1e-4 voxel of the distance to the triangles,
 // the approximate methods inside their envelopes, OpenVDB as a row of the same table.
 // bench forces: its rows, and the property it measures: the VPS force converges to the exact-depth force as
-// the voxels shrink (median error at 64 below that at 16, in both depth modes; trilinear below nearest at 64).
+// the voxels shrink (median error at 64 below that at 16, in both depth modes; trilinear below nearest at
+// 64).
 TEST(Cli, BenchForcesRowsConvergeAsVoxelsShrink) {
   test::TempDir tmp;
   CliRun r = voxshell(tmp, "bench forces " + test::mesh_path("fandisk.off") + " " +
@@ -376,8 +380,8 @@ TEST(Cli, BenchForcesRowsConvergeAsVoxelsShrink) {
   std::map<std::pair<int, std::string>, double> err;
   for (const auto& row : j["rows"]) {
     for (const char* k : {"resolution", "voxel_size", "spacing", "mode", "poses", "force_error_median",
-                          "force_error_p95", "angle_deg_median", "torque_error_median", "slide_jump_over_force",
-                          "reference_slide_jump_over_force"})
+                          "force_error_p95", "angle_deg_median", "torque_error_median",
+                          "slide_jump_over_force", "reference_slide_jump_over_force"})
       EXPECT_TRUE(row.contains(k)) << k;
     EXPECT_GT(row["poses"].get<int>(), 20);
     EXPECT_LE(row["force_error_median"].get<double>(), row["force_error_p95"].get<double>());

@@ -93,7 +93,6 @@ void ball_in_box(Scene& sc, double h, uint32_t points, double radius, int level)
   open_scene(sc);
 }
 
-
 vs_contact_result contact(const Scene& sc, vs_pose pose, double k, vs_depth_mode mode) {
   const vs_contact_params params{k, uint32_t(mode), 0, 0};
   vs_contact_result r;
@@ -152,7 +151,8 @@ PointShellData as_blocks_hold(PointShellData s, const vs_pointshell& view) {
   for (size_t i = 0; i < s.points.size(); ++i) {
     const vs_pointshell_block& bk = view.blocks[i / 16];
     for (int a = 0; a < 3; ++a) {
-      s.points[i][a] = float(double(bk.origin[a]) + double(bk.scale) * bk.q16[a][i % 16] + view.center_of_mass[a]);
+      s.points[i][a] =
+          float(double(bk.origin[a]) + double(bk.scale) * bk.q16[a][i % 16] + view.center_of_mass[a]);
       s.normals[i][a] = float(bk.n16[a][i % 16] / 32767.0);
     }
   }
@@ -309,7 +309,8 @@ TEST_P(Contact, ReverseOrderGivesTheSameResult) {
     const vs_pose pose{{0.3 * c, 0.2 * s, 0.05 * t - 1}, {c, 0.3 * s, 0.1, -0.2 * s}};
     for (vs_depth_mode mode : {VS_DEPTH_NEAREST, VS_DEPTH_TRILINEAR})
       for (uint32_t budget : {0u, 500u}) {
-        const vs_contact_params fwd{3, uint32_t(mode), budget, 0}, rev{3, uint32_t(mode), budget, VS_CONTACT_REVERSE};
+        const vs_contact_params fwd{3, uint32_t(mode), budget, 0},
+            rev{3, uint32_t(mode), budget, VS_CONTACT_REVERSE};
         vs_contact_result a, b;
         ASSERT_EQ(vs_contact_pair(&sc.map, &sc.shell, &pose, &fwd, &a), VS_OK);
         ASSERT_EQ(vs_contact_pair(&sc.map, &sc.shell, &pose, &rev, &b), VS_OK);
@@ -344,7 +345,8 @@ TEST_P(Contact, ClearanceSkipsTheFarExteriorAndChangesNothing) {
   open_scene(plain);
   open_scene(cleared);
   std::vector<uint8_t> cells(vs_voxmap_clearance_size(&cleared.map));
-  EXPECT_EQ(vs_voxmap_attach_clearance(&cleared.map, cells.data(), cells.size() - 1), VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(vs_voxmap_attach_clearance(&cleared.map, cells.data(), cells.size() - 1),
+            VS_ERR_INVALID_ARGUMENT);
   ASSERT_EQ(vs_voxmap_attach_clearance(&cleared.map, cells.data(), cells.size()), VS_OK);
   const vs_contact_result gap = contact(cleared, kIdentity, 10, VS_DEPTH_NEAREST);
   EXPECT_EQ(gap.skipped_clusters, 1u);  // the root
@@ -533,8 +535,8 @@ TEST(ContactKernels, SubtreesPartitionTheShellAndSumToThePair) {
   }
 }
 
-// The contact pool (the sim's, and bench runtime --threads's): for 1 to 4 threads and several voxmaps at once,
-// each voxmap's result is vs_contact_pair()'s, a null voxmap gives zero; what it cannot do is refused.
+// The contact pool (the sim's, and bench runtime --threads's): for 1 to 4 threads and several voxmaps at
+// once, each voxmap's result is vs_contact_pair()'s, a null voxmap gives zero; what it cannot do is refused.
 TEST(ContactPool, EachVoxmapGetsThePairsResult) {
   Scene sc;
   ball_in_box(sc, 0.05, 5000, 0.4, 3);
@@ -555,7 +557,8 @@ TEST(ContactPool, EachVoxmapGetsThePairsResult) {
     for (int run = 0; run < 20; ++run) {
       vs_contact_result got[3];
       vs_contact_params p = params;
-      p.flags = run & 1 ? VS_CONTACT_REVERSE : 0;  // the subtrees last to first every other run, as vs_sim does
+      p.flags =
+          run & 1 ? VS_CONTACT_REVERSE : 0;  // the subtrees last to first every other run, as vs_sim does
       ASSERT_EQ(vs_contact_pool_run(pool, maps, poses, 3, &p, got), VS_OK);
       EXPECT_EQ(got[1].contacts, 0u);
       EXPECT_EQ(got[1].force[2], 0.0);
@@ -598,13 +601,16 @@ TEST(VoxmapBricks, HoldEveryVoxelWhereTheHeaderSays) {
   ASSERT_EQ(vs_voxmap_open(i16_bytes.data(), i16_bytes.size(), 0, &i16_file), VS_OK);
   const struct {
     vs_encoding file, bricks;
-  } cases[] = {{VS_ENCODING_F32, VS_ENCODING_F32}, {VS_ENCODING_I16, VS_ENCODING_I16}, {VS_ENCODING_F32, VS_ENCODING_I16}};
+  } cases[] = {{VS_ENCODING_F32, VS_ENCODING_F32},
+               {VS_ENCODING_I16, VS_ENCODING_I16},
+               {VS_ENCODING_F32, VS_ENCODING_I16}};
   for (const auto& c : cases) {
     const std::string bytes = encode_voxmap(vm.value(), c.file);
     const bool rounded = c.file != c.bricks;
     vs_voxmap m;
     ASSERT_EQ(vs_voxmap_open(bytes.data(), bytes.size(), 0, &m), VS_OK);
-    ASSERT_TRUE(m.dims[0] % 4 && m.dims[1] % 4 && m.dims[2] % 2) << m.dims[0] << " " << m.dims[1] << " " << m.dims[2];
+    ASSERT_TRUE(m.dims[0] % 4 && m.dims[1] % 4 && m.dims[2] % 2)
+        << m.dims[0] << " " << m.dims[1] << " " << m.dims[2];
     const size_t size = vs_voxmap_bricks_size_as(&m, c.bricks);
     if (!rounded) {
       EXPECT_EQ(size, vs_voxmap_bricks_size(&m));
@@ -613,7 +619,7 @@ TEST(VoxmapBricks, HoldEveryVoxelWhereTheHeaderSays) {
     EXPECT_EQ(vs_voxmap_attach_bricks_as(&m, c.bricks, mem.data() + 1, size - 1), VS_ERR_INVALID_ARGUMENT);
     EXPECT_EQ(m.bricks, nullptr);
     ASSERT_EQ(vs_voxmap_attach_bricks_as(&m, c.bricks, mem.data() + 1, size), VS_OK);  // unaligned memory
-    ASSERT_EQ(reinterpret_cast<uintptr_t>(m.bricks) % 4096, 0u);  // a tile a page
+    ASSERT_EQ(reinterpret_cast<uintptr_t>(m.bricks) % 4096, 0u);                       // a tile a page
     EXPECT_EQ(m.bricks_encoding, uint32_t(c.bricks));
     EXPECT_EQ(m.bricks_scale, rounded ? i16_file.value_scale : m.value_scale);
     if (rounded) {
@@ -625,11 +631,13 @@ TEST(VoxmapBricks, HoldEveryVoxelWhereTheHeaderSays) {
     // f32: 4 x 2 x 2 floats a brick; i16: 4 x 4 x 2 stored values; 4 x 4 x 4 bricks a tile of 4 KiB.
     const bool i16 = c.bricks == VS_ENCODING_I16;
     const uint32_t by = i16 ? 4 : 2;  // a brick's rows
-    const uint32_t tx = (m.dims[0] + 15) / 16, ty = (m.dims[1] + 4 * by - 1) / (4 * by), tz = (m.dims[2] + 7) / 8;
+    const uint32_t tx = (m.dims[0] + 15) / 16, ty = (m.dims[1] + 4 * by - 1) / (4 * by),
+                   tz = (m.dims[2] + 7) / 8;
     auto code_at = [&](uint32_t i, uint32_t j, uint32_t k) {
       const uint64_t tile = (uint64_t(k / 8) * ty + j / (4 * by)) * tx + i / 16;
       const uint64_t brick = tile * 64 + (k / 2 % 4) * 16 + (j / by % 4) * 4 + i / 4 % 4;
-      if (!i16) return double(static_cast<const float*>(m.bricks)[brick * 16 + i % 4 + 4 * (j % 2) + 8 * (k % 2)]);
+      if (!i16)
+        return double(static_cast<const float*>(m.bricks)[brick * 16 + i % 4 + 4 * (j % 2) + 8 * (k % 2)]);
       return double(static_cast<const int16_t*>(m.bricks)[brick * 32 + i % 4 + 4 * (j % 4) + 16 * (k % 2)]);
     };
     const double far_code = std::nearbyint(m.value_min / m.bricks_scale);
@@ -666,8 +674,10 @@ TEST(VoxmapBricks, HoldEveryVoxelWhereTheHeaderSays) {
   }
   // Float bricks of an i16 voxmap would only be larger: refused.
   std::vector<unsigned char> mem(vs_voxmap_bricks_size_as(&i16_file, VS_ENCODING_F32));
-  EXPECT_EQ(vs_voxmap_attach_bricks_as(&i16_file, VS_ENCODING_F32, mem.data(), mem.size()), VS_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(vs_voxmap_attach_bricks_as(&i16_file, vs_encoding(7), mem.data(), mem.size()), VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(vs_voxmap_attach_bricks_as(&i16_file, VS_ENCODING_F32, mem.data(), mem.size()),
+            VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(vs_voxmap_attach_bricks_as(&i16_file, vs_encoding(7), mem.data(), mem.size()),
+            VS_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(vs_voxmap_bricks_size_as(&i16_file, vs_encoding(7)), 0u);
 }
 
@@ -698,7 +708,8 @@ TEST(VoxmapBricks, RoundedBricksOfAHeaderPastEveryCode) {
   double deepest = 0;
   for (uint32_t k = 0; k < m.dims[2]; ++k)
     for (uint32_t j = 0; j < m.dims[1]; ++j)
-      for (uint32_t i = 0; i < m.dims[0]; ++i) deepest = std::max(deepest, double(vs_voxmap_value(&m, i, j, k)));
+      for (uint32_t i = 0; i < m.dims[0]; ++i)
+        deepest = std::max(deepest, double(vs_voxmap_value(&m, i, j, k)));
   ASSERT_GT(deepest, 2 * mm);
   for (size_t v = 0; v < mem.size() / 2 - 4096; ++v) ASSERT_EQ(codes[v], 32767) << v;
   EXPECT_NEAR(m.bricks_error, deepest - mm, 1e-9);
@@ -722,14 +733,14 @@ TEST(VoxmapBricks, OnlyWhereTheKernelCanIndexThem) {
     vs_encoding enc;
     bool fits;
   } cases[] = {
-      {2000, 2000, 20, VS_ENCODING_I16, true},     // z stride 125 * 125 tiles
-      {3000, 3000, 20, VS_ENCODING_I16, false},    // 188 * 188
-      {3000, 3000, 16, VS_ENCODING_I16, true},     // z >> 4 is always 0: its stride unused
-      {2000, 2000, 20, VS_ENCODING_F32, false},    // 2 * 125 * 250
-      {1400, 1400, 20, VS_ENCODING_F32, true},     // 2 * 88 * 175
-      {600000, 16, 1, VS_ENCODING_I16, true},      // y's stride unused
-      {600000, 17, 1, VS_ENCODING_I16, false},     // 37,500 tiles
-      {16, 600000, 1, VS_ENCODING_I16, false},     // y >> 4 beyond 15 bits
+      {2000, 2000, 20, VS_ENCODING_I16, true},   // z stride 125 * 125 tiles
+      {3000, 3000, 20, VS_ENCODING_I16, false},  // 188 * 188
+      {3000, 3000, 16, VS_ENCODING_I16, true},   // z >> 4 is always 0: its stride unused
+      {2000, 2000, 20, VS_ENCODING_F32, false},  // 2 * 125 * 250
+      {1400, 1400, 20, VS_ENCODING_F32, true},   // 2 * 88 * 175
+      {600000, 16, 1, VS_ENCODING_I16, true},    // y's stride unused
+      {600000, 17, 1, VS_ENCODING_I16, false},   // 37,500 tiles
+      {16, 600000, 1, VS_ENCODING_I16, false},   // y >> 4 beyond 15 bits
       {16, 524288, 1, VS_ENCODING_I16, true},
       {4096, 4096, 4096, VS_ENCODING_I16, false},  // 2^31 values and more
   };
@@ -767,8 +778,8 @@ TEST(VoxmapClearance, IsTheCellDistanceToWhatTheKernelsRead) {
     ASSERT_EQ(vs_voxmap_attach_clearance(&m, cells.data(), cells.size()), VS_OK);
     ASSERT_EQ(m.clearance, cells.data());
     // The far exterior as read: value_min, or for i16 its nearest code.
-    const double far = enc == VS_ENCODING_I16 ? std::nearbyint(m.value_min / m.value_scale) * m.value_scale
-                                              : m.value_min;
+    const double far =
+        enc == VS_ENCODING_I16 ? std::nearbyint(m.value_min / m.value_scale) * m.value_scale : m.value_min;
     std::vector<uint8_t> near(cells.size(), 0);
     for (uint32_t k = 0; k < m.dims[2]; ++k)
       for (uint32_t j = 0; j < m.dims[1]; ++j)
@@ -784,7 +795,8 @@ TEST(VoxmapClearance, IsTheCellDistanceToWhatTheKernelsRead) {
             for (uint32_t Y = 0; Y < n[1]; ++Y)
               for (uint32_t X = 0; X < n[0]; ++X)
                 if (near[(Z * n[1] + Y) * n[0] + X]) {
-                  const uint32_t d = std::max({x > X ? x - X : X - x, y > Y ? y - Y : Y - y, z > Z ? z - Z : Z - z});
+                  const uint32_t d =
+                      std::max({x > X ? x - X : X - x, y > Y ? y - Y : Y - y, z > Z ? z - Z : Z - z});
                   want = std::min(want, d);
                 }
           const uint8_t got = cells[(z * n[1] + y) * n[0] + x];
@@ -870,7 +882,8 @@ TEST(PointShellBlocks, HoldEveryPointWithinItsBlocksRounding) {
     for (int a = 0; a < 3; ++a) {
       double lo = HUGE_VAL, hi = -HUGE_VAL;
       for (uint32_t i = 16 * b; i < std::min(n, 16 * b + 16); ++i)
-        lo = std::min(lo, double(sc.shell.points[3 * i + a])), hi = std::max(hi, double(sc.shell.points[3 * i + a]));
+        lo = std::min(lo, double(sc.shell.points[3 * i + a])),
+        hi = std::max(hi, double(sc.shell.points[3 * i + a]));
       extent = std::max(extent, hi - lo);
     }
     EXPECT_LE(double(bk.scale), extent / 65534 * (1 + 1e-5) + 1e-12) << b;
@@ -885,7 +898,8 @@ TEST(PointShellBlocks, HoldEveryPointWithinItsBlocksRounding) {
         const double q = double(sc.shell.points[3 * i + a]) - sc.shell.center_of_mass[a];
         const double held = double(bk.origin[a]) + double(bk.scale) * bk.q16[a][l];
         EXPECT_LE(std::fabs(held - q), 0.5 * double(bk.scale) + 1e-7 * (1 + std::fabs(q))) << i << " " << a;
-        EXPECT_LE(std::fabs(bk.n16[a][l] / 32767.0 - double(sc.shell.normals[3 * i + a])), 0.5 / 32767 + 1e-12);
+        EXPECT_LE(std::fabs(bk.n16[a][l] / 32767.0 - double(sc.shell.normals[3 * i + a])),
+                  0.5 / 32767 + 1e-12);
       }
     }
   }
@@ -930,7 +944,8 @@ TEST(ContactKernels, SimdAgreesWithScalar) {
     sc.map_bytes = encode_voxmap(vm.value(), enc);
     sc.shell_bytes = encode_pointshell(shell.value());
     open_scene(sc);
-    // The same bytes with the shell's blocks attached, with the voxmap's bricks, and the shell the blocks hold.
+    // The same bytes with the shell's blocks attached, with the voxmap's bricks, and the shell the blocks
+    // hold.
     Scene blocks, bricked, held;
     open_like(sc, blocks, true, false);
     ASSERT_NE(blocks.shell.blocks, nullptr);
@@ -946,7 +961,8 @@ TEST(ContactKernels, SimdAgreesWithScalar) {
     if (enc == VS_ENCODING_F32) {
       open_like(sc, rounded, false, false);
       rounded_bricks.resize(vs_voxmap_bricks_size_as(&rounded.map, VS_ENCODING_I16));
-      ASSERT_EQ(vs_voxmap_attach_bricks_as(&rounded.map, VS_ENCODING_I16, rounded_bricks.data(), rounded_bricks.size()),
+      ASSERT_EQ(vs_voxmap_attach_bricks_as(&rounded.map, VS_ENCODING_I16, rounded_bricks.data(),
+                                           rounded_bricks.size()),
                 VS_OK);
       ASSERT_GT(rounded.map.bricks_error, 0);
       i16_file.map_bytes = encode_voxmap(vm.value(), VS_ENCODING_I16);
@@ -995,7 +1011,8 @@ TEST(ContactKernels, SimdAgreesWithScalar) {
         if (enc == VS_ENCODING_F32) {
           const vs_contact_result r = contact(rounded, pose, 7, mode), f = contact(i16_file, pose, 7, mode);
           EXPECT_LE(std::abs(int(r.contacts) - int(f.contacts)), 1) << t;
-          EXPECT_LE(std::abs(int(r.evaluated) - int(a.evaluated)), 1) << t;  // the file's floats' far exterior
+          EXPECT_LE(std::abs(int(r.evaluated) - int(a.evaluated)), 1)
+              << t;  // the file's floats' far exterior
           // Against the file's floats: each depth within the bricks' rounding (trilinear: a weighted mean).
           const double err = rounded.map.bricks_error;
           EXPECT_NEAR(r.max_depth, a.max_depth, err + 1e-5 * vo.voxel_size) << t;

@@ -1,5 +1,5 @@
-// Virtual coupling and rigid-body motion (runtime/include/voxshell/dynamics.h): closed forms, the lecture's damping
-// rules, critical damping, and energy over a million 1 kHz ticks.
+// Virtual coupling and rigid-body motion (runtime/include/voxshell/dynamics.h): closed forms, the lecture's
+// damping rules, critical damping, and energy over a million 1 kHz ticks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -89,14 +89,14 @@ TEST(Dynamics, CriticallyDampedDefaultsSettleWithoutOvershoot) {
     min_angle = std::min(min_angle, 2 * std::atan2(obj.q[2], obj.q[0]));
   }
   EXPECT_NEAR(obj.p[0], 0, 1e-6);
-  EXPECT_GT(min_x, -0.02 * 0.01);       // overshoot under 1 %
+  EXPECT_GT(min_x, -0.02 * 0.01);  // overshoot under 1 %
   EXPECT_NEAR(2 * std::atan2(obj.q[2], obj.q[0]), 0, 1e-6);
   EXPECT_GT(min_angle, -0.4 * 0.01);
 }
 
 TEST(Dynamics, NoEnergyGainOverAMillionTicks) {
-  // An undamped spring at a device's stiffness limit: the symplectic step keeps the energy bounded (no drift);
-  // with the lecture's damping, energy only falls.
+  // An undamped spring at a device's stiffness limit: the symplectic step keeps the energy bounded (no
+  // drift); with the lecture's damping, energy only falls.
   const vs_body body = box_body(0.1, 0.04, 0.04, 0.04);
   for (double damping : {0.0, 1.0}) {
     const vs_coupling c{3000, damping * 2 * std::sqrt(3000 * 0.1), 0.3, damping * 0.01};

@@ -14,12 +14,12 @@
 #include "voxelizer/fast_winding_number.h"
 #include "voxelizer/flood_fill.h"
 #include "voxelizer/orient_faces.h"
-#include "voxelizer/voxel_state.h"
 #include "voxelizer/point_triangle_distance.h"
 #include "voxelizer/scan_convert.h"
 #include "voxelizer/surface_voxel_distance.h"
 #include "voxelizer/triangle_box_overlap.h"
 #include "voxelizer/triangle_frame_batch.h"
+#include "voxelizer/voxel_state.h"
 
 namespace voxshell {
 namespace {
@@ -27,7 +27,7 @@ namespace {
 TEST(TriangleBoxOverlap, KnownCases) {
   const Vec3 c{0.5, 0.5, 0.5}, h{0.5, 0.5, 0.5};
   EXPECT_TRUE(triangle_box_overlap(c, h, {0.2, 0.2, 0.5}, {0.8, 0.2, 0.5}, {0.5, 0.8, 0.5}));  // inside
-  EXPECT_TRUE(triangle_box_overlap(c, h, {-5, -5, 0.5}, {5, -5, 0.5}, {0, 5, 0.5}));         // box inside triangle
+  EXPECT_TRUE(triangle_box_overlap(c, h, {-5, -5, 0.5}, {5, -5, 0.5}, {0, 5, 0.5}));  // box inside triangle
   EXPECT_FALSE(triangle_box_overlap(c, h, {2, 2, 2}, {3, 2, 2}, {2, 3, 2}));
   EXPECT_TRUE(triangle_box_overlap(c, h, {1, 0, 0}, {2, 0, 0}, {1, 1, 0}));  // touches a face: closed sets
   // Near miss across the box's diagonal: only an edge cross-product axis separates it.
@@ -63,7 +63,8 @@ TEST(TriangleBoxOverlap, AgreesWithDistanceToBox) {
       EXPECT_TRUE(o) << trial;
     }
     // And overlap means the box centre region is within the triangle's reach: distance from the box to the
-    // triangle is zero, so some box point has distance 0; check via distance from the closest point to the box.
+    // triangle is zero, so some box point has distance 0; check via distance from the closest point to the
+    // box.
     if (o) {
       ++overlaps;
       // The closest point on the triangle to the box centre is within the box's half-diagonal.
@@ -84,7 +85,8 @@ TEST(PointTriangleDistance, MatchesDenseSampling) {
     double best = HUGE_VAL;
     const int n = 200;
     for (int s = 0; s <= n; ++s)
-      for (int t = 0; s + t <= n; ++t) best = std::min(best, norm2(p - (a + (b - a) * (double(s) / n) + (c - a) * (double(t) / n))));
+      for (int t = 0; s + t <= n; ++t)
+        best = std::min(best, norm2(p - (a + (b - a) * (double(s) / n) + (c - a) * (double(t) / n))));
     EXPECT_LE(cp.dist2, best + 1e-12);
     // The closest point is on the triangle and at the stated distance.
     EXPECT_NEAR(norm2(p - cp.point), cp.dist2, 1e-9);
@@ -106,8 +108,9 @@ TEST(PointTriangleDistance, DegenerateTrianglesGiveFiniteDistances) {
   EXPECT_FALSE(is_degenerate(a, b, {0, 1, 0}));
 }
 
-// frame_dist2(): closest_on_triangle()'s squared distance within rounding, for points in every Voronoi region of
-// ordinary, obtuse, sliver, collinear (flagged and not) and coincident triangles; for a sliver within its width.
+// frame_dist2(): closest_on_triangle()'s squared distance within rounding, for points in every Voronoi region
+// of ordinary, obtuse, sliver, collinear (flagged and not) and coincident triangles; for a sliver within its
+// width.
 TEST(PointTriangleDistance, FrameEqualsClosestPoint) {
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> u(-3, 3);
@@ -116,17 +119,17 @@ TEST(PointTriangleDistance, FrameEqualsClosestPoint) {
     Vec3 a = rand_vec(), b = rand_vec(), c = rand_vec();
     double width = 0;  // how far the face may lie from the edges
     if (t % 10 == 1) c = a + (b - a) * 0.37 + Vec3{1e-9, 0, 0}, width = 1e-9;  // a sliver
-    if (t % 10 == 2) c = a + (b - a) * 2.0;                                     // collinear
-    if (t % 10 == 3) b = c = a;                                                 // a point
-    if (t % 10 == 4) c = a + (b - a) * 0.5 + Vec3{0, 0, 0.05};                  // obtuse
+    if (t % 10 == 2) c = a + (b - a) * 2.0;                                    // collinear
+    if (t % 10 == 3) b = c = a;                                                // a point
+    if (t % 10 == 4) c = a + (b - a) * 0.5 + Vec3{0, 0, 0.05};                 // obtuse
     const bool flagged = (t % 20 == 2 || t % 10 == 3) && is_degenerate(a, b, c);
     const TriangleFrame f = triangle_frame(a, b, c, flagged);
     for (int q = 0; q < 60; ++q) {
       Vec3 p = a + (b - a) * u(rng) + (c - a) * u(rng);  // in the plane, in any region
       if (q % 3 == 1) p = p + Vec3{0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)};
       if (q % 3 == 2) p = rand_vec() * 4.0;
-      // The reference takes a degenerate triangle by its edges whether flagged or not (the scalar region tests
-      // on an unflagged collinear triangle may stop at one of its edges).
+      // The reference takes a degenerate triangle by its edges whether flagged or not (the scalar region
+      // tests on an unflagged collinear triangle may stop at one of its edges).
       const double want = closest_on_triangle(p, a, b, c, flagged || is_degenerate(a, b, c)).dist2;
       const double got = frame_dist2(f, p);
       const double scale = 1 + norm2(p - a) + norm2(b - a) + norm2(c - a);
@@ -137,15 +140,17 @@ TEST(PointTriangleDistance, FrameEqualsClosestPoint) {
   }
 }
 
-// frame_dist2_batch(): closest_on_triangle()'s squared distance within rounding, a different triangle in every lane
-// (ordinary, obtuse, sliver, collinear and coincident ones mixed), for batches of every length up to 70 (partial
-// groups of eight), with points in every region of their triangles, at grid-local coordinates up to a few hundred.
+// frame_dist2_batch(): closest_on_triangle()'s squared distance within rounding, a different triangle in
+// every lane (ordinary, obtuse, sliver, collinear and coincident ones mixed), for batches of every length up
+// to 70 (partial groups of eight), with points in every region of their triangles, at grid-local coordinates
+// up to a few hundred.
 TEST(PointTriangleDistance, FrameBatchEqualsClosestPoint) {
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> u(-3, 3);
   std::uniform_int_distribution<uint32_t> column(0, 400);
   auto rand_vec = [&] { return Vec3{u(rng), u(rng), u(rng)}; };
-  std::printf("frame_dist2_batch: %s\n", frame_dist2_batch_avx512() ? "AVX-512, eight lanes" : "one at a time");
+  std::printf("frame_dist2_batch: %s\n",
+              frame_dist2_batch_avx512() ? "AVX-512, eight lanes" : "one at a time");
   for (uint32_t n = 1; n <= 70; ++n) {
     const double y = 100 + u(rng) * 30 + 0.5, z = 200 + u(rng) * 30 + 0.5;
     std::vector<TriangleFrame> frames(n);
@@ -160,10 +165,10 @@ TEST(PointTriangleDistance, FrameBatchEqualsClosestPoint) {
       const double scale = c % 5 == 0 ? 40.0 : 1.0;
       Vec3 a = p + rand_vec() * scale, b = p + rand_vec() * scale, d = p + rand_vec() * scale;
       if (c % 10 == 1) d = a + (b - a) * 0.37 + Vec3{1e-9, 0, 0}, width[c] = 1e-9;  // a sliver
-      if (c % 10 == 2) d = a + (b - a) * 2.0;                                     // collinear
-      if (c % 10 == 3) b = d = a;                                                 // a point
-      if (c % 10 == 4) d = a + (b - a) * 0.5 + Vec3{0, 0, 0.05};                  // obtuse
-      if (c % 10 == 6) d = p + (a - p) * -0.5 + (b - p) * -0.5;                   // p inside, in the plane
+      if (c % 10 == 2) d = a + (b - a) * 2.0;                                       // collinear
+      if (c % 10 == 3) b = d = a;                                                   // a point
+      if (c % 10 == 4) d = a + (b - a) * 0.5 + Vec3{0, 0, 0.05};                    // obtuse
+      if (c % 10 == 6) d = p + (a - p) * -0.5 + (b - p) * -0.5;                     // p inside, in the plane
       flagged[c] = (c % 20 == 2 || c % 10 == 3) && is_degenerate(a, b, d);
       frames[c] = triangle_frame(a, b, d, flagged[c]);
       corners[3 * c] = a, corners[3 * c + 1] = b, corners[3 * c + 2] = d;
@@ -192,7 +197,8 @@ TEST(TriangleVoxelTest, EqualsSeparatingAxisTest) {
   int overlaps = 0;
   for (int q = 0; q < 4000; ++q) {
     Vec3 v[3];
-    for (auto& x : v) x = q % 2 ? Vec3{u(rng), u(rng), u(rng)} : Vec3{h(rng) * 0.5, h(rng) * 0.5, h(rng) * 0.5};
+    for (auto& x : v)
+      x = q % 2 ? Vec3{u(rng), u(rng), u(rng)} : Vec3{h(rng) * 0.5, h(rng) * 0.5, h(rng) * 0.5};
     if (q % 7 == 0) v[2] = v[1];  // a segment
     const TriangleVoxelTest test(v[0], v[1], v[2]);
     for (int k = -1; k <= 3; ++k)
@@ -201,7 +207,8 @@ TEST(TriangleVoxelTest, EqualsSeparatingAxisTest) {
           // Only voxels that meet the bounding box are asked.
           const Vec3 lo = vmin(v[0], vmin(v[1], v[2])), hi = vmax(v[0], vmax(v[1], v[2]));
           if (i + 1 < lo.x || i > hi.x || j + 1 < lo.y || j > hi.y || k + 1 < lo.z || k > hi.z) continue;
-          const bool want = triangle_box_overlap({i + 0.5, j + 0.5, k + 0.5}, {0.5, 0.5, 0.5}, v[0], v[1], v[2]);
+          const bool want =
+              triangle_box_overlap({i + 0.5, j + 0.5, k + 0.5}, {0.5, 0.5, 0.5}, v[0], v[1], v[2]);
           ASSERT_EQ(test.overlaps(i, j, k), want) << q << " " << i << " " << j << " " << k;
           overlaps += want;
         }
@@ -220,10 +227,11 @@ TEST(TriangleVoxelTest, EqualsSeparatingAxisTest) {
       }
   }
   EXPECT_GT(overlaps, 5000);
-  // A face of the mesh's bounding box lies on a voxel face (x = 132) far from the origin: the contact must hold
-  // (a triangle of hinge.stl at resolution 128, whose loss let the flood fill leak).
+  // A face of the mesh's bounding box lies on a voxel face (x = 132) far from the origin: the contact must
+  // hold (a triangle of hinge.stl at resolution 128, whose loss let the flood fill leak).
   const Vec3 a{93.600001441955513, 9.3366791017587278, 15.666380665313019};
-  const Vec3 b{132, 9.3366791017587278, 15.666380665313019}, c{93.600001441955513, 9.6831622430448405, 14.373286231448038};
+  const Vec3 b{132, 9.3366791017587278, 15.666380665313019},
+      c{93.600001441955513, 9.6831622430448405, 14.373286231448038};
   EXPECT_TRUE(TriangleVoxelTest(a, b, c).overlaps(132, 9, 15));
   EXPECT_TRUE(triangle_box_overlap({132.5, 9.5, 15.5}, {0.5, 0.5, 0.5}, a, b, c));
 }
@@ -249,9 +257,9 @@ TEST(TriangleBvh, NearestEqualsBruteForce) {
   }
 }
 
-// Triangles that stress nearest-triangle searches, at grid-like coordinates (20..60): an icosphere (whose centre is
-// equidistant from every triangle), slivers, a zero-area triangle and duplicates, and a 96-sided prism around the
-// axis x = y = 25.5 (points on the axis are equidistant from its 192 side triangles).
+// Triangles that stress nearest-triangle searches, at grid-like coordinates (20..60): an icosphere (whose
+// centre is equidistant from every triangle), slivers, a zero-area triangle and duplicates, and a 96-sided
+// prism around the axis x = y = 25.5 (points on the axis are equidistant from its 192 side triangles).
 std::vector<Triangle> hard_triangles() {
   TriangleMesh m = test::make_icosphere({40.3, 61.7, 35.2}, 12.0, 3);
   const size_t nv = m.vertices.size();
@@ -295,8 +303,8 @@ std::pair<uint32_t, double> brute_nearest(const std::vector<Triangle>& tris, Vec
 }
 
 // The block query must give exactly the brute-force distance (and the lowest-index triangle among equals) for
-// every active lane, including where candidate lists overflow into the scalar fallback: with the widest kernel
-// this CPU has and with the eight-lane kernel of other CPUs.
+// every active lane, including where candidate lists overflow into the scalar fallback: with the widest
+// kernel this CPU has and with the eight-lane kernel of other CPUs.
 TEST(TriangleBvh, BlockQueryEqualsBruteForce) {
   std::vector<Triangle> tris = hard_triangles();
   const TriangleBvh bvh(std::move(tris));
@@ -306,8 +314,8 @@ TEST(TriangleBvh, BlockQueryEqualsBruteForce) {
   std::uniform_int_distribution<int> coin(0, 3);
   int checked = 0;
   for (int q = 0; q < 3000; ++q) {
-    // A 4x2x2 block of voxel centres; every fifth block sits at the sphere's centre, every seventh on the prism's
-    // axis.
+    // A 4x2x2 block of voxel centres; every fifth block sits at the sphere's centre, every seventh on the
+    // prism's axis.
     Vec3 base{std::floor(u(rng)) + 0.5, std::floor(u(rng)) + 0.5, std::floor(u(rng)) + 0.5};
     if (q % 5 == 0) base = {39.5, 61.5, 34.5};
     if (q % 7 == 0) base = {25.5, 25.5, 17.5};
@@ -335,12 +343,14 @@ TEST(TriangleBvh, BlockQueryEqualsBruteForce) {
     }
   }
   EXPECT_GT(checked, 40000);
-  if (!TriangleBvh::block_avx512()) GTEST_LOG_(INFO) << "no AVX-512 here: both runs used the eight-lane kernel";
+  if (!TriangleBvh::block_avx512())
+    GTEST_LOG_(INFO) << "no AVX-512 here: both runs used the eight-lane kernel";
 }
 
-// Scattering triangles over the surface voxels gives, for every surface voxel from scan conversion, exactly the
-// brute-force nearest triangle (the lowest index among equals, so ties at the icosphere's and prism's equidistant
-// centres are tested); voxels called surface that no triangle touches go to the tree, given or built on demand.
+// Scattering triangles over the surface voxels gives, for every surface voxel from scan conversion, exactly
+// the brute-force nearest triangle (the lowest index among equals, so ties at the icosphere's and prism's
+// equidistant centres are tested); voxels called surface that no triangle touches go to the tree, given or
+// built on demand.
 TEST(SurfaceVoxelDistance, EqualsBruteForce) {
   const std::vector<Triangle> tris = hard_triangles();
   GridSpec g;
@@ -363,18 +373,21 @@ TEST(SurfaceVoxelDistance, EqualsBruteForce) {
   const TriangleBvh bvh(tris);
   for (bool with_tree : {false, true}) {
     const std::vector<Triangle>& prims = with_tree ? bvh.triangles() : tris;
-    const auto hits = surface_voxel_distance(g, prims, with_tree ? &bvh : nullptr, seeds, row_start, progress);
+    const auto hits =
+        surface_voxel_distance(g, prims, with_tree ? &bvh : nullptr, seeds, row_start, progress);
     ASSERT_EQ(hits.size(), seeds.size());
     for (size_t s = 0; s < seeds.size(); ++s) {
       const Vec3 p = g.corner_local(seeds[s]) + Vec3{0.5, 0.5, 0.5};
       const auto [best_t, best] = brute_nearest(prims, p, HUGE_VAL);
       ASSERT_EQ(hits[s].dist2, best) << "seed " << s;
-      const bool fallback = best > 0.75 + 1e-9;  // squared distance beyond sqrt(3)/2: only the three far voxels
+      const bool fallback =
+          best > 0.75 + 1e-9;  // squared distance beyond sqrt(3)/2: only the three far voxels
       if (!fallback || with_tree) {
         ASSERT_EQ(hits[s].triangle, best_t) << "seed " << s;
       }
-      const ClosestPoint cp = closest_on_triangle(p, prims[hits[s].triangle].a, prims[hits[s].triangle].b,
-                                                  prims[hits[s].triangle].c, prims[hits[s].triangle].degenerate);
+      const ClosestPoint cp =
+          closest_on_triangle(p, prims[hits[s].triangle].a, prims[hits[s].triangle].b,
+                              prims[hits[s].triangle].c, prims[hits[s].triangle].degenerate);
       EXPECT_EQ(cp.dist2, hits[s].dist2);
       EXPECT_EQ(cp.feature, hits[s].feature);
     }
@@ -411,10 +424,9 @@ TEST(FastWindingNumber, InsideOneOutsideZeroAndCloseToExact) {
   EXPECT_NEAR(wo({0, 0, 0}), 5.0 / 6.0, 0.01);
 }
 
-
-// The two-step fill (row ends, then span fill from seeds) against a plain 6-connected breadth-first search from
-// the border, on random grids: noise at several densities (many small pockets, corridors and cavities) and a
-// hollow box with a hole through it.
+// The two-step fill (row ends, then span fill from seeds) against a plain 6-connected breadth-first search
+// from the border, on random grids: noise at several densities (many small pockets, corridors and cavities)
+// and a hollow box with a hole through it.
 TEST(FloodFill, EqualsBreadthFirstSearch) {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 12; ++trial) {
@@ -536,7 +548,8 @@ TEST(VoxelStates, GrownRowSpansAreTheUnionOverTheSquare) {
               const RowSpan& o = in[size_t(jj) + size_t(kk) * g.ny];
               if (o.lo < o.hi) lo = std::min(lo, o.lo), hi = std::max(hi, o.hi);
             }
-          const RowSpan want = lo < hi ? RowSpan{std::max(0, lo - w), std::min(int(g.nx), hi + w)} : RowSpan{0, 0};
+          const RowSpan want =
+              lo < hi ? RowSpan{std::max(0, lo - w), std::min(int(g.nx), hi + w)} : RowSpan{0, 0};
           const RowSpan& got = out[size_t(j) + size_t(k) * g.ny];
           ASSERT_EQ(got.lo, want.lo) << trial << " " << w << " " << j << " " << k;
           ASSERT_EQ(got.hi, want.hi) << trial << " " << w << " " << j << " " << k;
@@ -554,7 +567,8 @@ TEST(VoxelStates, SurfaceSeedsAreTheSurfaceVoxelsInOrder) {
     g.nx = 70 + uint32_t(trial), g.ny = 5 + uint32_t(trial), g.nz = 3 + uint32_t(trial);
     g.voxel_size = 1;
     VoxelStates state(g.count());
-    for (auto& v : state) v = uint8_t(rng() % 100 < uint32_t(trial * 10) ? kSurface : rng() % 2 ? kOpen : kExterior);
+    for (auto& v : state)
+      v = uint8_t(rng() % 100 < uint32_t(trial * 10) ? kSurface : rng() % 2 ? kOpen : kExterior);
     std::vector<uint64_t> seeds, expected;
     std::vector<size_t> row_start;
     surface_seeds(g, state, seeds, row_start);
@@ -574,13 +588,13 @@ TEST(VoxelStates, SurfaceSeedsAreTheSurfaceVoxelsInOrder) {
 
 // edt_nearest_seed(): every voxel's nearest seed at the brute-force squared distance, with and without caps
 // (within the cap exact, beyond it no seed nearer than the cap), on grids with few, many and no seeds.
-// chamfer_propagate(): the same bytes as the passes written out voxel by voxel (Borgefors 1996: in raster order
-// each voxel of the spans takes the minimum over its causal neighbours in the grid plus their weights, then
-// the mirror pass), for both masks, on grids small enough that spans touch the grid's faces (where rows lose
-// neighbours), with and without spans, and with more threads than slices.
+// chamfer_propagate(): the same bytes as the passes written out voxel by voxel (Borgefors 1996: in raster
+// order each voxel of the spans takes the minimum over its causal neighbours in the grid plus their weights,
+// then the mirror pass), for both masks, on grids small enough that spans touch the grid's faces (where rows
+// lose neighbours), with and without spans, and with more threads than slices.
 TEST(ChamferDistance, EqualsVoxelByVoxelPasses) {
-  // The masks written out here again, not taken from chamfer_distance.cpp: the reference must not share the code
-  // (or a mistake in the weights) that it checks.
+  // The masks written out here again, not taken from chamfer_distance.cpp: the reference must not share the
+  // code (or a mistake in the weights) that it checks.
   struct Off {
     int di, dj, dk;
     float w;
@@ -607,7 +621,8 @@ TEST(ChamferDistance, EqualsVoxelByVoxelPasses) {
     g.voxel_size = 1;
     const size_t n = g.count();
     std::vector<float> start(n, HUGE_VALF);
-    for (int s = 0, seeds = 1 + int(rng() % 12); s < seeds; ++s) start[rng() % n] = float(rng() % 1000) / 997.0f;
+    for (int s = 0, seeds = 1 + int(rng() % 12); s < seeds; ++s)
+      start[rng() % n] = float(rng() % 1000) / 997.0f;
     std::vector<RowSpan> spans(size_t(g.ny) * g.nz);
     for (RowSpan& sp : spans) {
       const int a = int(rng() % (g.nx + 1)), b = int(rng() % (g.nx + 1));
@@ -641,7 +656,8 @@ TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
   // voxels) cannot reach every voxel's nearest seed and lines take the envelope instead, and z-lines (13).
   for (int trial = 0; trial < 14; ++trial) {
     GridSpec g;
-    g.nx = trial == 8 ? 70 : 5 + uint32_t(trial * 3), g.ny = 4 + uint32_t(trial * 2), g.nz = 3 + uint32_t(trial);
+    g.nx = trial == 8 ? 70 : 5 + uint32_t(trial * 3), g.ny = 4 + uint32_t(trial * 2),
+    g.nz = 3 + uint32_t(trial);
     if (trial >= 10) g.nx = 150 + 90 * uint32_t(trial - 10), g.ny = 4, g.nz = 3;
     if (trial == 12) g.nx = 37, g.ny = 300, g.nz = 3;
     if (trial == 13) g.nx = 5, g.ny = 3, g.nz = 160;
@@ -656,8 +672,8 @@ TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
         ++row_start[v / g.nx + 1];
       }
     for (size_t r = 1; r < row_start.size(); ++r) row_start[r] += row_start[r - 1];
-    const std::vector<int64_t> global_caps = trial >= 10 ? std::vector<int64_t>{kEdtInf, 9, 20000}
-                                                  : std::vector<int64_t>{kEdtInf, 2, 9, 200};
+    const std::vector<int64_t> global_caps =
+        trial >= 10 ? std::vector<int64_t>{kEdtInf, 9, 20000} : std::vector<int64_t>{kEdtInf, 2, 9, 200};
     for (int64_t cap : global_caps) {
       std::vector<uint32_t> words(n);
       std::vector<uint32_t> nearest(n, 7u);
@@ -699,7 +715,8 @@ TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
               ASSERT_NE(nearest[v], kNoSeed) << trial << " " << v;
               const Vec3 c = g.corner_local(seeds[nearest[v]]);
               const int64_t dx = int64_t(c.x) - i, dy = int64_t(c.y) - j, dz = int64_t(c.z) - k;
-              ASSERT_EQ(dx * dx + dy * dy + dz * dz, best) << "trial " << trial << " voxel " << v << " cap " << cap;
+              ASSERT_EQ(dx * dx + dy * dy + dz * dz, best)
+                  << "trial " << trial << " voxel " << v << " cap " << cap;
               ASSERT_EQ(d2[v], best);
             } else if (nearest[v] != kNoSeed) {
               ASSERT_GT(d2[v], line_cap) << "trial " << trial << " voxel " << v;
@@ -709,8 +726,9 @@ TEST(EuclideanDistanceTransform, NearestSeedEqualsBruteForce) {
   }
 }
 
-// edt_nearest_seed() over a region: words outside it untouched, every voxel in it handed to the last pass once, and
-// every voxel whose nearer voxels all lie in the region (the contract) at its brute-force nearest distance.
+// edt_nearest_seed() over a region: words outside it untouched, every voxel in it handed to the last pass
+// once, and every voxel whose nearer voxels all lie in the region (the contract) at its brute-force nearest
+// distance.
 TEST(EuclideanDistanceTransform, RegionHoldsTheBallsItNeeds) {
   std::mt19937 rng(11);
   size_t checked = 0, skipped = 0;
@@ -742,7 +760,9 @@ TEST(EuclideanDistanceTransform, RegionHoldsTheBallsItNeeds) {
       region[row] = {std::max(0, lo - widen(rng)), std::min(int(g.nx), hi + widen(rng))};
     }
     for (size_t r = 1; r < row_start.size(); ++r) row_start[r] += row_start[r - 1];
-    auto in = [&](uint32_t i, uint32_t j, uint32_t k) { return region[j + size_t(k) * g.ny].contains(int(i)); };
+    auto in = [&](uint32_t i, uint32_t j, uint32_t k) {
+      return region[j + size_t(k) * g.ny].contains(int(i));
+    };
     constexpr uint32_t kUntouched = 0xDEADBEEFu;
     std::vector<uint32_t> words(n, kUntouched), nearest(n, kUntouched);
     std::vector<int> finished(n, 0);
@@ -824,8 +844,8 @@ TEST(OrientFaces, FlipsTheMinorityAndTurnsClosedMeshesOutward) {
   EXPECT_EQ(t2.flips, 12u);
   for (size_t t = 12; t < 24; ++t) EXPECT_EQ(t2.flipped[t], 1) << t;
   EXPECT_EQ(t2.non_orientable, 0u);
-  // A hollow cube: the cavity's faces point into it (negative volume, inside the outer cube), and an inner part
-  // pointing outward: both are left as they are; the cavity with one face reversed is mended to inward.
+  // A hollow cube: the cavity's faces point into it (negative volume, inside the outer cube), and an inner
+  // part pointing outward: both are left as they are; the cavity with one face reversed is mended to inward.
   TriangleMesh hollow = cube;
   const TriangleMesh cavity =
       flipped(test::make_box({0.25, 0.25, 0.25}, {0.75, 0.75, 0.75}), {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});

@@ -1,5 +1,6 @@
-// The shared real meshes (../shared/data/meshes, see its SOURCES.md): every format loads, formats agree, holes are
-// detected, degenerate faces give no NaN, extreme coordinates are stable, and the file formats round-trip.
+// The shared real meshes (../shared/data/meshes, see its SOURCES.md): every format loads, formats agree,
+// holes are detected, degenerate faces give no NaN, extreme coordinates are stable, and the file formats
+// round-trip.
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
@@ -78,9 +79,9 @@ TEST(SharedMeshes, TheSameMeshInTwoFormatsGivesTheSameVoxmap) {
   EXPECT_EQ(a.classes, b.classes);
 }
 
-// On a closed mesh the flood fill cannot leak, so the winding-number check is skipped (and its tree not built).
-// The claim is checked here against the winding number itself: no voxel that the flood fill calls exterior is
-// inside by winding number.
+// On a closed mesh the flood fill cannot leak, so the winding-number check is skipped (and its tree not
+// built). The claim is checked here against the winding number itself: no voxel that the flood fill calls
+// exterior is inside by winding number.
 TEST(SharedMeshes, ClosedMeshesGiveNoLeakWarning) {
   for (const char* f : {"armadillo.off", "spot_triangulated.obj", "fandisk.off", "lever.stl", "hinge.stl"}) {
     auto m = load_mesh(mesh_path(f));
@@ -151,19 +152,22 @@ TEST(SharedMeshes, DracoReferencesOutOfRangeAreErrors) {
     j += idx;
     j += R"(,"extensions":{"KHR_draco_mesh_compression":{"bufferView":)";
     j += bv;
-    j += R"(,"attributes":{"POSITION":0}}}}]}],"accessors":[{"componentType":5126,"count":3,"type":"VEC3"}],)";
+    j +=
+        R"(,"attributes":{"POSITION":0}}}}]}],"accessors":[{"componentType":5126,"count":3,"type":"VEC3"}],)";
     j += rest;
     j += "}";
     return j;
   };
-  const char* buffer = R"("buffers":[{"byteLength":4,"uri":"data:application/octet-stream;base64,AAAAAA=="}],)";
+  const char* buffer =
+      R"("buffers":[{"byteLength":4,"uri":"data:application/octet-stream;base64,AAAAAA=="}],)";
   const struct {
     std::string json;
     const char* says;
   } cases[] = {
       {gltf("0", "0", R"("bufferViews":[{"buffer":0,"byteLength":8}])"), "buffer that does not exist"},
       {gltf("3", "0", R"("bufferViews":[])"), "bufferView that does not exist"},
-      {gltf("0", "0", (std::string(buffer) + R"("bufferViews":[{"buffer":0,"byteOffset":2,"byteLength":8}])").c_str()),
+      {gltf("0", "0",
+            (std::string(buffer) + R"("bufferViews":[{"buffer":0,"byteOffset":2,"byteLength":8}])").c_str()),
        "outside its buffer"},
       {gltf("0", "7", (std::string(buffer) + R"("bufferViews":[{"buffer":0,"byteLength":4}])").c_str()),
        "indices accessor"},
@@ -195,8 +199,8 @@ TEST(SharedMeshes, DegenerateTrianglesGiveNoNaN) {
   }
 }
 
-// An assembly's union boundary is cut into pieces by whichever threads are free; the voxmap must not depend on
-// them (the EDT takes its triangles from the pieces, so their order once decided equidistant ties).
+// An assembly's union boundary is cut into pieces by whichever threads are free; the voxmap must not depend
+// on them (the EDT takes its triangles from the pieces, so their order once decided equidistant ties).
 TEST(SharedMeshes, AssemblyVoxmapsDoNotDependOnThreads) {
   auto m = load_mesh(mesh_path("cycloidal.ply"));
   ASSERT_TRUE(m.ok());
@@ -230,7 +234,8 @@ TEST(SharedMeshes, HugeOffsetsAndTinyScalesAreStable) {
   for (auto& p : big.vertices) p = p * 1024.0;  // a power of two: the scaled copy is exact
   const VoxmapData s = voxelize_ok(adis.value(), opt), l = voxelize_ok(big, opt);
   EXPECT_EQ(s.classes, l.classes);
-  for (size_t v = 0; v < s.count(); ++v) ASSERT_NEAR(double(s.values[v]) * 1024.0, l.values[v], 1e-6 * l.voxel_size);
+  for (size_t v = 0; v < s.count(); ++v)
+    ASSERT_NEAR(double(s.values[v]) * 1024.0, l.values[v], 1e-6 * l.voxel_size);
 }
 
 TEST(SharedMeshes, VxmAndVdbRoundTrips) {
@@ -254,14 +259,15 @@ TEST(SharedMeshes, VxmAndVdbRoundTrips) {
   ASSERT_TRUE(vdb.ok()) << vdb.status().message();
   EXPECT_NEAR(vdb->voxel_size, v.voxel_size, 1e-12 * v.voxel_size);
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(vdb->origin[a], v.origin[a], 1e-9);
-  // OpenVDB stores minus our values; inactive (far exterior) voxels read as its background, -band_out voxels here.
+  // OpenVDB stores minus our values; inactive (far exterior) voxels read as its background, -band_out voxels
+  // here.
   for (size_t i = 0; i < v.count(); ++i) ASSERT_FLOAT_EQ(vdb->values[i], v.values[i]) << i;
 }
 
 TEST(SharedMeshes, CorruptFilesGiveErrorsNotCrashes) {
   test::TempDir tmp;
-  const char* sources[] = {"lever.stl", "hinge.stl", "spot_triangulated.obj", "fandisk.off", "cycloidal.ply",
-                           "2CylinderEngine.glb", "2CylinderEngine.gltf"};
+  const char* sources[] = {"lever.stl",     "hinge.stl",           "spot_triangulated.obj", "fandisk.off",
+                           "cycloidal.ply", "2CylinderEngine.glb", "2CylinderEngine.gltf"};
   for (const char* f : sources) {
     auto bytes = read_file_bytes(mesh_path(f));
     ASSERT_TRUE(bytes.ok());

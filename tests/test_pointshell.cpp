@@ -38,7 +38,9 @@ double mesh_area(const TriangleMesh& m) {
   return a;
 }
 
-Vec3 at(const std::array<float, 3>& v) { return {v[0], v[1], v[2]}; }
+Vec3 at(const std::array<float, 3>& v) {
+  return {v[0], v[1], v[2]};
+}
 
 // Random points uniform by area on the mesh (a different generator from the sampler's).
 std::vector<Vec3> area_samples(const TriangleMesh& m, size_t n, unsigned seed) {
@@ -52,11 +54,13 @@ std::vector<Vec3> area_samples(const TriangleMesh& m, size_t n, unsigned seed) {
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<Vec3> out;
   for (size_t i = 0; i < n; ++i) {
-    const size_t t = std::min(cdf.size() - 1, size_t(std::lower_bound(cdf.begin(), cdf.end(), u(rng) * a) - cdf.begin()));
+    const size_t t =
+        std::min(cdf.size() - 1, size_t(std::lower_bound(cdf.begin(), cdf.end(), u(rng) * a) - cdf.begin()));
     double r1 = u(rng), r2 = u(rng);
     if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
     const auto& f = m.triangles[t];
-    out.push_back(m.vertices[f[0]] + (m.vertices[f[1]] - m.vertices[f[0]]) * r1 + (m.vertices[f[2]] - m.vertices[f[0]]) * r2);
+    out.push_back(m.vertices[f[0]] + (m.vertices[f[1]] - m.vertices[f[0]]) * r1 +
+                  (m.vertices[f[2]] - m.vertices[f[0]]) * r2);
   }
   return out;
 }
@@ -137,7 +141,8 @@ TEST(PointShell, CoverageHoldsOnSharedMeshesAndCountFollowsTheArea) {
       for (const auto& p : s.points) pts.push_back(at(p));
       const PointGrid grid(pts, spacing);
       double worst = 0;
-      for (const Vec3& q : area_samples(m, 20000, 99)) worst = std::max(worst, std::sqrt(grid.nearest2_within(q, 2 * spacing)));
+      for (const Vec3& q : area_samples(m, 20000, 99))
+        worst = std::max(worst, std::sqrt(grid.nearest2_within(q, 2 * spacing)));
       EXPECT_LE(worst, spacing) << name << " " << sampling_name(method);
       EXPECT_LE(worst, s.coverage + 1e-6 * spacing) << name;
       // Count near area / S^2 (Poisson: 2 / sqrt(3) A / S^2; voxels: A / S^2 times 1 .. sqrt(3)).
@@ -156,8 +161,8 @@ TEST(PointShell, PoissonPointsAreSpreadOut) {
   std::vector<Vec3> pts;
   for (const auto& p : s.points) pts.push_back(at(p));
   const PointGrid grid(pts, 0.08);
-  // Blue noise: the nearest neighbour is rarely much closer than the spacing (uniform random points would have
-  // about a third of their nearest neighbours within a third of it).
+  // Blue noise: the nearest neighbour is rarely much closer than the spacing (uniform random points would
+  // have about a third of their nearest neighbours within a third of it).
   size_t close = 0;
   for (size_t i = 0; i < pts.size(); ++i) {
     double best = HUGE_VAL;
@@ -183,7 +188,9 @@ TEST(MassProperties, BoxAndOffCentreBoxMatchTheClosedForm) {
     EXPECT_NEAR(p.volume, a * b * c, 1e-12);
     EXPECT_NEAR(p.mass, mass, 1e-9);
     EXPECT_NEAR(norm(p.center_of_mass - (lo + Vec3{a, b, c} * 0.5)), 0, 1e-12);
-    const double want[3][3] = {{mass * (b * b + c * c) / 12, 0, 0}, {0, mass * (a * a + c * c) / 12, 0}, {0, 0, mass * (a * a + b * b) / 12}};
+    const double want[3][3] = {{mass * (b * b + c * c) / 12, 0, 0},
+                               {0, mass * (a * a + c * c) / 12, 0},
+                               {0, 0, mass * (a * a + b * b) / 12}};
     expect_matrix_near(p.inertia, want, 1e-9 * mass);
     EXPECT_NEAR(p.principal_moments[0], want[2][2], 1e-9 * mass);  // ascending: smallest about z (a, b short)
     EXPECT_NEAR(p.principal_moments[2], want[0][0], 1e-9 * mass);
@@ -193,14 +200,16 @@ TEST(MassProperties, BoxAndOffCentreBoxMatchTheClosedForm) {
 TEST(MassProperties, RotatedBoxHasPrincipalAxesAlongItsSides) {
   TriangleMesh m = test::make_box({-1, -2, -4}, {1, 2, 4});  // sides 2, 4, 8
   const double ang = 0.4;
-  for (Vec3& v : m.vertices) v = {std::cos(ang) * v.x - std::sin(ang) * v.y, std::sin(ang) * v.x + std::cos(ang) * v.y, v.z};
+  for (Vec3& v : m.vertices)
+    v = {std::cos(ang) * v.x - std::sin(ang) * v.y, std::sin(ang) * v.x + std::cos(ang) * v.y, v.z};
   const MassProperties p = with_density(mesh_mass_properties(m.vertices, m.triangles), 1);
   const double mass = 64;
   EXPECT_NEAR(p.principal_moments[0], mass * (4 + 16) / 12, 1e-9);   // about the long side (z)
   EXPECT_NEAR(p.principal_moments[1], mass * (4 + 64) / 12, 1e-9);   // about the middle one
   EXPECT_NEAR(p.principal_moments[2], mass * (16 + 64) / 12, 1e-9);  // about the short one
   EXPECT_NEAR(std::fabs(p.principal_axes[0][2]), 1, 1e-9);
-  EXPECT_NEAR(std::fabs(p.principal_axes[1][0] * -std::sin(ang) + p.principal_axes[1][1] * std::cos(ang)), 1, 1e-9);
+  EXPECT_NEAR(std::fabs(p.principal_axes[1][0] * -std::sin(ang) + p.principal_axes[1][1] * std::cos(ang)), 1,
+              1e-9);
   // Right-handed, orthonormal.
   const Vec3 e0{p.principal_axes[0][0], p.principal_axes[0][1], p.principal_axes[0][2]};
   const Vec3 e1{p.principal_axes[1][0], p.principal_axes[1][1], p.principal_axes[1][2]};
@@ -246,7 +255,8 @@ TEST(MassProperties, OpenMeshFallsBackToItsVoxelization) {
 TEST(PointShell, HierarchySpheresContainTheirPointsAndTileTheRanges) {
   auto mesh = load_mesh(test::mesh_path("fandisk.off"));
   ASSERT_TRUE(mesh.ok());
-  const PointShellData s = build(mesh.value(), VS_SAMPLING_POISSON, norm(mesh->bbox_max() - mesh->bbox_min()) / 80);
+  const PointShellData s =
+      build(mesh.value(), VS_SAMPLING_POISSON, norm(mesh->bbox_max() - mesh->bbox_min()) / 80);
   ASSERT_GT(s.nodes.size(), 10u);
   EXPECT_EQ(s.nodes[0].first, 0u);
   EXPECT_EQ(s.nodes[0].count, s.points.size());
@@ -255,7 +265,8 @@ TEST(PointShell, HierarchySpheresContainTheirPointsAndTileTheRanges) {
   for (uint32_t i = 0; i < s.nodes.size(); ++i) {
     const vs_pointshell_node& n = s.nodes[i];
     for (uint32_t k = n.first; k < n.first + n.count; ++k) {
-      const float dx = s.points[k][0] - n.centre[0], dy = s.points[k][1] - n.centre[1], dz = s.points[k][2] - n.centre[2];
+      const float dx = s.points[k][0] - n.centre[0], dy = s.points[k][1] - n.centre[1],
+                  dz = s.points[k][2] - n.centre[2];
       ASSERT_LE(std::sqrt(dx * dx + dy * dy + dz * dz), n.radius);  // in float, as a runtime would test
     }
     ASSERT_GE(n.representative, n.first);
@@ -307,9 +318,21 @@ TEST(PointShellFile, RoundTripKeepsEveryField) {
 TEST(PointShellFile, HeaderHasTheSpecifiedLayout) {
   const PointShellData s = small_shell();
   const std::string b = encode_pointshell(s);
-  auto u32 = [&](size_t o) { uint32_t v; std::memcpy(&v, b.data() + o, 4); return v; };
-  auto u64 = [&](size_t o) { uint64_t v; std::memcpy(&v, b.data() + o, 8); return v; };
-  auto f64 = [&](size_t o) { double v; std::memcpy(&v, b.data() + o, 8); return v; };
+  auto u32 = [&](size_t o) {
+    uint32_t v;
+    std::memcpy(&v, b.data() + o, 4);
+    return v;
+  };
+  auto u64 = [&](size_t o) {
+    uint64_t v;
+    std::memcpy(&v, b.data() + o, 8);
+    return v;
+  };
+  auto f64 = [&](size_t o) {
+    double v;
+    std::memcpy(&v, b.data() + o, 8);
+    return v;
+  };
   EXPECT_EQ(b.substr(0, 8), "VOXSHVPS");
   EXPECT_EQ(u32(8), 1u);
   EXPECT_EQ(u32(12) % 64, 0u);
@@ -332,7 +355,11 @@ TEST(PointShellFile, HeaderHasTheSpecifiedLayout) {
 
 // A valid header hash over a modified header: the reader must still refuse the bad field.
 std::string rehash(std::string b) {
-  const uint32_t h = [&] { uint32_t v; std::memcpy(&v, b.data() + 12, 4); return v; }();
+  const uint32_t h = [&] {
+    uint32_t v;
+    std::memcpy(&v, b.data() + 12, 4);
+    return v;
+  }();
   const uint64_t hh = vs_vps_header_hash(reinterpret_cast<const unsigned char*>(b.data()), h);
   std::memcpy(&b[VS_VPS_OFF_HEADER_HASH], &hh, 8);
   return b;
@@ -348,7 +375,8 @@ vs_status open_bytes(const std::string& b, uint32_t flags = VS_VERIFY_PAYLOAD) {
 TEST(PointShellFile, CorruptTruncatedAndHostileFilesAreRefused) {
   const std::string good = encode_pointshell(small_shell());
   ASSERT_EQ(open_bytes(good), VS_OK);
-  for (size_t len = 0; len < good.size(); len += 1 + len / 7) EXPECT_NE(open_bytes(good.substr(0, len)), VS_OK) << len;
+  for (size_t len = 0; len < good.size(); len += 1 + len / 7)
+    EXPECT_NE(open_bytes(good.substr(0, len)), VS_OK) << len;
   std::mt19937 rng(3);
   for (int k = 0; k < 300; ++k) {
     std::string bad = good;

@@ -8,7 +8,8 @@
 // the same bytes as one without.
 //
 // To regenerate the table after a deliberate change:
-//   VOXSHELL_ISA=portable VOXSHELL_REFERENCE_OUT=tests/reference_outputs.txt build/test/tests/voxshell_reference_tests
+//   VOXSHELL_ISA=portable VOXSHELL_REFERENCE_OUT=tests/reference_outputs.txt
+//   build/test/tests/voxshell_reference_tests
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -66,8 +67,10 @@ class ReferenceEnvironment : public ::testing::Environment {
     const char* out = std::getenv("VOXSHELL_REFERENCE_OUT");
     if (!out || computed().empty()) return;
     std::ofstream f(out);
-    f << "# Reference outputs (tests/test_reference_outputs.cpp): case, XXH64 of the file, XXH64 of its payload.\n"
-         "# Portable code paths (VOXSHELL_ISA=portable). Regenerate only for a deliberate change of the output.\n";
+    f << "# Reference outputs (tests/test_reference_outputs.cpp): case, XXH64 of the file, XXH64 of its "
+         "payload.\n"
+         "# Portable code paths (VOXSHELL_ISA=portable). Regenerate only for a deliberate change of the "
+         "output.\n";
     for (const auto& [name, h] : computed()) {
       char buf[160];
       std::snprintf(buf, sizeof buf, "%-34s %016llx %016llx\n", name.c_str(), (unsigned long long)h.file,
@@ -134,7 +137,9 @@ const VoxmapCase kVoxmapCases[] = {
     {"engine-exact-40", "2CylinderEngine.glb", 40, VS_METHOD_EXACT},
 };
 
-void PrintTo(const VoxmapCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const VoxmapCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class VoxmapReference : public ::testing::TestWithParam<VoxmapCase> {};
 
@@ -163,7 +168,9 @@ std::string test_name(const char* name) {
     if (ch == '-' || ch == '.') ch = '_';
   return n;
 }
-std::string voxmap_case_name(const ::testing::TestParamInfo<VoxmapCase>& p) { return test_name(p.param.name); }
+std::string voxmap_case_name(const ::testing::TestParamInfo<VoxmapCase>& p) {
+  return test_name(p.param.name);
+}
 
 INSTANTIATE_TEST_SUITE_P(Cases, VoxmapReference, ::testing::ValuesIn(kVoxmapCases), voxmap_case_name);
 
@@ -187,7 +194,9 @@ const ShellCase kShellCases[] = {
     {"pla-poisson-3000", "PLA_recycling_symbol.stl", VS_SAMPLING_POISSON, 0, 3000},
 };
 
-void PrintTo(const ShellCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const ShellCase& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class ShellReference : public ::testing::TestWithParam<ShellCase> {};
 
@@ -209,7 +218,9 @@ TEST_P(ShellReference, BytesAsPinned) {
   expect_reference(c.name, encode_pointshell(shell.value()), VS_VPS_OFF_PAYLOAD_HASH);
 }
 
-std::string shell_case_name(const ::testing::TestParamInfo<ShellCase>& p) { return test_name(p.param.name); }
+std::string shell_case_name(const ::testing::TestParamInfo<ShellCase>& p) {
+  return test_name(p.param.name);
+}
 
 INSTANTIATE_TEST_SUITE_P(Cases, ShellReference, ::testing::ValuesIn(kShellCases), shell_case_name);
 

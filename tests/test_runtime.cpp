@@ -48,9 +48,21 @@ TEST(VoxmapFile, HeaderHasTheSpecifiedLayout) {
   const std::string b = encode_voxmap(linear_map(), VS_ENCODING_F32);
   // Golden bytes of the fixed header fields (formats/VXM_SPEC.md).
   EXPECT_EQ(b.substr(0, 8), "VOXSHVXM");
-  auto u32 = [&](size_t o) { uint32_t v; std::memcpy(&v, b.data() + o, 4); return v; };
-  auto f64 = [&](size_t o) { double v; std::memcpy(&v, b.data() + o, 8); return v; };
-  auto u64 = [&](size_t o) { uint64_t v; std::memcpy(&v, b.data() + o, 8); return v; };
+  auto u32 = [&](size_t o) {
+    uint32_t v;
+    std::memcpy(&v, b.data() + o, 4);
+    return v;
+  };
+  auto f64 = [&](size_t o) {
+    double v;
+    std::memcpy(&v, b.data() + o, 8);
+    return v;
+  };
+  auto u64 = [&](size_t o) {
+    uint64_t v;
+    std::memcpy(&v, b.data() + o, 8);
+    return v;
+  };
   EXPECT_EQ(u32(8), 1u);
   EXPECT_EQ(u32(12), 320u);  // 256 fixed + 13 bytes of JSON, padded to 64
   EXPECT_EQ(u32(16), 3u);
@@ -66,10 +78,10 @@ TEST(VoxmapFile, HeaderHasTheSpecifiedLayout) {
   EXPECT_EQ(f64(80), 2.0);
   EXPECT_EQ(f64(96), -1.0);  // value_min = -band_out * voxel_size
   EXPECT_EQ(u64(112), 0x0123456789ABCDEFull);
-  EXPECT_EQ(u64(144), 320u);               // values offset
-  EXPECT_EQ(u64(152), 12u * 4);            // values size
-  EXPECT_EQ(u64(160), 384u);               // classes offset, 64-aligned
-  EXPECT_EQ(u64(168), 3u);                 // 12 voxels at 2 bits
+  EXPECT_EQ(u64(144), 320u);     // values offset
+  EXPECT_EQ(u64(152), 12u * 4);  // values size
+  EXPECT_EQ(u64(160), 384u);     // classes offset, 64-aligned
+  EXPECT_EQ(u64(168), 3u);       // 12 voxels at 2 bits
   EXPECT_EQ(b.size(), 387u);
   EXPECT_EQ(u32(176), 13u);
   EXPECT_EQ(b.substr(256, 13), "{\"test\":true}");
@@ -99,7 +111,8 @@ TEST(VoxmapFile, RoundTripAndSampling) {
           const double p[3] = {10 + 0.5 * (i + 0.9), -5 + 0.5 * (j + 0.1), 0.25 + 0.5 * (k + 0.5)};
           EXPECT_NEAR(vs_voxmap_sample_nearest(&v, p), m.values[idx], tol);
         }
-    // Trilinear reproduces a linear field between centres: value = 0.25 i - 0.5 j + 0.125 k at centre (i,j,k).
+    // Trilinear reproduces a linear field between centres: value = 0.25 i - 0.5 j + 0.125 k at centre
+    // (i,j,k).
     const double ci = 1.3, cj = 0.6, ck = 0.2;
     const double p[3] = {10 + 0.5 * (ci + 0.5), -5 + 0.5 * (cj + 0.5), 0.25 + 0.5 * (ck + 0.5)};
     EXPECT_NEAR(vs_voxmap_sample_trilinear(&v, p), 0.25 * ci - 0.5 * cj + 0.125 * ck, 1e-6 + 4 * tol);

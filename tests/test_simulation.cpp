@@ -318,9 +318,9 @@ TEST(HapticLoop, RunsAtItsRateTakesSceneUpdatesAndNeverAllocates) {
   vs_sim_destroy(sim);
 }
 
-// A device read that stalls 30 ms once (the machine holding the thread off): by default the loop runs the ticks
-// that fell due back to back, dropping none; with drop_missed it goes on at the next boundary and counts at
-// least the 29 boundaries that passed as dropped. Waits for tick counts, not for time.
+// A device read that stalls 30 ms once (the machine holding the thread off): by default the loop runs the
+// ticks that fell due back to back, dropping none; with drop_missed it goes on at the next boundary and
+// counts at least the 29 boundaries that passed as dropped. Waits for tick counts, not for time.
 struct StallingHand {
   std::atomic<uint64_t> reads{0};
   static int read(void* u, vs_body_state* h) {

@@ -20,7 +20,9 @@ inline std::string mesh_dir() {
   const char* env = std::getenv("VOXSHELL_MESH_DIR");
   return env && *env ? std::string(env) : std::string(VOXSHELL_MESH_DIR);
 }
-inline std::string mesh_path(const std::string& name) { return mesh_dir() + "/" + name; }
+inline std::string mesh_path(const std::string& name) {
+  return mesh_dir() + "/" + name;
+}
 inline constexpr const char* kMeshDirHint =
     "the shared test meshes are missing; set VOXSHELL_MESH_DIR (environment or CMake cache) to their folder";
 

@@ -1,5 +1,5 @@
-// The voxmap pipeline against analytic answers: a box and a sphere at several resolutions, every method, bands,
-// encodings, the union of overlapping parts, and the memory guard.
+// The voxmap pipeline against analytic answers: a box and a sphere at several resolutions, every method,
+// bands, encodings, the union of overlapping parts, and the memory guard.
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
@@ -23,7 +23,9 @@ Vec3 centre(const VoxmapData& m, size_t v) {
 }
 
 // Stored float32 vs a double reference: 1e-6 voxel plus the float rounding of the stored value.
-double tolerance(const VoxmapData& m, double ref) { return 1e-6 * m.voxel_size + std::fabs(ref) * 1.2e-7; }
+double tolerance(const VoxmapData& m, double ref) {
+  return 1e-6 * m.voxel_size + std::fabs(ref) * 1.2e-7;
+}
 
 VoxmapData run(const TriangleMesh& mesh, VoxelizeOptions opt, VoxelizeReport* rep = nullptr) {
   auto r = voxelize(mesh, opt, rep);
@@ -179,8 +181,8 @@ TEST(VoxelizeSphere, ChamferAndEdtStayInsideTheirErrorEnvelopes) {
       }
     }
     mean_error[method] = sum_err / double(interior);
-    std::printf("%s: max error %.4f voxel, mean %.4f, exact at %zu of %zu interior voxels\n", method_name(method),
-                max_err, mean_error[method], exact_count, interior);
+    std::printf("%s: max error %.4f voxel, mean %.4f, exact at %zu of %zu interior voxels\n",
+                method_name(method), max_err, mean_error[method], exact_count, interior);
     EXPECT_GT(max_err, 0.0) << method_name(method) << " cannot be exact everywhere on a sphere";
   }
   // The speed/accuracy ladder: chamfer is the coarsest, the 5x5x5 mask better, the EDT better still.
@@ -188,8 +190,8 @@ TEST(VoxelizeSphere, ChamferAndEdtStayInsideTheirErrorEnvelopes) {
   EXPECT_LT(mean_error[VS_METHOD_CHAMFER5], mean_error[VS_METHOD_CHAMFER]);
 }
 
-// The chamfer passes run as a pipeline over slices, the EDT's lines in any order; any thread count must give the
-// serial result bit for bit.
+// The chamfer passes run as a pipeline over slices, the EDT's lines in any order; any thread count must give
+// the serial result bit for bit.
 TEST(VoxelizeSphere, ChamferPipelineAndEdtMatchOneThread) {
   const TriangleMesh sphere = test::make_icosphere({0, 0, 0}, 1.0, 3);
   for (vs_method method : {VS_METHOD_CHAMFER, VS_METHOD_CHAMFER5, VS_METHOD_EDT}) {
@@ -246,8 +248,8 @@ TEST(VoxelizeEncoding, Int16QuantizationErrorIsHalfAStep) {
 }
 
 TEST(VoxelizeUnion, TwoOverlappingBoxesMeasureDepthToTheUnion) {
-  // A and B overlap in [1,2] x [0,1] x [0,1]; their union is the box [0,3] x [0,1] x [0,1], so the faces x=2 of A
-  // and x=1 of B are buried and must not shorten the depth.
+  // A and B overlap in [1,2] x [0,1] x [0,1]; their union is the box [0,3] x [0,1] x [0,1], so the faces x=2
+  // of A and x=1 of B are buried and must not shorten the depth.
   TriangleMesh mesh = test::make_box({0, 0, 0}, {2, 1, 1});
   test::append(mesh, test::make_box({1, 0, 0}, {3, 1, 1}));
   for (vs_method method : {VS_METHOD_EXACT, VS_METHOD_EDT}) {
@@ -284,15 +286,16 @@ TEST(VoxelizeUnion, TwoOverlappingBoxesMeasureDepthToTheUnion) {
   EXPECT_GT(worst, 0.3);
 }
 
-// Parts that do not cross (a box buried in another, and a slab apart): every face is wholly kept or buried, so
-// surface voxels are signed by pseudonormals instead of the parts' winding numbers; values are the closed form
-// to the union (exact everywhere, chamfer at its seeds).
+// Parts that do not cross (a box buried in another, and a slab apart): every face is wholly kept or buried,
+// so surface voxels are signed by pseudonormals instead of the parts' winding numbers; values are the closed
+// form to the union (exact everywhere, chamfer at its seeds).
 TEST(VoxelizeUnion, PartsThatDoNotCrossAreSignedByPseudonormals) {
   TriangleMesh mesh = test::make_box({0, 0, 0}, {2, 2, 2});
-  test::append(mesh, test::make_box({0.5, 0.6, 0.7}, {1.5, 1.3, 1.2}));  // buried whole
+  test::append(mesh, test::make_box({0.5, 0.6, 0.7}, {1.5, 1.3, 1.2}));   // buried whole
   test::append(mesh, test::make_box({2.5, -0.5, 0.5}, {3.0, 2.5, 1.5}));  // apart
   auto ref = [](Vec3 p) {
-    return std::max(box_signed_distance(p, {0, 0, 0}, {2, 2, 2}), box_signed_distance(p, {2.5, -0.5, 0.5}, {3.0, 2.5, 1.5}));
+    return std::max(box_signed_distance(p, {0, 0, 0}, {2, 2, 2}),
+                    box_signed_distance(p, {2.5, -0.5, 0.5}, {3.0, 2.5, 1.5}));
   };
   for (vs_method method : {VS_METHOD_EXACT, VS_METHOD_CHAMFER}) {
     VoxelizeOptions opt;
@@ -331,9 +334,9 @@ TEST(VoxelizeUnion, ProtrudingPartIsExactToTheUnion) {
     double h0, h1, g0, g1;
   };
   const std::vector<Rect> rects = {
-      {0, 0, 0, 2, 0, 2, false, 0, 0, 0, 0}, {0, 4, 0, 2, 0, 2, true, 0.5, 1.5, 0.5, 1.5},
-      {1, 0, 0, 4, 0, 2, false, 0, 0, 0, 0}, {1, 2, 0, 4, 0, 2, false, 0, 0, 0, 0},
-      {2, 0, 0, 4, 0, 2, false, 0, 0, 0, 0}, {2, 2, 0, 4, 0, 2, false, 0, 0, 0, 0},
+      {0, 0, 0, 2, 0, 2, false, 0, 0, 0, 0},         {0, 4, 0, 2, 0, 2, true, 0.5, 1.5, 0.5, 1.5},
+      {1, 0, 0, 4, 0, 2, false, 0, 0, 0, 0},         {1, 2, 0, 4, 0, 2, false, 0, 0, 0, 0},
+      {2, 0, 0, 4, 0, 2, false, 0, 0, 0, 0},         {2, 2, 0, 4, 0, 2, false, 0, 0, 0, 0},
       {0, 5, 0.5, 1.5, 0.5, 1.5, false, 0, 0, 0, 0}, {1, 0.5, 4, 5, 0.5, 1.5, false, 0, 0, 0, 0},
       {1, 1.5, 4, 5, 0.5, 1.5, false, 0, 0, 0, 0},   {2, 0.5, 4, 5, 0.5, 1.5, false, 0, 0, 0, 0},
       {2, 1.5, 4, 5, 0.5, 1.5, false, 0, 0, 0, 0}};
@@ -403,8 +406,8 @@ TEST(VoxelizeUnion, ObliquePartsAreExactToTheUnion) {
   const VoxmapData m = run(mesh, opt, &rep);
   ASSERT_TRUE(rep.union_used);
   // Reference: the nearest triangle point q is on the union's boundary when the point just beyond it, along
-  // the ray from p, is outside both cubes (closed-form tests); then the depth is |p - q| exactly. Otherwise q is
-  // buried and the depth is larger than |p - q|.
+  // the ray from p, is outside both cubes (closed-form tests); then the depth is |p - q| exactly. Otherwise q
+  // is buried and the depth is larger than |p - q|.
   size_t resolved = 0, interior = 0;
   for (size_t v = 0; v < m.count(); ++v) {
     const Vec3 p = centre(m, v);

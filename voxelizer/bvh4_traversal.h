@@ -1,6 +1,6 @@
-// The node step shared by TriangleBvh's queries: the squared distances from a query box (a point: lo == hi) to a
-// 4-wide node's child boxes, four at a time, and pushing the children within a threshold, farthest first, so that
-// the nearest is visited next.
+// The node step shared by TriangleBvh's queries: the squared distances from a query box (a point: lo == hi)
+// to a 4-wide node's child boxes, four at a time, and pushing the children within a threshold, farthest
+// first, so that the nearest is visited next.
 #pragma once
 #include <algorithm>
 #include <cstdint>
@@ -16,8 +16,8 @@ struct Entry {
   float d2;
 };
 
-inline void child_d2(const float (&lo_n)[3][4], const float (&hi_n)[3][4], const float lo[3], const float hi[3],
-                     float d2[4]) {
+inline void child_d2(const float (&lo_n)[3][4], const float (&hi_n)[3][4], const float lo[3],
+                     const float hi[3], float d2[4]) {
 #if defined(__SSE2__)
   const __m128 zero = _mm_setzero_ps();
   __m128 sum = zero;

@@ -54,13 +54,13 @@ struct Rel {
   float w;
 };
 
-// One row of a pass, voxels [lo, hi): neighbours in finished rows first, then the one neighbour in this row as
-// a scan. min is exact and order-free, so this gives the same bytes as voxel by voxel.
-// The voxels whose neighbours all lie in the row's x range, [max(lo, reach), min(hi, nx - reach)), are taken W
-// at a time: each voxel's running minimum stays in a register over all the neighbours (one load and one store
-// of the row rather than one per neighbour), and the last group of W overlaps the one before it instead of a
-// scalar tail: relaxing a voxel again with the same neighbours gives the same minimum. Spans are a few dozen
-// voxels, so the per-neighbour loop of the plain form spent much of its time in loop set-up and tails.
+// One row of a pass, voxels [lo, hi): neighbours in finished rows first, then the one neighbour in this row
+// as a scan. min is exact and order-free, so this gives the same bytes as voxel by voxel. The voxels whose
+// neighbours all lie in the row's x range, [max(lo, reach), min(hi, nx - reach)), are taken W at a time: each
+// voxel's running minimum stays in a register over all the neighbours (one load and one store of the row
+// rather than one per neighbour), and the last group of W overlaps the one before it instead of a scalar
+// tail: relaxing a voxel again with the same neighbours gives the same minimum. Spans are a few dozen voxels,
+// so the per-neighbour loop of the plain form spent much of its time in loop set-up and tails.
 template <int W>
 struct Lanes {
   typedef float type __attribute__((vector_size(4 * W)));

@@ -8,11 +8,12 @@
 // Float pass: for each point, the triangle distances are evaluated in float and the best is tracked; every
 // triangle whose float distance is within 2M of the point's best so far is kept as a candidate. M is 2^-16 of
 // the largest coordinate magnitude, at least 16 times the float error (below 2^-20 of it: coordinates are
-// rounded to float once, and every later operation works on differences; the plane formula is used only at least
-// 2^-19 of it inside every edge, and where the two formulas meet they agree to that). Every float distance is
-// thus within M of the true one, on slivers too (aspect ratio 1e8: without the 2^-19, a point on the line of a
-// sliver's two long edges, far beyond it, would read as inside). The truly nearest triangle is always kept: its
-// float distance is at most its true distance + M, which is at most the best float distance + 2M. Double pass: the candidates that are still within 2M of the final best are evaluated with
+// rounded to float once, and every later operation works on differences; the plane formula is used only at
+// least 2^-19 of it inside every edge, and where the two formulas meet they agree to that). Every float
+// distance is thus within M of the true one, on slivers too (aspect ratio 1e8: without the 2^-19, a point on
+// the line of a sliver's two long edges, far beyond it, would read as inside). The truly nearest triangle is
+// always kept: its float distance is at most its true distance + M, which is at most the best float distance
+// + 2M. Double pass: the candidates that are still within 2M of the final best are evaluated with
 // closest_on_triangle() in double, so results are bit-identical to a brute-force search in double. A point
 // with too many candidates (many triangles at nearly the same distance, as at the centre of a sphere) falls
 // back to the scalar query.

@@ -1,12 +1,13 @@
 #include "voxelizer/closest_triangle_bvh.h"
-#include "voxelizer/bvh4_traversal.h"
+
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <numeric>
 
-#include <tbb/parallel_invoke.h>
+#include "voxelizer/bvh4_traversal.h"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -52,7 +53,8 @@ TriangleBvh::TriangleBvh(std::vector<Triangle> triangles) : tris_(std::move(tria
     for (int a = 0; a < 3; ++a)
       for (int s = 0; s < 4; ++s) root.lo[a][s] = FLT_MAX, root.hi[a][s] = -FLT_MAX;
     for (int s = 0; s < 4; ++s) root.child[s] = kLeafBit;
-    for (int a = 0; a < 3; ++a) root.lo[a][0] = round_down(bin[0].lo[a]), root.hi[a][0] = round_up(bin[0].hi[a]);
+    for (int a = 0; a < 3; ++a)
+      root.lo[a][0] = round_down(bin[0].lo[a]), root.hi[a][0] = round_up(bin[0].hi[a]);
     root.child[0] = make_leaf(bin[0]);
   } else {
     collapse(bin, 0);
@@ -60,14 +62,15 @@ TriangleBvh::TriangleBvh(std::vector<Triangle> triangles) : tris_(std::move(tria
   prepare_block_data();
 }
 
-// Nodes of the binary tree over n triangles: the split is always at the median, so the count, and with it every
-// node's position in depth-first order, is known before building, and the halves can be built in parallel.
+// Nodes of the binary tree over n triangles: the split is always at the median, so the count, and with it
+// every node's position in depth-first order, is known before building, and the halves can be built in
+// parallel.
 uint32_t TriangleBvh::binary_node_count(uint32_t n) {
   return n <= 4 ? 1 : 1 + binary_node_count(n / 2) + binary_node_count(n - n / 2);
 }
 
-// Builds node `index` over order[begin, end), a permutation of the triangles, which are gathered in that order
-// afterwards.
+// Builds node `index` over order[begin, end), a permutation of the triangles, which are gathered in that
+// order afterwards.
 void TriangleBvh::build(uint32_t begin, uint32_t end, uint32_t index, const std::vector<Vec3>& centroids,
                         std::vector<uint32_t>& order, std::vector<BinaryNode>& nodes) const {
   Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
@@ -164,8 +167,9 @@ uint32_t TriangleBvh::collapse(const std::vector<BinaryNode>& bin, uint32_t b) {
 TriangleBvh::Hit TriangleBvh::nearest(Vec3 p, double limit2, uint32_t hint) const {
   Hit best{limit2, kNone, {}, TriFeature::kFace};
   if (nodes_.empty()) return best;
-  // Float pruning threshold: the squared best distance widened by more than the rounding of p and of the float
-  // arithmetic (a few ulps of the largest coordinate), so that no box or bound below the best is ever pruned.
+  // Float pruning threshold: the squared best distance widened by more than the rounding of p and of the
+  // float arithmetic (a few ulps of the largest coordinate), so that no box or bound below the best is ever
+  // pruned.
   const double margin =
       32.0 * double(FLT_EPSILON) * std::max({extent_, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z), 1.0});
   auto threshold = [margin](double d2) -> float {

@@ -42,11 +42,11 @@ VOXSHELL_INLINE void nearest_lanes(const TriangleBvh& bvh, const Vec3* p, uint32
   // M bounds the float error of any distance or bound below (a few ulps of the largest coordinate, as
   // coordinates are rounded to float once and every later operation works on differences of similar size).
   const float m2 = float(2.0 * std::ldexp(scale, -16));
-  // The face region is taken only at least tau inside every edge: a sliver's two long edges are nearly the same
-  // line, and a point on that line far beyond the sliver is within rounding of both, so a plain sign test would
-  // call it inside and give it the (far smaller) plane distance. tau is several times the float error of an
-  // edge test (a few ulps of the largest coordinate); a point inside but within tau of an edge gets its edge
-  // distance instead, which is larger by at most tau, well inside the margin 2M.
+  // The face region is taken only at least tau inside every edge: a sliver's two long edges are nearly the
+  // same line, and a point on that line far beyond the sliver is within rounding of both, so a plain sign
+  // test would call it inside and give it the (far smaller) plane distance. tau is several times the float
+  // error of an edge test (a few ulps of the largest coordinate); a point inside but within tau of an edge
+  // gets its edge distance instead, which is larger by at most tau, well inside the margin 2M.
   const F tau = Ops::splat(m2 * (1.0f / 16));
 
   alignas(64) float px_[W], py_[W], pz_[W], best2_[W], bestd_[W], thr_[W];

@@ -33,7 +33,8 @@ EdgeRuns edge_runs(size_t nv, const std::vector<std::array<uint32_t, 3>>& tris) 
     uint32_t* key = other.data() + start[lo];
     const uint32_t n = start[lo + 1] - start[lo];
     for (uint32_t i = 1; i < n; ++i)  // insertion sort (stable): a vertex has a handful of edges
-      for (uint32_t j = i; j > 0 && key[j - 1] > key[j]; --j) std::swap(g[j - 1], g[j]), std::swap(key[j - 1], key[j]);
+      for (uint32_t j = i; j > 0 && key[j - 1] > key[j]; --j)
+        std::swap(g[j - 1], g[j]), std::swap(key[j - 1], key[j]);
     for (uint32_t i = 0; i < n;) {
       out.run.push_back(start[lo] + i);
       uint32_t j = i + 1;

@@ -11,8 +11,8 @@
 
 #include "voxelizer/simd_clones.h"
 
-// GCC on x86-64, not under the sanitizers (as closest_triangle_block.cpp): the x pass's seed lookups by AVX-512
-// gathers where the CPU has them.
+// GCC on x86-64, not under the sanitizers (as closest_triangle_block.cpp): the x pass's seed lookups by
+// AVX-512 gathers where the CPU has them.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && \
     !defined(__SANITIZE_THREAD__)
 #define VOXSHELL_HAVE_AVX512_GATHER 1
@@ -100,23 +100,27 @@ struct SeedYz {
 };
 
 // The y and x passes by the window: d = min over |e| <= kWindow of e^2 + f[q + e] for each voxel q of a line,
-// sixteen voxels at a time, each group stopping once e^2 passes every lane's limit (its best so far, or its cap
-// if smaller); the lowest q + e among equals. This is exact for a voxel whose limit the window reaches, and costs
-// the voxel's depth rather than the line's length, so that shallow voxels (most of a solid's) skip the envelope.
-// The envelope remains for lines where the window is not enough, which keeps the transform linear.
-constexpr int kWindow = 128;  // a few times a solid's depth at N = 256
-constexpr int kSteps = 4;     // window steps between tests of the lanes' limits (kWindow a multiple)
+// sixteen voxels at a time, each group stopping once e^2 passes every lane's limit (its best so far, or its
+// cap if smaller); the lowest q + e among equals. This is exact for a voxel whose limit the window reaches,
+// and costs the voxel's depth rather than the line's length, so that shallow voxels (most of a solid's) skip
+// the envelope. The envelope remains for lines where the window is not enough, which keeps the transform
+// linear.
+constexpr int kWindow = 128;         // a few times a solid's depth at N = 256
+constexpr int kSteps = 4;            // window steps between tests of the lanes' limits (kWindow a multiple)
 constexpr int32_t kInf32 = 1 << 30;  // a window's answer for a voxel without a seed in reach
 constexpr int kLanes = 16;
-// The window's words: a value and its voxel in one int32, (value << kOffsetBits) + (offset + kWindow), so that a
-// step is one minimum (values first, then the lower voxel: the lower offset) and no selects. The offsets reach
+// The window's words: a value and its voxel in one int32, (value << kOffsetBits) + (offset + kWindow), so
+// that a step is one minimum (values first, then the lower voxel: the lower offset) and no selects. The
+// offsets reach
 // +-kWindow; values stay below kMaxValue, and kNoValue (no voxel) plus any step's d^2 is still an int32.
 constexpr int kOffsetBits = 9;
 static_assert(2 * kWindow < (1 << kOffsetBits));
 constexpr int32_t kNoValue = 0x7F000000;
 constexpr int32_t kMaxValue = kNoValue >> kOffsetBits;
 static_assert(int64_t(kNoValue) + (int64_t(kWindow) * kWindow << kOffsetBits) + kWindow < INT32_MAX);
-constexpr int32_t packed(int32_t value) { return (value << kOffsetBits) + kWindow; }
+constexpr int32_t packed(int32_t value) {
+  return (value << kOffsetBits) + kWindow;
+}
 typedef int32_t LaneInts __attribute__((vector_size(4 * kLanes)));
 
 // The largest lane, by halving (a loop over the lanes compiles to one extraction per lane).
@@ -133,10 +137,10 @@ __attribute__((always_inline)) inline int32_t lane_max(LaneInts v) {
   return v[0];
 }
 
-// One group: f points at the lanes' own values, each lane's line running kStride words a step (1: the lanes are
-// neighbours along one line; kLanes: neighbouring lines, a row of kLanes words a step), readable kWindow steps
-// either way (packed() words, kNoValue where there is no voxel). best (kInf32: none) and off (the minimizing e)
-// out; false if some lane's limit lies beyond the window.
+// One group: f points at the lanes' own values, each lane's line running kStride words a step (1: the lanes
+// are neighbours along one line; kLanes: neighbouring lines, a row of kLanes words a step), readable kWindow
+// steps either way (packed() words, kNoValue where there is no voxel). best (kInf32: none) and off (the
+// minimizing e) out; false if some lane's limit lies beyond the window.
 template <int kStride>
 __attribute__((always_inline)) inline bool window_group(const int32_t* f, const LaneInts& cap, LaneInts& best,
                                                         LaneInts& off) {
@@ -165,8 +169,8 @@ __attribute__((always_inline)) inline bool window_group(const int32_t* f, const 
 }
 
 // Along a line: f holds n packed() values with kWindow + kLanes words of kNoValue on both sides; cap: each
-// voxel's cap (< kMaxValue). best and src (the minimizing voxel) out; false if the window is not enough for some
-// voxel.
+// voxel's cap (< kMaxValue). best and src (the minimizing voxel) out; false if the window is not enough for
+// some voxel.
 VOXSHELL_WIDE_CLONES
 bool window_row(const int32_t* f, int n, const int32_t* cap, int32_t* best, int32_t* src) {
   LaneInts lane;
@@ -187,15 +191,15 @@ bool window_row(const int32_t* f, int n, const int32_t* cap, int32_t* best, int3
   return true;
 }
 
-// The y pass works on blocks of kLanes neighbouring y-lines (i, *, k) of one z-plane, copied row by row (a row
-// segment, one cache line, at a time) into a buffer of rows kLanes words wide: each lane is a line, and a window
-// step reads one row of the buffer. in: the block's n rows (kOutside outside the region); f: the lanes' squared
-// distances along z (packed()), kWindow rows of kNoValue either side of rows [0, n); out: each voxel's nearest
-// seed so far (in's words where they are kOutside). seed_z: the seeds' z; k the plane's. false if the window is
-// not enough for some voxel (out then incomplete).
+// The y pass works on blocks of kLanes neighbouring y-lines (i, *, k) of one z-plane, copied row by row (a
+// row segment, one cache line, at a time) into a buffer of rows kLanes words wide: each lane is a line, and a
+// window step reads one row of the buffer. in: the block's n rows (kOutside outside the region); f: the
+// lanes' squared distances along z (packed()), kWindow rows of kNoValue either side of rows [0, n); out: each
+// voxel's nearest seed so far (in's words where they are kOutside). seed_z: the seeds' z; k the plane's.
+// false if the window is not enough for some voxel (out then incomplete).
 VOXSHELL_WIDE_CLONES
-bool window_block(const uint32_t* __restrict in, int32_t* __restrict f, const int32_t* __restrict seed_z, int32_t k,
-                  int32_t window_cap, int n, uint32_t* __restrict out) {
+bool window_block(const uint32_t* __restrict in, int32_t* __restrict f, const int32_t* __restrict seed_z,
+                  int32_t k, int32_t window_cap, int n, uint32_t* __restrict out) {
   // A load without a condition (seed 0 stands in for a word without a seed): no branch in the loop.
   const size_t words = size_t(n) * kLanes;
   for (size_t q = 0; q < words; ++q) {
@@ -258,10 +262,10 @@ struct RowBuffers {
 };
 
 // The z pass's scans over one row's voxels [lo, hi), id and z the last seed met in each column (kNoSeed and a
-// sentinel if none). Up: each word takes it, and below its z. Down: each word takes the nearer of that and the
-// seed met on the way down (ties below), or kNoSeed beyond `reach`. The pointers are the compiler's to assume
-// apart: the words may alias anything, which would otherwise reload every pointer at every store (and keep
-// the loops scalar).
+// sentinel if none). Up: each word takes it, and below its z. Down: each word takes the nearer of that and
+// the seed met on the way down (ties below), or kNoSeed beyond `reach`. The pointers are the compiler's to
+// assume apart: the words may alias anything, which would otherwise reload every pointer at every store (and
+// keep the loops scalar).
 constexpr int32_t kZBelow = -(1 << 30), kZAbove = (1 << 30) + (1 << 21), kZFar = 1 << 29;
 VOXSHELL_WIDE_CLONES
 void z_scan_up(AliasU32* __restrict w, int32_t* __restrict below, const uint32_t* __restrict id,
@@ -277,13 +281,14 @@ void z_scan_down(AliasU32* __restrict w, const int32_t* __restrict below, const 
   }
 }
 
-// The x pass's inputs for a row of n voxels: each voxel's squared distance to its seed so far (kInfD without one;
-// the y and z parts) in partial, and its cap (the caller's in caps) lowered to that and to cap2. Returns the
-// largest cap; any: whether some voxel has a seed. Without a branch (seed 0 stands in for none), so that the
-// seeds' lookups overlap.
+// The x pass's inputs for a row of n voxels: each voxel's squared distance to its seed so far (kInfD without
+// one; the y and z parts) in partial, and its cap (the caller's in caps) lowered to that and to cap2. Returns
+// the largest cap; any: whether some voxel has a seed. Without a branch (seed 0 stands in for none), so that
+// the seeds' lookups overlap.
 VOXSHELL_WIDE_CLONES
-int64_t x_row_caps(const AliasU32* __restrict w, const SeedYz* __restrict yz, int64_t j, int64_t k, int64_t cap2,
-                   uint32_t n, int64_t* __restrict partial, int64_t* __restrict caps, bool* any) {
+int64_t x_row_caps(const AliasU32* __restrict w, const SeedYz* __restrict yz, int64_t j, int64_t k,
+                   int64_t cap2, uint32_t n, int64_t* __restrict partial, int64_t* __restrict caps,
+                   bool* any) {
   int64_t line_cap = -1;
   bool seeded = false;
   for (uint32_t q = 0; q < n; ++q) {
@@ -308,9 +313,11 @@ int64_t x_row_caps(const AliasU32* __restrict w, const SeedYz* __restrict yz, in
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 // x_row_caps() eight voxels at a time, the seeds' (y, z) gathered as 64-bit words.
-__attribute__((target("avx512f,avx512vl,avx512dq"))) int64_t x_row_caps_avx512(
-    const AliasU32* w, const SeedYz* yz, int64_t j, int64_t k, int64_t cap2, uint32_t n, int64_t* partial,
-    int64_t* caps, bool* any) {
+__attribute__((target("avx512f,avx512vl,avx512dq"))) int64_t x_row_caps_avx512(const AliasU32* w,
+                                                                               const SeedYz* yz, int64_t j,
+                                                                               int64_t k, int64_t cap2,
+                                                                               uint32_t n, int64_t* partial,
+                                                                               int64_t* caps, bool* any) {
   static_assert(sizeof(SeedYz) == 8 && offsetof(SeedYz, z) == 4, "a seed's y and z in one 64-bit word");
   const __m512i vj = _mm512_set1_epi64(j), vk = _mm512_set1_epi64(k), vcap2 = _mm512_set1_epi64(cap2),
                 inf = _mm512_set1_epi64(kInfD);
@@ -365,16 +372,17 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
   // (One entry at least: a voxel without a seed reads seed 0's, and discards it.)
   std::vector<SeedYz> yz(std::max<size_t>(1, seeds.size()));
   std::vector<int32_t> seed_z(yz.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, seeds.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t s = r.begin(); s != r.end(); ++s) {
-      yz[s] = {int32_t(seeds[s] / nx % ny), int32_t(seeds[s] / plane)};
-      seed_z[s] = yz[s].z;
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, seeds.size(), 4096),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t s = r.begin(); s != r.end(); ++s) {
+                        yz[s] = {int32_t(seeds[s] / nx % ny), int32_t(seeds[s] / plane)};
+                        seed_z[s] = yz[s].z;
+                      }
+                    });
 
   // z: each voxel's nearest seed along its z-line (ties below), by a scan up and a scan down the slab of rows
-  // with the same y, whole rows at a time. The scan up leaves the last seed at or below in the words and its z
-  // in `below` (a sentinel far below if none); the scan down compares it with the next seed at or above.
+  // with the same y, whole rows at a time. The scan up leaves the last seed at or below in the words and its
+  // z in `below` (a sentinel far below if none); the scan down compares it with the next seed at or above.
   // The largest distance along z within the cap:
   int64_t reach = int64_t(std::sqrt(double(std::min(cap2, int64_t(kZFar) * kZFar))));
   while (reach * reach > cap2) --reach;
@@ -423,8 +431,8 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
   tbb::enumerable_thread_specific<LineBuffers> buffers;
   tbb::enumerable_thread_specific<RowBuffers> row_buffers;
   tbb::enumerable_thread_specific<BlockBuffers> block_buffers;
-  // y: lines (i, *, k), kLanes neighbours in x at a time, by the window if it is enough, else each line by the
-  // envelope.
+  // y: lines (i, *, k), kLanes neighbours in x at a time, by the window if it is enough, else each line by
+  // the envelope.
   const uint32_t chunks = (nx + kLanes - 1) / kLanes;
   // A plane's blocks one after another on one thread, so that each block's row segments follow the previous
   // block's in memory.
@@ -495,70 +503,72 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
 
   if (last.ready) last.ready();
   // x: each row in place, under the caller's caps (by the window, else by the envelope), then to the caller.
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(ny) * nz, 16), [&](const tbb::blocked_range<size_t>& r) {
-    LineBuffers& b = buffers.local();
-    RowBuffers& rb = row_buffers.local();
-    b.resize(nx);
-    rb.resize(nx);
-    for (size_t row = r.begin(); row != r.end(); ++row) {
-      const RowSpan sp = span_of(region, row, nx);
-      if (sp.lo >= sp.hi) continue;
-      const EdtRow view{uint32_t(row % ny), uint32_t(row / ny), uint32_t(sp.lo), uint32_t(sp.hi)};
-      const AliasU32* w = ids + row * nx + sp.lo;
-      const uint32_t n = view.hi - view.lo;
-      uint32_t* nearest = b.nearest.data();
-      int64_t* dist2 = b.d.data();
-      auto finish_none = [&] {
-        std::fill(nearest, nearest + n, kNoSeed);
-        std::fill(dist2, dist2 + n, kInfD);
-        last.finish(view, nearest, dist2);
-      };
-      last.caps(view, rb.caps64.data());
-      bool any = false;
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, size_t(ny) * nz, 16), [&](const tbb::blocked_range<size_t>& r) {
+        LineBuffers& b = buffers.local();
+        RowBuffers& rb = row_buffers.local();
+        b.resize(nx);
+        rb.resize(nx);
+        for (size_t row = r.begin(); row != r.end(); ++row) {
+          const RowSpan sp = span_of(region, row, nx);
+          if (sp.lo >= sp.hi) continue;
+          const EdtRow view{uint32_t(row % ny), uint32_t(row / ny), uint32_t(sp.lo), uint32_t(sp.hi)};
+          const AliasU32* w = ids + row * nx + sp.lo;
+          const uint32_t n = view.hi - view.lo;
+          uint32_t* nearest = b.nearest.data();
+          int64_t* dist2 = b.d.data();
+          auto finish_none = [&] {
+            std::fill(nearest, nearest + n, kNoSeed);
+            std::fill(dist2, dist2 + n, kInfD);
+            last.finish(view, nearest, dist2);
+          };
+          last.caps(view, rb.caps64.data());
+          bool any = false;
       // Sources beyond every voxel's cap serve none.
 #if VOXSHELL_HAVE_AVX512_GATHER
-      const int64_t line_cap =
-          gather
-              ? x_row_caps_avx512(w, yz.data(), view.j, view.k, cap2, n, rb.partial.data(), rb.caps64.data(), &any)
-              : x_row_caps(w, yz.data(), view.j, view.k, cap2, n, rb.partial.data(), rb.caps64.data(), &any);
+          const int64_t line_cap = gather ? x_row_caps_avx512(w, yz.data(), view.j, view.k, cap2, n,
+                                                              rb.partial.data(), rb.caps64.data(), &any)
+                                          : x_row_caps(w, yz.data(), view.j, view.k, cap2, n,
+                                                       rb.partial.data(), rb.caps64.data(), &any);
 #else
       const int64_t line_cap =
           x_row_caps(w, yz.data(), view.j, view.k, cap2, n, rb.partial.data(), rb.caps64.data(), &any);
 #endif
-      if (!any) {
-        finish_none();
-        continue;
-      }
-      bool done = false;
-      if (narrow) {
-        int32_t* f = rb.f.data() + kWindow + kLanes;
-        x_row_window_input(rb.partial.data(), rb.caps64.data(), line_cap, n, f, rb.cap.data());
-        std::fill(f + n, f + n + kWindow + kLanes, kNoValue);
-        done = window_row(f, int(n), rb.cap.data(), rb.best.data(), rb.src.data());
-        if (done)
-          for (uint32_t q = 0; q < n; ++q) {
-            const bool found = rb.best[q] < kInf32;
-            nearest[q] = found ? w[rb.src[q]] : kNoSeed;
-            dist2[q] = found ? rb.best[q] : kInfD;
+          if (!any) {
+            finish_none();
+            continue;
           }
-      }
-      if (!done) {
-        for (uint32_t q = 0; q < n; ++q) b.f[q] = rb.partial[q] > line_cap ? kInfD : rb.partial[q];
-        if (!envelope<kWide>(int(n), b)) {
-          finish_none();
-          continue;
+          bool done = false;
+          if (narrow) {
+            int32_t* f = rb.f.data() + kWindow + kLanes;
+            x_row_window_input(rb.partial.data(), rb.caps64.data(), line_cap, n, f, rb.cap.data());
+            std::fill(f + n, f + n + kWindow + kLanes, kNoValue);
+            done = window_row(f, int(n), rb.cap.data(), rb.best.data(), rb.src.data());
+            if (done)
+              for (uint32_t q = 0; q < n; ++q) {
+                const bool found = rb.best[q] < kInf32;
+                nearest[q] = found ? w[rb.src[q]] : kNoSeed;
+                dist2[q] = found ? rb.best[q] : kInfD;
+              }
+          }
+          if (!done) {
+            for (uint32_t q = 0; q < n; ++q) b.f[q] = rb.partial[q] > line_cap ? kInfD : rb.partial[q];
+            if (!envelope<kWide>(int(n), b)) {
+              finish_none();
+              continue;
+            }
+            for (uint32_t q = 0; q < n; ++q) nearest[q] = w[b.src[q]];
+          }
+          last.finish(view, nearest, dist2);
         }
-        for (uint32_t q = 0; q < n; ++q) nearest[q] = w[b.src[q]];
-      }
-      last.finish(view, nearest, dist2);
-    }
-  });
+      });
 }
 
 }  // namespace
 
-void edt_nearest_seed(const GridSpec& g, const std::vector<uint64_t>& seeds, const std::vector<size_t>& row_start,
-                      int64_t cap2, AliasU32* ids, const EdtLastPass& last, const std::vector<RowSpan>* region) {
+void edt_nearest_seed(const GridSpec& g, const std::vector<uint64_t>& seeds,
+                      const std::vector<size_t>& row_start, int64_t cap2, AliasU32* ids,
+                      const EdtLastPass& last, const std::vector<RowSpan>* region) {
   // Squared distances reach 3 D^2 and the envelope's cross products 8 D^3 (D the longest side): 64 bits hold
   // them up to D = 2^19.
   assert(seeds.size() < kOutside && "seed ids must leave room for kOutside and kNoSeed");

@@ -1,10 +1,10 @@
 #include "voxelizer/fast_winding_number.h"
 
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-
-#include <tbb/parallel_invoke.h>
 
 namespace voxshell {
 
@@ -21,7 +21,8 @@ FastWindingNumber::FastWindingNumber(const std::vector<Vec3>& vertices,
     : beta2_(beta * beta) {
   // Long triangles make every node that holds them wide, so that no node is ever far and a query degrades to
   // summing every triangle. Solid angles add up, so splitting long triangles (midpoints, in four) changes
-  // nothing but the tree: edges longer than 1/32 of the bounding box diagonal are cut, into at most 4^2 pieces.
+  // nothing but the tree: edges longer than 1/32 of the bounding box diagonal are cut, into at most 4^2
+  // pieces.
   Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   for (const auto& v : vertices) {
     lo = vmin(lo, v);
@@ -84,10 +85,10 @@ uint32_t FastWindingNumber::node_count(uint32_t n) {
   return n <= 8 ? 1 : 1 + node_count(n / 2) + node_count(n - n / 2);
 }
 
-void FastWindingNumber::build(uint32_t begin, uint32_t end, uint32_t index, const std::vector<Vec3>& centroids,
-                              const std::vector<Vec3>& area_normal) {
-  // Builds node `index` over order_[begin, end), an index permutation; the triangles are gathered in that order
-  // afterwards.
+void FastWindingNumber::build(uint32_t begin, uint32_t end, uint32_t index,
+                              const std::vector<Vec3>& centroids, const std::vector<Vec3>& area_normal) {
+  // Builds node `index` over order_[begin, end), an index permutation; the triangles are gathered in that
+  // order afterwards.
   Node nd{};
   nd.lo = {HUGE_VAL, HUGE_VAL, HUGE_VAL};
   nd.hi = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};

@@ -1,12 +1,12 @@
 // Generalized winding number of a triangle soup, evaluated fast.
-// Follows G. Barill, N. Dickson, R. Schmidt, D. Levin, A. Jacobson, "Fast Winding Numbers for Soups and Clouds",
-// SIGGRAPH 2018: a BVH whose nodes carry the first-order (dipole) expansion of their triangles' solid angle;
-// a node farther than beta times its radius contributes its dipole term, nearer nodes recurse, and leaves sum
-// exact solid angles (A. Van Oosterom & J. Strackee, IEEE Trans. Biomed. Eng. 30(2), 1983).
-// w is 1 inside and 0 outside a closed, outward-oriented surface, and degrades gracefully across holes.
+// Follows G. Barill, N. Dickson, R. Schmidt, D. Levin, A. Jacobson, "Fast Winding Numbers for Soups and
+// Clouds", SIGGRAPH 2018: a BVH whose nodes carry the first-order (dipole) expansion of their triangles'
+// solid angle; a node farther than beta times its radius contributes its dipole term, nearer nodes recurse,
+// and leaves sum exact solid angles (A. Van Oosterom & J. Strackee, IEEE Trans. Biomed. Eng. 30(2), 1983). w
+// is 1 inside and 0 outside a closed, outward-oriented surface, and degrades gracefully across holes.
 // Accuracy: the dipole term lumps a node's triangles at their area-weighted centroid, so a far node is off by
-// about (r/d)^2/4 of its contribution; at beta = 2 the total is within a few percent of exact, and points near
-// the surface are summed exactly. Callers threshold w at 1/2 (inside/outside) or far from it.
+// about (r/d)^2/4 of its contribution; at beta = 2 the total is within a few percent of exact, and points
+// near the surface are summed exactly. Callers threshold w at 1/2 (inside/outside) or far from it.
 #pragma once
 #include <array>
 #include <cstdint>

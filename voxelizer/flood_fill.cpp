@@ -11,14 +11,16 @@
 namespace voxshell {
 
 // Two steps.
-// 1. Rows (along x) are filled from both of their ends up to their first and last surface voxel, in parallel: the
-//    ends of a row lie on the grid border, so those stretches are reached from it without leaving the row, and a
-//    row without surface voxels is exterior whole. On a typical grid this settles most exterior voxels at memset
-//    speed.
-// 2. What is left open lies between surface voxels of its row. Every such run that lies on the border or touches a
-//    step-1 voxel in a neighbouring row (j +- 1, k +- 1) seeds a span fill: each seed grows into its whole run of open voxels and
-//    the runs beside it in the neighbouring rows are pushed in turn. Same result as a 6-connected breadth-first
-//    search from the border, with sequential memory access.
+// 1. Rows (along x) are filled from both of their ends up to their first and last surface voxel, in parallel:
+// the
+//    ends of a row lie on the grid border, so those stretches are reached from it without leaving the row,
+//    and a row without surface voxels is exterior whole. On a typical grid this settles most exterior voxels
+//    at memset speed.
+// 2. What is left open lies between surface voxels of its row. Every such run that lies on the border or
+// touches a
+//    step-1 voxel in a neighbouring row (j +- 1, k +- 1) seeds a span fill: each seed grows into its whole
+//    run of open voxels and the runs beside it in the neighbouring rows are pushed in turn. Same result as a
+//    6-connected breadth-first search from the border, with sequential memory access.
 uint64_t flood_fill_exterior(const GridSpec& g, VoxelStates& state, std::vector<RowSpan>* solid) {
   const int nx = int(g.nx), ny = int(g.ny), nz = int(g.nz);
   const size_t rows = size_t(ny) * size_t(nz);

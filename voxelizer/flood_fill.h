@@ -11,9 +11,9 @@
 
 namespace voxshell {
 
-// Returns the number of exterior voxels. With solid, also each row's (j + k * ny) voxels that are not exterior,
-// rounded out to one span: from its first to its last surface voxel (lo >= hi: none), which the fill finds
-// anyway and which spares the later stages a pass over the grid.
+// Returns the number of exterior voxels. With solid, also each row's (j + k * ny) voxels that are not
+// exterior, rounded out to one span: from its first to its last surface voxel (lo >= hi: none), which the
+// fill finds anyway and which spares the later stages a pass over the grid.
 uint64_t flood_fill_exterior(const GridSpec& grid, VoxelStates& state, std::vector<RowSpan>* solid = nullptr);
 
 }  // namespace voxshell

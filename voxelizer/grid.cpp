@@ -6,7 +6,8 @@
 namespace voxshell {
 
 StatusOr<GridSpec> make_grid(Vec3 lo, Vec3 hi, double voxel_size, int resolution, int margin) {
-  if (!all_finite(lo) || !all_finite(hi)) return Status{Code::kInvalidInput, "the mesh bounding box is not finite"};
+  if (!all_finite(lo) || !all_finite(hi))
+    return Status{Code::kInvalidInput, "the mesh bounding box is not finite"};
   const Vec3 ext = hi - lo;
   const double longest = std::fmax(ext.x, std::fmax(ext.y, ext.z));
   double h = voxel_size;
@@ -15,7 +16,8 @@ StatusOr<GridSpec> make_grid(Vec3 lo, Vec3 hi, double voxel_size, int resolution
     if (!(longest > 0)) return Status{Code::kInvalidInput, "the mesh has zero extent; use --voxel-size"};
     h = longest / resolution;
   }
-  if (!std::isfinite(h) || !(h > 0)) return Status{Code::kInvalidInput, "the voxel size must be finite and > 0"};
+  if (!std::isfinite(h) || !(h > 0))
+    return Status{Code::kInvalidInput, "the voxel size must be finite and > 0"};
   GridSpec g;
   g.voxel_size = h;
   uint32_t* dims[3] = {&g.nx, &g.ny, &g.nz};

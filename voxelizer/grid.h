@@ -1,6 +1,7 @@
 // The voxel grid: dimensions, origin (minimum corner of voxel (0,0,0)) and voxel size. Offline stages work in
-// grid-local coordinates, local = (world - origin) / voxel_size, in which voxel (i,j,k) spans [i,i+1]x[j,j+1]x[k,k+1]
-// and has its centre at (i+0.5, j+0.5, k+0.5): coordinates stay small and exact far from the world origin.
+// grid-local coordinates, local = (world - origin) / voxel_size, in which voxel (i,j,k) spans
+// [i,i+1]x[j,j+1]x[k,k+1] and has its centre at (i+0.5, j+0.5, k+0.5): coordinates stay small and exact far
+// from the world origin.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -30,8 +31,9 @@ struct RowSpan {
   bool contains(int i) const { return lo <= i && i < hi; }
 };
 
-// Grid around [lo, hi] with voxel_size, or with `resolution` voxels along the longest side when voxel_size is 0,
-// padded by at least `margin` exterior voxels on every side (the bounding box is centred in the padded grid).
+// Grid around [lo, hi] with voxel_size, or with `resolution` voxels along the longest side when voxel_size is
+// 0, padded by at least `margin` exterior voxels on every side (the bounding box is centred in the padded
+// grid).
 StatusOr<GridSpec> make_grid(Vec3 lo, Vec3 hi, double voxel_size, int resolution, int margin);
 
 }  // namespace voxshell

@@ -10,8 +10,8 @@
 
 namespace voxshell {
 
-// Triangle t of faces, its corners mapped into g's local coordinates, source = t, degenerate flagged. local (if
-// given) receives the mapped vertices.
+// Triangle t of faces, its corners mapped into g's local coordinates, source = t, degenerate flagged. local
+// (if given) receives the mapped vertices.
 std::vector<Triangle> grid_triangles(const GridSpec& g, const std::vector<Vec3>& vertices,
                                      const std::vector<std::array<uint32_t, 3>>& faces,
                                      std::vector<Vec3>* local = nullptr);

@@ -34,7 +34,8 @@ MeshCheck check_mesh(const TriangleMesh& mesh, bool self_intersections) {
     if (repeated || is_degenerate(a, b, c)) ++r.degenerate_triangles;
     std::array<uint32_t, 3> s = t;
     std::sort(s.begin(), s.end());
-    if (!triples.insert(std::string(reinterpret_cast<const char*>(s.data()), sizeof s)).second) ++r.duplicate_triangles;
+    if (!triples.insert(std::string(reinterpret_cast<const char*>(s.data()), sizeof s)).second)
+      ++r.duplicate_triangles;
     for (int e = 0; e < 3; ++e) {
       const uint32_t u = t[e], v = t[(e + 1) % 3];
       if (u == v) continue;

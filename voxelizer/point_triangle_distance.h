@@ -1,8 +1,9 @@
 // Closest point on a triangle to a point, in double precision.
-// Follows C. Ericson, "Real-Time Collision Detection" (2005), 5.1.5: Voronoi regions of the vertices, edges and
-// face tested in turn with barycentric dot products. Degenerate triangles (collinear or coincident vertices),
-// for which the face region's denominator vanishes, fall back to the closest of the three edges, so that no NaN
-// can arise. The feature that holds the closest point is returned for pseudo-normal sign tests.
+// Follows C. Ericson, "Real-Time Collision Detection" (2005), 5.1.5: Voronoi regions of the vertices, edges
+// and face tested in turn with barycentric dot products. Degenerate triangles (collinear or coincident
+// vertices), for which the face region's denominator vanishes, fall back to the closest of the three edges,
+// so that no NaN can arise. The feature that holds the closest point is returned for pseudo-normal sign
+// tests.
 #pragma once
 #include <cmath>
 
@@ -18,7 +19,8 @@ struct ClosestPoint {
   TriFeature feature;
 };
 
-inline ClosestPoint closest_on_segment(Vec3 p, Vec3 a, Vec3 b, TriFeature edge, TriFeature va, TriFeature vb) {
+inline ClosestPoint closest_on_segment(Vec3 p, Vec3 a, Vec3 b, TriFeature edge, TriFeature va,
+                                       TriFeature vb) {
   const Vec3 ab = b - a;
   const double len2 = norm2(ab);
   double t = len2 > 0 ? dot(p - a, ab) / len2 : 0.0;
@@ -29,7 +31,8 @@ inline ClosestPoint closest_on_segment(Vec3 p, Vec3 a, Vec3 b, TriFeature edge, 
 }
 
 inline ClosestPoint closest_on_degenerate(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
-  ClosestPoint best = closest_on_segment(p, a, b, TriFeature::kEdgeAB, TriFeature::kVertA, TriFeature::kVertB);
+  ClosestPoint best =
+      closest_on_segment(p, a, b, TriFeature::kEdgeAB, TriFeature::kVertA, TriFeature::kVertB);
   ClosestPoint e = closest_on_segment(p, b, c, TriFeature::kEdgeBC, TriFeature::kVertB, TriFeature::kVertC);
   if (e.dist2 < best.dist2) best = e;
   e = closest_on_segment(p, c, a, TriFeature::kEdgeCA, TriFeature::kVertC, TriFeature::kVertA);

@@ -1,6 +1,6 @@
-// Progress and cancellation for long offline steps, in the manner of OpenVDB's interrupter: the callback gets the
-// stage name and the fraction done, and returns false to cancel. It is called from one thread at a time, at most
-// about a hundred times a stage; workers only bump an atomic counter.
+// Progress and cancellation for long offline steps, in the manner of OpenVDB's interrupter: the callback gets
+// the stage name and the fraction done, and returns false to cancel. It is called from one thread at a time,
+// at most about a hundred times a stage; workers only bump an atomic counter.
 #pragma once
 #include <atomic>
 #include <cstdint>

@@ -1,13 +1,14 @@
 #include "voxelizer/pseudonormal_sign.h"
 
-#include "voxelizer/edge_runs.h"
-
 #include <algorithm>
 #include <cmath>
 
+#include "voxelizer/edge_runs.h"
+
 namespace voxshell {
 
-PseudonormalSign::PseudonormalSign(const std::vector<Vec3>& v, const std::vector<std::array<uint32_t, 3>>& tris,
+PseudonormalSign::PseudonormalSign(const std::vector<Vec3>& v,
+                                   const std::vector<std::array<uint32_t, 3>>& tris,
                                    const std::vector<uint8_t>* flipped, const EdgeRuns* edges)
     : tris_(tris), face_n_(tris.size()), vertex_n_(v.size()), edge_n_(3 * tris.size()) {
   for (size_t t = 0; t < tris.size(); ++t) {
@@ -29,8 +30,8 @@ PseudonormalSign::PseudonormalSign(const std::vector<Vec3>& v, const std::vector
       }
     }
   }
-  // Edge pseudonormal: the sum of the unit normals of every face on the edge. A surface whose every edge has an
-  // even number of faces is closed (mod 2).
+  // Edge pseudonormal: the sum of the unit normals of every face on the edge. A surface whose every edge has
+  // an even number of faces is closed (mod 2).
   EdgeRuns own;
   if (!edges) own = edge_runs(v.size(), tris);
   const EdgeRuns& er = edges ? *edges : own;
@@ -45,13 +46,27 @@ PseudonormalSign::PseudonormalSign(const std::vector<Vec3>& v, const std::vector
 bool PseudonormalSign::inside(Vec3 p, Vec3 closest, uint32_t t, TriFeature f) const {
   Vec3 n;
   switch (f) {
-    case TriFeature::kFace: n = face_n_[t]; break;
-    case TriFeature::kVertA: n = vertex_n_[tris_[t][0]]; break;
-    case TriFeature::kVertB: n = vertex_n_[tris_[t][1]]; break;
-    case TriFeature::kVertC: n = vertex_n_[tris_[t][2]]; break;
-    case TriFeature::kEdgeAB: n = edge_n_[3 * t + 0]; break;
-    case TriFeature::kEdgeBC: n = edge_n_[3 * t + 1]; break;
-    case TriFeature::kEdgeCA: n = edge_n_[3 * t + 2]; break;
+    case TriFeature::kFace:
+      n = face_n_[t];
+      break;
+    case TriFeature::kVertA:
+      n = vertex_n_[tris_[t][0]];
+      break;
+    case TriFeature::kVertB:
+      n = vertex_n_[tris_[t][1]];
+      break;
+    case TriFeature::kVertC:
+      n = vertex_n_[tris_[t][2]];
+      break;
+    case TriFeature::kEdgeAB:
+      n = edge_n_[3 * t + 0];
+      break;
+    case TriFeature::kEdgeBC:
+      n = edge_n_[3 * t + 1];
+      break;
+    case TriFeature::kEdgeCA:
+      n = edge_n_[3 * t + 2];
+      break;
   }
   return dot(p - closest, n) < 0;
 }

@@ -1,8 +1,8 @@
-// Inside/outside of a point from its closest point on a closed mesh, by the angle-weighted pseudonormal of the
-// closest feature (J. A. Baerentzen & H. Aanaes, "Signed Distance Computation Using the Angle Weighted
-// Pseudonormal", IEEE TVCG 11(3), 2005): face normal on a face, the sum of the incident face normals on an edge,
-// the incidence-angle-weighted sum on a vertex. Exact for closed, consistently oriented manifolds; used for
-// surface voxels in flood mode, where the mesh is expected to be watertight.
+// Inside/outside of a point from its closest point on a closed mesh, by the angle-weighted pseudonormal of
+// the closest feature (J. A. Baerentzen & H. Aanaes, "Signed Distance Computation Using the Angle Weighted
+// Pseudonormal", IEEE TVCG 11(3), 2005): face normal on a face, the sum of the incident face normals on an
+// edge, the incidence-angle-weighted sum on a vertex. Exact for closed, consistently oriented manifolds; used
+// for surface voxels in flood mode, where the mesh is expected to be watertight.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -22,8 +22,8 @@ class PseudonormalSign {
                    const std::vector<uint8_t>* flipped = nullptr, const EdgeRuns* edges = nullptr);
   // True if p lies inside, given the closest point on mesh triangle `triangle` and the feature that holds it.
   bool inside(Vec3 p, Vec3 closest, uint32_t triangle, TriFeature feature) const;
-  // True if every edge (two distinct vertex indices) is shared by an even number of triangles: the surface has
-  // no boundary, even counted mod 2 (non-manifold edges of four faces count as closed).
+  // True if every edge (two distinct vertex indices) is shared by an even number of triangles: the surface
+  // has no boundary, even counted mod 2 (non-manifold edges of four faces count as closed).
   bool closed() const { return closed_; }
 
  private:

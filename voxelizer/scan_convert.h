@@ -1,8 +1,8 @@
 // Surface scan conversion: every voxel whose closed box a triangle touches becomes a surface voxel.
 // Each triangle's bounding range of voxels is split recursively (longest axis in half) and every sub-box is
-// tested with the exact separating-axis test (triangle_box_overlap.h), so a large slanted CAD triangle costs in
-// proportion to the voxels it touches, not to the volume of its bounding box. Ranges of at most 64 voxels are
-// tested voxel by voxel with the triangle's axes set up once.
+// tested with the exact separating-axis test (triangle_box_overlap.h), so a large slanted CAD triangle costs
+// in proportion to the voxels it touches, not to the volume of its bounding box. Ranges of at most 64 voxels
+// are tested voxel by voxel with the triangle's axes set up once.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -10,8 +10,8 @@
 #include "formats/status.h"
 #include "voxelizer/closest_triangle_bvh.h"
 #include "voxelizer/grid.h"
-#include "voxelizer/voxel_state.h"
 #include "voxelizer/progress.h"
+#include "voxelizer/voxel_state.h"
 
 namespace voxshell {
 

@@ -1,8 +1,9 @@
 // Self-intersections of a triangle soup with CGAL: candidate pairs from box intersection (Zomorodian &
 // Edelsbrunner's streamed segment tree, CGAL::box_intersection_d), then exact predicates
-// (Exact_predicates_inexact_constructions_kernel). Neighbours are handled as CGAL's own self-intersection test
-// does: faces sharing a vertex intersect only if an opposite edge of one meets the other; faces sharing an edge
-// only if they are coplanar and fold over each other. This is the only translation unit that includes CGAL.
+// (Exact_predicates_inexact_constructions_kernel). Neighbours are handled as CGAL's own self-intersection
+// test does: faces sharing a vertex intersect only if an opposite edge of one meets the other; faces sharing
+// an edge only if they are coplanar and fold over each other. This is the only translation unit that includes
+// CGAL.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
@@ -45,7 +46,8 @@ uint64_t find_self_intersections(const TriangleMesh& mesh, std::vector<uint8_t>*
           ++shared;
         }
     bool hit = false;
-    const K::Triangle_3 a(point(t1[0]), point(t1[1]), point(t1[2])), b(point(t2[0]), point(t2[1]), point(t2[2]));
+    const K::Triangle_3 a(point(t1[0]), point(t1[1]), point(t1[2])),
+        b(point(t2[0]), point(t2[1]), point(t2[2]));
     if (shared == 0) {
       hit = CGAL::do_intersect(a, b);
     } else if (shared == 1) {

@@ -24,11 +24,12 @@ inline uint32_t popcount64(uint64_t x) {
 
 void surface_voxel_distance(const GridSpec& g, const std::vector<Triangle>& tris, const TriangleBvh* bvh,
                             const std::vector<uint64_t>& seeds, const std::vector<size_t>& row_start,
-                            Progress& progress, const std::function<void(size_t, const TriangleBvh::Hit&)>& done) {
+                            Progress& progress,
+                            const std::function<void(size_t, const TriangleBvh::Hit&)>& done) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   // sqrt(3)/2 and a margin for the scan conversion's touching tolerance and rounding.
   constexpr double kReach = 0.8660254037844386 + 1e-9;
-  constexpr int kSlab = 4;  // z-slices a task owns
+  constexpr int kSlab = 4;      // z-slices a task owns
   constexpr size_t kAhead = 4;  // triangles prefetched ahead
   constexpr TriangleBvh::Hit kUnknown{kInf, TriangleBvh::kNone, Vec3{}, TriFeature::kFace};
   if (seeds.empty()) return;
@@ -54,9 +55,10 @@ void surface_voxel_distance(const GridSpec& g, const std::vector<Triangle>& tris
   const int slabs = int((g.nz + kSlab - 1) / kSlab);
   std::vector<size_t> bin_start(size_t(slabs) + 1, 0);
   std::vector<Range> ranges(tris.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, tris.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t t = r.begin(); t != r.end(); ++t) ranges[t] = range_of(tris[t]);
-  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, tris.size(), 4096),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t t = r.begin(); t != r.end(); ++t) ranges[t] = range_of(tris[t]);
+                    });
   for (const Range& r : ranges) {
     if (r.i0 > r.i1 || r.j0 > r.j1 || r.k0 > r.k1) continue;
     for (int s = r.k0 / kSlab; s <= r.k1 / kSlab; ++s) ++bin_start[size_t(s) + 1];
@@ -82,9 +84,9 @@ void surface_voxel_distance(const GridSpec& g, const std::vector<Triangle>& tris
   const uint64_t nx = g.nx, ny = g.ny;
   const size_t words_per_row = (nx + 63) / 64;
   tbb::parallel_for(tbb::blocked_range<int>(0, slabs, 1), [&](const tbb::blocked_range<int>& sr) {
-    // The slab's seeds as one bit a voxel, rows padded to whole 64-bit words, with each word's rank (the seeds
-    // before it in its row): a triangle finds a row's seeds in its stretch with a word or two and popcounts
-    // rather than a binary search in the row.
+    // The slab's seeds as one bit a voxel, rows padded to whole 64-bit words, with each word's rank (the
+    // seeds before it in its row): a triangle finds a row's seeds in its stretch with a word or two and
+    // popcounts rather than a binary search in the row.
     std::vector<uint64_t> bits(size_t(kSlab) * ny * words_per_row);
     std::vector<uint32_t> rank(bits.size());
     std::vector<TriangleBvh::Hit> hits;  // the slab's seeds' answers so far, from its first seed on
@@ -172,20 +174,21 @@ void surface_voxel_distance(const GridSpec& g, const std::vector<Triangle>& tris
     for (size_t t = 0; t < copy.size(); ++t) copy[t].source = uint32_t(t);
     own = std::make_unique<TriangleBvh>(std::move(copy));
   }
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, rest.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t q = r.begin(); q != r.end(); ++q) {
-      const size_t s = rest[q];
-      const uint64_t v = seeds[s];
-      const Vec3 p{double(v % nx) + 0.5, double(v / nx % ny) + 0.5, double(v / nx / ny) + 0.5};
-      if (bvh) {
-        done(s, bvh->nearest(p, kInf));
-      } else {
-        TriangleBvh::Hit h = own->nearest(p, kInf);
-        h.triangle = own->triangles()[h.triangle].source;
-        done(s, h);
-      }
-    }
-  });
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, rest.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t q = r.begin(); q != r.end(); ++q) {
+          const size_t s = rest[q];
+          const uint64_t v = seeds[s];
+          const Vec3 p{double(v % nx) + 0.5, double(v / nx % ny) + 0.5, double(v / nx / ny) + 0.5};
+          if (bvh) {
+            done(s, bvh->nearest(p, kInf));
+          } else {
+            TriangleBvh::Hit h = own->nearest(p, kInf);
+            h.triangle = own->triangles()[h.triangle].source;
+            done(s, h);
+          }
+        }
+      });
 }
 
 std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const std::vector<Triangle>& tris,
@@ -193,8 +196,8 @@ std::vector<TriangleBvh::Hit> surface_voxel_distance(const GridSpec& g, const st
                                                      const std::vector<uint64_t>& seeds,
                                                      const std::vector<size_t>& row_start,
                                                      Progress& progress) {
-  std::vector<TriangleBvh::Hit> out(seeds.size(),
-                                    TriangleBvh::Hit{HUGE_VAL, TriangleBvh::kNone, Vec3{}, TriFeature::kFace});
+  std::vector<TriangleBvh::Hit> out(
+      seeds.size(), TriangleBvh::Hit{HUGE_VAL, TriangleBvh::kNone, Vec3{}, TriFeature::kFace});
   surface_voxel_distance(g, tris, bvh, seeds, row_start, progress,
                          [&](size_t s, const TriangleBvh::Hit& h) { out[s] = h; });
   return out;

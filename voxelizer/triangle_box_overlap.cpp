@@ -12,7 +12,8 @@ constexpr double kTouch = 1e-12;  // relative contact tolerance
 inline bool separated(Vec3 axis, Vec3 v0, Vec3 v1, Vec3 v2, Vec3 half, double scale) {
   const double p0 = dot(axis, v0), p1 = dot(axis, v1), p2 = dot(axis, v2);
   const double l1 = std::fabs(axis.x) + std::fabs(axis.y) + std::fabs(axis.z);
-  const double r = half.x * std::fabs(axis.x) + half.y * std::fabs(axis.y) + half.z * std::fabs(axis.z) + kTouch * l1 * scale;
+  const double r = half.x * std::fabs(axis.x) + half.y * std::fabs(axis.y) + half.z * std::fabs(axis.z) +
+                   kTouch * l1 * scale;
   return std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r;
 }
 
@@ -20,8 +21,9 @@ inline bool separated(Vec3 axis, Vec3 v0, Vec3 v1, Vec3 v2, Vec3 half, double sc
 
 bool triangle_box_overlap(Vec3 centre, Vec3 half, Vec3 a, Vec3 b, Vec3 c) {
   const Vec3 v0 = a - centre, v1 = b - centre, v2 = c - centre;
-  const double scale = 1 + std::max({std::fabs(v0.x), std::fabs(v0.y), std::fabs(v0.z), std::fabs(v1.x), std::fabs(v1.y),
-                                     std::fabs(v1.z), std::fabs(v2.x), std::fabs(v2.y), std::fabs(v2.z), half.x, half.y, half.z});
+  const double scale = 1 + std::max({std::fabs(v0.x), std::fabs(v0.y), std::fabs(v0.z), std::fabs(v1.x),
+                                     std::fabs(v1.y), std::fabs(v1.z), std::fabs(v2.x), std::fabs(v2.y),
+                                     std::fabs(v2.z), half.x, half.y, half.z});
   // Box face normals: the triangle's bounding box against the box.
   for (int k = 0; k < 3; ++k) {
     const double t = half[k] + kTouch * scale;
@@ -45,8 +47,9 @@ TriangleVoxelTest::TriangleVoxelTest(Vec3 a0, Vec3 b0, Vec3 c0) {
   for (int q = 0; q < 3; ++q) o_[q] = int(std::floor(lo[q]));
   const Vec3 o{double(o_[0]), double(o_[1]), double(o_[2])};
   const Vec3 a = a0 - o, b = b0 - o, c = c0 - o;  // exact: integer shifts of nearby values
-  const double scale = 1 + std::max({std::fabs(a.x), std::fabs(a.y), std::fabs(a.z), std::fabs(b.x), std::fabs(b.y),
-                                     std::fabs(b.z), std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});
+  const double scale =
+      1 + std::max({std::fabs(a.x), std::fabs(a.y), std::fabs(a.z), std::fabs(b.x), std::fabs(b.y),
+                    std::fabs(b.z), std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});
   const Vec3 e[3] = {b - a, c - b, a - c};
   for (int q = 0; q < 3; ++q) {
     e_[q] = e[q];
@@ -54,7 +57,9 @@ TriangleVoxelTest::TriangleVoxelTest(Vec3 a0, Vec3 b0, Vec3 c0) {
     const double l1[3] = {std::fabs(e[q].z) + std::fabs(e[q].y), std::fabs(e[q].z) + std::fabs(e[q].x),
                           std::fabs(e[q].y) + std::fabs(e[q].x)};
     for (int u = 0; u < 3; ++u) {
-      auto along = [&](Vec3 v) { return u == 0 ? along_x(e[q], v) : u == 1 ? along_y(e[q], v) : along_z(e[q], v); };
+      auto along = [&](Vec3 v) {
+        return u == 0 ? along_x(e[q], v) : u == 1 ? along_y(e[q], v) : along_z(e[q], v);
+      };
       const double pa = along(a), pb = along(b), pc = along(c);
       lo_[3 * q + u] = std::min({pa, pb, pc});
       hi_[3 * q + u] = std::max({pa, pb, pc});

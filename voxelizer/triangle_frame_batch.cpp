@@ -62,7 +62,8 @@ inline __m512d lanes_dist2(__m512d apx, __m512d apy, __m512d apz, __m512d abx, _
   const __m512d va = _mm512_fmsub_pd(d3, d6, _mm512_mul_pd(d5, d4));
   const __m512d zero = _mm512_setzero_pd();
   const __mmask8 face = _mm512_cmp_pd_mask(va, zero, _CMP_GT_OQ) & _mm512_cmp_pd_mask(vb, zero, _CMP_GT_OQ) &
-                        _mm512_cmp_pd_mask(vc, zero, _CMP_GT_OQ) & _mm512_cmp_pd_mask(inv_n2, zero, _CMP_GT_OQ);
+                        _mm512_cmp_pd_mask(vc, zero, _CMP_GT_OQ) &
+                        _mm512_cmp_pd_mask(inv_n2, zero, _CMP_GT_OQ);
   // The edges AB, CA (from A) and BC (from B).
   const __m512d e_ab = segment2(apx, apy, apz, abx, aby, abz, d1, ab2);
   const __m512d e_ca = segment2(apx, apy, apz, acx, acy, acz, d2, ac2);
@@ -80,7 +81,9 @@ inline __m512d lanes_dist2(__m512d apx, __m512d apy, __m512d apz, __m512d abx, _
   return best;
 }
 
-__mmask8 live_lanes(uint32_t c, uint32_t n) { return __mmask8(n - c >= 8 ? 0xFF : (1u << (n - c)) - 1); }
+__mmask8 live_lanes(uint32_t c, uint32_t n) {
+  return __mmask8(n - c >= 8 ? 0xFF : (1u << (n - c)) - 1);
+}
 
 void frames_avx512(const TriangleFrame* const* frames, const uint32_t* x, double y, double z, uint32_t n,
                    double* d2) {
@@ -94,16 +97,18 @@ void frames_avx512(const TriangleFrame* const* frames, const uint32_t* x, double
     const __m256i xi = _mm256_mask_loadu_epi32(_mm256_set1_epi32(int32_t(x[c])), live, x + c);
     const __m512d px = _mm512_add_pd(_mm512_cvtepu32_pd(xi), half);
     auto at = [&](size_t offset) { return field(ptrs, offset); };
-    const __m512d best = lanes_dist2(
-        _mm512_sub_pd(px, at(offsetof(TriangleFrame, a.x))), _mm512_sub_pd(vy, at(offsetof(TriangleFrame, a.y))),
-        _mm512_sub_pd(vz, at(offsetof(TriangleFrame, a.z))), at(offsetof(TriangleFrame, ab.x)),
-        at(offsetof(TriangleFrame, ab.y)), at(offsetof(TriangleFrame, ab.z)), at(offsetof(TriangleFrame, ac.x)),
-        at(offsetof(TriangleFrame, ac.y)), at(offsetof(TriangleFrame, ac.z)), at(offsetof(TriangleFrame, ab2)),
-        at(offsetof(TriangleFrame, ac2)), at(offsetof(TriangleFrame, abac)), at(offsetof(TriangleFrame, inv_n2)),
-        [&](__m512d& nx, __m512d& ny, __m512d& nz) {
-          nx = at(offsetof(TriangleFrame, n.x)), ny = at(offsetof(TriangleFrame, n.y));
-          nz = at(offsetof(TriangleFrame, n.z));
-        });
+    const __m512d best =
+        lanes_dist2(_mm512_sub_pd(px, at(offsetof(TriangleFrame, a.x))),
+                    _mm512_sub_pd(vy, at(offsetof(TriangleFrame, a.y))),
+                    _mm512_sub_pd(vz, at(offsetof(TriangleFrame, a.z))), at(offsetof(TriangleFrame, ab.x)),
+                    at(offsetof(TriangleFrame, ab.y)), at(offsetof(TriangleFrame, ab.z)),
+                    at(offsetof(TriangleFrame, ac.x)), at(offsetof(TriangleFrame, ac.y)),
+                    at(offsetof(TriangleFrame, ac.z)), at(offsetof(TriangleFrame, ab2)),
+                    at(offsetof(TriangleFrame, ac2)), at(offsetof(TriangleFrame, abac)),
+                    at(offsetof(TriangleFrame, inv_n2)), [&](__m512d& nx, __m512d& ny, __m512d& nz) {
+                      nx = at(offsetof(TriangleFrame, n.x)), ny = at(offsetof(TriangleFrame, n.y));
+                      nz = at(offsetof(TriangleFrame, n.z));
+                    });
     _mm512_mask_storeu_pd(d2 + c, live, best);
   }
 }

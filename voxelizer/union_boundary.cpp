@@ -1,7 +1,5 @@
 #include "voxelizer/union_boundary.h"
 
-#include "voxelizer/edge_runs.h"
-
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
@@ -9,6 +7,8 @@
 #include <algorithm>
 #include <iterator>
 #include <numeric>
+
+#include "voxelizer/edge_runs.h"
 
 namespace voxshell {
 namespace {
@@ -35,12 +35,12 @@ int clip(const Vec3* in, int n, Vec3* out, int axis, double bound, bool keep_abo
 // How far (voxels) the probes stand off a face; see union_boundary.h.
 constexpr double kContact = 1e-3;
 
-// A convex polygon in a triangle's plane, counter-clockwise about the triangle's normal. (A piece can have many
-// sides: a bolt's faceted trace on a plate's face bounds one piece.)
+// A convex polygon in a triangle's plane, counter-clockwise about the triangle's normal. (A piece can have
+// many sides: a bolt's faceted trace on a plate's face bounds one piece.)
 using Piece = std::vector<Vec3>;
 
-// The segment [p, q] where triangle u crosses the plane through p0 with normal nrm; false unless u has vertices
-// strictly on both sides (touching and coplanar triangles do not cut).
+// The segment [p, q] where triangle u crosses the plane through p0 with normal nrm; false unless u has
+// vertices strictly on both sides (touching and coplanar triangles do not cut).
 bool trace(const Triangle& u, Vec3 p0, Vec3 nrm, Vec3& p, Vec3& q) {
   const Vec3 w[3] = {u.a, u.b, u.c};
   double d[3];
@@ -135,7 +135,8 @@ bool covers(const Piece& P, Vec3 lo, std::vector<Vec3>& a, std::vector<Vec3>& b)
 
 }  // namespace
 
-PartWinding::PartWinding(const std::vector<Vec3>& vertices, const std::vector<std::array<uint32_t, 3>>& triangles,
+PartWinding::PartWinding(const std::vector<Vec3>& vertices,
+                         const std::vector<std::array<uint32_t, 3>>& triangles,
                          const std::vector<uint32_t>& component) {
   uint32_t parts = 0;
   for (uint32_t c : component) parts = std::max(parts, c + 1);
@@ -154,7 +155,8 @@ PartWinding::PartWinding(const std::vector<Vec3>& vertices, const std::vector<st
     ghi = vmax(ghi, hi_[p]);
   }
   parts_.resize(parts);
-  tbb::parallel_for(uint32_t(0), parts, [&](uint32_t p) { parts_[p] = FastWindingNumber(vertices, tris[p]); });
+  tbb::parallel_for(uint32_t(0), parts,
+                    [&](uint32_t p) { parts_[p] = FastWindingNumber(vertices, tris[p]); });
   const Vec3 ext = ghi - glo;
   cell_ = std::max({ext.x, ext.y, ext.z, 1e-300}) / 32.0;
   origin_ = glo;
@@ -168,7 +170,8 @@ PartWinding::PartWinding(const std::vector<Vec3>& vertices, const std::vector<st
     }
     for (int z = c0[2]; z <= c1[2]; ++z)
       for (int y = c0[1]; y <= c1[1]; ++y)
-        for (int x = c0[0]; x <= c1[0]; ++x) cells_[x + size_t(dims_[0]) * (y + size_t(dims_[1]) * z)].push_back(p);
+        for (int x = c0[0]; x <= c1[0]; ++x)
+          cells_[x + size_t(dims_[0]) * (y + size_t(dims_[1]) * z)].push_back(p);
   }
 }
 
@@ -182,7 +185,8 @@ bool PartWinding::inside_other(Vec3 q, uint32_t own) const {
   // A closed part has winding number 0 outside its bounding box, so only parts whose box holds q are summed.
   for (uint32_t p : cells_[c[0] + size_t(dims_[0]) * (c[1] + size_t(dims_[1]) * c[2])]) {
     if (p == own) continue;
-    if (q.x < lo_[p].x || q.y < lo_[p].y || q.z < lo_[p].z || q.x > hi_[p].x || q.y > hi_[p].y || q.z > hi_[p].z)
+    if (q.x < lo_[p].x || q.y < lo_[p].y || q.z < lo_[p].z || q.x > hi_[p].x || q.y > hi_[p].y ||
+        q.z > hi_[p].z)
       continue;
     if (parts_[p](q) >= 0.5) return true;
   }
@@ -211,18 +215,21 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
       for (size_t h = b; h < e; ++h) contested[hits[h].triangle] = 1;
     b = e;
   }
-  // The probe leaves the surface by kContact voxels along the face normal: a face that touches another part from
-  // outside, or lies within kContact of its inside, is buried.
+  // The probe leaves the surface by kContact voxels along the face normal: a face that touches another part
+  // from outside, or lies within kContact of its inside, is buried.
   auto probe = [&](Vec3 point, const Triangle& t) {
     const Vec3 normal = cross(t.b - t.a, t.c - t.a);
-    return parts.inside_other(point + normal * (kContact / norm(normal)), component[t.source]);  // true: buried
+    return parts.inside_other(point + normal * (kContact / norm(normal)),
+                              component[t.source]);  // true: buried
   };
   // Whole triangles first.
   std::vector<uint8_t> buried_tri(tris.size(), 0);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, tris.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t t = r.begin(); t != r.end(); ++t)
-      if (!contested[t] && !tris[t].degenerate) buried_tri[t] = probe((tris[t].a + tris[t].b + tris[t].c) / 3.0, tris[t]);
-  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, tris.size(), 256),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t t = r.begin(); t != r.end(); ++t)
+                        if (!contested[t] && !tris[t].degenerate)
+                          buried_tri[t] = probe((tris[t].a + tris[t].b + tris[t].c) / 3.0, tris[t]);
+                    });
 
   // Every hit of a contested triangle, with the range of its voxel's hits, by triangle.
   struct Cell {
@@ -258,87 +265,90 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
   };
   tbb::enumerable_thread_specific<Local> locals;
   // Uncontested triangles: each voxel they touch holds kept or buried surface.
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, hits.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
-    Local& L = locals.local();
-    for (size_t h = r.begin(); h != r.end(); ++h) {
-      const uint32_t ti = hits[h].triangle;
-      if (contested[ti] || tris[ti].degenerate) continue;
-      (buried_tri[ti] ? L.buried_voxels : L.kept_voxels).push_back(hits[h].voxel);
-    }
-    progress.advance(r.size());
-  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, hits.size(), 4096),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      Local& L = locals.local();
+                      for (size_t h = r.begin(); h != r.end(); ++h) {
+                        const uint32_t ti = hits[h].triangle;
+                        if (contested[ti] || tris[ti].degenerate) continue;
+                        (buried_tri[ti] ? L.buried_voxels : L.kept_voxels).push_back(hits[h].voxel);
+                      }
+                      progress.advance(r.size());
+                    });
   if (progress.cancelled()) return Status{Code::kCancelled, "cancelled while classifying buried faces"};
   progress.stage("union boundary: crossed faces", starts.size() - 1);
-  // Contested triangles: every other part's surface that crosses one touches a voxel the triangle touches. The
-  // triangle is split along each such triangle's trace, so that no piece is crossed and each piece lies wholly
-  // inside or outside the other parts; one probe classifies a piece.
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, starts.size() - 1, 16), [&](const tbb::blocked_range<size_t>& r) {
-    Local& L = locals.local();
-    for (size_t tg = r.begin(); tg != r.end(); ++tg) {
-      const size_t c0 = starts[tg], c1 = starts[tg + 1];
-      const Triangle& t = tris[cells[c0].triangle];
-      const uint32_t own = component[t.source];
-      L.others.clear();
-      for (size_t c = c0; c < c1; ++c)
-        for (size_t o = cells[c].begin; o < cells[c].end; ++o) {
-          const uint32_t u = hits[o].triangle;
-          if (!tris[u].degenerate && component[tris[u].source] != own) L.others.push_back(u);
-        }
-      std::sort(L.others.begin(), L.others.end());
-      L.others.erase(std::unique(L.others.begin(), L.others.end()), L.others.end());
-      Vec3 nrm = cross(t.b - t.a, t.c - t.a);
-      nrm = nrm / norm(nrm);
-      L.pieces.assign(1, Piece{t.a, t.b, t.c});
-      Piece up, down;
-      for (uint32_t ui : L.others) {
-        // The trace on the plane the probes lie in, kContact above the face, brought down onto the face: the
-        // probe's answer is then the same all over each piece.
-        Vec3 p, q;
-        if (!trace(tris[ui], t.a + nrm * kContact, nrm, p, q)) continue;
-        p -= nrm * kContact;
-        q -= nrm * kContact;
-        const Vec3 m = cross(q - p, nrm);
-        L.next.clear();
-        for (Piece& P : L.pieces) {
-          if (!crosses(P, nrm, p, q)) {
-            L.next.push_back(std::move(P));
-            continue;
-          }
-          split(P, m, p, up, down);
-          for (Piece* s : {&up, &down})
-            if (s->size() >= 3 && twice_area(*s) > 1e-18) L.next.push_back(*s);
-        }
-        L.pieces.swap(L.next);
-      }
-      L.buried.resize(L.pieces.size());
-      for (size_t i = 0; i < L.pieces.size(); ++i) {
-        const Piece& P = L.pieces[i];
-        Vec3 centroid{0, 0, 0};
-        for (const Vec3& v : P) centroid += v;
-        centroid = centroid / double(P.size());
-        L.buried[i] = probe(centroid, t);
-        ++L.fragments;
-        L.buried_count += L.buried[i];
-        if (L.buried[i]) continue;
-        for (size_t k = 1; k + 1 < P.size(); ++k) {
-          Triangle f{P[0], P[k], P[k + 1], t.source, false};
-          f.degenerate = is_degenerate(f.a, f.b, f.c);
-          L.prims.push_back(f);
-        }
-      }
-      for (size_t c = c0; c < c1; ++c) {
-        const Vec3 lo = g.corner_local(cells[c].voxel);
-        bool kept = false, buried = false;
-        for (size_t i = 0; i < L.pieces.size() && !(kept && buried); ++i) {
-          if ((L.buried[i] ? buried : kept) || !covers(L.pieces[i], lo, L.a, L.b)) continue;
-          (L.buried[i] ? buried : kept) = true;
-        }
-        if (kept) L.kept_voxels.push_back(cells[c].voxel);
-        if (buried) L.buried_voxels.push_back(cells[c].voxel);
-      }
-    }
-    progress.advance(r.size());
-  });
+  // Contested triangles: every other part's surface that crosses one touches a voxel the triangle touches.
+  // The triangle is split along each such triangle's trace, so that no piece is crossed and each piece lies
+  // wholly inside or outside the other parts; one probe classifies a piece.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, starts.size() - 1, 16),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      Local& L = locals.local();
+                      for (size_t tg = r.begin(); tg != r.end(); ++tg) {
+                        const size_t c0 = starts[tg], c1 = starts[tg + 1];
+                        const Triangle& t = tris[cells[c0].triangle];
+                        const uint32_t own = component[t.source];
+                        L.others.clear();
+                        for (size_t c = c0; c < c1; ++c)
+                          for (size_t o = cells[c].begin; o < cells[c].end; ++o) {
+                            const uint32_t u = hits[o].triangle;
+                            if (!tris[u].degenerate && component[tris[u].source] != own)
+                              L.others.push_back(u);
+                          }
+                        std::sort(L.others.begin(), L.others.end());
+                        L.others.erase(std::unique(L.others.begin(), L.others.end()), L.others.end());
+                        Vec3 nrm = cross(t.b - t.a, t.c - t.a);
+                        nrm = nrm / norm(nrm);
+                        L.pieces.assign(1, Piece{t.a, t.b, t.c});
+                        Piece up, down;
+                        for (uint32_t ui : L.others) {
+                          // The trace on the plane the probes lie in, kContact above the face, brought down
+                          // onto the face: the probe's answer is then the same all over each piece.
+                          Vec3 p, q;
+                          if (!trace(tris[ui], t.a + nrm * kContact, nrm, p, q)) continue;
+                          p -= nrm * kContact;
+                          q -= nrm * kContact;
+                          const Vec3 m = cross(q - p, nrm);
+                          L.next.clear();
+                          for (Piece& P : L.pieces) {
+                            if (!crosses(P, nrm, p, q)) {
+                              L.next.push_back(std::move(P));
+                              continue;
+                            }
+                            split(P, m, p, up, down);
+                            for (Piece* s : {&up, &down})
+                              if (s->size() >= 3 && twice_area(*s) > 1e-18) L.next.push_back(*s);
+                          }
+                          L.pieces.swap(L.next);
+                        }
+                        L.buried.resize(L.pieces.size());
+                        for (size_t i = 0; i < L.pieces.size(); ++i) {
+                          const Piece& P = L.pieces[i];
+                          Vec3 centroid{0, 0, 0};
+                          for (const Vec3& v : P) centroid += v;
+                          centroid = centroid / double(P.size());
+                          L.buried[i] = probe(centroid, t);
+                          ++L.fragments;
+                          L.buried_count += L.buried[i];
+                          if (L.buried[i]) continue;
+                          for (size_t k = 1; k + 1 < P.size(); ++k) {
+                            Triangle f{P[0], P[k], P[k + 1], t.source, false};
+                            f.degenerate = is_degenerate(f.a, f.b, f.c);
+                            L.prims.push_back(f);
+                          }
+                        }
+                        for (size_t c = c0; c < c1; ++c) {
+                          const Vec3 lo = g.corner_local(cells[c].voxel);
+                          bool kept = false, buried = false;
+                          for (size_t i = 0; i < L.pieces.size() && !(kept && buried); ++i) {
+                            if ((L.buried[i] ? buried : kept) || !covers(L.pieces[i], lo, L.a, L.b)) continue;
+                            (L.buried[i] ? buried : kept) = true;
+                          }
+                          if (kept) L.kept_voxels.push_back(cells[c].voxel);
+                          if (buried) L.buried_voxels.push_back(cells[c].voxel);
+                        }
+                      }
+                      progress.advance(r.size());
+                    });
   if (progress.cancelled()) return Status{Code::kCancelled, "cancelled while classifying buried faces"};
   UnionBoundary out;
   for (size_t t = 0; t < tris.size(); ++t) {
@@ -362,7 +372,8 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
     tbb::parallel_sort(list->begin(), list->end());
     list->erase(std::unique(list->begin(), list->end()), list->end());
   }
-  std::set_difference(buried.begin(), buried.end(), kept.begin(), kept.end(), std::back_inserter(out.buried_voxels));
+  std::set_difference(buried.begin(), buried.end(), kept.begin(), kept.end(),
+                      std::back_inserter(out.buried_voxels));
   return out;
 }
 
@@ -395,7 +406,8 @@ struct DisjointSets {
 };
 
 // Components through shared vertices: cheaper than triangle_components (no edges), and coarser.
-std::vector<uint32_t> vertex_components(size_t vertex_count, const std::vector<std::array<uint32_t, 3>>& triangles) {
+std::vector<uint32_t> vertex_components(size_t vertex_count,
+                                        const std::vector<std::array<uint32_t, 3>>& triangles) {
   DisjointSets sets(vertex_count);
   for (const auto& t : triangles) sets.unite(t[0], t[1]), sets.unite(t[0], t[2]);
   return sets.labels(triangles.size(), [&](size_t t) { return triangles[t][0]; });
@@ -403,13 +415,15 @@ std::vector<uint32_t> vertex_components(size_t vertex_count, const std::vector<s
 
 }  // namespace
 
-std::vector<uint32_t> triangle_components(size_t vertex_count, const std::vector<std::array<uint32_t, 3>>& triangles) {
+std::vector<uint32_t> triangle_components(size_t vertex_count,
+                                          const std::vector<std::array<uint32_t, 3>>& triangles) {
   DisjointSets sets(triangles.size());
   // Only an edge with exactly two faces joins them: parts of an assembly that touch along an edge (a
   // non-manifold edge, four faces) or at a vertex stay apart.
   const EdgeRuns edges = edge_runs(vertex_count, triangles);
   for (size_t e = 0; e < edges.edges(); ++e)
-    if (edges.run[e + 1] - edges.run[e] == 2) sets.unite(edges.half[edges.run[e]] / 3, edges.half[edges.run[e] + 1] / 3);
+    if (edges.run[e + 1] - edges.run[e] == 2)
+      sets.unite(edges.half[edges.run[e]] / 3, edges.half[edges.run[e] + 1] / 3);
   return sets.labels(triangles.size(), [](size_t t) { return uint32_t(t); });
 }
 

@@ -52,22 +52,24 @@ std::vector<RowSpan> grow_row_spans(const GridSpec& g, const std::vector<RowSpan
   std::vector<RowSpan> tmp(in.size()), out(in.size());
   // The union over a square of rows, as a union along j then one along k.
   auto widen = [&](const std::vector<RowSpan>& from, std::vector<RowSpan>& to, bool along_k) {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, from.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t row = r.begin(); row != r.end(); ++row) {
-        const int j = int(row % size_t(ny)), k = int(row / size_t(ny));
-        RowSpan u{nx, 0};
-        const int c = along_k ? k : j, len = along_k ? nz : ny;
-        for (int q = std::max(0, c - w); q <= std::min(len - 1, c + w); ++q) {
-          const RowSpan& o = from[along_k ? size_t(j) + size_t(q) * ny : size_t(q) + size_t(k) * ny];
-          if (o.lo < o.hi) u.lo = std::min(u.lo, o.lo), u.hi = std::max(u.hi, o.hi);
-        }
-        to[row] = u;
-      }
-    });
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, from.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+          for (size_t row = r.begin(); row != r.end(); ++row) {
+            const int j = int(row % size_t(ny)), k = int(row / size_t(ny));
+            RowSpan u{nx, 0};
+            const int c = along_k ? k : j, len = along_k ? nz : ny;
+            for (int q = std::max(0, c - w); q <= std::min(len - 1, c + w); ++q) {
+              const RowSpan& o = from[along_k ? size_t(j) + size_t(q) * ny : size_t(q) + size_t(k) * ny];
+              if (o.lo < o.hi) u.lo = std::min(u.lo, o.lo), u.hi = std::max(u.hi, o.hi);
+            }
+            to[row] = u;
+          }
+        });
   };
   widen(in, tmp, false);
   widen(tmp, out, true);
-  for (RowSpan& sp : out) sp = sp.lo < sp.hi ? RowSpan{std::max(0, sp.lo - w), std::min(nx, sp.hi + w)} : RowSpan{0, 0};
+  for (RowSpan& sp : out)
+    sp = sp.lo < sp.hi ? RowSpan{std::max(0, sp.lo - w), std::min(nx, sp.hi + w)} : RowSpan{0, 0};
   return out;
 }
 

@@ -19,9 +19,10 @@ enum VoxelState : uint8_t {
 // One VoxelState per voxel, x fastest.
 using VoxelStates = GridVector<uint8_t>;
 
-// The first index in [lo, hi) whose state is not v (hi if none), and the last plus one in [lo, hi) (lo if none):
-// eight bytes a step, for rows that are mostly one state.
-static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "first_not() reads the lowest address as the lowest byte");
+// The first index in [lo, hi) whose state is not v (hi if none), and the last plus one in [lo, hi) (lo if
+// none): eight bytes a step, for rows that are mostly one state.
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+              "first_not() reads the lowest address as the lowest byte");
 inline int first_not(const uint8_t* s, int lo, int hi, uint8_t v) {
   const uint64_t pattern = 0x0101010101010101ull * v;
   for (; lo + 8 <= hi; lo += 8) {
@@ -48,7 +49,8 @@ size_t count_equal(const uint8_t* in, size_t n, uint8_t value);
 
 // The surface voxels as the seeds of the distance passes: seeds, their indices in raster order; row_start
 // (ny * nz + 1 entries), so that row j + k * ny holds seeds[row_start[row] .. row_start[row + 1]).
-// solid (optional): each row's span of voxels that are not exterior (flood_fill_exterior()); only those are read.
+// solid (optional): each row's span of voxels that are not exterior (flood_fill_exterior()); only those are
+// read.
 void surface_seeds(const GridSpec& g, const VoxelStates& state, std::vector<uint64_t>& seeds,
                    std::vector<size_t>& row_start, const std::vector<RowSpan>* solid = nullptr);
 
@@ -56,9 +58,9 @@ void surface_seeds(const GridSpec& g, const VoxelStates& state, std::vector<uint
 // none), rounded out to one span per row ({0, 0}: none).
 std::vector<RowSpan> grow_row_spans(const GridSpec& g, const std::vector<RowSpan>& in, int w);
 
-// For every row (j + k * ny), the voxels within Chebyshev distance w of a voxel that is not exterior, rounded out
-// to one stretch per row (empty where there is none): the region the distance passes need. solid (optional):
-// each row's own such voxels (flood_fill_exterior()), which spares a pass over the states.
+// For every row (j + k * ny), the voxels within Chebyshev distance w of a voxel that is not exterior, rounded
+// out to one stretch per row (empty where there is none): the region the distance passes need. solid
+// (optional): each row's own such voxels (flood_fill_exterior()), which spares a pass over the states.
 std::vector<RowSpan> solid_row_spans(const GridSpec& g, const VoxelStates& state, int w,
                                      const std::vector<RowSpan>* solid = nullptr);
 

@@ -69,18 +69,19 @@ class StageClock {
 };
 
 // Marks every voxel within Chebyshev distance r of a marked voxel (mask values 0 or 1): three separable 1D
-// dilations, each an OR of 2r + 1 shifted copies of whole rows (x: bytes of a row; y: rows of a plane; z: planes),
-// so that every access is sequential and the inner loops vectorise. r is the band width in voxels, a few.
-// Byte loops over the grid take restrict pointers and a count by value: uint8_t stores may alias anything, and
-// would otherwise force the compiler to reload bounds and give up on vectorising.
+// dilations, each an OR of 2r + 1 shifted copies of whole rows (x: bytes of a row; y: rows of a plane; z:
+// planes), so that every access is sequential and the inner loops vectorise. r is the band width in voxels, a
+// few. Byte loops over the grid take restrict pointers and a count by value: uint8_t stores may alias
+// anything, and would otherwise force the compiler to reload bounds and give up on vectorising.
 VOXSHELL_WIDE_CLONES
 void mark_equal(const uint8_t* __restrict in, uint8_t* __restrict out, size_t n, uint8_t value) {
   for (size_t i = 0; i < n; ++i) out[i] = in[i] == value;
 }
 
-// Voxel classes from the fill states, in place (the state grid becomes the classes grid), and how many of each.
-static_assert(kOpen == 0 && kSurface == 1 && kExterior == 2 && VS_VOXEL_EXTERIOR == 0 && VS_VOXEL_SURFACE == 1 &&
-                  VS_VOXEL_INTERIOR == 2,
+// Voxel classes from the fill states, in place (the state grid becomes the classes grid), and how many of
+// each.
+static_assert(kOpen == 0 && kSurface == 1 && kExterior == 2 && VS_VOXEL_EXTERIOR == 0 &&
+                  VS_VOXEL_SURFACE == 1 && VS_VOXEL_INTERIOR == 2,
               "class = 2 - state");
 VOXSHELL_WIDE_CLONES
 void classify_in_place(uint8_t* __restrict state, size_t n, uint64_t counts[3]) {
@@ -99,8 +100,8 @@ void classify_in_place(uint8_t* __restrict state, size_t n, uint64_t counts[3]) 
 // Unsigned voxel distances to signed, clamped mesh units (what store() in voxelize() does to one voxel), for
 // the voxels of a stretch that are not surface voxels.
 VOXSHELL_WIDE_CLONES
-void sign_stretch(float* __restrict v, const uint8_t* __restrict st, size_t n, double in_clamp, double band_out,
-                  double h) {
+void sign_stretch(float* __restrict v, const uint8_t* __restrict st, size_t n, double in_clamp,
+                  double band_out, double h) {
   for (size_t i = 0; i < n; ++i) {
     const double d = v[i];
     const float in = float(std::min(d, in_clamp) * h), out = float(-std::min(d, band_out) * h);
@@ -108,8 +109,8 @@ void sign_stretch(float* __restrict v, const uint8_t* __restrict st, size_t n, d
   }
 }
 
-// The EDT's caps from the states: none inside (kEdtInf), far2 in the exterior band, and surface voxels need no
-// seed.
+// The EDT's caps from the states: none inside (kEdtInf), far2 in the exterior band, and surface voxels need
+// no seed.
 VOXSHELL_WIDE_CLONES
 void edt_caps(const uint8_t* __restrict st, size_t n, int64_t far2, int64_t* __restrict caps) {
   for (size_t i = 0; i < n; ++i) caps[i] = st[i] == kOpen ? kEdtInf : (st[i] == kExterior ? far2 : 0);
@@ -124,59 +125,64 @@ void dilate_chebyshev(const GridSpec& g, GridVector<uint8_t>& mask, int r) {
   if (r <= 0) return;
   const ptrdiff_t nx = g.nx, ny = g.ny, nz = g.nz, plane = nx * ny;
   GridVector<uint8_t> tmp(mask.size());
-  // out[q] = OR of in[q + d * step] over |d| <= r and 0 <= q/step + d < len, for `count` lines of `len` elements.
+  // out[q] = OR of in[q + d * step] over |d| <= r and 0 <= q/step + d < len, for `count` lines of `len`
+  // elements.
   auto pass = [&](const uint8_t* in, uint8_t* out, ptrdiff_t lines, ptrdiff_t line_stride, ptrdiff_t len,
                   ptrdiff_t step, ptrdiff_t width) {
-    tbb::parallel_for(tbb::blocked_range<ptrdiff_t>(0, lines, 1), [&](const tbb::blocked_range<ptrdiff_t>& br) {
-      for (ptrdiff_t line = br.begin(); line != br.end(); ++line) {
-        const uint8_t* src = in + line * line_stride;
-        uint8_t* dst = out + line * line_stride;
-        for (ptrdiff_t q = 0; q < len; ++q) {
-          uint8_t* o = dst + q * step;
-          std::memcpy(o, src + q * step, size_t(width));
-          const ptrdiff_t lo = std::max<ptrdiff_t>(0, q - r), hi = std::min<ptrdiff_t>(len - 1, q + r);
-          for (ptrdiff_t d = lo; d <= hi; ++d) or_into(o, src + d * step, size_t(width));
-        }
-      }
-    });
+    tbb::parallel_for(
+        tbb::blocked_range<ptrdiff_t>(0, lines, 1), [&](const tbb::blocked_range<ptrdiff_t>& br) {
+          for (ptrdiff_t line = br.begin(); line != br.end(); ++line) {
+            const uint8_t* src = in + line * line_stride;
+            uint8_t* dst = out + line * line_stride;
+            for (ptrdiff_t q = 0; q < len; ++q) {
+              uint8_t* o = dst + q * step;
+              std::memcpy(o, src + q * step, size_t(width));
+              const ptrdiff_t lo = std::max<ptrdiff_t>(0, q - r), hi = std::min<ptrdiff_t>(len - 1, q + r);
+              for (ptrdiff_t d = lo; d <= hi; ++d) or_into(o, src + d * step, size_t(width));
+            }
+          }
+        });
   };
   // x: elements are bytes, one line per row.
-  tbb::parallel_for(tbb::blocked_range<ptrdiff_t>(0, ny * nz, 64), [&](const tbb::blocked_range<ptrdiff_t>& br) {
-    for (ptrdiff_t row = br.begin(); row != br.end(); ++row) {
-      const uint8_t* src = mask.data() + row * nx;
-      uint8_t* dst = tmp.data() + row * nx;
-      std::memcpy(dst, src, size_t(nx));
-      for (ptrdiff_t d = 1; d <= r; ++d) {
-        or_into(dst, src + d, size_t(nx - d));
-        or_into(dst + d, src, size_t(nx - d));
-      }
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<ptrdiff_t>(0, ny * nz, 64),
+                    [&](const tbb::blocked_range<ptrdiff_t>& br) {
+                      for (ptrdiff_t row = br.begin(); row != br.end(); ++row) {
+                        const uint8_t* src = mask.data() + row * nx;
+                        uint8_t* dst = tmp.data() + row * nx;
+                        std::memcpy(dst, src, size_t(nx));
+                        for (ptrdiff_t d = 1; d <= r; ++d) {
+                          or_into(dst, src + d, size_t(nx - d));
+                          or_into(dst + d, src, size_t(nx - d));
+                        }
+                      }
+                    });
   pass(tmp.data(), mask.data(), nz, plane, ny, nx, nx);  // y: rows within each plane
   // z: planes, split into strips so that both cores share the work.
   const ptrdiff_t strip = 8192, strips = (plane + strip - 1) / strip;
-  tbb::parallel_for(tbb::blocked_range<ptrdiff_t>(0, strips, 1), [&](const tbb::blocked_range<ptrdiff_t>& br) {
-    for (ptrdiff_t s = br.begin(); s != br.end(); ++s) {
-      const ptrdiff_t lo = s * strip, w = std::min(strip, plane - lo);
-      for (ptrdiff_t k = 0; k < nz; ++k) {
-        uint8_t* o = tmp.data() + k * plane + lo;
-        std::memcpy(o, mask.data() + k * plane + lo, size_t(w));
-        for (ptrdiff_t d = std::max<ptrdiff_t>(0, k - r); d <= std::min(nz - 1, k + r); ++d)
-          or_into(o, mask.data() + d * plane + lo, size_t(w));
-      }
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<ptrdiff_t>(0, strips, 1),
+                    [&](const tbb::blocked_range<ptrdiff_t>& br) {
+                      for (ptrdiff_t s = br.begin(); s != br.end(); ++s) {
+                        const ptrdiff_t lo = s * strip, w = std::min(strip, plane - lo);
+                        for (ptrdiff_t k = 0; k < nz; ++k) {
+                          uint8_t* o = tmp.data() + k * plane + lo;
+                          std::memcpy(o, mask.data() + k * plane + lo, size_t(w));
+                          for (ptrdiff_t d = std::max<ptrdiff_t>(0, k - r); d <= std::min(nz - 1, k + r); ++d)
+                            or_into(o, mask.data() + d * plane + lo, size_t(w));
+                        }
+                      }
+                    });
   mask.swap(tmp);
 }
 
-// The largest squared distance from an interior voxel to the nearest surface voxel of its own row (kEdtInf if a
-// row holds interior voxels but no surface voxel): a bound on every interior voxel's distance to its nearest
-// seed, which caps the EDT. spans: each row's voxels that may be interior. flood: the interior is what a flood
-// fill from the grid's border did not reach, so the voxels between two neighbouring surface voxels of a row
-// are all interior or all exterior (a run of them is face-connected), and none before a row's first surface
-// voxel or after its last is interior: one state a gap then tells the gap's depth.
+// The largest squared distance from an interior voxel to the nearest surface voxel of its own row (kEdtInf if
+// a row holds interior voxels but no surface voxel): a bound on every interior voxel's distance to its
+// nearest seed, which caps the EDT. spans: each row's voxels that may be interior. flood: the interior is
+// what a flood fill from the grid's border did not reach, so the voxels between two neighbouring surface
+// voxels of a row are all interior or all exterior (a run of them is face-connected), and none before a row's
+// first surface voxel or after its last is interior: one state a gap then tells the gap's depth.
 int64_t interior_row_bound2(const GridSpec& g, const VoxelStates& state, const std::vector<uint64_t>& seeds,
-                            const std::vector<size_t>& row_start, const std::vector<RowSpan>& spans, bool flood) {
+                            const std::vector<size_t>& row_start, const std::vector<RowSpan>& spans,
+                            bool flood) {
   const size_t rows = size_t(g.ny) * g.nz;
   return tbb::parallel_reduce(
       tbb::blocked_range<size_t>(0, rows, 64), int64_t(0),
@@ -231,30 +237,35 @@ struct BlockHints {
 template <class Fn>
 void for_each_block(const GridSpec& g, const std::vector<RowSpan>& spans, Progress& progress, Fn&& fn) {
   const uint32_t by = (g.ny + 1) / 2, bz = (g.nz + 1) / 2;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(by) * bz, 2), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t row = r.begin(); row != r.end(); ++row) {
-      const uint32_t j0 = uint32_t(row % by) * 2, k0 = uint32_t(row / by) * 2;
-      int lo = int(g.nx), hi = 0;
-      for (uint32_t k = k0; k < std::min(k0 + 2, g.nz); ++k)
-        for (uint32_t j = j0; j < std::min(j0 + 2, g.ny); ++j) {
-          const RowSpan& sp = spans[j + size_t(k) * g.ny];
-          if (sp.lo < sp.hi) lo = std::min(lo, sp.lo), hi = std::max(hi, sp.hi);
-        }
-      BlockHints hints;
-      for (uint32_t i0 = uint32_t(lo) & ~3u; int(i0) < hi; i0 += 4) fn(i0, j0, k0, hints);
-      if (!progress.advance(1)) return;
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, size_t(by) * bz, 2),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t row = r.begin(); row != r.end(); ++row) {
+                        const uint32_t j0 = uint32_t(row % by) * 2, k0 = uint32_t(row / by) * 2;
+                        int lo = int(g.nx), hi = 0;
+                        for (uint32_t k = k0; k < std::min(k0 + 2, g.nz); ++k)
+                          for (uint32_t j = j0; j < std::min(j0 + 2, g.ny); ++j) {
+                            const RowSpan& sp = spans[j + size_t(k) * g.ny];
+                            if (sp.lo < sp.hi) lo = std::min(lo, sp.lo), hi = std::max(hi, sp.hi);
+                          }
+                        BlockHints hints;
+                        for (uint32_t i0 = uint32_t(lo) & ~3u; int(i0) < hi; i0 += 4) fn(i0, j0, k0, hints);
+                        if (!progress.advance(1)) return;
+                      }
+                    });
 }
 
 }  // namespace
 
 const char* method_name(vs_method m) {
   switch (m) {
-    case VS_METHOD_EXACT: return "exact";
-    case VS_METHOD_CHAMFER: return "chamfer";
-    case VS_METHOD_CHAMFER5: return "chamfer5";
-    case VS_METHOD_EDT: return "edt";
+    case VS_METHOD_EXACT:
+      return "exact";
+    case VS_METHOD_CHAMFER:
+      return "chamfer";
+    case VS_METHOD_CHAMFER5:
+      return "chamfer5";
+    case VS_METHOD_EDT:
+      return "edt";
   }
   return "unknown";
 }
@@ -301,7 +312,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   bool overlapping = false;
   tbb::parallel_invoke(
       [&] {
-        overlapping = opt.union_mode == UnionMode::kAuto && has_overlapping_components(mesh.vertices, mesh.triangles);
+        overlapping =
+            opt.union_mode == UnionMode::kAuto && has_overlapping_components(mesh.vertices, mesh.triangles);
       },
       [&] { tris = grid_triangles(g, mesh.vertices, mesh.triangles, &lv); });
   const bool use_union = opt.union_mode == UnionMode::kOn || overlapping;
@@ -310,8 +322,9 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   const uint64_t limit = opt.max_memory ? opt.max_memory : uint64_t(double(available_memory()) * 0.9);
   if (rep.memory_estimate > limit) {
     return Status{Code::kTooLarge, "the grid " + std::to_string(g.nx) + "x" + std::to_string(g.ny) + "x" +
-                                       std::to_string(g.nz) + " (" + std::to_string(n) + " voxels) needs about " +
-                                       gib(rep.memory_estimate) + " but only " + gib(limit) +
+                                       std::to_string(g.nz) + " (" + std::to_string(n) +
+                                       " voxels) needs about " + gib(rep.memory_estimate) + " but only " +
+                                       gib(limit) +
                                        " are available; use a larger --voxel-size or a smaller --resolution"};
   }
   const double band_in = opt.band_in;  // voxels, negative = unlimited
@@ -431,11 +444,12 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     seed_inside.resize(seeds.size());
     seed_d.resize(seeds.size());
     progress.stage("surface distance", (g.nz + 3) / 4);
-    surface_voxel_distance(g, on, tree, seeds, row_start, progress, [&](size_t s, const TriangleBvh::Hit& hit) {
-      seed_tri[s] = hit.triangle;
-      seed_d[s] = float(std::sqrt(hit.dist2));
-      seed_inside[s] = surface_inside(g.corner_local(seeds[s]) + Vec3{0.5, 0.5, 0.5}, hit, on);
-    });
+    surface_voxel_distance(
+        g, on, tree, seeds, row_start, progress, [&](size_t s, const TriangleBvh::Hit& hit) {
+          seed_tri[s] = hit.triangle;
+          seed_d[s] = float(std::sqrt(hit.dist2));
+          seed_inside[s] = surface_inside(g.corner_local(seeds[s]) + Vec3{0.5, 0.5, 0.5}, hit, on);
+        });
   };
   if (opt.method != VS_METHOD_EXACT && !use_union) {
     sign_side.wait();
@@ -493,7 +507,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     }
   }
   if (bvh_ptr) tris = {};
-  // The triangles distances are measured to: the tree's when there is one (the union's boundary in union mode).
+  // The triangles distances are measured to: the tree's when there is one (the union's boundary in union
+  // mode).
   const std::vector<Triangle>& prims = bvh_ptr ? bvh_ptr->triangles() : tris;
   const FastWindingNumber* winding = fwn.get();
 
@@ -507,26 +522,29 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       if (state[v] != kSurface) sample.push_back(v);
     std::atomic<uint64_t> mismatches{0};
     const FastWindingNumber& w = *winding;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, sample.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t s = r.begin(); s != r.end(); ++s) {
-        const size_t v = sample[s];
-        const Vec3 p = g.corner_local(v) + Vec3{0.5, 0.5, 0.5};
-        const double wn = w(p);
-        const bool flood_inside = state[v] == kOpen;
-        // Margins of 0.1 around 1/2 absorb the fast winding number's far-field error; across large holes the
-        // interior of a shape has w of only 0.7 to 0.9.
-        if ((flood_inside && wn < 0.4) || (!flood_inside && wn > 0.6)) mismatches.fetch_add(1);
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, sample.size(), 64),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        for (size_t s = r.begin(); s != r.end(); ++s) {
+                          const size_t v = sample[s];
+                          const Vec3 p = g.corner_local(v) + Vec3{0.5, 0.5, 0.5};
+                          const double wn = w(p);
+                          const bool flood_inside = state[v] == kOpen;
+                          // Margins of 0.1 around 1/2 absorb the fast winding number's far-field error;
+                          // across large holes the interior of a shape has w of only 0.7 to 0.9.
+                          if ((flood_inside && wn < 0.4) || (!flood_inside && wn > 0.6))
+                            mismatches.fetch_add(1);
+                        }
+                      });
     rep.leak_samples = sample.size();
     rep.leak_mismatches = mismatches.load();
     if (rep.leak_mismatches > std::max<uint64_t>(2, rep.leak_samples / 500)) {
       char buf[256];
-      std::snprintf(buf, sizeof buf,
-                    "the exterior flood fill disagrees with the winding number on %.1f%% of %llu sampled voxels: "
-                    "the surface has holes or is not closed; rerun with --sign winding",
-                    100.0 * double(rep.leak_mismatches) / double(rep.leak_samples),
-                    (unsigned long long)rep.leak_samples);
+      std::snprintf(
+          buf, sizeof buf,
+          "the exterior flood fill disagrees with the winding number on %.1f%% of %llu sampled voxels: "
+          "the surface has holes or is not closed; rerun with --sign winding",
+          100.0 * double(rep.leak_mismatches) / double(rep.leak_samples),
+          (unsigned long long)rep.leak_samples);
       rep.warnings.push_back(buf);
     }
     clock.lap("leak check");
@@ -564,12 +582,12 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   // Chamfer: the region that needs values, every row's stretch within Chebyshev distance band_out + 2 of the
   // solid. A chamfer value within the exterior band comes from a path that stays within band_out of its
   // seed, so the band is as if the whole grid were swept; the rest of the exterior is clamped to -band_out
-  // anyway. The propagation reads up to two voxels beyond a row's span, in the rows up to two away: `reach` is
-  // that neighbourhood. Values start unknown (infinite) in the reach and at the far exterior value elsewhere,
-  // so that each voxel outside the reach is written once.
-  // The EDT's spans are narrower: it reads no neighbours, and an exterior voxel whose nearest surface voxel
-  // centre is more than band_out + sqrt(3)/2 away is beyond the band (the surface point lies within sqrt(3)/2 of
-  // that centre), so only voxels within Chebyshev distance sqrt(far2) of the solid need a value.
+  // anyway. The propagation reads up to two voxels beyond a row's span, in the rows up to two away: `reach`
+  // is that neighbourhood. Values start unknown (infinite) in the reach and at the far exterior value
+  // elsewhere, so that each voxel outside the reach is written once. The EDT's spans are narrower: it reads
+  // no neighbours, and an exterior voxel whose nearest surface voxel centre is more than band_out + sqrt(3)/2
+  // away is beyond the band (the surface point lies within sqrt(3)/2 of that centre), so only voxels within
+  // Chebyshev distance sqrt(far2) of the solid need a value.
   const double far2 = (band_out + 0.8661) * (band_out + 0.8661);
   const int64_t far2_int = int64_t(std::floor(far2));  // squared voxel distances are integers
   int edt_reach = 0;
@@ -579,7 +597,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   if (opt.method != VS_METHOD_EXACT) {
     spans = solid_row_spans(g, state, opt.method == VS_METHOD_EDT ? edt_reach : int(std::ceil(band_out)) + 2,
                             solid_rows);
-    constexpr int kReadReach = 2;  // the 5x5x5 mask's reach
+    constexpr int kReadReach = 2;       // the 5x5x5 mask's reach
     if (opt.method != VS_METHOD_EDT) {  // the transform writes every voxel it needs
       reach = grow_row_spans(g, spans, kReadReach);
       tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
@@ -600,8 +618,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     return float(st == kOpen ? std::min(dd, in_clamp) * h : -std::min(dd, band_out) * h);
   };
   const size_t block_rows = size_t((g.ny + 1) / 2) * ((g.nz + 1) / 2);
-  // Chamfer and EDT: a row's voxel classes in place, counted into local. Outside its span a row is exterior (the
-  // span holds every voxel within reach of one that is not).
+  // Chamfer and EDT: a row's voxel classes in place, counted into local. Outside its span a row is exterior
+  // (the span holds every voxel within reach of one that is not).
   auto classify_row = [&](size_t row, uint64_t local[3]) {
     uint8_t* st = state.data() + row * g.nx;
     const int s0 = std::min(spans[row].lo, int(g.nx)), s1 = std::max(spans[row].hi, s0);
@@ -618,15 +636,17 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
       mark_equal(state.data() + r.begin(), band.data() + r.begin(), r.size(), kSurface);
     });
-    // A voxel centre within band_out of the surface has its closest surface point in some surface voxel, whose
-    // centre is within band_out + 1/2 in every coordinate: index offsets of at most floor(band_out + 1/2).
+    // A voxel centre within band_out of the surface has its closest surface point in some surface voxel,
+    // whose centre is within band_out + 1/2 in every coordinate: index offsets of at most floor(band_out +
+    // 1/2).
     dilate_chebyshev(g, band, int(std::floor(band_out + 0.5)));
     // Every voxel the blocks must see (surface, interior, band) is within the band's reach of a solid voxel.
     spans = solid_row_spans(g, state, int(std::floor(band_out + 0.5)) + 1, solid_rows);
     clock.lap("exterior band");
     progress.stage("exact distance", block_rows);
     for_each_block(g, spans, progress, [&](uint32_t i0, uint32_t j0, uint32_t k0, BlockHints& hints) {
-      // Lanes 0-7 and 8-15 are 2x2x2 cubes side by side: the halves that a CPU without AVX-512 traverses apart.
+      // Lanes 0-7 and 8-15 are 2x2x2 cubes side by side: the halves that a CPU without AVX-512 traverses
+      // apart.
       Vec3 p[16];
       double lim2[16];
       size_t idx[16];
@@ -671,9 +691,10 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
     const size_t seed_count = seeds.size();
     // Seeds are distinct voxels, so their values are written in parallel too.
     auto for_each_seed = [&](auto&& fn) {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, seed_count, 1024), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t s = r.begin(); s != r.end(); ++s) fn(s);
-      });
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, seed_count, 1024),
+                        [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t s = r.begin(); s != r.end(); ++s) fn(s);
+                        });
     };
     if (opt.method == VS_METHOD_EDT) {
       // The transform runs in the distance grid's own words, then each finished row becomes distances.
@@ -683,12 +704,14 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
                                            " surface voxels; --method edt handles fewer than 2^32 - 2: "
                                            "use --method chamfer5 or a larger --voxel-size"};
       float* vals = values.data();
-      // The cap: interior voxels need their nearest seed whatever its distance, exterior ones only within far2.
+      // The cap: interior voxels need their nearest seed whatever its distance, exterior ones only within
+      // far2.
       const int64_t cap2 = std::max(
-          far2_int, interior_row_bound2(g, state, seeds, row_start, spans, opt.sign == SignMode::kFlood && !use_union));
-      // The seeds' triangles prepared once each, numbered in the order the seeds (in grid order) first meet them,
-      // so that the voxels of nearby rows find their frames near each other in memory. Only the last pass needs
-      // them: they are made (the numbering serially) alongside the first two.
+          far2_int,
+          interior_row_bound2(g, state, seeds, row_start, spans, opt.sign == SignMode::kFlood && !use_union));
+      // The seeds' triangles prepared once each, numbered in the order the seeds (in grid order) first meet
+      // them, so that the voxels of nearby rows find their frames near each other in memory. Only the last
+      // pass needs them: they are made (the numbering serially) alongside the first two.
       constexpr uint32_t kNoFrame = 0xFFFFFFFFu;
       std::vector<uint32_t> seed_frame(seed_count), frame_of(prims.size(), kNoFrame), frame_tri;
       std::unique_ptr<TriangleFrame[]> frames;
@@ -714,8 +737,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         ~WaitForFraming() { WaitOnExit::quietly(g); }
       } wait_for_framing{framing};
       // The transform's region: in flood mode the spans, which hold the solid and the band (see
-      // edt_nearest_seed()); the words outside keep the far exterior value. A winding-number solid can meet the
-      // exterior without a surface voxel between them (at a hole), so there it runs over the whole grid.
+      // edt_nearest_seed()); the words outside keep the far exterior value. A winding-number solid can meet
+      // the exterior without a surface voxel between them (at a hole), so there it runs over the whole grid.
       const std::vector<RowSpan>* region = opt.sign == SignMode::kFlood ? &spans : nullptr;
       EdtLastPass last;
       last.ready = [&] { framing.wait(); };
@@ -723,7 +746,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       // mode; in winding mode the transform runs over whole rows).
       auto needed = [&](const EdtRow& r) {
         const size_t row = r.j + size_t(r.k) * g.ny;
-        const int lo = std::max(spans[row].lo, int(r.lo)), hi = std::max(std::min(spans[row].hi, int(r.hi)), lo);
+        const int lo = std::max(spans[row].lo, int(r.lo)),
+                  hi = std::max(std::min(spans[row].hi, int(r.hi)), lo);
         return std::pair<uint32_t, uint32_t>(uint32_t(lo), uint32_t(hi));
       };
       // Each voxel's cap (edt_caps()); none for the voxels outside the spans.
@@ -734,7 +758,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         std::fill(caps + (hi - r.lo), caps + (r.hi - r.lo), int64_t(0));
         edt_caps(st + lo, hi - lo, far2_int, caps + (lo - r.lo));
       };
-      // The rows' classes are taken as each row is finished (while its states are in cache), counted per thread.
+      // The rows' classes are taken as each row is finished (while its states are in cache), counted per
+      // thread.
       tbb::combinable<std::array<uint64_t, 3>> class_counts([] { return std::array<uint64_t, 3>{0, 0, 0}; });
       last.finish = [&](const EdtRow& r, const uint32_t* nearest, const int64_t* dist2) {
         const size_t row = r.j + size_t(r.k) * g.ny;
@@ -745,9 +770,9 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
           std::fill(row_vals, row_vals + lo, far_exterior);
           std::fill(row_vals + hi, row_vals + g.nx, far_exterior);
         }
-        // Distances to triangles a batch at a time: the triangles are fetched ahead of the arithmetic, and the
-        // square roots are taken together. Each value goes in signed and clamped (signed_value()), in mesh
-        // units.
+        // Distances to triangles a batch at a time: the triangles are fetched ahead of the arithmetic, and
+        // the square roots are taken together. Each value goes in signed and clamped (signed_value()), in
+        // mesh units.
         constexpr uint32_t kBatch = 64;
         uint32_t at[kBatch];
         const TriangleFrame* tri[kBatch];
@@ -778,8 +803,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
         classify_row(row, class_counts.local().data());
       };
       edt_nearest_seed(g, seeds, row_start, cap2, reinterpret_cast<AliasU32*>(vals), last, region);
-      // The rows the transform did not hand over (flood mode, no voxel in the span): exterior, and already the
-      // far exterior value.
+      // The rows the transform did not hand over (flood mode, no voxel in the span): exterior, and already
+      // the far exterior value.
       if (region)
         tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 256), [&](const tbb::blocked_range<size_t>& r) {
           uint64_t* local = class_counts.local().data();
@@ -792,12 +817,12 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
       clock.lap("edt");
     } else {
       for_each_seed([&](size_t s) { values[seeds[s]] = seed_d[s]; });
-      chamfer_propagate(g, values.data(),
-                        opt.method == VS_METHOD_CHAMFER ? ChamferMask::kChamfer345 : ChamferMask::kChamfer5x5x5,
-                        &spans);
+      chamfer_propagate(
+          g, values.data(),
+          opt.method == VS_METHOD_CHAMFER ? ChamferMask::kChamfer345 : ChamferMask::kChamfer5x5x5, &spans);
       clock.lap("chamfer");
-      // Unsigned voxel distances to signed, clamped mesh units; in the reach beyond the spans, the far exterior
-      // value. The voxel classes, row by row alongside.
+      // Unsigned voxel distances to signed, clamped mesh units; in the reach beyond the spans, the far
+      // exterior value. The voxel classes, row by row alongside.
       tbb::parallel_for(tbb::blocked_range<size_t>(0, rows, 16), [&](const tbb::blocked_range<size_t>& r) {
         uint64_t local[3] = {0, 0, 0};
         for (size_t row = r.begin(); row != r.end(); ++row) {

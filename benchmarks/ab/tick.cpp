@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
   std::memcpy(sp, sb.data(), sb.size());
   vs_voxmap map;
   vs_pointshell shell;
-  if (vs_voxmap_open(mp, mb.size(), 0, &map) != VS_OK || vs_pointshell_open(sp, sb.size(), 0, &shell) != VS_OK) {
+  if (vs_voxmap_open(mp, mb.size(), 0, &map) != VS_OK ||
+      vs_pointshell_open(sp, sb.size(), 0, &shell) != VS_OK) {
     std::fprintf(stderr, "tick: cannot open %s or %s\n", argv[1], argv[2]);
     return 1;
   }

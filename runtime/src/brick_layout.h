@@ -1,5 +1,5 @@
-// The voxmap's bricks (vs_voxmap_attach_bricks), its clearance's cells and its far exterior as stored: the one
-// description that the code building them, the contact walk and the SIMD kernel share.
+// The voxmap's bricks (vs_voxmap_attach_bricks), its clearance's cells and its far exterior as stored: the
+// one description that the code building them, the contact walk and the SIMD kernel share.
 #pragma once
 #include <algorithm>
 #include <cfloat>
@@ -45,7 +45,8 @@ inline bool bricks_indexable(const vs_voxmap& m, uint32_t bricks) {
   brick_counts(m, bricks, n);
   const int rb = brick_row_bits(bricks);
   if ((n[0] * n[1] * n[2]) << (9 + rb) >= (uint64_t(1) << 31)) return false;
-  const uint64_t stride[3] = {0, brick_slot(n, rb, 0, 16, 0) >> (9 + rb), brick_slot(n, rb, 0, 0, 16) >> (9 + rb)};
+  const uint64_t stride[3] = {0, brick_slot(n, rb, 0, 16, 0) >> (9 + rb),
+                              brick_slot(n, rb, 0, 0, 16) >> (9 + rb)};
   for (int a = 1; a < 3; ++a)
     if (m.dims[a] > 16 && (stride[a] > 32767 || m.dims[a] > 16u * 32768)) return false;
   return true;

@@ -160,7 +160,8 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
       // voxels within r + 1.5 voxels of it (trilinear), in cells at most (r / h + 1.5) / cell + 1 away: all
       // far when that is below reach (2 voxels for the rounding).
       const uint32_t reach = map->clearance[voxshell::detail::clearance_cell(cells, ijk[0], ijk[1], ijk[2])];
-      if (reach >= 2 && double(reach - 1) * VS_CLEARANCE_CELL * m.h > double(nd.radius) + 2 * m.h) return kClear;
+      if (reach >= 2 && double(reach - 1) * VS_CLEARANCE_CELL * m.h > double(nd.radius) + 2 * m.h)
+        return kClear;
     }
     const double v = m.value(m.index(ijk)) * (1 - relative_slack), margin = double(nd.radius) + lookup_slack;
     return -v >= margin ? kClear : (v >= margin ? kInside : kStraddles);
@@ -191,8 +192,9 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
       }
       // A small cluster or a leaf, or a hierarchy deeper than the stack (a hostile file): all its points.
       // Under a budget an inside cluster is refined like any other, so that the cut can find its level.
-      const bool run = nd.child_count == 0 || nd.count <= kUntestedPoints || (verdict == kInside && !budget) ||
-                       top + int(nd.child_count) > kStack || e.depth + 1 >= uint32_t(kStack);
+      const bool run = nd.child_count == 0 || nd.count <= kUntestedPoints ||
+                       (verdict == kInside && !budget) || top + int(nd.child_count) > kStack ||
+                       e.depth + 1 >= uint32_t(kStack);
       if (pass == 0) {
         ++nodes_at[e.depth];
         if (run) {

@@ -234,8 +234,8 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, bool 
   c.bricks = nullptr;
   if (!m.bricks) return;
   c.bricks = static_cast<const char*>(m.bricks) - (m.bricks_encoding == VS_ENCODING_I16 ? 2 : 0);
-  // The terms from brick_slot() itself; their sum stays below 2^31 (bricks_indexable()), and a stride that would
-  // not fit only ever multiplies zero (a grid of at most 16 voxels along that axis).
+  // The terms from brick_slot() itself; their sum stays below 2^31 (bricks_indexable()), and a stride that
+  // would not fit only ever multiplies zero (a grid of at most 16 voxels along that axis).
   uint64_t n[3];
   brick_counts(m, m.bricks_encoding, n);
   const int rb = brick_row_bits(m.bricks_encoding);
@@ -254,7 +254,8 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, bool 
   // One tile along x is 2^tile_bits values; y's and z's strides are whole tiles (an unused one, along an
   // axis of at most 16 voxels, only ever multiplies zero).
   c.tile_bits = 9 + rb;
-  const uint32_t ty = uint32_t(stride[1] >> c.tile_bits) & 0xFFFF, tz = uint32_t(stride[2] >> c.tile_bits) & 0xFFFF;
+  const uint32_t ty = uint32_t(stride[1] >> c.tile_bits) & 0xFFFF,
+                 tz = uint32_t(stride[2] >> c.tile_bits) & 0xFFFF;
   c.tile_yz = _mm512_set1_epi32(int32_t(ty | (tz << 16)));
 }
 
@@ -334,12 +335,14 @@ VS_AVX512 VS_INLINE __m512 lookup16(const Consts& c, const __m512 q[3], __mmask1
   }
   if (kLayout != kPlain) {
     // (y >> 4) in the low 16 bits, (z >> 4) in the high ones (lanes outside the grid are masked off).
-    const __m512i yz = _mm512_ternarylogic_epi32(_mm512_srli_epi32(ii[1], 4), _mm512_slli_epi32(ii[2], 12),
-                                                 _mm512_set1_epi32(int32_t(0xFFFF0000u)), 0xF8);  // a | (b & c)
+    const __m512i yz =
+        _mm512_ternarylogic_epi32(_mm512_srli_epi32(ii[1], 4), _mm512_slli_epi32(ii[2], 12),
+                                  _mm512_set1_epi32(int32_t(0xFFFF0000u)), 0xF8);  // a | (b & c)
     const __m512i tiles = _mm512_add_epi32(_mm512_srli_epi32(ii[0], 4), _mm512_madd_epi16(yz, c.tile_yz));
     const __m512i idx = _mm512_add_epi32(
         _mm512_add_epi32(_mm512_slli_epi32(tiles, c.tile_bits), _mm512_permutexvar_epi32(ii[0], c.blow[0])),
-        _mm512_add_epi32(_mm512_permutexvar_epi32(ii[1], c.blow[1]), _mm512_permutexvar_epi32(ii[2], c.blow[2])));
+        _mm512_add_epi32(_mm512_permutexvar_epi32(ii[1], c.blow[1]),
+                         _mm512_permutexvar_epi32(ii[2], c.blow[2])));
     return brick_gather<kLayout>(c, idx, in, none);
   }
   const __m512i idx = _mm512_add_epi32(
@@ -365,7 +368,7 @@ VS_AVX512 VS_INLINE __m512 plane16(const Consts& c, __m512 v, const __m512 u[3],
 struct Acc {
   __m512 dn[3], dq[3], maxd;
   __m512i contacts, evaluated;  // per lane
-  double dunit = 1, unit = 1;  // unit = dunit * nscale
+  double dunit = 1, unit = 1;   // unit = dunit * nscale
 };
 
 VS_AVX512 VS_INLINE void flush(Acc& acc, ContactSums& S) {
@@ -446,7 +449,8 @@ VS_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32
         if (i < first) valid &= __mmask16(~first_bits(first - i));
         const vs_pointshell_block& bk = shell.blocks[i >> 4];
         const __m512 scale = _mm512_set1_ps(bk.scale);
-        for (int a = 0; a < 3; ++a) q[a] = _mm512_fmadd_ps(load_i16(bk.q16[a]), scale, _mm512_set1_ps(bk.origin[a]));
+        for (int a = 0; a < 3; ++a)
+          q[a] = _mm512_fmadd_ps(load_i16(bk.q16[a]), scale, _mm512_set1_ps(bk.origin[a]));
       } else {
         __m512 p[3];
         load16(shell.points + 3 * uint64_t(i), bend - i >= 16 ? 16 : bend - i, tr, p[0], p[1], p[2]);

@@ -41,8 +41,8 @@ void contact_range_scalar(const ContactFrame&, const vs_pointshell& shell, uint3
 void contact_point_weighted(const ContactFrame&, const vs_pointshell& shell, uint32_t i, double weight,
                             ContactSums&);
 // Null where the compiler or the CPU lacks AVX-512 (F and DQ). It reads the shell's attached layout when
-// shell.blocks is set and the voxmap's bricks when map->bricks is. Grids of 2^31 voxels or more take the scalar
-// path.
+// shell.blocks is set and the voxmap's bricks when map->bricks is. Grids of 2^31 voxels or more take the
+// scalar path.
 ContactRangeFn contact_range_avx512();
 
 }  // namespace voxshell::detail

@@ -39,7 +39,8 @@ void work(vs_contact_pool* P, size_t w) {
     for (size_t i = 0; i < share.size(); ++i) {
       const uint32_t node = share[reverse ? share.size() - 1 - i : i];
       vs_contact_result r;
-      if (vs_contact_subtree(P->maps[m], P->shell, node, &P->rel[m], &P->params, &r) != VS_OK) P->failed[w] = 1;
+      if (vs_contact_subtree(P->maps[m], P->shell, node, &P->rel[m], &P->params, &r) != VS_OK)
+        P->failed[w] = 1;
       vs_contact_accumulate(&sum, &r);
     }
   }
@@ -100,7 +101,9 @@ void vs_contact_pool_destroy(vs_contact_pool* pool) {
   delete pool;
 }
 
-uint32_t vs_contact_pool_threads(const vs_contact_pool* pool) { return pool ? pool->threads : 0; }
+uint32_t vs_contact_pool_threads(const vs_contact_pool* pool) {
+  return pool ? pool->threads : 0;
+}
 
 vs_status vs_contact_pool_run(vs_contact_pool* P, const vs_voxmap* const* maps, const vs_pose* shell_in_map,
                               uint32_t count, const vs_contact_params* params, vs_contact_result* out) {
@@ -124,6 +127,7 @@ vs_status vs_contact_pool_run(vs_contact_pool* P, const vs_voxmap* const* maps, 
   for (uint8_t f : P->failed)
     if (f) return VS_ERR_INVALID_ARGUMENT;
   for (uint32_t m = 0; m < count; ++m)
-    for (uint32_t w = 0; w <= others; ++w) vs_contact_accumulate(&out[m], &P->parts[w * VS_CONTACT_POOL_MAX_VOXMAPS + m]);
+    for (uint32_t w = 0; w <= others; ++w)
+      vs_contact_accumulate(&out[m], &P->parts[w * VS_CONTACT_POOL_MAX_VOXMAPS + m]);
   return VS_OK;
 }

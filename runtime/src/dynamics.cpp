@@ -159,8 +159,8 @@ vs_status vs_coupling_defaults(const vs_body* body, double max_stiffness, vs_cou
 vs_status vs_coupling_stable(const vs_body* body, const vs_coupling* c, double k_t_extra, double k_r_extra,
                              double dt) {
   double inv[3][3];
-  if (!body_ok(body, inv) || !c || !(dt > 0) || !std::isfinite(dt) || !(k_t_extra >= 0) || !(k_r_extra >= 0) ||
-      !std::isfinite(k_t_extra) || !std::isfinite(k_r_extra) || !finite(&c->k_t, 4))
+  if (!body_ok(body, inv) || !c || !(dt > 0) || !std::isfinite(dt) || !(k_t_extra >= 0) ||
+      !(k_r_extra >= 0) || !std::isfinite(k_t_extra) || !std::isfinite(k_r_extra) || !finite(&c->k_t, 4))
     return VS_ERR_INVALID_ARGUMENT;
   const double j = smallest_eigenvalue(body->inertia);
   if (!(j > 0)) return VS_ERR_INVALID_ARGUMENT;
@@ -168,8 +168,9 @@ vs_status vs_coupling_stable(const vs_body* body, const vs_coupling* c, double k
     const double a = damping * dt / m, b = k * dt * dt / m;
     return a < 2 && b + 2 * a < 4;
   };
-  return stable(c->k_t + k_t_extra, c->c_t, body->mass) && stable(c->k_r + k_r_extra, c->c_r, j) ? VS_OK
-                                                                                                 : VS_ERR_UNSTABLE;
+  return stable(c->k_t + k_t_extra, c->c_t, body->mass) && stable(c->k_r + k_r_extra, c->c_r, j)
+             ? VS_OK
+             : VS_ERR_UNSTABLE;
 }
 
 vs_status vs_body_step(const vs_body* body, vs_body_state* s, const double force[3], const double torque[3],

@@ -27,8 +27,8 @@ struct vs_loop {
   std::atomic<bool> running{false};
   voxshell::TripleBuffer<vs_scene_update> scene;
   voxshell::TripleBuffer<vs_sim_output> latest;
-  std::atomic<uint64_t> ticks{0}, misses{0}, dropped{0}, updates{0}, read_failures{0}, max_tick_ns{0}, sum_tick_ns{0},
-      max_period_ns{0}, overruns{0};
+  std::atomic<uint64_t> ticks{0}, misses{0}, dropped{0}, updates{0}, read_failures{0}, max_tick_ns{0},
+      sum_tick_ns{0}, max_period_ns{0}, overruns{0};
   // Tick times in log-spaced bins (32 per octave of nanoseconds, about 2 % wide): percentiles without storing
   // every tick, written only by the loop's thread.
   static constexpr int kSub = 32, kBins = 64 * kSub;

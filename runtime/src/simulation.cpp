@@ -118,8 +118,8 @@ vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell,
     s->coupling = c;
   }
   // The contacts at their stiffest must not make the step unstable either: with every point pushing, point i
-  // adds at most k_v / N to the translational stiffness and k_v |r_i|^2 / N to the rotational one (r_i from the
-  // centre of mass), so k_v and k_v mean(|r|^2) bound them.
+  // adds at most k_v / N to the translational stiffness and k_v |r_i|^2 / N to the rotational one (r_i from
+  // the centre of mass), so k_v and k_v mean(|r|^2) bound them.
   double r2 = 0;
   for (uint32_t i = 0; i < shell->point_count; ++i)
     for (int a = 0; a < 3; ++a) {
@@ -209,7 +209,8 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
   for (int a = 0; a < 3; ++a) shell_t[a] = st.p[a] - c[a];
   double fc[3] = {0, 0, 0}, mc[3] = {0, 0, 0};
   // Every other tick the shell last to first: a tick starts with what the one before read last, in cache.
-  const vs_contact_params params{sim->config.contact_stiffness, sim->config.depth_mode, sim->config.point_budget,
+  const vs_contact_params params{sim->config.contact_stiffness, sim->config.depth_mode,
+                                 sim->config.point_budget,
                                  (sim->ticks++ & 1) ? uint32_t(VS_CONTACT_REVERSE) : 0u};
   vs_pose shell_pose;
   std::memcpy(shell_pose.p, shell_t, sizeof shell_pose.p);

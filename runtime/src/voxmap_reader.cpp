@@ -53,7 +53,8 @@ const char* vs_status_message(vs_status status) {
     case VS_ERR_INVALID_ARGUMENT:
       return "invalid argument (a null, misaligned or non-finite input)";
     case VS_ERR_UNSTABLE:
-      return "the coupling and contact stiffness cannot be integrated stably at this time step for this body: "
+      return "the coupling and contact stiffness cannot be integrated stably at this time step for this "
+             "body: "
              "lower the stiffness or the time step";
   }
   return "unknown status";
@@ -205,7 +206,8 @@ extern "C" size_t vs_voxmap_bricks_size(const vs_voxmap* map) {
   return map ? vs_voxmap_bricks_size_as(map, vs_encoding(map->encoding)) : 0;
 }
 
-extern "C" vs_status vs_voxmap_attach_bricks_as(vs_voxmap* map, vs_encoding bricks, void* memory, size_t size) {
+extern "C" vs_status vs_voxmap_attach_bricks_as(vs_voxmap* map, vs_encoding bricks, void* memory,
+                                                size_t size) {
   using namespace voxshell::detail;
   if (!map || !memory || !map->values) return VS_ERR_INVALID_ARGUMENT;
   // f32 bricks of an i16 voxmap would only be larger.
@@ -257,11 +259,13 @@ extern "C" vs_status vs_voxmap_attach_bricks_as(vs_voxmap* map, vs_encoding bric
         }
   } else {
     auto* out = static_cast<float*>(base);
-    const float far = float(std::max(map->value_min, -double(FLT_MAX)));  // a float's range, whatever the file
+    const float far =
+        float(std::max(map->value_min, -double(FLT_MAX)));  // a float's range, whatever the file
     for (uint64_t i = 0; i < values; ++i) out[i] = far;
     for (uint32_t k = 0; k < nz; ++k)
       for (uint32_t j = 0; j < ny; ++j)
-        for (uint32_t i = 0; i < nx; ++i) out[brick_slot(n, row_bits, i, j, k)] = vs_voxmap_value(map, i, j, k);
+        for (uint32_t i = 0; i < nx; ++i)
+          out[brick_slot(n, row_bits, i, j, k)] = vs_voxmap_value(map, i, j, k);
   }
   map->bricks = base;
   map->bricks_encoding = bricks;
@@ -271,5 +275,6 @@ extern "C" vs_status vs_voxmap_attach_bricks_as(vs_voxmap* map, vs_encoding bric
 }
 
 extern "C" vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t size) {
-  return map ? vs_voxmap_attach_bricks_as(map, vs_encoding(map->encoding), memory, size) : VS_ERR_INVALID_ARGUMENT;
+  return map ? vs_voxmap_attach_bricks_as(map, vs_encoding(map->encoding), memory, size)
+             : VS_ERR_INVALID_ARGUMENT;
 }

@@ -1,5 +1,5 @@
-// libFuzzer target: the runtime's .vps reader must return a status for any bytes, never read out of bounds, and
-// a hierarchy it accepts must be safe to walk: every node visited once, every index in range; the compact
+// libFuzzer target: the runtime's .vps reader must return a status for any bytes, never read out of bounds,
+// and a hierarchy it accepts must be safe to walk: every node visited once, every index in range; the compact
 // blocks of an accepted shell are built or refused, never undefined.
 #include <cstddef>
 #include <cstdint>
@@ -27,7 +27,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     (void)sum;
     // The kernel's compact layout of whatever was accepted: built, or refused with a status.
     std::vector<unsigned char> blocks(vs_pointshell_blocks_size(&s));
-    if (vs_pointshell_attach_blocks(&s, blocks.data(), blocks.size()) == VS_OK && s.block_count * 16 < s.point_count)
+    if (vs_pointshell_attach_blocks(&s, blocks.data(), blocks.size()) == VS_OK &&
+        s.block_count * 16 < s.point_count)
       __builtin_trap();
   }
   return 0;

@@ -1,5 +1,5 @@
-// libFuzzer target: the runtime's .vxm reader must return a status for any bytes, never read out of bounds, and
-// an accepted voxmap's bricks and clearance must build.
+// libFuzzer target: the runtime's .vxm reader must return a status for any bytes, never read out of bounds,
+// and an accepted voxmap's bricks and clearance must build.
 #include <cstddef>
 #include <cstdint>
 #include <vector>

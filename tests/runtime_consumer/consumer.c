@@ -28,7 +28,8 @@ int main(void) {
   vs_contact_result result;
   vs_pose pose = {{0, 0, 0}, {1, 0, 0, 0}};
   vs_contact_params params = {1.0, VS_DEPTH_NEAREST, 0, 0};
-  if (vs_contact_pair(NULL, &shell, &pose, &params, &result) != VS_ERR_INVALID_ARGUMENT || result.contacts != 0) {
+  if (vs_contact_pair(NULL, &shell, &pose, &params, &result) != VS_ERR_INVALID_ARGUMENT ||
+      result.contacts != 0) {
     fprintf(stderr, "a null voxmap must be refused\n");
     return 1;
   }

@@ -1,7 +1,6 @@
 // The C++ layer against the installed runtime: headers alone, voxshell::runtime linked.
-#include <voxshell/voxshell.hpp>
-
 #include <cstdio>
+#include <voxshell/voxshell.hpp>
 
 int main() {
   voxshell::rt::Sim sim;

@@ -1,9 +1,9 @@
 /* voxshell runtime: one point shell against several voxmaps per tick, its hierarchy shared out among threads.
  *
  * The pool owns T - 1 worker threads; the caller's thread is the T-th. The shell's hierarchy is cut into at
- * least 8 T disjoint subtrees (where it has that many), dealt out round-robin; a run posts the tick, evaluates
- * share 0 itself (vs_contact_subtree), waits for the workers and sums each voxmap's parts. The sum equals
- * vs_contact_pair()'s to rounding (the order of the additions differs).
+ * least 8 T disjoint subtrees (where it has that many), dealt out round-robin; a run posts the tick,
+ * evaluates share 0 itself (vs_contact_subtree), waits for the workers and sums each voxmap's parts. The sum
+ * equals vs_contact_pair()'s to rounding (the order of the additions differs).
  *
  * Contracts
  * - Threads: the workers spin on an atomic tick counter (yielding the CPU to other runnable threads) between
@@ -38,11 +38,12 @@ void vs_contact_pool_destroy(vs_contact_pool* pool);
 uint32_t vs_contact_pool_threads(const vs_contact_pool* pool);
 
 /* The shell against maps[m] at shell_in_map[m] (the shell's frame in map m's frame), m < count <=
- * VS_CONTACT_POOL_MAX_VOXMAPS; a null maps[m] is skipped (out[m] zeroed). out[m]: the result in map m's frame,
- * as vs_contact_pair() gives it. Returns VS_OK, or VS_ERR_INVALID_ARGUMENT (null arguments, count out of
- * range, a point budget, or a subtree call that refused its arguments: then every out[m] is zeroed). */
-vs_status vs_contact_pool_run(vs_contact_pool* pool, const vs_voxmap* const* maps, const vs_pose* shell_in_map,
-                              uint32_t count, const vs_contact_params* params, vs_contact_result* out);
+ * VS_CONTACT_POOL_MAX_VOXMAPS; a null maps[m] is skipped (out[m] zeroed). out[m]: the result in map m's
+ * frame, as vs_contact_pair() gives it. Returns VS_OK, or VS_ERR_INVALID_ARGUMENT (null arguments, count out
+ * of range, a point budget, or a subtree call that refused its arguments: then every out[m] is zeroed). */
+vs_status vs_contact_pool_run(vs_contact_pool* pool, const vs_voxmap* const* maps,
+                              const vs_pose* shell_in_map, uint32_t count, const vs_contact_params* params,
+                              vs_contact_result* out);
 
 #ifdef __cplusplus
 }

@@ -64,8 +64,8 @@ vs_status vs_coupling_defaults(const vs_body* body, double max_stiffness, vs_cou
  * m x'' = -k x - c x' is stable iff c dt / m < 2 and k dt^2 / m + 2 c dt / m < 4 (Jury's test on the step's
  * matrix); rotation alike with the smallest principal moment. VS_OK, VS_ERR_UNSTABLE, or
  * VS_ERR_INVALID_ARGUMENT. */
-vs_status vs_coupling_stable(const vs_body* body, const vs_coupling* coupling, double k_t_extra, double k_r_extra,
-                             double dt);
+vs_status vs_coupling_stable(const vs_body* body, const vs_coupling* coupling, double k_t_extra,
+                             double k_r_extra, double dt);
 
 /* One step of dt seconds under the total force and torque (world frame, about the centre of mass). */
 vs_status vs_body_step(const vs_body* body, vs_body_state* state, const double force[3],

@@ -79,10 +79,10 @@ typedef struct vs_loop_options {
       priority; /* 1..99: SCHED_FIFO at this priority (Linux, needs CAP_SYS_NICE); 0: as created (default) */
   uint32_t spin_us; /* wake this long before each tick and spin to its start (default 200; 0: sleep only) */
   int32_t cpu;      /* >= 0: pin the thread to this CPU; -1: any (default) */
-  /* After a tick that overran (the machine held the thread off, say): 0 runs the ticks that fell due meanwhile
-   * back to back, so the simulation keeps wall-clock time (default); 1 drops them and goes on at the next tick
-   * boundary, so the device gets no burst of updates (the simulation then lags wall-clock time by the dropped
-   * ticks; stats.dropped counts them). */
+  /* After a tick that overran (the machine held the thread off, say): 0 runs the ticks that fell due
+   * meanwhile back to back, so the simulation keeps wall-clock time (default); 1 drops them and goes on at
+   * the next tick boundary, so the device gets no burst of updates (the simulation then lags wall-clock time
+   * by the dropped ticks; stats.dropped counts them). */
   uint32_t drop_missed;
 } vs_loop_options;
 

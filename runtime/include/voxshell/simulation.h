@@ -85,10 +85,10 @@ typedef struct vs_sim vs_sim;
 
 /* The shell's mass properties give the body (mass, inertia rotated into the shell's frame is the body frame:
  * the object's pose is that of the shell's frame, placed so that its centre of mass is at object.p). */
-/* A zero coupling takes vs_coupling_defaults() at the device's max_stiffness, capped at a natural frequency of
- * 1/(2 dt) for the body. The coupling with the contacts at their stiffest must pass vs_coupling_stable() at dt;
- * a configuration that does not is refused with VS_ERR_UNSTABLE (lower contact_stiffness, the coupling, or
- * dt). */
+/* A zero coupling takes vs_coupling_defaults() at the device's max_stiffness, capped at a natural frequency
+ * of 1/(2 dt) for the body. The coupling with the contacts at their stiffest must pass vs_coupling_stable()
+ * at dt; a configuration that does not is refused with VS_ERR_UNSTABLE (lower contact_stiffness, the
+ * coupling, or dt). */
 vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell, vs_sim** out);
 void vs_sim_destroy(vs_sim* sim);
 

@@ -34,7 +34,7 @@ typedef enum vs_status {
   VS_ERR_HEADER_CHECKSUM = 5,     /* header bytes do not match their checksum */
   VS_ERR_PAYLOAD_CHECKSUM = 6,    /* values or classes do not match their checksum */
   VS_ERR_INVALID_ARGUMENT = 7,    /* a null pointer where one is not allowed */
-  VS_ERR_UNSTABLE = 8             /* the stiffness cannot be integrated stably at this time step (dynamics.h) */
+  VS_ERR_UNSTABLE = 8 /* the stiffness cannot be integrated stably at this time step (dynamics.h) */
 } vs_status;
 
 /* A static English sentence for a status (never null). */
@@ -103,12 +103,12 @@ vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxma
  * point's voxel and its neighbours, and the eight corners of a trilinear lookup, then mostly share a cache
  * line, and a surface touches few pages (few TLB entries); with the plain layout they sit in rows and planes
  * far apart in memory. It pays for grids larger than a core's second-level cache.
- * vs_voxmap_bricks_size() gives the bytes to provide (page-alignment slack included), 0 for a grid whose bricks
- * the kernel cannot index (2^31 values or more in them; or, along y or z, more than 2^19 voxels or than 32767
- * tiles from one 16 voxels to the next: an i16 voxmap of more than about 2,900 x 2,900 voxels in x and y, an f32
- * one of more than about 1,450 x 1,450); vs_voxmap_attach_bricks() fills `memory` and points map->bricks into
- * it, or refuses such a grid (VS_ERR_INVALID_ARGUMENT; the kernel then reads the plain layout). The memory must
- * outlive every use of the map. */
+ * vs_voxmap_bricks_size() gives the bytes to provide (page-alignment slack included), 0 for a grid whose
+ * bricks the kernel cannot index (2^31 values or more in them; or, along y or z, more than 2^19 voxels or
+ * than 32767 tiles from one 16 voxels to the next: an i16 voxmap of more than about 2,900 x 2,900 voxels in x
+ * and y, an f32 one of more than about 1,450 x 1,450); vs_voxmap_attach_bricks() fills `memory` and points
+ * map->bricks into it, or refuses such a grid (VS_ERR_INVALID_ARGUMENT; the kernel then reads the plain
+ * layout). The memory must outlive every use of the map. */
 size_t vs_voxmap_bricks_size(const vs_voxmap* map);
 vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t size);
 
