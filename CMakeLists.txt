@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.20)
-project(voxshell VERSION 0.1.0 LANGUAGES C CXX)
+include(runtime/version.cmake)
+project(voxshell VERSION ${VOXSHELL_VERSION} LANGUAGES C CXX)
 
 option(VOXSHELL_WERROR "Treat compiler warnings as errors" OFF)
 option(VOXSHELL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -52,6 +53,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
+add_subdirectory(core)
 add_subdirectory(formats)
 add_subdirectory(voxelizer)
 add_subdirectory(pointshell)

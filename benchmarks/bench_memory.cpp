@@ -16,12 +16,13 @@
 #include <random>
 #include <vector>
 
+#include "runtime/src/simd_dispatch.h"
+
 #if defined(__x86_64__)
 // GCC 12's AVX-512 reduction intrinsics start from an uninitialized register (a false positive).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
-#define VS_AVX512 __attribute__((target("avx512f")))
 #endif
 
 namespace {
@@ -46,7 +47,7 @@ char* pages_alloc(size_t size, bool huge) {
 }
 
 #if defined(__x86_64__)
-VS_AVX512 double stream_gbs(size_t bytes) {
+VOXSHELL_TARGET_AVX512 double stream_gbs(size_t bytes) {
   const size_t n = bytes / sizeof(float);
   auto* a = static_cast<float*>(std::aligned_alloc(64, n * sizeof(float)));
   for (size_t i = 0; i < n; ++i) a[i] = 1;
@@ -69,7 +70,7 @@ VS_AVX512 double stream_gbs(size_t bytes) {
 }
 
 // ns a read: 16-lane gathers of `offsets` (in ints) into p, in a fixed shuffled order, repeated.
-VS_AVX512 double gather_ns(const char* p, const std::vector<int32_t>& offsets) {
+VOXSHELL_TARGET_AVX512 double gather_ns(const char* p, const std::vector<int32_t>& offsets) {
   std::vector<double> t;
   __m512i acc = _mm512_setzero_si512();
   for (int r = 0; r < 100; ++r) {
@@ -101,7 +102,7 @@ std::vector<int32_t> line_offsets(size_t size, int lines, int pages, std::mt1993
 
 // ns a gather of 16 random indices into 16 KB (first-level cache), with the lanes of `mask_kind` on: 0 all,
 // 1 about a quarter, 2 none.
-VS_AVX512 double masked_gather_ns(int mask_kind) {
+VOXSHELL_TARGET_AVX512 double masked_gather_ns(int mask_kind) {
   std::vector<int32_t> data(4096, 1);
   std::mt19937 rng(1);
   const int n = 1 << 12;
@@ -133,7 +134,7 @@ VS_AVX512 double masked_gather_ns(int mask_kind) {
 
 int main() {
 #if defined(__x86_64__)
-  if (!__builtin_cpu_supports("avx512f")) {
+  if (!voxshell::simd::avx512()) {
     std::printf("bench_memory: this CPU has no AVX-512; nothing measured\n");
     return 0;
   }

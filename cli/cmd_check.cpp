@@ -1,10 +1,10 @@
-// voxshell check MESH [--json]: is this mesh fit to voxelize? (voxelizer/mesh_check.h)
+// voxshell check MESH [--json]: is this mesh fit to voxelize? (core/mesh_check.h)
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "cli/common.h"
+#include "core/mesh_check.h"
 #include "formats/mesh.h"
-#include "voxelizer/mesh_check.h"
 
 namespace voxshell::cli {
 namespace {

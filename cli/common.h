@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <string>
 
-#include "formats/status.h"
-#include "voxelizer/progress.h"
+#include "core/progress.h"
+#include "core/status.h"
 #include "voxshell/pointshell.h"
 #include "voxshell/voxmap.h"
 

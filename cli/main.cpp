@@ -5,6 +5,7 @@
 
 #include "cli/common.h"
 #include "formats/atomic_file.h"
+#include "voxshell/version.h"
 
 namespace voxshell::cli {
 
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
   using namespace voxshell::cli;
   CLI::App app{"voxshell: voxmaps and point shells for Voxmap-PointShell haptic rendering"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "voxshell 0.1.0");
+  app.set_version_flag("--version", "voxshell " VS_VERSION_STRING);
   Runner run;
   add_check(app, run);
   add_voxelize(app, run);

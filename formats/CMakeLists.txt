@@ -12,9 +12,9 @@ add_library(voxshell_formats STATIC
   png_image.cpp
 )
 target_include_directories(voxshell_formats PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(voxshell_formats PUBLIC voxshell::runtime PRIVATE OpenMeshCore TinyGLTF::TinyGLTF draco::draco
+target_link_libraries(voxshell_formats PUBLIC voxshell_core voxshell::runtime PRIVATE OpenMeshCore TinyGLTF::TinyGLTF draco::draco
   OpenVDB::openvdb)
-target_include_directories(voxshell_formats PRIVATE /usr/include/stb /usr/include/draco)
+target_include_directories(voxshell_formats PRIVATE /usr/include/stb)
 voxshell_warnings(voxshell_formats)
 # tinygltf and Draco are third-party code compiled in mesh_gltf.cpp; their warnings are not ours.
 set_source_files_properties(mesh_gltf.cpp png_image.cpp pointcloud_draco.cpp PROPERTIES COMPILE_OPTIONS "-w")

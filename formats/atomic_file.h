@@ -3,7 +3,7 @@
 #pragma once
 #include <string>
 
-#include "formats/status.h"
+#include "core/status.h"
 
 namespace voxshell {
 

@@ -1,25 +1,14 @@
-// The indexed triangle mesh every offline stage consumes, and the mesh readers.
+// The mesh readers (and an OBJ writer): files into the TriangleMesh every offline stage consumes.
 #pragma once
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "formats/status.h"
-#include "formats/vec3.h"
+#include "core/status.h"
+#include "core/triangle_mesh.h"
 
 namespace voxshell {
-
-struct TriangleMesh {
-  std::vector<Vec3> vertices;  // mesh units, double
-  std::vector<std::array<uint32_t, 3>>
-      triangles;                       // counter-clockwise seen from outside, where the file says so
-  uint64_t source_hash = 0;            // XXH64 of the source file's bytes (0 when built in memory)
-  uint32_t polygons_triangulated = 0;  // faces with more than 3 corners that were fanned
-
-  Vec3 bbox_min() const;
-  Vec3 bbox_max() const;
-};
 
 // Reads OBJ, STL (ASCII or binary), PLY (ASCII or binary), OFF (through OpenMesh), glTF 2.0 and GLB (through
 // tinygltf, with Draco-compressed primitives and node transforms applied). The format is chosen by the file's

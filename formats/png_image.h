@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "formats/status.h"
+#include "core/status.h"
 
 namespace voxshell {
 

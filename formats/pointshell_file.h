@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "formats/status.h"
-#include "formats/vec3.h"
+#include "core/status.h"
+#include "core/vec3.h"
 #include "voxshell/pointshell.h"
 
 namespace voxshell {

@@ -7,7 +7,7 @@
 #pragma once
 #include <string>
 
-#include "formats/status.h"
+#include "core/status.h"
 #include "formats/voxmap_file.h"
 
 namespace voxshell {

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "formats/grid_vector.h"
-#include "formats/status.h"
-#include "formats/vec3.h"
+#include "core/grid_vector.h"
+#include "core/status.h"
+#include "core/vec3.h"
 #include "voxshell/voxmap.h"
 
 namespace voxshell {

@@ -10,9 +10,9 @@
 #include <cstddef>
 #include <vector>
 
+#include "core/progress.h"
 #include "formats/mesh.h"
 #include "pointshell/surface_sample.h"
-#include "voxelizer/progress.h"
 
 namespace voxshell {
 

@@ -8,14 +8,15 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/mesh_check.h"
 #include "pointshell/coverage.h"
 #include "pointshell/mass_properties.h"
 #include "pointshell/poisson_sampling.h"
 #include "pointshell/sphere_hierarchy.h"
 #include "pointshell/voxel_sampling.h"
 #include "voxelizer/closest_triangle_bvh.h"
-#include "voxelizer/mesh_check.h"
 #include "voxelizer/voxelize.h"
+#include "voxshell/version.h"
 #include "voxshell/vps_layout.h"
 
 namespace voxshell {
@@ -216,7 +217,8 @@ StatusOr<PointShellData> build_point_shell(const TriangleMesh& input, const Poin
   clock.lap("hierarchy");
   char params[512];
   std::snprintf(params, sizeof params,
-                "{\"tool\":\"voxshell 0.1.0\",\"method\":\"%s\",\"spacing\":%.17g,\"points_requested\":%zu,"
+                "{\"tool\":\"voxshell " VS_VERSION_STRING
+                "\",\"method\":\"%s\",\"spacing\":%.17g,\"points_requested\":%zu,"
                 "\"density\":%.17g,\"seed\":%llu,\"sampled\":%zu,\"added\":%zu,\"triangles\":%zu}",
                 sampling_name(opt.method), spacing, opt.points, density, (unsigned long long)opt.seed,
                 rep.sampled, rep.added, input.triangles.size());

@@ -7,10 +7,10 @@
 #include <utility>
 #include <vector>
 
+#include "core/progress.h"
+#include "core/status.h"
 #include "formats/mesh.h"
 #include "formats/pointshell_file.h"
-#include "formats/status.h"
-#include "voxelizer/progress.h"
 
 namespace voxshell {
 

@@ -9,10 +9,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/progress.h"
+#include "core/status.h"
 #include "formats/mesh.h"
-#include "formats/status.h"
 #include "pointshell/surface_sample.h"
-#include "voxelizer/progress.h"
 
 namespace voxshell {
 

@@ -6,10 +6,10 @@
 #pragma once
 #include <vector>
 
+#include "core/progress.h"
+#include "core/status.h"
 #include "formats/mesh.h"
-#include "formats/status.h"
 #include "pointshell/surface_sample.h"
-#include "voxelizer/progress.h"
 
 namespace voxshell {
 

@@ -20,7 +20,6 @@ target_compile_definitions(voxshell_tests PRIVATE
   VOXSHELL_MESH_DIR="${VOXSHELL_MESH_DIR}"
   VOXSHELL_CLI="$<TARGET_FILE:voxshell>")
 voxshell_warnings(voxshell_tests)
-target_include_directories(voxshell_tests PRIVATE /usr/include/draco)
 include(GoogleTest)
 gtest_discover_tests(voxshell_tests DISCOVERY_TIMEOUT 60)
 

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <random>
 
+#include "core/point_triangle_distance.h"
 #include "test_util.h"
 #include "voxelizer/chamfer_distance.h"
 #include "voxelizer/closest_triangle_bvh.h"
@@ -14,7 +15,6 @@
 #include "voxelizer/fast_winding_number.h"
 #include "voxelizer/flood_fill.h"
 #include "voxelizer/orient_faces.h"
-#include "voxelizer/point_triangle_distance.h"
 #include "voxelizer/scan_convert.h"
 #include "voxelizer/surface_voxel_distance.h"
 #include "voxelizer/triangle_box_overlap.h"

@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/point_triangle_distance.h"
 #include "formats/voxmap_file.h"
 #include "test_util.h"
-#include "voxelizer/point_triangle_distance.h"
 #include "voxelizer/voxelize.h"
 
 namespace voxshell {

@@ -18,12 +18,10 @@ add_library(voxshell_voxelizer STATIC
   triangle_frame_batch.cpp
   union_boundary.cpp
   voxelize.cpp
-  mesh_check.cpp
-  self_intersections.cpp
   openvdb_reference.cpp
 )
 target_include_directories(voxshell_voxelizer PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(voxshell_voxelizer PUBLIC voxshell_formats TBB::tbb PRIVATE CGAL::CGAL OpenVDB::openvdb)
+target_link_libraries(voxshell_voxelizer PUBLIC voxshell_core voxshell_formats TBB::tbb PRIVATE OpenVDB::openvdb)
 voxshell_warnings(voxshell_voxelizer)
 # Nothing here reads errno after a math function: without the flag every sqrt carries a branch to the library
 # call that would set it, and no loop with a sqrt vectorises.

@@ -11,7 +11,7 @@
 #include <numeric>
 #include <thread>
 
-#include "voxelizer/simd_clones.h"
+#include "runtime/src/simd_dispatch.h"
 
 namespace voxshell {
 namespace {

@@ -22,19 +22,12 @@
 #include <cmath>
 #include <cstring>
 
+#include "runtime/src/simd_dispatch.h"
 #include "voxelizer/bvh4_traversal.h"
 #include "voxelizer/closest_triangle_bvh.h"
 
 #if defined(__x86_64__)
 #include <immintrin.h>
-#endif
-
-// Not under the sanitizers: an ifunc resolver runs before their runtime is set up.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && \
-    !defined(__SANITIZE_THREAD__)
-#define VOXSHELL_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define VOXSHELL_SIMD_CLONES
 #endif
 
 // The kernel is written once (closest_triangle_lanes.inc) over an Ops type that holds the lane type and its
@@ -48,14 +41,6 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #define VOXSHELL_INLINE inline __attribute__((always_inline))
-
-// The sixteen-lane kernel: GCC on x86-64, not under the sanitizers (as above).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && \
-    !defined(__SANITIZE_THREAD__)
-#define VOXSHELL_HAVE_AVX512_BLOCK 1
-#else
-#define VOXSHELL_HAVE_AVX512_BLOCK 0
-#endif
 
 namespace voxshell {
 
@@ -141,9 +126,8 @@ struct Ops {
 }  // namespace
 }  // namespace lanes8
 
-#if VOXSHELL_HAVE_AVX512_BLOCK
-#pragma GCC push_options
-#pragma GCC target("avx512f,avx512vl,avx512dq,avx512bw")
+#if VOXSHELL_OFFLINE_SIMD
+VOXSHELL_BEGIN_AVX512
 namespace lanes16 {
 namespace {
 using A = TriangleBvh::BlockAccess;
@@ -168,29 +152,27 @@ struct Ops {
 #include "voxelizer/closest_triangle_lanes.inc"
 }  // namespace
 }  // namespace lanes16
-#pragma GCC pop_options
+VOXSHELL_END_TARGET
 #endif
 
 // The kernels for each ISA: eight lanes with AVX2 (or SSE2), sixteen with AVX-512.
-VOXSHELL_SIMD_CLONES
+VOXSHELL_AVX2_CLONES
 void TriangleBvh::nearest_lanes8(const Vec3* p, uint32_t active, const double* limit2, const uint32_t* hints,
                                  int hint_count, Hit* out) const {
   lanes8::nearest_lanes(*this, p, active, limit2, hints, hint_count, out);
 }
 
-#if VOXSHELL_HAVE_AVX512_BLOCK
-__attribute__((target("avx512f,avx512vl,avx512dq,avx512bw"))) void TriangleBvh::nearest_lanes16(
-    const Vec3* p, uint32_t active, const double* limit2, const uint32_t* hints, int hint_count,
-    Hit* out) const {
+#if VOXSHELL_OFFLINE_SIMD
+VOXSHELL_TARGET_AVX512 void TriangleBvh::nearest_lanes16(const Vec3* p, uint32_t active, const double* limit2,
+                                                         const uint32_t* hints, int hint_count,
+                                                         Hit* out) const {
   lanes16::nearest_lanes(*this, p, active, limit2, hints, hint_count, out);
 }
 #endif
 
 bool TriangleBvh::block_avx512() {
-#if VOXSHELL_HAVE_AVX512_BLOCK
-  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-                          __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
-  return yes;
+#if VOXSHELL_OFFLINE_SIMD
+  return simd::avx512();
 #else
   return false;
 #endif
@@ -199,7 +181,7 @@ bool TriangleBvh::block_avx512() {
 void TriangleBvh::nearest_block(const Vec3* p, uint32_t active, const double* limit2, const uint32_t* hints,
                                 int hint_count, Hit* out, int lanes) const {
   active &= 0xFFFFu;
-#if VOXSHELL_HAVE_AVX512_BLOCK
+#if VOXSHELL_OFFLINE_SIMD
   if (lanes != 8 && block_avx512() && (active >> 8)) {
     nearest_lanes16(p, active, limit2, hints, hint_count, out);
     return;

@@ -10,8 +10,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "formats/vec3.h"
-#include "voxelizer/point_triangle_distance.h"
+#include "core/point_triangle_distance.h"
+#include "core/vec3.h"
 
 namespace voxshell {
 

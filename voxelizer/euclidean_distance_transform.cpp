@@ -9,16 +9,11 @@
 #include <cstddef>
 #include <cstring>
 
-#include "voxelizer/simd_clones.h"
+#include "runtime/src/simd_dispatch.h"
 
-// GCC on x86-64, not under the sanitizers (as closest_triangle_block.cpp): the x pass's seed lookups by
-// AVX-512 gathers where the CPU has them.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && \
-    !defined(__SANITIZE_THREAD__)
-#define VOXSHELL_HAVE_AVX512_GATHER 1
+// The x pass's seed lookups by AVX-512 gathers where the CPU has them.
+#if VOXSHELL_OFFLINE_SIMD
 #include <immintrin.h>
-#else
-#define VOXSHELL_HAVE_AVX512_GATHER 0
 #endif
 
 namespace voxshell {
@@ -307,17 +302,15 @@ int64_t x_row_caps(const AliasU32* __restrict w, const SeedYz* __restrict yz, in
   return line_cap;
 }
 
-#if VOXSHELL_HAVE_AVX512_GATHER
+#if VOXSHELL_OFFLINE_SIMD
 // GCC 12 takes the undefined source vector inside its own AVX-512 intrinsics for an uninitialised use.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 // x_row_caps() eight voxels at a time, the seeds' (y, z) gathered as 64-bit words.
-__attribute__((target("avx512f,avx512vl,avx512dq"))) int64_t x_row_caps_avx512(const AliasU32* w,
-                                                                               const SeedYz* yz, int64_t j,
-                                                                               int64_t k, int64_t cap2,
-                                                                               uint32_t n, int64_t* partial,
-                                                                               int64_t* caps, bool* any) {
+VOXSHELL_TARGET_AVX512 int64_t x_row_caps_avx512(const AliasU32* w, const SeedYz* yz, int64_t j, int64_t k,
+                                                 int64_t cap2, uint32_t n, int64_t* partial, int64_t* caps,
+                                                 bool* any) {
   static_assert(sizeof(SeedYz) == 8 && offsetof(SeedYz, z) == 4, "a seed's y and z in one 64-bit word");
   const __m512i vj = _mm512_set1_epi64(j), vk = _mm512_set1_epi64(k), vcap2 = _mm512_set1_epi64(cap2),
                 inf = _mm512_set1_epi64(kInfD);
@@ -345,11 +338,6 @@ __attribute__((target("avx512f,avx512vl,avx512dq"))) int64_t x_row_caps_avx512(c
 }
 #pragma GCC diagnostic pop
 
-bool avx512_gather() {
-  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-                          __builtin_cpu_supports("avx512dq");
-  return yes;
-}
 #endif
 
 // The window's inputs from x_row_caps()'s (narrow: every cap fits an int32).
@@ -423,9 +411,9 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
   });
 
   const bool narrow = cap2 < kMaxValue - int64_t(kWindow) * kWindow;  // else every line takes the envelope
-#if VOXSHELL_HAVE_AVX512_GATHER
+#if VOXSHELL_OFFLINE_SIMD
   // (The gather's indices are signed 32-bit.)
-  const bool gather = avx512_gather() && seeds.size() < (size_t(1) << 31);
+  const bool gather = simd::avx512() && seeds.size() < (size_t(1) << 31);
 #endif
   const int32_t window_cap = narrow ? int32_t(cap2) : 0;
   tbb::enumerable_thread_specific<LineBuffers> buffers;
@@ -525,7 +513,7 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
           last.caps(view, rb.caps64.data());
           bool any = false;
       // Sources beyond every voxel's cap serve none.
-#if VOXSHELL_HAVE_AVX512_GATHER
+#if VOXSHELL_OFFLINE_SIMD
           const int64_t line_cap = gather ? x_row_caps_avx512(w, yz.data(), view.j, view.k, cap2, n,
                                                               rb.partial.data(), rb.caps64.data(), &any)
                                           : x_row_caps(w, yz.data(), view.j, view.k, cap2, n,

@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "formats/vec3.h"
+#include "core/vec3.h"
 
 namespace voxshell {
 

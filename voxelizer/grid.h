@@ -6,8 +6,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "formats/status.h"
-#include "formats/vec3.h"
+#include "core/status.h"
+#include "core/vec3.h"
 
 namespace voxshell {
 

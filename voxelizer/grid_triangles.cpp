@@ -2,7 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
-#include "voxelizer/point_triangle_distance.h"
+#include "core/point_triangle_distance.h"
 
 namespace voxshell {
 

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "formats/vec3.h"
+#include "core/vec3.h"
 #include "voxelizer/closest_triangle_bvh.h"
 #include "voxelizer/grid.h"
 

@@ -3,7 +3,7 @@
 // index (i,j,k) at our voxel centre, the whole interior, the same exterior band. Values come back in our sign
 // convention (positive inside, mesh units). Kept in this one translation unit: OpenVDB's headers are heavy.
 #pragma once
-#include "formats/grid_vector.h"
+#include "core/grid_vector.h"
 #include "formats/mesh.h"
 #include "formats/voxmap_file.h"
 

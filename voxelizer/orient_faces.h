@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "formats/vec3.h"
+#include "core/vec3.h"
 #include "voxelizer/edge_runs.h"
 
 namespace voxshell {

@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "formats/vec3.h"
+#include "core/point_triangle_distance.h"
+#include "core/vec3.h"
 #include "voxelizer/edge_runs.h"
-#include "voxelizer/point_triangle_distance.h"
 
 namespace voxshell {
 

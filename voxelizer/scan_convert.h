@@ -7,10 +7,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "formats/status.h"
+#include "core/progress.h"
+#include "core/status.h"
 #include "voxelizer/closest_triangle_bvh.h"
 #include "voxelizer/grid.h"
-#include "voxelizer/progress.h"
 #include "voxelizer/voxel_state.h"
 
 namespace voxshell {

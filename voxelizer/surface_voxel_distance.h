@@ -9,9 +9,9 @@
 #include <functional>
 #include <vector>
 
+#include "core/progress.h"
 #include "voxelizer/closest_triangle_bvh.h"
 #include "voxelizer/grid.h"
-#include "voxelizer/progress.h"
 
 namespace voxshell {
 

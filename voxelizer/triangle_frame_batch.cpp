@@ -2,23 +2,16 @@
 
 #include <cstddef>
 
+#include "runtime/src/simd_dispatch.h"
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
 
 namespace voxshell {
 
-// GCC on x86-64, not under the sanitizers (as closest_triangle_block.cpp).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && \
-    !defined(__SANITIZE_THREAD__)
-#define VOXSHELL_HAVE_AVX512_BATCH 1
-#else
-#define VOXSHELL_HAVE_AVX512_BATCH 0
-#endif
-
-#if VOXSHELL_HAVE_AVX512_BATCH
-#pragma GCC push_options
-#pragma GCC target("avx512f,avx512dq,avx512vl")
+#if VOXSHELL_OFFLINE_SIMD
+VOXSHELL_BEGIN_AVX512
 // GCC 12 takes the undefined source vector inside its own AVX-512 min, max and gather intrinsics for an
 // uninitialised use.
 #pragma GCC diagnostic push
@@ -115,14 +108,12 @@ void frames_avx512(const TriangleFrame* const* frames, const uint32_t* x, double
 
 }  // namespace
 #pragma GCC diagnostic pop
-#pragma GCC pop_options
+VOXSHELL_END_TARGET
 #endif
 
 bool frame_dist2_batch_avx512() {
-#if VOXSHELL_HAVE_AVX512_BATCH
-  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-                          __builtin_cpu_supports("avx512vl");
-  return yes;
+#if VOXSHELL_OFFLINE_SIMD
+  return simd::avx512();
 #else
   return false;
 #endif
@@ -130,7 +121,7 @@ bool frame_dist2_batch_avx512() {
 
 void frame_dist2_batch(const TriangleFrame* const* frames, const uint32_t* x, double y, double z, uint32_t n,
                        double* d2) {
-#if VOXSHELL_HAVE_AVX512_BATCH
+#if VOXSHELL_OFFLINE_SIMD
   if (frame_dist2_batch_avx512()) {
     frames_avx512(frames, x, y, z, n, d2);
     return;

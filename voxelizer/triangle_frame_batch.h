@@ -9,7 +9,7 @@
 #pragma once
 #include <cstdint>
 
-#include "voxelizer/point_triangle_distance.h"
+#include "core/point_triangle_distance.h"
 
 namespace voxshell {
 

@@ -28,11 +28,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "formats/status.h"
+#include "core/progress.h"
+#include "core/status.h"
 #include "voxelizer/closest_triangle_bvh.h"
 #include "voxelizer/fast_winding_number.h"
 #include "voxelizer/grid.h"
-#include "voxelizer/progress.h"
 #include "voxelizer/scan_convert.h"
 
 namespace voxshell {

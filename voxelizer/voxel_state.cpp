@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "runtime/src/simd_dispatch.h"
 #include "voxelizer/grid.h"
-#include "voxelizer/simd_clones.h"
 
 namespace voxshell {
 

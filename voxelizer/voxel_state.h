@@ -5,7 +5,7 @@
 #include <cstring>
 #include <vector>
 
-#include "formats/grid_vector.h"
+#include "core/grid_vector.h"
 #include "voxelizer/grid.h"
 
 namespace voxshell {

@@ -16,6 +16,7 @@
 #include <limits>
 #include <memory>
 
+#include "runtime/src/simd_dispatch.h"
 #include "voxelizer/chamfer_distance.h"
 #include "voxelizer/closest_triangle_bvh.h"
 #include "voxelizer/euclidean_distance_transform.h"
@@ -26,11 +27,11 @@
 #include "voxelizer/orient_faces.h"
 #include "voxelizer/pseudonormal_sign.h"
 #include "voxelizer/scan_convert.h"
-#include "voxelizer/simd_clones.h"
 #include "voxelizer/surface_voxel_distance.h"
 #include "voxelizer/triangle_frame_batch.h"
 #include "voxelizer/union_boundary.h"
 #include "voxelizer/voxel_state.h"
+#include "voxshell/version.h"
 
 namespace voxshell {
 namespace {
@@ -853,7 +854,8 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   for (int c = 0; c < 3; ++c) rep.counts[c] = counts[c].load();
   char params[512];
   std::snprintf(params, sizeof params,
-                "{\"tool\":\"voxshell 0.1.0\",\"method\":\"%s\",\"voxel_size\":%.17g,\"resolution\":%d,"
+                "{\"tool\":\"voxshell " VS_VERSION_STRING
+                "\",\"method\":\"%s\",\"voxel_size\":%.17g,\"resolution\":%d,"
                 "\"band_in\":%.17g,\"band_out\":%.17g,\"sign\":\"%s\",\"union\":%s,\"triangles\":%zu}",
                 method_name(opt.method), g.voxel_size, opt.resolution, band_in, band_out,
                 opt.sign == SignMode::kFlood ? "flood" : "winding", use_union ? "true" : "false",

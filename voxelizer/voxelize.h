@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "core/progress.h"
+#include "core/status.h"
 #include "formats/mesh.h"
-#include "formats/status.h"
 #include "formats/voxmap_file.h"
-#include "voxelizer/progress.h"
 
 namespace voxshell {
 

@@ -9,13 +9,13 @@
 #include <cstring>
 
 #include "brick_layout.h"
+#include "simd_dispatch.h"
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#if VOXSHELL_X86_SIMD
 // GCC 12 warns about the _mm512_undefined_* placeholders inside its own intrinsics (a known false positive).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
-#define VOXSHELL_HAVE_AVX512_KERNEL 1
 #endif
 
 namespace voxshell::detail {
@@ -107,10 +107,9 @@ void contact_point_weighted(const ContactFrame& F, const vs_pointshell& shell, u
   S.evaluated += one.evaluated;
 }
 
-#if VOXSHELL_HAVE_AVX512_KERNEL
+#if VOXSHELL_X86_SIMD
 namespace {
 
-#define VS_AVX512 __attribute__((target("avx512f,avx512dq,avx512bw")))
 #define VS_INLINE inline __attribute__((always_inline))
 
 // Lane i of coordinate comp of 16 interleaved xyz triples held in registers a (floats 0..15), b (16..31) and
@@ -133,7 +132,7 @@ alignas(64) constexpr TransposeIndex kTranspose = make_transpose_index();
 struct Transpose {
   __m512i first[3], second[3];
 };
-VS_AVX512 VS_INLINE Transpose load_transpose() {
+VOXSHELL_TARGET_AVX512 VS_INLINE Transpose load_transpose() {
   Transpose t;
   for (int comp = 0; comp < 3; ++comp) {
     t.first[comp] = _mm512_loadu_si512(kTranspose.first[comp]);
@@ -148,8 +147,8 @@ inline __mmask16 first_bits(uint32_t k) {
 }
 
 // 16 triples from p (n of them valid, the rest zero) as three registers.
-VS_AVX512 VS_INLINE void load16(const float* p, uint32_t n, const Transpose& t, __m512& x, __m512& y,
-                                __m512& z) {
+VOXSHELL_TARGET_AVX512 VS_INLINE void load16(const float* p, uint32_t n, const Transpose& t, __m512& x,
+                                             __m512& y, __m512& z) {
   __m512 a, b, c;
   if (n == 16) {
     a = _mm512_loadu_ps(p), b = _mm512_loadu_ps(p + 16), c = _mm512_loadu_ps(p + 32);
@@ -164,11 +163,11 @@ VS_AVX512 VS_INLINE void load16(const float* p, uint32_t n, const Transpose& t, 
   z = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, t.first[2], b), t.second[2], c);
 }
 
-VS_AVX512 VS_INLINE __m512 lerp(__m512 a0, __m512 a1, __m512 w) {
+VOXSHELL_TARGET_AVX512 VS_INLINE __m512 lerp(__m512 a0, __m512 a1, __m512 w) {
   return _mm512_fmadd_ps(_mm512_sub_ps(a1, a0), w, a0);
 }
 
-VS_AVX512 VS_INLINE double hsum(__m512 v) {
+VOXSHELL_TARGET_AVX512 VS_INLINE double hsum(__m512 v) {
   const __m512d lo = _mm512_cvtps_pd(_mm512_castps512_ps256(v));
   const __m512d hi = _mm512_cvtps_pd(_mm512_extractf32x8_ps(v, 1));
   return _mm512_reduce_add_pd(_mm512_add_pd(lo, hi));
@@ -176,8 +175,8 @@ VS_AVX512 VS_INLINE double hsum(__m512 v) {
 
 // Stored values at idx (mask k): f32 directly; i16 as the upper half of the 32 bits at idx - 1 (so that no
 // read passes the end of the array), voxel 0 from `v0`.
-VS_AVX512 VS_INLINE __m512 gather(const unsigned char* values, bool f32, float scale, float v0, __mmask16 k,
-                                  __m512i idx) {
+VOXSHELL_TARGET_AVX512 VS_INLINE __m512 gather(const unsigned char* values, bool f32, float scale, float v0,
+                                               __mmask16 k, __m512i idx) {
   if (f32) return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), k, idx, values, 4);
   const __mmask16 zero = _mm512_mask_cmpeq_epi32_mask(k, idx, _mm512_setzero_si512());
   const __m512i raw = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), __mmask16(k & ~zero),
@@ -208,7 +207,8 @@ struct Consts {
 
 // nscale: the unit of the normals the kernel is given (1 / 32767 for the blocks' 16-bit ones), folded into R.
 // codes: values are read as int16 bricks' codes, so the voxel size and the far exterior are given in them.
-VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, bool codes, Consts& c) {
+VOXSHELL_TARGET_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, bool codes,
+                                                  Consts& c) {
   const vs_voxmap& m = *F.map;
   c.values = m.values;
   c.f32 = m.encoding == VS_ENCODING_F32;
@@ -264,7 +264,7 @@ VS_AVX512 VS_INLINE void make_consts(const ContactFrame& F, double nscale, bool 
 enum Layout { kPlain, kBricksF32, kBricksI16 };
 
 // Coordinate x's term of the voxels' slots in the bricks, axis a (see Consts).
-VS_AVX512 VS_INLINE __m512i brick_term(const Consts& c, int a, __m512i x) {
+VOXSHELL_TARGET_AVX512 VS_INLINE __m512i brick_term(const Consts& c, int a, __m512i x) {
   return _mm512_add_epi32(_mm512_mullo_epi32(_mm512_srli_epi32(x, 4), c.bstride[a]),
                           _mm512_permutexvar_epi32(x, c.blow[a]));
 }
@@ -272,7 +272,8 @@ VS_AVX512 VS_INLINE __m512i brick_term(const Consts& c, int a, __m512i x) {
 // The values at slots idx of the bricks, floats or int16 bricks' codes; in the lanes outside `in`, `none`
 // (f32) or -32768, below any code of the far exterior.
 template <Layout kLayout>
-VS_AVX512 VS_INLINE __m512 brick_gather(const Consts& c, __m512i idx, __mmask16 in, __m512 none) {
+VOXSHELL_TARGET_AVX512 VS_INLINE __m512 brick_gather(const Consts& c, __m512i idx, __mmask16 in,
+                                                     __m512 none) {
   if (kLayout == kBricksF32) return _mm512_mask_i32gather_ps(none, in, idx, c.bricks, 4);
   // The int16 at idx as the upper half of the 32 bits that end there: one shift extends its sign.
   const __m512i raw = _mm512_mask_i32gather_epi32(_mm512_set1_epi32(INT32_MIN), in, idx, c.bricks, 2);
@@ -283,7 +284,8 @@ VS_AVX512 VS_INLINE __m512 brick_gather(const Consts& c, __m512i idx, __mmask16 
 // nearest, the value of the voxel; trilinear, the interpolated depth; -inf where a point is not read (invalid
 // lane, outside the grid).
 template <bool kTrilinear, Layout kLayout>
-VS_AVX512 VS_INLINE __m512 lookup16(const Consts& c, const __m512 q[3], __mmask16 valid, __m512 u[3]) {
+VOXSHELL_TARGET_AVX512 VS_INLINE __m512 lookup16(const Consts& c, const __m512 q[3], __mmask16 valid,
+                                                 __m512 u[3]) {
   for (int a = 0; a < 3; ++a)
     u[a] = _mm512_fmadd_ps(c.A[a][0], q[0],
                            _mm512_fmadd_ps(c.A[a][1], q[1], _mm512_fmadd_ps(c.A[a][2], q[2], c.b[a])));
@@ -352,7 +354,8 @@ VS_AVX512 VS_INLINE __m512 lookup16(const Consts& c, const __m512 q[3], __mmask1
 
 // Pass 2, nearest: the depth at the points from their voxels' value v (n the local normal):
 // d = v + h sum_a ((i_a + 0.5) - u_a) (R N)_a, where u_a - i_a is u_a's fraction (exact in float).
-VS_AVX512 VS_INLINE __m512 plane16(const Consts& c, __m512 v, const __m512 u[3], const __m512 n[3]) {
+VOXSHELL_TARGET_AVX512 VS_INLINE __m512 plane16(const Consts& c, __m512 v, const __m512 u[3],
+                                                const __m512 n[3]) {
   __m512 plane = c.zero;
   for (int a = 0; a < 3; ++a) {
     const __m512 na =
@@ -371,20 +374,20 @@ struct Acc {
   double dunit = 1, unit = 1;   // unit = dunit * nscale
 };
 
-VS_AVX512 VS_INLINE void flush(Acc& acc, ContactSums& S) {
+VOXSHELL_TARGET_AVX512 VS_INLINE void flush(Acc& acc, ContactSums& S) {
   for (int a = 0; a < 3; ++a) {
     S.dn[a] += acc.unit * hsum(acc.dn[a]), S.dqn[a] += acc.unit * hsum(acc.dq[a]);
     acc.dn[a] = _mm512_setzero_ps(), acc.dq[a] = _mm512_setzero_ps();
   }
 }
 
-VS_AVX512 VS_INLINE void start(Acc& acc) {
+VOXSHELL_TARGET_AVX512 VS_INLINE void start(Acc& acc) {
   for (int a = 0; a < 3; ++a) acc.dn[a] = _mm512_setzero_ps(), acc.dq[a] = _mm512_setzero_ps();
   acc.maxd = _mm512_setzero_ps();
   acc.contacts = acc.evaluated = _mm512_setzero_si512();
 }
 
-VS_AVX512 VS_INLINE void finish(Acc& acc, ContactSums& S) {
+VOXSHELL_TARGET_AVX512 VS_INLINE void finish(Acc& acc, ContactSums& S) {
   flush(acc, S);
   S.contacts += uint32_t(_mm512_reduce_add_epi32(acc.contacts));
   S.evaluated += uint32_t(_mm512_reduce_add_epi32(acc.evaluated));
@@ -393,7 +396,8 @@ VS_AVX512 VS_INLINE void finish(Acc& acc, ContactSums& S) {
 }
 
 // The points with depth > 0 add d N and d (q x N).
-VS_AVX512 VS_INLINE void add16(Acc& acc, __m512 d, __mmask16 ok, const __m512 q[3], const __m512 n[3]) {
+VOXSHELL_TARGET_AVX512 VS_INLINE void add16(Acc& acc, __m512 d, __mmask16 ok, const __m512 q[3],
+                                            const __m512 n[3]) {
   const __m512i minus_one = _mm512_set1_epi32(-1);
   acc.evaluated = _mm512_mask_sub_epi32(acc.evaluated, ok, acc.evaluated, minus_one);
   const __mmask16 hit = ok & _mm512_cmp_ps_mask(d, _mm512_setzero_ps(), _CMP_GT_OQ);
@@ -418,13 +422,13 @@ VS_AVX512 VS_INLINE void add16(Acc& acc, __m512 d, __mmask16 ok, const __m512 q[
 // by the arithmetic that uses it (the reads of a large grid mostly miss the second-level cache).
 constexpr uint32_t kSpan = 512;  // 256 took 2-4 % longer; 1024 no less than 512
 
-VS_AVX512 VS_INLINE __m512 load_i16(const int16_t* p) {
+VOXSHELL_TARGET_AVX512 VS_INLINE __m512 load_i16(const int16_t* p) {
   return _mm512_cvtepi32_ps(_mm512_cvtepi16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))));
 }
 
 template <bool kTrilinear, Layout kLayout, bool kBlocks>
-VS_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
-                       ContactSums& S) {
+VOXSHELL_TARGET_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32_t first,
+                                    uint32_t count, ContactSums& S) {
   const Transpose tr = load_transpose();
   const double nscale = kBlocks ? 1.0 / 32767 : 1.0;
   constexpr bool kCodes = kLayout == kBricksI16;
@@ -486,15 +490,15 @@ VS_AVX512 void range_t(const ContactFrame& F, const vs_pointshell& shell, uint32
 }
 
 template <Layout kLayout, bool kBlocks>
-VS_AVX512 void range_mode(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
-                          ContactSums& S) {
+VOXSHELL_TARGET_AVX512 void range_mode(const ContactFrame& F, const vs_pointshell& shell, uint32_t first,
+                                       uint32_t count, ContactSums& S) {
   F.trilinear ? range_t<true, kLayout, kBlocks>(F, shell, first, count, S)
               : range_t<false, kLayout, kBlocks>(F, shell, first, count, S);
 }
 
 template <bool kBlocks>
-VS_AVX512 void range_layout(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
-                            ContactSums& S) {
+VOXSHELL_TARGET_AVX512 void range_layout(const ContactFrame& F, const vs_pointshell& shell, uint32_t first,
+                                         uint32_t count, ContactSums& S) {
   // Int16 bricks are read in their codes: not for a scale that float cannot carry (a hostile file).
   const vs_voxmap& m = *F.map;
   const bool codes_fit = m.bricks_scale >= 1e-30 && m.voxel_size / m.bricks_scale <= 1e30;
@@ -507,24 +511,18 @@ VS_AVX512 void range_layout(const ContactFrame& F, const vs_pointshell& shell, u
 }
 
 // The layouts attached to the shell and the voxmap pick the instance.
-VS_AVX512 void range_avx512(const ContactFrame& F, const vs_pointshell& shell, uint32_t first, uint32_t count,
-                            ContactSums& S) {
+VOXSHELL_TARGET_AVX512 void range_avx512(const ContactFrame& F, const vs_pointshell& shell, uint32_t first,
+                                         uint32_t count, ContactSums& S) {
   if (shell.blocks && uint64_t(shell.block_count) * 16 >= shell.point_count)
     range_layout<true>(F, shell, first, count, S);
   else
     range_layout<false>(F, shell, first, count, S);
 }
 
-bool have_avx512() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-         __builtin_cpu_supports("avx512bw");
-}
-
 }  // namespace
 
 ContactRangeFn contact_range_avx512() {
-  return have_avx512() ? &range_avx512 : nullptr;
+  return simd::avx512() ? &range_avx512 : nullptr;
 }
 #else
 ContactRangeFn contact_range_avx512() {

@@ -34,32 +34,6 @@ bool is_finite(double v) {
 
 extern "C" {
 
-const char* vs_status_message(vs_status status) {
-  switch (status) {
-    case VS_OK:
-      return "ok";
-    case VS_ERR_TRUNCATED:
-      return "the file is truncated (shorter than its header says)";
-    case VS_ERR_BAD_MAGIC:
-      return "not a voxshell file of this kind (bad magic bytes)";
-    case VS_ERR_UNSUPPORTED_VERSION:
-      return "written by an unsupported format version";
-    case VS_ERR_BAD_HEADER:
-      return "the header or the file's structure is inconsistent or out of range";
-    case VS_ERR_HEADER_CHECKSUM:
-      return "the header is corrupt (checksum mismatch)";
-    case VS_ERR_PAYLOAD_CHECKSUM:
-      return "the data is corrupt (checksum mismatch)";
-    case VS_ERR_INVALID_ARGUMENT:
-      return "invalid argument (a null, misaligned or non-finite input)";
-    case VS_ERR_UNSTABLE:
-      return "the coupling and contact stiffness cannot be integrated stably at this time step for this "
-             "body: "
-             "lower the stiffness or the time step";
-  }
-  return "unknown status";
-}
-
 uint64_t vs_vxm_header_hash(const unsigned char* header, uint32_t header_size) {
   return header_hash(header, header_size);
 }

@@ -81,24 +81,25 @@ typedef struct vs_contact_result {
 /* The contact wrench of `shell` at pose `shell_in_map` against `map`. Returns VS_OK, or
  * VS_ERR_INVALID_ARGUMENT (null pointers, a non-finite or zero pose, non-finite or negative stiffness, an
  * unknown depth mode or flag), with *out zeroed. */
-vs_status vs_contact_pair(const vs_voxmap* map, const vs_pointshell* shell, const vs_pose* shell_in_map,
-                          const vs_contact_params* params, vs_contact_result* out);
+VS_API vs_status vs_contact_pair(const vs_voxmap* map, const vs_pointshell* shell,
+                                 const vs_pose* shell_in_map, const vs_contact_params* params,
+                                 vs_contact_result* out);
 
 /* The same for the cluster `node` of the shell's hierarchy and everything under it: disjoint subtrees (say
  * the nodes of one level, shared out among threads) together give vs_contact_pair()'s result, summed with
  * vs_contact_accumulate(). Reentrant: threads may evaluate different subtrees of one shell at once. */
-vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshell* shell, uint32_t node,
-                             const vs_pose* shell_in_map, const vs_contact_params* params,
-                             vs_contact_result* out);
+VS_API vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshell* shell, uint32_t node,
+                                    const vs_pose* shell_in_map, const vs_contact_params* params,
+                                    vs_contact_result* out);
 
 /* sum += part: forces, torques and counts added, max_depth the larger. */
-void vs_contact_accumulate(vs_contact_result* sum, const vs_contact_result* part);
+VS_API void vs_contact_accumulate(vs_contact_result* sum, const vs_contact_result* part);
 
 /* One pair with both objects posed in a common world frame: the shell's frame at shell_pose, the voxmap's at
  * map_pose. Force and torque (about the shell's centre of mass) in the world frame. */
-vs_status vs_contact_posed(const vs_voxmap* map, const vs_pose* map_pose, const vs_pointshell* shell,
-                           const vs_pose* shell_pose, const vs_contact_params* params,
-                           vs_contact_result* out);
+VS_API vs_status vs_contact_posed(const vs_voxmap* map, const vs_pose* map_pose, const vs_pointshell* shell,
+                                  const vs_pose* shell_pose, const vs_contact_params* params,
+                                  vs_contact_result* out);
 
 /* A scene: every shell against every voxmap, all posed in the world. per_shell[s] (shell_count entries,
  * caller owned) receives the sum over voxmaps of the wrench on shell s, world frame, torque about its centre
@@ -106,10 +107,10 @@ vs_status vs_contact_posed(const vs_voxmap* map, const vs_pose* map_pose, const 
  * read, and counted in *culled_pairs (may be null). A dynamic object that is both a shell and a voxmap must
  * not be paired with itself: give it as a shell and leave its own voxmap out of that call. Allocation-free,
  * reentrant. */
-vs_status vs_contact_scene(const vs_voxmap* const* maps, const vs_pose* map_poses, uint32_t map_count,
-                           const vs_pointshell* const* shells, const vs_pose* shell_poses,
-                           uint32_t shell_count, const vs_contact_params* params,
-                           vs_contact_result* per_shell, uint32_t* culled_pairs);
+VS_API vs_status vs_contact_scene(const vs_voxmap* const* maps, const vs_pose* map_poses, uint32_t map_count,
+                                  const vs_pointshell* const* shells, const vs_pose* shell_poses,
+                                  uint32_t shell_count, const vs_contact_params* params,
+                                  vs_contact_result* per_shell, uint32_t* culled_pairs);
 
 typedef enum vs_contact_kernel_kind {
   VS_KERNEL_AUTO = 0,   /* the widest the CPU runs (the default) */
@@ -119,9 +120,9 @@ typedef enum vs_contact_kernel_kind {
 
 /* Chooses the kernel for every later vs_contact_pair() in the process (for tests and benchmarks; not while a
  * tick runs on another thread). Returns the kernel now in effect, VS_KERNEL_SCALAR or VS_KERNEL_SIMD. */
-uint32_t vs_contact_set_kernel(uint32_t kernel);
+VS_API uint32_t vs_contact_set_kernel(uint32_t kernel);
 /* The kernel in effect, VS_KERNEL_SCALAR or VS_KERNEL_SIMD. */
-uint32_t vs_contact_kernel(void);
+VS_API uint32_t vs_contact_kernel(void);
 
 #ifdef __cplusplus
 }

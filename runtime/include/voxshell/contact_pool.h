@@ -32,18 +32,18 @@ typedef struct vs_contact_pool vs_contact_pool;
 /* A pool of `threads` (1 to 256; 1: the caller alone, no worker) for `shell`, which must outlive it.
  * VS_ERR_INVALID_ARGUMENT for a null shell or output or a thread count out of range, or when the threads
  * cannot be started. */
-vs_status vs_contact_pool_create(const vs_pointshell* shell, uint32_t threads, vs_contact_pool** out);
+VS_API vs_status vs_contact_pool_create(const vs_pointshell* shell, uint32_t threads, vs_contact_pool** out);
 /* Stops and joins the workers. Null is ignored. */
-void vs_contact_pool_destroy(vs_contact_pool* pool);
-uint32_t vs_contact_pool_threads(const vs_contact_pool* pool);
+VS_API void vs_contact_pool_destroy(vs_contact_pool* pool);
+VS_API uint32_t vs_contact_pool_threads(const vs_contact_pool* pool);
 
 /* The shell against maps[m] at shell_in_map[m] (the shell's frame in map m's frame), m < count <=
  * VS_CONTACT_POOL_MAX_VOXMAPS; a null maps[m] is skipped (out[m] zeroed). out[m]: the result in map m's
  * frame, as vs_contact_pair() gives it. Returns VS_OK, or VS_ERR_INVALID_ARGUMENT (null arguments, count out
  * of range, a point budget, or a subtree call that refused its arguments: then every out[m] is zeroed). */
-vs_status vs_contact_pool_run(vs_contact_pool* pool, const vs_voxmap* const* maps,
-                              const vs_pose* shell_in_map, uint32_t count, const vs_contact_params* params,
-                              vs_contact_result* out);
+VS_API vs_status vs_contact_pool_run(vs_contact_pool* pool, const vs_voxmap* const* maps,
+                                     const vs_pose* shell_in_map, uint32_t count,
+                                     const vs_contact_params* params, vs_contact_result* out);
 
 #ifdef __cplusplus
 }

@@ -27,7 +27,7 @@
 #ifndef VOXSHELL_DYNAMICS_H
 #define VOXSHELL_DYNAMICS_H
 
-#include "voxshell/voxmap.h" /* vs_status */
+#include "voxshell/status.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -51,28 +51,28 @@ typedef struct vs_body_state {
 } vs_body_state;
 
 /* Coupling wrench on the object, from the handle's pose (p, q) and velocities (v, w, world frame). */
-vs_status vs_coupling_wrench(const vs_coupling* coupling, const vs_body_state* handle,
-                             const vs_body_state* object, double force[3], double torque[3]);
+VS_API vs_status vs_coupling_wrench(const vs_coupling* coupling, const vs_body_state* handle,
+                                    const vs_body_state* object, double force[3], double torque[3]);
 
 /* Defaults from a device's limits: k_t the device's largest stable stiffness, critically damped for the
  * object's mass; rotation with the same natural frequency, critically damped for the smallest principal
  * moment. */
-vs_status vs_coupling_defaults(const vs_body* body, double max_stiffness, vs_coupling* out);
+VS_API vs_status vs_coupling_defaults(const vs_body* body, double max_stiffness, vs_coupling* out);
 
 /* Whether vs_body_step() at dt is stable for this body held by the coupling plus extra springs (k_t_extra in
  * N/m, k_r_extra in N m/rad, undamped, e.g. the contacts' largest stiffness). One semi-implicit Euler step of
  * m x'' = -k x - c x' is stable iff c dt / m < 2 and k dt^2 / m + 2 c dt / m < 4 (Jury's test on the step's
  * matrix); rotation alike with the smallest principal moment. VS_OK, VS_ERR_UNSTABLE, or
  * VS_ERR_INVALID_ARGUMENT. */
-vs_status vs_coupling_stable(const vs_body* body, const vs_coupling* coupling, double k_t_extra,
-                             double k_r_extra, double dt);
+VS_API vs_status vs_coupling_stable(const vs_body* body, const vs_coupling* coupling, double k_t_extra,
+                                    double k_r_extra, double dt);
 
 /* One step of dt seconds under the total force and torque (world frame, about the centre of mass). */
-vs_status vs_body_step(const vs_body* body, vs_body_state* state, const double force[3],
-                       const double torque[3], double dt);
+VS_API vs_status vs_body_step(const vs_body* body, vs_body_state* state, const double force[3],
+                              const double torque[3], double dt);
 
 /* Kinetic energy of the body (J). */
-double vs_body_kinetic_energy(const vs_body* body, const vs_body_state* state);
+VS_API double vs_body_kinetic_energy(const vs_body* body, const vs_body_state* state);
 
 #ifdef __cplusplus
 }

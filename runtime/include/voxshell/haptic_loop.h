@@ -89,15 +89,16 @@ typedef struct vs_loop_options {
 typedef struct vs_loop vs_loop;
 
 /* sim and device must outlive the loop; rate_hz in (0, 100000]. */
-vs_status vs_loop_create(vs_sim* sim, const vs_device* device, double rate_hz, vs_loop** out);
-vs_status vs_loop_set_options(vs_loop* loop, const vs_loop_options* options);
-vs_status vs_loop_start(vs_loop* loop); /* starts the thread; VS_ERR_INVALID_ARGUMENT if it runs already */
-void vs_loop_stop(vs_loop* loop);       /* stops and joins the thread; the device gets a zero wrench last */
-void vs_loop_destroy(vs_loop* loop);    /* stops first if needed */
-vs_status vs_loop_publish(vs_loop* loop, const vs_scene_update* update);
-vs_loop_stats vs_loop_get_stats(const vs_loop* loop);
+VS_API vs_status vs_loop_create(vs_sim* sim, const vs_device* device, double rate_hz, vs_loop** out);
+VS_API vs_status vs_loop_set_options(vs_loop* loop, const vs_loop_options* options);
+VS_API vs_status
+vs_loop_start(vs_loop* loop);            /* starts the thread; VS_ERR_INVALID_ARGUMENT if it runs already */
+VS_API void vs_loop_stop(vs_loop* loop); /* stops and joins the thread; the device gets a zero wrench last */
+VS_API void vs_loop_destroy(vs_loop* loop); /* stops first if needed */
+VS_API vs_status vs_loop_publish(vs_loop* loop, const vs_scene_update* update);
+VS_API vs_loop_stats vs_loop_get_stats(const vs_loop* loop);
 /* The latest simulation output (copied at the end of each tick through the same kind of triple buffer). */
-vs_status vs_loop_latest(vs_loop* loop, vs_sim_output* out);
+VS_API vs_status vs_loop_latest(vs_loop* loop, vs_sim_output* out);
 
 #ifdef __cplusplus
 }

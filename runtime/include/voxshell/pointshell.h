@@ -28,7 +28,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "voxshell/voxmap.h" /* vs_status, vs_status_message, VS_VERIFY_PAYLOAD, vs_xxh64 */
+#include "voxshell/voxmap.h" /* VS_VERIFY_PAYLOAD, vs_xxh64 */
 
 #ifdef __cplusplus
 extern "C" {
@@ -89,14 +89,14 @@ typedef struct vs_pointshell_block {
  * hierarchy (every index in range, children after their parent and covering its points) are always checked,
  * O(nodes); VS_VERIFY_PAYLOAD also checks the payload checksum and that every point and normal is finite.
  * Returns VS_OK or the first problem found; *out is then zeroed. */
-vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_pointshell* out);
+VS_API vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_pointshell* out);
 
 /* Disjoint subtrees of the hierarchy that together hold every point, to share out among threads
  * (vs_contact_subtree): the clusters of the shallowest depth that has at least `at_least` of them, with the
  * leaves above that depth (or the deepest depth, if none has enough). Writes up to `capacity` node indices to
  * `nodes` and returns how many there are; capacity 0 only counts. O(nodes), no allocation. */
-uint32_t vs_pointshell_subtrees(const vs_pointshell* shell, uint32_t at_least, uint32_t* nodes,
-                                uint32_t capacity);
+VS_API uint32_t vs_pointshell_subtrees(const vs_pointshell* shell, uint32_t at_least, uint32_t* nodes,
+                                       uint32_t capacity);
 
 /* The SIMD contact kernel's layout of a shell, built once in caller-owned memory: the points in blocks of 16
  * (vs_pointshell_block), 13 bytes a point instead of the file's 24, so that a shell of 100k points and the
@@ -110,8 +110,8 @@ uint32_t vs_pointshell_subtrees(const vs_pointshell* shell, uint32_t at_least, u
  * outlive every use of the shell. VS_ERR_INVALID_ARGUMENT for a too small `size`, and for points 1e30 or
  * more from the centre of mass or normals longer than one (possible in a file opened without
  * VS_VERIFY_PAYLOAD). */
-size_t vs_pointshell_blocks_size(const vs_pointshell* shell);
-vs_status vs_pointshell_attach_blocks(vs_pointshell* shell, void* memory, size_t size);
+VS_API size_t vs_pointshell_blocks_size(const vs_pointshell* shell);
+VS_API vs_status vs_pointshell_attach_blocks(vs_pointshell* shell, void* memory, size_t size);
 
 #ifdef __cplusplus
 }

@@ -89,21 +89,21 @@ typedef struct vs_sim vs_sim;
  * of 1/(2 dt) for the body. The coupling with the contacts at their stiffest must pass vs_coupling_stable()
  * at dt; a configuration that does not is refused with VS_ERR_UNSTABLE (lower contact_stiffness, the
  * coupling, or dt). */
-vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell, vs_sim** out);
-void vs_sim_destroy(vs_sim* sim);
+VS_API vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell, vs_sim** out);
+VS_API void vs_sim_destroy(vs_sim* sim);
 
 /* Adds a static voxmap at a pose in the world (at most VS_SIM_MAX_VOXMAPS). Not during a tick. */
-vs_status vs_sim_add_voxmap(vs_sim* sim, const vs_voxmap* map, const vs_pose* pose);
+VS_API vs_status vs_sim_add_voxmap(vs_sim* sim, const vs_voxmap* map, const vs_pose* pose);
 
 /* Moves voxmap `index` (in the order added) and switches it on or off. Not during a tick. */
-vs_status vs_sim_set_voxmap(vs_sim* sim, uint32_t index, const vs_pose* pose, uint32_t active);
+VS_API vs_status vs_sim_set_voxmap(vs_sim* sim, uint32_t index, const vs_pose* pose, uint32_t active);
 
 /* Places the object: its shell frame at `pose` in the world, at rest; clears the error flag. */
-vs_status vs_sim_reset(vs_sim* sim, const vs_pose* shell_pose);
+VS_API vs_status vs_sim_reset(vs_sim* sim, const vs_pose* shell_pose);
 
 /* One tick: the handle's state (pose of the shell frame the user holds, and its velocities) in, the wrench to
  * render out. */
-vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* out);
+VS_API vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* out);
 
 /* One tick for an admittance-style device: the user's force and torque on the handle (world frame, SI) in;
  * the virtual handle moves under them and the coupling's reaction (one semi-implicit step, kept inside the
@@ -111,11 +111,11 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
  * command the device to; out->force and out->torque are the reaction the handle felt. Needs config.handle
  * (VS_ERR_INVALID_ARGUMENT without it; vs_sim_create refuses a handle that is not a valid, stably damped
  * body). */
-vs_status vs_sim_tick_admittance(vs_sim* sim, const double user_force[3], const double user_torque[3],
-                                 vs_sim_output* out);
+VS_API vs_status vs_sim_tick_admittance(vs_sim* sim, const double user_force[3], const double user_torque[3],
+                                        vs_sim_output* out);
 
 /* The coupling in use (defaults resolved). */
-vs_coupling vs_sim_coupling(const vs_sim* sim);
+VS_API vs_coupling vs_sim_coupling(const vs_sim* sim);
 
 #ifdef __cplusplus
 }

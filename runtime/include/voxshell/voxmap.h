@@ -21,24 +21,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "voxshell/status.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-typedef enum vs_status {
-  VS_OK = 0,
-  VS_ERR_TRUNCATED = 1,           /* fewer bytes than the header or its sections claim */
-  VS_ERR_BAD_MAGIC = 2,           /* not a voxshell file of the expected kind */
-  VS_ERR_UNSUPPORTED_VERSION = 3, /* written by a newer voxshell */
-  VS_ERR_BAD_HEADER = 4,          /* a field is out of range or inconsistent */
-  VS_ERR_HEADER_CHECKSUM = 5,     /* header bytes do not match their checksum */
-  VS_ERR_PAYLOAD_CHECKSUM = 6,    /* values or classes do not match their checksum */
-  VS_ERR_INVALID_ARGUMENT = 7,    /* a null pointer where one is not allowed */
-  VS_ERR_UNSTABLE = 8 /* the stiffness cannot be integrated stably at this time step (dynamics.h) */
-} vs_status;
-
-/* A static English sentence for a status (never null). */
-const char* vs_status_message(vs_status status);
 
 typedef enum vs_encoding { VS_ENCODING_F32 = 0, VS_ENCODING_I16 = 1 } vs_encoding;
 typedef enum vs_method {
@@ -93,7 +80,7 @@ typedef struct vs_voxmap {
 
 /* Validate the header of a voxmap held in data[0..size) and fill *out with a view into it.
  * Returns VS_OK or the first problem found; *out is then zeroed. O(1) unless VS_VERIFY_PAYLOAD is set. */
-vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxmap* out);
+VS_API vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxmap* out);
 
 /* The SIMD contact kernel's layout of a large voxmap, built once in caller-owned memory: the values in bricks
  * of one 64-byte cache line, x fastest inside a brick, and 4 x 4 x 4 bricks (x fastest) in a tile of 4 KiB,
@@ -109,8 +96,8 @@ vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxma
  * and y, an f32 one of more than about 1,450 x 1,450); vs_voxmap_attach_bricks() fills `memory` and points
  * map->bricks into it, or refuses such a grid (VS_ERR_INVALID_ARGUMENT; the kernel then reads the plain
  * layout). The memory must outlive every use of the map. */
-size_t vs_voxmap_bricks_size(const vs_voxmap* map);
-vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t size);
+VS_API size_t vs_voxmap_bricks_size(const vs_voxmap* map);
+VS_API vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t size);
 
 /* The same with the bricks' encoding chosen: the voxmap's own (as above), or VS_ENCODING_I16 for an f32
  * voxmap, whose values the bricks then hold rounded to int16 codes of the scale the i16 file encoding would
@@ -122,8 +109,8 @@ vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t size);
  * exterior stays above its code, so the same points are evaluated. VS_ERR_INVALID_ARGUMENT for f32 bricks of
  * an i16 voxmap and for a header whose values no code can hold. vs_voxmap_bricks_size_as() gives the bytes
  * to provide for that encoding. */
-size_t vs_voxmap_bricks_size_as(const vs_voxmap* map, vs_encoding bricks);
-vs_status vs_voxmap_attach_bricks_as(vs_voxmap* map, vs_encoding bricks, void* memory, size_t size);
+VS_API size_t vs_voxmap_bricks_size_as(const vs_voxmap* map, vs_encoding bricks);
+VS_API vs_status vs_voxmap_attach_bricks_as(vs_voxmap* map, vs_encoding bricks, void* memory, size_t size);
 
 /* The contact walk's coarse map of the grid's far exterior, built once in caller-owned memory (one byte per
  * cell of VS_CLEARANCE_CELL^3 voxels, cells x fastest): per cell the chessboard distance, in cells and at
@@ -136,24 +123,24 @@ vs_status vs_voxmap_attach_bricks_as(vs_voxmap* map, vs_encoding bricks, void* m
  * gives the bytes to provide; vs_voxmap_attach_clearance() fills `memory` and points map->clearance into it.
  * The memory must outlive every use of the map. */
 #define VS_CLEARANCE_CELL 4
-size_t vs_voxmap_clearance_size(const vs_voxmap* map);
-vs_status vs_voxmap_attach_clearance(vs_voxmap* map, void* memory, size_t size);
+VS_API size_t vs_voxmap_clearance_size(const vs_voxmap* map);
+VS_API vs_status vs_voxmap_attach_clearance(vs_voxmap* map, void* memory, size_t size);
 
 /* Stored value of voxel (i,j,k), mesh units. Contract: i < dims[0], j < dims[1], k < dims[2]. */
-float vs_voxmap_value(const vs_voxmap* map, uint32_t i, uint32_t j, uint32_t k);
+VS_API float vs_voxmap_value(const vs_voxmap* map, uint32_t i, uint32_t j, uint32_t k);
 
 /* Class of voxel (i,j,k). Same contract as vs_voxmap_value. */
-vs_voxel_class vs_voxmap_class(const vs_voxmap* map, uint32_t i, uint32_t j, uint32_t k);
+VS_API vs_voxel_class vs_voxmap_class(const vs_voxmap* map, uint32_t i, uint32_t j, uint32_t k);
 
 /* Value of the voxel that contains p (mesh units); value_min outside the grid or for a non-finite p. */
-float vs_voxmap_sample_nearest(const vs_voxmap* map, const double p[3]);
+VS_API float vs_voxmap_sample_nearest(const vs_voxmap* map, const double p[3]);
 
 /* Trilinear interpolation between voxel centres (clamped to the outermost centres); value_min outside the
  * grid or for a non-finite p. */
-float vs_voxmap_sample_trilinear(const vs_voxmap* map, const double p[3]);
+VS_API float vs_voxmap_sample_trilinear(const vs_voxmap* map, const double p[3]);
 
 /* XXH64 (Collet), as used for the file's checksums. */
-uint64_t vs_xxh64(const void* data, size_t size, uint64_t seed);
+VS_API uint64_t vs_xxh64(const void* data, size_t size, uint64_t seed);
 
 #ifdef __cplusplus
 }

@@ -38,7 +38,7 @@ extern "C" {
 #endif
 /* XXH64 of header bytes [0, VS_VXM_OFF_HEADER_HASH), seeded with XXH64 of [VS_VXM_OFF_HEADER_HASH + 8,
  * header_size): the value stored at VS_VXM_OFF_HEADER_HASH. */
-uint64_t vs_vxm_header_hash(const unsigned char* header, uint32_t header_size);
+VS_API uint64_t vs_vxm_header_hash(const unsigned char* header, uint32_t header_size);
 #ifdef __cplusplus
 }
 #endif

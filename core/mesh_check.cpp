@@ -1,11 +1,12 @@
-#include "voxelizer/mesh_check.h"
+#include "core/mesh_check.h"
 
 #include <algorithm>
 #include <numeric>
+#include <string>
 #include <unordered_map>
 #include <unordered_set>
 
-#include "voxelizer/point_triangle_distance.h"
+#include "core/point_triangle_distance.h"
 
 namespace voxshell {
 

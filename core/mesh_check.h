@@ -2,8 +2,9 @@
 // degenerate and duplicate faces, self-intersections (CGAL, exact predicates) and, when closed, the volume.
 #pragma once
 #include <cstdint>
+#include <vector>
 
-#include "formats/mesh.h"
+#include "core/triangle_mesh.h"
 
 namespace voxshell {
 

@@ -10,8 +10,8 @@
 
 #include <mutex>
 
-#include "voxelizer/mesh_check.h"
-#include "voxelizer/point_triangle_distance.h"
+#include "core/mesh_check.h"
+#include "core/point_triangle_distance.h"
 
 namespace voxshell {
 

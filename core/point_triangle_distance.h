@@ -7,7 +7,7 @@
 #pragma once
 #include <cmath>
 
-#include "formats/vec3.h"
+#include "core/vec3.h"
 
 namespace voxshell {
 
