@@ -36,7 +36,7 @@ add_test(NAME BenchStability.EveryCaseMeetsItsExpectation COMMAND voxshell bench
 # Reference outputs, pinned by hash (tests/reference_outputs.txt), on the portable code paths.
 add_executable(voxshell_reference_tests test_reference_outputs.cpp)
 target_link_libraries(voxshell_reference_tests PRIVATE voxshell_pointshell voxshell_voxelizer voxshell_formats
-  GTest::gtest_main TBB::tbb)
+  GTest::gtest_main TBB::tbb nlohmann_json::nlohmann_json)
 target_compile_definitions(voxshell_reference_tests PRIVATE VOXSHELL_MESH_DIR="${VOXSHELL_MESH_DIR}"
   VOXSHELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 voxshell_warnings(voxshell_reference_tests)

@@ -1,5 +1,7 @@
 // Reference outputs: the voxmaps and point shells that a fixed set of meshes and settings produce, pinned by
-// the XXH64 of their file bytes and of their payload (values and classes; points, normals and hierarchy).
+// the XXH64 of their file bytes, of their payload (values and classes; points, normals and hierarchy) and of
+// their build parameters as JSON values (parsed and printed again by nlohmann::json, so that the way a writer
+// prints a number does not count, only the number).
 // A restructuring of the offline stages must keep every one byte-identical; a deliberate change of the output
 // updates tests/reference_outputs.txt in the same commit, with the reason in its message.
 //
@@ -16,6 +18,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -32,13 +35,19 @@ namespace voxshell::test {
 namespace {
 
 struct Hashes {
-  uint64_t file = 0, payload = 0;
+  uint64_t file = 0, payload = 0, params = 0;
 };
 
 uint64_t get_u64(const std::string& bytes, size_t offset) {
   uint64_t v = 0;
   for (int i = 7; i >= 0; --i) v = v << 8 | uint8_t(bytes[offset + size_t(i)]);
   return v;
+}
+
+uint64_t params_hash(const std::string& bytes, size_t params_at, size_t size_offset) {
+  const size_t size = size_t(get_u64(bytes, size_offset) & 0xFFFFFFFFu);
+  const std::string canonical = nlohmann::json::parse(bytes.substr(params_at, size)).dump();
+  return vs_xxh64(canonical.data(), canonical.size(), 0);
 }
 
 std::map<std::string, Hashes> read_table() {
@@ -48,9 +57,10 @@ std::map<std::string, Hashes> read_table() {
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream s(line);
-    std::string name, file, payload;
-    s >> name >> file >> payload;
-    table[name] = {std::stoull(file, nullptr, 16), std::stoull(payload, nullptr, 16)};
+    std::string name, file, payload, params;
+    s >> name >> file >> payload >> params;
+    table[name] = {std::stoull(file, nullptr, 16), std::stoull(payload, nullptr, 16),
+                   std::stoull(params, nullptr, 16)};
   }
   return table;
 }
@@ -67,27 +77,32 @@ class ReferenceEnvironment : public ::testing::Environment {
     const char* out = std::getenv("VOXSHELL_REFERENCE_OUT");
     if (!out || computed().empty()) return;
     std::ofstream f(out);
-    f << "# Reference outputs (tests/test_reference_outputs.cpp): case, XXH64 of the file, XXH64 of its "
-         "payload.\n"
+    f << "# Reference outputs (tests/test_reference_outputs.cpp): case, XXH64 of the file, of its payload "
+         "and "
+         "of\n# its build parameters as JSON values.\n"
          "# Portable code paths (VOXSHELL_ISA=portable). Regenerate only for a deliberate change of the "
          "output.\n";
     for (const auto& [name, h] : computed()) {
       char buf[160];
-      std::snprintf(buf, sizeof buf, "%-34s %016llx %016llx\n", name.c_str(), (unsigned long long)h.file,
-                    (unsigned long long)h.payload);
+      std::snprintf(buf, sizeof buf, "%-34s %016llx %016llx %016llx\n", name.c_str(),
+                    (unsigned long long)h.file, (unsigned long long)h.payload, (unsigned long long)h.params);
       f << buf;
     }
   }
 };
 const auto* const kEnvironment = ::testing::AddGlobalTestEnvironment(new ReferenceEnvironment);
 
-void expect_reference(const std::string& name, const std::string& bytes, size_t payload_hash_offset) {
-  const Hashes got{vs_xxh64(bytes.data(), bytes.size(), 0), get_u64(bytes, payload_hash_offset)};
+// hash_at: the header's payload hash; params_at, params_size_at: the build parameters and their size field.
+void expect_reference(const std::string& name, const std::string& bytes, size_t hash_at, size_t params_at,
+                      size_t params_size_at) {
+  const Hashes got{vs_xxh64(bytes.data(), bytes.size(), 0), get_u64(bytes, hash_at),
+                   params_hash(bytes, params_at, params_size_at)};
   computed()[name] = got;
   static const std::map<std::string, Hashes> table = read_table();
   const auto it = table.find(name);
   ASSERT_NE(it, table.end()) << name << ": not in tests/reference_outputs.txt";
   EXPECT_EQ(got.payload, it->second.payload) << name << ": the payload changed";
+  EXPECT_EQ(got.params, it->second.params) << name << ": the build parameters changed";
   EXPECT_EQ(got.file, it->second.file) << name << ": the file bytes changed";
 }
 
@@ -158,7 +173,8 @@ TEST_P(VoxmapReference, BytesAsPinned) {
   opt.band_out = c.band_out;
   auto map = voxelize(mesh.value(), opt);
   ASSERT_TRUE(map.ok()) << map.status().message();
-  expect_reference(c.name, encode_voxmap(map.value(), c.encoding), VS_VXM_OFF_PAYLOAD_HASH);
+  expect_reference(c.name, encode_voxmap(map.value(), c.encoding), VS_VXM_OFF_PAYLOAD_HASH,
+                   VS_VXM_FIXED_HEADER, VS_VXM_OFF_PARAMS_SIZE);
 }
 
 // gtest names: the case's name with '-' and '.' as '_'.
@@ -215,7 +231,8 @@ TEST_P(ShellReference, BytesAsPinned) {
   opt.seed = c.seed;
   auto shell = build_point_shell(mesh.value(), opt);
   ASSERT_TRUE(shell.ok()) << shell.status().message();
-  expect_reference(c.name, encode_pointshell(shell.value()), VS_VPS_OFF_PAYLOAD_HASH);
+  expect_reference(c.name, encode_pointshell(shell.value()), VS_VPS_OFF_PAYLOAD_HASH, VS_VPS_FIXED_HEADER,
+                   VS_VPS_OFF_PARAMS_SIZE);
 }
 
 std::string shell_case_name(const ::testing::TestParamInfo<ShellCase>& p) {

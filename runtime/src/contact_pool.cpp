@@ -74,7 +74,7 @@ vs_status vs_contact_pool_create(const vs_pointshell* shell, uint32_t threads, v
   if (out) *out = nullptr;
   if (!shell || !out || threads < 1 || threads > 256) return VS_ERR_INVALID_ARGUMENT;
   vs_contact_pool* P = new (std::nothrow) vs_contact_pool();
-  if (!P) return VS_ERR_INVALID_ARGUMENT;
+  if (!P) return VS_ERR_OUT_OF_MEMORY;
   try {
     P->shell = shell;
     P->threads = threads;
@@ -86,10 +86,14 @@ vs_status vs_contact_pool_create(const vs_pointshell* shell, uint32_t threads, v
     P->parts.resize(size_t(threads) * VS_CONTACT_POOL_MAX_VOXMAPS);
     P->failed.assign(threads, 0);
     for (size_t w = 1; w < threads; ++w) P->workers.emplace_back(worker, P, w);
-  } catch (...) {
+  } catch (const std::bad_alloc&) {
     stop(P);
     delete P;
-    return VS_ERR_INVALID_ARGUMENT;
+    return VS_ERR_OUT_OF_MEMORY;
+  } catch (...) {  // std::system_error: a worker thread could not start
+    stop(P);
+    delete P;
+    return VS_ERR_SYSTEM;
   }
   *out = P;
   return VS_OK;

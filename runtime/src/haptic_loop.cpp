@@ -162,7 +162,7 @@ vs_status vs_loop_create(vs_sim* sim, const vs_device* device, double rate_hz, v
                                               : true)
     return VS_ERR_INVALID_ARGUMENT;
   vs_loop* L = new (std::nothrow) vs_loop();
-  if (!L) return VS_ERR_INVALID_ARGUMENT;
+  if (!L) return VS_ERR_OUT_OF_MEMORY;
   L->sim = sim;
   L->device = *device;
   L->period = std::chrono::nanoseconds(int64_t(1e9 / rate_hz));
@@ -182,9 +182,9 @@ vs_status vs_loop_start(vs_loop* L) {
   L->running.store(true, std::memory_order_release);
   try {
     L->thread = std::thread(run, L);
-  } catch (...) {
+  } catch (...) {  // std::system_error: the thread could not start
     L->running.store(false);
-    return VS_ERR_INVALID_ARGUMENT;
+    return VS_ERR_SYSTEM;
   }
   return VS_OK;
 }

@@ -98,7 +98,7 @@ vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell,
        !(hb.damping * config->dt < 2 * hb.mass) || !(hb.angular_damping * config->dt < 2 * hb.inertia)))
     return VS_ERR_INVALID_ARGUMENT;
   vs_sim* s = new (std::nothrow) vs_sim();
-  if (!s) return VS_ERR_INVALID_ARGUMENT;
+  if (!s) return VS_ERR_OUT_OF_MEMORY;
   s->config = *config;
   s->shell = shell;
   s->admittance = admittance;
@@ -135,9 +135,12 @@ vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell,
   }
   const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}};
   vs_sim_reset(s, &identity);
-  if (config->threads > 1 && vs_contact_pool_create(shell, config->threads, &s->pool) != VS_OK) {
-    vs_sim_destroy(s);
-    return VS_ERR_INVALID_ARGUMENT;
+  if (config->threads > 1) {
+    const vs_status pooled = vs_contact_pool_create(shell, config->threads, &s->pool);
+    if (pooled != VS_OK) {
+      vs_sim_destroy(s);
+      return pooled;
+    }
   }
   *out = s;
   return VS_OK;
