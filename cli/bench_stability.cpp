@@ -205,8 +205,7 @@ std::vector<Row> voxmap_cases(bool build_largest) {
     auto wind = voxelize(open, w);
     auto closed = voxelize(cube, opt);
     if (flood.ok() && wind.ok() && closed.ok()) {
-      const bool warned =
-          !flood_rep.warnings.empty() && flood_rep.warnings[0].find("--sign winding") != std::string::npos;
+      const bool warned = find_warning(flood_rep.warnings, WarningCode::kFloodFillLeak) != nullptr;
       size_t both = 0, inside = 0, outside = 0;
       for (size_t v = 0; v < closed->count(); ++v) {
         const bool a = closed->classes[v] == VS_VOXEL_INTERIOR, b = wind->classes[v] == VS_VOXEL_INTERIOR;

@@ -37,9 +37,8 @@ int run_pointshell(const Args& a) {
   if (!mesh.ok()) return fail(mesh.status());
   PointShellReport rep;
   auto shell = build_point_shell(mesh.value(), opt, &rep);
-  if (!shell.ok()) return fail(Status{shell.status().code(), a.mesh + ": " + shell.status().message()});
-  for (const auto& w : rep.warnings)
-    std::fprintf(stderr, "voxshell: warning: %s: %s\n", a.mesh.c_str(), w.c_str());
+  if (!shell.ok()) return fail(shell.status().prefixed(a.mesh));
+  print_warnings(a.mesh, rep.warnings);
   if (Status s = write_pointshell(shell.value(), a.out); !s.ok()) return fail(s);
   if (!a.quiet) {
     const PointShellData& s = shell.value();

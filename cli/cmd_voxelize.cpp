@@ -39,9 +39,8 @@ int run_voxelize(const Args& a) {
   if (!mesh.ok()) return fail(mesh.status());
   VoxelizeReport report;
   auto map = voxelize(mesh.value(), opt, &report);
-  if (!map.ok()) return fail(Status{map.status().code(), a.mesh + ": " + map.status().message()});
-  for (const auto& w : report.warnings)
-    std::fprintf(stderr, "voxshell: warning: %s: %s\n", a.mesh.c_str(), w.c_str());
+  if (!map.ok()) return fail(map.status().prefixed(a.mesh));
+  print_warnings(a.mesh, report.warnings);
   const vs_encoding enc = a.encoding == "i16" ? VS_ENCODING_I16 : VS_ENCODING_F32;
   if (Status s = write_voxmap(map.value(), enc, a.out); !s.ok()) return fail(s);
   if (!a.quiet) {

@@ -6,6 +6,7 @@
 
 #include "core/progress.h"
 #include "core/status.h"
+#include "core/warning.h"
 #include "voxshell/pointshell.h"
 #include "voxshell/voxmap.h"
 
@@ -13,7 +14,15 @@ namespace voxshell::cli {
 
 // Prints "voxshell: error: MESSAGE" on one line to stderr and returns the exit code for it.
 int fail(const std::string& message, int code = 1);
+// The same for a library status: its message, and the command-line option its field() is (--voxel-size for
+// voxel_size); exit code 2 for a bad option, 130 for a cancellation, 1 otherwise.
 int fail(const Status& s);
+
+// The command-line option for a field of the library's options: "--" and the field with '_' as '-'.
+std::string option_for_field(const std::string& field);
+
+// Prints each warning as "voxshell: warning: SOURCE: MESSAGE", with this command line's advice for its code.
+void print_warnings(const std::string& source, const Warnings& warnings);
 
 // Reads a voxmap and a point shell and opens fully verified views on their bytes (which the caller keeps).
 // Returns 0, or the exit code of the one-line error it printed.

@@ -17,8 +17,27 @@ int fail(const std::string& message, int code) {
   return code;
 }
 
+std::string option_for_field(const std::string& field) {
+  std::string flag = "--" + field;
+  for (char& c : flag)
+    if (c == '_') c = '-';
+  return flag;
+}
+
 int fail(const Status& s) {
-  return fail(s.message(), s.code() == Code::kCancelled ? 130 : 1);
+  if (s.code() == Code::kCancelled) return fail(s.message(), 130);
+  if (s.field().empty()) return fail(s.message(), 1);
+  return fail(s.message() + " (option " + option_for_field(s.field()) + ")",
+              s.code() == Code::kInvalidInput ? 2 : 1);
+}
+
+void print_warnings(const std::string& source, const Warnings& warnings) {
+  for (const Warning& w : warnings) {
+    const char* advice = w.code == WarningCode::kFloodFillLeak    ? "; rerun with --sign winding"
+                         : w.code == WarningCode::kDefaultDensity ? "; give --density or --mass"
+                                                                  : "";
+    std::fprintf(stderr, "voxshell: warning: %s: %s%s\n", source.c_str(), w.message.c_str(), advice);
+  }
 }
 
 int open_voxmap_and_shell(const std::string& map_path, const std::string& shell_path, std::string& map_bytes,

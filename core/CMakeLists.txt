@@ -4,6 +4,8 @@ add_library(voxshell_core STATIC
   triangle_mesh.cpp
   mesh_check.cpp
   self_intersections.cpp
+  proc_stats.cpp
+  warning.cpp
 )
 target_include_directories(voxshell_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(voxshell_core PUBLIC voxshell::runtime TBB::tbb PRIVATE CGAL::CGAL)

@@ -91,7 +91,7 @@ const Status& status_of(const StatusOr<T>& s) {
   } while (0)
 
 // `lhs = value of expr` (a StatusOr), or returns its status from the enclosing function: for example
-// ASSIGN_OR_RETURN(TriangleMesh mesh, load_mesh(path));
+// ASSIGN_OR_RETURN(TriangleMesh mesh, load_mesh(path)); Several statements: give it braces under an if.
 #define ASSIGN_OR_RETURN(lhs, expr) \
   ASSIGN_OR_RETURN_IMPL_(VOXSHELL_STATUS_CONCAT(voxshell_status_or_, __LINE__), lhs, expr)
 #define ASSIGN_OR_RETURN_IMPL_(tmp, lhs, expr)            \

@@ -1,14 +1,17 @@
+// The point-shell pipeline as stages (point_shell.h): the usable faces, the spacing, the samples (one method
+// per file), the coverage fill, the stored points and their error, the mass properties and the hierarchy.
 #include "pointshell/point_shell.h"
 
 #include <tbb/parallel_for.h>
 
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 
 #include "core/mesh_check.h"
+#include "core/stage_timer.h"
+#include "core/strings.h"
 #include "pointshell/coverage.h"
 #include "pointshell/mass_properties.h"
 #include "pointshell/poisson_sampling.h"
@@ -26,19 +29,140 @@ constexpr double kMaxPoints = 5e7;
 // Surface voxels per unit of area / h^2, on average over orientations: between 1 (axis-aligned) and sqrt(3).
 constexpr double kVoxelsPerArea = 1.5;
 
-class Clock {
- public:
-  explicit Clock(PointShellReport& r) : r_(r), t_(std::chrono::steady_clock::now()) {}
-  void lap(const char* name) {
-    const auto now = std::chrono::steady_clock::now();
-    r_.stage_seconds.emplace_back(name, std::chrono::duration<double>(now - t_).count());
-    t_ = now;
-  }
+Status check_options(const TriangleMesh& input, const PointShellOptions& opt) {
+  if (input.triangles.empty()) return Status{Code::kInvalidInput, "the mesh has no triangles"};
+  if ((opt.spacing > 0) == (opt.points > 0) || !std::isfinite(opt.spacing))
+    return Status{Code::kInvalidInput,
+                  "give exactly one of spacing > 0 and points > 0, got spacing " +
+                      format_number(opt.spacing) + " and points " + std::to_string(opt.points),
+                  opt.points > 0 ? "points" : "spacing"};
+  if (std::isnan(opt.density) || std::isnan(opt.mass) || opt.density < 0 || opt.mass < 0 ||
+      !std::isfinite(opt.density) || !std::isfinite(opt.mass) || (opt.density > 0 && opt.mass > 0))
+    return Status{Code::kInvalidInput,
+                  "give at most one of density and mass, finite and positive, got density " +
+                      format_number(opt.density) + " and mass " + format_number(opt.mass),
+                  opt.mass != 0 ? "mass" : "density"};
+  return Status::Ok();
+}
 
- private:
-  PointShellReport& r_;
-  std::chrono::steady_clock::time_point t_;
-};
+// The mesh without its degenerate faces (no normal, no area): sampling works on the others.
+StatusOr<TriangleMesh> usable_faces(const TriangleMesh& input, double* area) {
+  TriangleMesh mesh;
+  mesh.vertices = input.vertices;
+  for (const auto& t : input.triangles)
+    if (!is_degenerate(input.vertices[t[0]], input.vertices[t[1]], input.vertices[t[2]]))
+      mesh.triangles.push_back(t);
+  if (mesh.triangles.empty()) return Status{Code::kInvalidInput, "every triangle of the mesh is degenerate"};
+  *area = 0;
+  for (const auto& t : mesh.triangles)
+    *area += 0.5 * norm(cross(mesh.vertices[t[1]] - mesh.vertices[t[0]],
+                              mesh.vertices[t[2]] - mesh.vertices[t[0]]));
+  return mesh;
+}
+
+// The spacing and the sample count, the one given and the other derived from the area.
+Status spacing_and_count(const PointShellOptions& opt, double area, double* spacing, size_t* count) {
+  *spacing = opt.spacing;
+  *count = opt.points;
+  if (opt.method == VS_SAMPLING_POISSON) {
+    if (*count == 0)
+      *count = size_t(std::ceil(2.0 * area / (std::sqrt(3.0) * *spacing * *spacing)));
+    else
+      *spacing = poisson_spacing(area, double(*count));
+  } else if (*spacing == 0) {
+    *spacing = std::sqrt(kVoxelsPerArea * area / double(*count));
+  }
+  const double expected =
+      opt.method == VS_SAMPLING_POISSON ? double(*count) : kVoxelsPerArea * area / (*spacing * *spacing);
+  if (!(expected <= kMaxPoints))
+    return Status{Code::kTooLarge,
+                  "the spacing asks for about " + std::to_string(uint64_t(expected)) +
+                      " points (at most 50 million): use a larger spacing or fewer points",
+                  opt.points > 0 ? "points" : "spacing"};
+  return Status::Ok();
+}
+
+// The largest distance from a stored (float) point to the mesh, in double.
+double stored_surface_error(const TriangleMesh& mesh, const PointShellData& out,
+                            const std::vector<SurfaceSample>& samples) {
+  std::vector<Triangle> tris(mesh.triangles.size());
+  for (size_t t = 0; t < tris.size(); ++t) {
+    const auto& f = mesh.triangles[t];
+    tris[t] = {mesh.vertices[f[0]], mesh.vertices[f[1]], mesh.vertices[f[2]], uint32_t(t), false};
+  }
+  const TriangleBvh bvh(std::move(tris));
+  std::atomic<uint64_t> worst{0};  // bits of a non-negative double: ordered like the values
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, samples.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
+        double local_worst = 0;
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+          const Vec3 p{out.points[i][0], out.points[i][1], out.points[i][2]};
+          local_worst = std::max(local_worst, bvh.nearest(p, HUGE_VAL, samples[i].triangle).dist2);
+        }
+        uint64_t bits;
+        std::memcpy(&bits, &local_worst, 8);
+        uint64_t cur = worst.load();
+        while (bits > cur && !worst.compare_exchange_weak(cur, bits)) {
+        }
+      });
+  const uint64_t bits = worst.load();
+  double w2;
+  std::memcpy(&w2, &bits, 8);
+  return std::sqrt(w2);
+}
+
+// Unit-density mass properties: exact from a closed mesh that encloses a volume, else (with a warning) from a
+// winding-number voxelization at 96 voxels along the longest side.
+StatusOr<MassProperties> unit_mass_properties(const TriangleMesh& input, bool closed, Warnings& warnings) {
+  MassProperties unit;
+  if (closed) unit = mesh_mass_properties(input.vertices, input.triangles);
+  if (closed && unit.volume > 0) return unit;
+  warnings.push_back({WarningCode::kMassFromVoxelization, closed ? 1u : 0u, 0,
+                      closed ? "the mesh encloses no volume; mass properties come from its voxelization"
+                             : "the mesh is not closed; mass properties come from its voxelization "
+                               "(winding-number inside test), not from the surface"});
+  VoxelizeOptions vo;
+  vo.resolution = 96;
+  vo.method = VS_METHOD_CHAMFER;
+  vo.sign = SignMode::kWinding;
+  vo.band_out = 0;
+  vo.union_mode = UnionMode::kOff;
+  ASSIGN_OR_RETURN(const VoxmapData vm, voxelize(input, vo));
+  std::vector<Vec3> inside;
+  const double h = vm.voxel_size;
+  size_t v = 0;
+  for (uint32_t k = 0; k < vm.dims[2]; ++k)
+    for (uint32_t j = 0; j < vm.dims[1]; ++j)
+      for (uint32_t i = 0; i < vm.dims[0]; ++i, ++v)
+        if (vm.values[v] > 0) inside.push_back(vm.origin + Vec3{i + 0.5, j + 0.5, k + 0.5} * h);
+  unit = voxel_mass_properties(inside, h);
+  if (!(unit.volume > 0))
+    return Status{Code::kInvalidInput, "the mesh encloses no volume: no mass properties"};
+  return unit;
+}
+
+void set_mass_properties(const MassProperties& mp, PointShellData& out) {
+  out.mass_from_closed_mesh = mp.from_closed_mesh;
+  out.mass = mp.mass, out.volume = mp.volume, out.density = mp.density;
+  out.center_of_mass = mp.center_of_mass;
+  for (int a = 0; a < 3; ++a) {
+    out.principal_moments[a] = mp.principal_moments[a];
+    for (int c = 0; c < 3; ++c)
+      out.inertia[a][c] = mp.inertia[a][c], out.principal_axes[a][c] = mp.principal_axes[a][c];
+  }
+}
+
+std::string build_params(const PointShellOptions& opt, double spacing, double density,
+                         const PointShellReport& rep, size_t triangles) {
+  char params[512];
+  std::snprintf(params, sizeof params,
+                "{\"tool\":\"voxshell " VS_VERSION_STRING
+                "\",\"method\":\"%s\",\"spacing\":%.17g,\"points_requested\":%zu,"
+                "\"density\":%.17g,\"seed\":%llu,\"sampled\":%zu,\"added\":%zu,\"triangles\":%zu}",
+                sampling_name(opt.method), spacing, opt.points, density, (unsigned long long)opt.seed,
+                rep.sampled, rep.added, triangles);
+  return params;
+}
 
 }  // namespace
 
@@ -56,59 +180,22 @@ StatusOr<PointShellData> build_point_shell(const TriangleMesh& input, const Poin
                                            PointShellReport* report) {
   PointShellReport local;
   PointShellReport& rep = report ? *report : local;
-  Clock clock(rep);
+  StageTimer clock(&rep.stage_seconds);
   Progress progress(opt.progress);
-  if (input.triangles.empty()) return Status{Code::kInvalidInput, "the mesh has no triangles"};
-  if ((opt.spacing > 0) == (opt.points > 0) || !std::isfinite(opt.spacing))
-    return Status{Code::kInvalidInput, "give exactly one of --spacing S (S > 0) and --points N (N > 0)"};
-  if (std::isnan(opt.density) || std::isnan(opt.mass) || opt.density < 0 || opt.mass < 0 ||
-      !std::isfinite(opt.density) || !std::isfinite(opt.mass) || (opt.density > 0 && opt.mass > 0))
-    return Status{Code::kInvalidInput, "give at most one of --density and --mass, finite and positive"};
-
-  // Degenerate faces have no normal and no area: sampling works on the others.
-  TriangleMesh mesh;
-  mesh.vertices = input.vertices;
-  for (const auto& t : input.triangles)
-    if (!is_degenerate(input.vertices[t[0]], input.vertices[t[1]], input.vertices[t[2]]))
-      mesh.triangles.push_back(t);
-  if (mesh.triangles.empty()) return Status{Code::kInvalidInput, "every triangle of the mesh is degenerate"};
-  for (const auto& t : mesh.triangles)
-    rep.area += 0.5 * norm(cross(mesh.vertices[t[1]] - mesh.vertices[t[0]],
-                                 mesh.vertices[t[2]] - mesh.vertices[t[0]]));
-
+  RETURN_IF_ERROR(check_options(input, opt));
+  ASSIGN_OR_RETURN(const TriangleMesh mesh, usable_faces(input, &rep.area));
   const MeshCheck check = check_mesh(input, false);
   rep.closed = check.watertight;
-  const bool inward_faces = check.signed_volume < 0;
   clock.lap("mesh check");
 
-  // Spacing and count.
-  double spacing = opt.spacing;
-  size_t count = opt.points;
-  if (opt.method == VS_SAMPLING_POISSON) {
-    if (count == 0)
-      count = size_t(std::ceil(2.0 * rep.area / (std::sqrt(3.0) * spacing * spacing)));
-    else
-      spacing = poisson_spacing(rep.area, double(count));
-  } else if (spacing == 0) {
-    spacing = std::sqrt(kVoxelsPerArea * rep.area / double(count));
-  }
-  const double expected =
-      opt.method == VS_SAMPLING_POISSON ? double(count) : kVoxelsPerArea * rep.area / (spacing * spacing);
-  if (!(expected <= kMaxPoints))
-    return Status{Code::kTooLarge,
-                  "the spacing asks for about " + std::to_string(uint64_t(expected)) +
-                      " points (at most 50 million); use a larger --spacing or fewer --points"};
-
-  // Samples.
+  double spacing = 0;
+  size_t count = 0;
+  RETURN_IF_ERROR(spacing_and_count(opt, rep.area, &spacing, &count));
   std::vector<SurfaceSample> samples;
   if (opt.method == VS_SAMPLING_VOXEL) {
-    auto s = voxel_samples(mesh, spacing, progress);
-    if (!s.ok()) return s.status();
-    samples = std::move(s.value());
+    ASSIGN_OR_RETURN(samples, voxel_samples(mesh, spacing, progress));
   } else {
-    auto s = poisson_samples(mesh, count, opt.seed, progress);
-    if (!s.ok()) return s.status();
-    samples = std::move(s.value());
+    ASSIGN_OR_RETURN(samples, poisson_samples(mesh, count, opt.seed, progress));
   }
   rep.sampled = samples.size();
   clock.lap("sampling");
@@ -126,84 +213,23 @@ StatusOr<PointShellData> build_point_shell(const TriangleMesh& input, const Poin
   out.spacing = spacing;
   out.coverage = cov.bound;
   out.source_hash = input.source_hash;
-  const std::vector<Vec3> normals = inward_face_normals(mesh, inward_faces);
+  const std::vector<Vec3> normals = inward_face_normals(mesh, check.signed_volume < 0);
   out.points.resize(samples.size());
   out.normals.resize(samples.size());
   for (size_t i = 0; i < samples.size(); ++i) {
     const Vec3 n = normals[samples[i].triangle];
     for (int a = 0; a < 3; ++a) out.points[i][a] = float(samples[i].p[a]), out.normals[i][a] = float(n[a]);
   }
-
-  // On-surface error of the stored (float) points, against the mesh in double.
-  {
-    std::vector<Triangle> tris(mesh.triangles.size());
-    for (size_t t = 0; t < tris.size(); ++t) {
-      const auto& f = mesh.triangles[t];
-      tris[t] = {mesh.vertices[f[0]], mesh.vertices[f[1]], mesh.vertices[f[2]], uint32_t(t), false};
-    }
-    const TriangleBvh bvh(std::move(tris));
-    std::atomic<uint64_t> worst{0};  // bits of a non-negative double: ordered like the values
-    tbb::parallel_for(
-        tbb::blocked_range<size_t>(0, samples.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
-          double local_worst = 0;
-          for (size_t i = r.begin(); i != r.end(); ++i) {
-            const Vec3 p{out.points[i][0], out.points[i][1], out.points[i][2]};
-            local_worst = std::max(local_worst, bvh.nearest(p, HUGE_VAL, samples[i].triangle).dist2);
-          }
-          uint64_t bits;
-          std::memcpy(&bits, &local_worst, 8);
-          uint64_t cur = worst.load();
-          while (bits > cur && !worst.compare_exchange_weak(cur, bits)) {
-          }
-        });
-    const uint64_t bits = worst.load();
-    double w2;
-    std::memcpy(&w2, &bits, 8);
-    rep.surface_error = out.surface_error = std::sqrt(w2);
-  }
+  rep.surface_error = out.surface_error = stored_surface_error(mesh, out, samples);
   clock.lap("surface error");
 
-  // Mass properties.
-  MassProperties unit;
-  if (rep.closed) {
-    unit = mesh_mass_properties(input.vertices, input.triangles);
-  }
-  if (!rep.closed || !(unit.volume > 0)) {
-    rep.warnings.push_back(rep.closed
-                               ? "the mesh encloses no volume; mass properties come from its voxelization"
-                               : "the mesh is not closed; mass properties come from its voxelization "
-                                 "(winding-number inside test), not from the surface");
-    VoxelizeOptions vo;
-    vo.resolution = 96;
-    vo.method = VS_METHOD_CHAMFER;
-    vo.sign = SignMode::kWinding;
-    vo.band_out = 0;
-    vo.union_mode = UnionMode::kOff;
-    auto vm = voxelize(input, vo);
-    if (!vm.ok()) return vm.status();
-    std::vector<Vec3> inside;
-    const double h = vm->voxel_size;
-    size_t v = 0;
-    for (uint32_t k = 0; k < vm->dims[2]; ++k)
-      for (uint32_t j = 0; j < vm->dims[1]; ++j)
-        for (uint32_t i = 0; i < vm->dims[0]; ++i, ++v)
-          if (vm->values[v] > 0) inside.push_back(vm->origin + Vec3{i + 0.5, j + 0.5, k + 0.5} * h);
-    unit = voxel_mass_properties(inside, h);
-    if (!(unit.volume > 0))
-      return Status{Code::kInvalidInput, "the mesh encloses no volume: no mass properties"};
-  }
+  ASSIGN_OR_RETURN(const MassProperties unit, unit_mass_properties(input, rep.closed, rep.warnings));
   const double density = opt.density > 0 ? opt.density : opt.mass > 0 ? opt.mass / unit.volume : 1.0;
   if (opt.density == 0 && opt.mass == 0)
-    rep.warnings.push_back("no --density or --mass: density 1, so the mass equals the volume in mesh units");
-  const MassProperties mp = with_density(unit, density);
-  out.mass_from_closed_mesh = mp.from_closed_mesh;
-  out.mass = mp.mass, out.volume = mp.volume, out.density = mp.density;
-  out.center_of_mass = mp.center_of_mass;
-  for (int a = 0; a < 3; ++a) {
-    out.principal_moments[a] = mp.principal_moments[a];
-    for (int c = 0; c < 3; ++c)
-      out.inertia[a][c] = mp.inertia[a][c], out.principal_axes[a][c] = mp.principal_axes[a][c];
-  }
+    rep.warnings.push_back({WarningCode::kDefaultDensity, 0, 0,
+                            "neither a density nor a mass given: density 1, so the mass equals the volume in "
+                            "mesh units"});
+  set_mass_properties(with_density(unit, density), out);
   clock.lap("mass properties");
 
   out.nodes = build_sphere_hierarchy(out.points, out.normals);
@@ -215,14 +241,7 @@ StatusOr<PointShellData> build_point_shell(const TriangleMesh& input, const Poin
     out.bbox_max = vmax(out.bbox_max, q);
   }
   clock.lap("hierarchy");
-  char params[512];
-  std::snprintf(params, sizeof params,
-                "{\"tool\":\"voxshell " VS_VERSION_STRING
-                "\",\"method\":\"%s\",\"spacing\":%.17g,\"points_requested\":%zu,"
-                "\"density\":%.17g,\"seed\":%llu,\"sampled\":%zu,\"added\":%zu,\"triangles\":%zu}",
-                sampling_name(opt.method), spacing, opt.points, density, (unsigned long long)opt.seed,
-                rep.sampled, rep.added, input.triangles.size());
-  out.build_params = params;
+  out.build_params = build_params(opt, spacing, density, rep, input.triangles.size());
   progress.finish();
   return out;
 }

@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "core/progress.h"
+#include "core/stage_timer.h"
 #include "core/status.h"
+#include "core/warning.h"
 #include "formats/mesh.h"
 #include "formats/pointshell_file.h"
 
@@ -25,14 +27,14 @@ struct PointShellOptions {
 };
 
 struct PointShellReport {
-  std::vector<std::string> warnings;
+  Warnings warnings;    // codes and numbers (core/warning.h)
   bool closed = false;  // watertight mesh: mass properties from it, else from a voxelization
   double area = 0;
   size_t sampled = 0;  // points from the sampling method
   size_t added = 0;    // points added by the coverage fill
   size_t probes = 0;
   double probe_gap = 0, coverage_bound = 0, surface_error = 0;
-  std::vector<std::pair<std::string, double>> stage_seconds;
+  StageSeconds stage_seconds;
 };
 
 const char* sampling_name(vs_sampling m);

@@ -7,6 +7,7 @@ add_executable(voxshell_tests
   test_runtime.cpp
   test_geometry.cpp
   test_voxelize.cpp
+  test_voxelize_stages.cpp
   test_meshes.cpp
   test_cli.cpp
   test_pointshell.cpp

@@ -90,7 +90,7 @@ TEST(SharedMeshes, ClosedMeshesGiveNoLeakWarning) {
     opt.resolution = 40;
     VoxelizeReport rep;
     const VoxmapData flood = voxelize_ok(m.value(), opt, &rep);
-    EXPECT_TRUE(rep.warnings.empty()) << f << ": " << (rep.warnings.empty() ? "" : rep.warnings[0]);
+    EXPECT_TRUE(rep.warnings.empty()) << f << ": " << (rep.warnings.empty() ? "" : rep.warnings[0].message);
     EXPECT_GT(rep.counts[2], 0u) << f;
     EXPECT_TRUE(rep.leak_check_skipped) << f;
     EXPECT_EQ(rep.leak_samples, 0u) << f;
@@ -114,8 +114,11 @@ TEST(SharedMeshes, HolesAreDetectedAndWindingSignClassifiesThem) {
   opt.resolution = 64;
   VoxelizeReport flood_rep;
   voxelize_ok(m.value(), opt, &flood_rep);
-  ASSERT_FALSE(flood_rep.warnings.empty());
-  EXPECT_NE(flood_rep.warnings[0].find("--sign winding"), std::string::npos);
+  const Warning* leak = find_warning(flood_rep.warnings, WarningCode::kFloodFillLeak);
+  ASSERT_NE(leak, nullptr);
+  EXPECT_EQ(leak->count, flood_rep.leak_mismatches);
+  EXPECT_EQ(leak->total, flood_rep.leak_samples);
+  EXPECT_GT(leak->count * 500, leak->total);  // the warning's threshold
 
   opt.sign = SignMode::kWinding;
   VoxelizeReport rep;

@@ -244,8 +244,9 @@ TEST(MassProperties, OpenMeshFallsBackToItsVoxelization) {
   ASSERT_TRUE(s.ok());
   EXPECT_FALSE(rep.closed);
   EXPECT_FALSE(s->mass_from_closed_mesh);
-  ASSERT_FALSE(rep.warnings.empty());
-  EXPECT_NE(rep.warnings[0].find("not closed"), std::string::npos);
+  const Warning* w = find_warning(rep.warnings, WarningCode::kMassFromVoxelization);
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->count, 0u);  // not closed (1: closed but enclosing no volume)
   EXPECT_NEAR(s->volume, 8, 8 * 0.05);
   EXPECT_DOUBLE_EQ(s->mass, 16);
   EXPECT_NEAR(norm(s->center_of_mass - Vec3{1, 1, 1}), 0, 0.05);

@@ -441,8 +441,7 @@ TEST(VoxelizeGuards, RefusesAGridThatCannotFitAndCancels) {
   auto r = voxelize(box, opt);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), Code::kTooLarge);
-  EXPECT_NE(r.status().message().find("GiB"), std::string::npos) << r.status().message();
-  EXPECT_NE(r.status().message().find("--voxel-size"), std::string::npos);
+  EXPECT_EQ(r.status().field(), "resolution");
 
   VoxelizeOptions c;
   c.resolution = 32;
@@ -453,10 +452,19 @@ TEST(VoxelizeGuards, RefusesAGridThatCannotFitAndCancels) {
 
   VoxelizeOptions bad;
   bad.resolution = 0;
-  EXPECT_FALSE(voxelize(box, bad).ok());
+  EXPECT_EQ(voxelize(box, bad).status().field(), "voxel_size");
   bad.resolution = 10;
   bad.band_out = -1;
-  EXPECT_FALSE(voxelize(box, bad).ok());
+  EXPECT_EQ(voxelize(box, bad).status().code(), Code::kInvalidInput);
+  EXPECT_EQ(voxelize(box, bad).status().field(), "band_out");
+  bad.band_out = 3;
+  bad.band_in = NAN;
+  EXPECT_EQ(voxelize(box, bad).status().field(), "band_in");
+  bad.band_in = -1;
+  bad.resolution = 0;
+  bad.voxel_size = 1e-300;  // 2^20 voxels along an axis at most
+  EXPECT_EQ(voxelize(box, bad).status().code(), Code::kTooLarge);
+  EXPECT_EQ(voxelize(box, bad).status().field(), "voxel_size");
 }
 
 }  // namespace

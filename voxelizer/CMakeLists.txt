@@ -17,6 +17,15 @@ add_library(voxshell_voxelizer STATIC
   euclidean_distance_transform.cpp
   triangle_frame_batch.cpp
   union_boundary.cpp
+  sign_tests.cpp
+  voxelize_setup.cpp
+  band_dilation.cpp
+  surface_seeds.cpp
+  inside_outside.cpp
+  union_surface.cpp
+  exact_distance_pass.cpp
+  chamfer_distance_pass.cpp
+  edt_distance_pass.cpp
   voxelize.cpp
   openvdb_reference.cpp
 )

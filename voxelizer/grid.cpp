@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "core/strings.h"
+
 namespace voxshell {
 
 StatusOr<GridSpec> make_grid(Vec3 lo, Vec3 hi, double voxel_size, int resolution, int margin) {
@@ -12,12 +14,20 @@ StatusOr<GridSpec> make_grid(Vec3 lo, Vec3 hi, double voxel_size, int resolution
   const double longest = std::fmax(ext.x, std::fmax(ext.y, ext.z));
   double h = voxel_size;
   if (h <= 0) {
-    if (resolution < 1) return Status{Code::kInvalidInput, "give --voxel-size S > 0 or --resolution N >= 1"};
-    if (!(longest > 0)) return Status{Code::kInvalidInput, "the mesh has zero extent; use --voxel-size"};
+    if (resolution < 1)
+      return Status{Code::kInvalidInput,
+                    "give voxel_size > 0 or resolution >= 1, got voxel_size " + format_number(voxel_size) +
+                        " and resolution " + std::to_string(resolution),
+                    "voxel_size"};
+    if (!(longest > 0))
+      return Status{Code::kInvalidInput,
+                    "the mesh has zero extent, so resolution cannot set the voxel size: give voxel_size",
+                    "voxel_size"};
     h = longest / resolution;
   }
   if (!std::isfinite(h) || !(h > 0))
-    return Status{Code::kInvalidInput, "the voxel size must be finite and > 0"};
+    return Status{Code::kInvalidInput, "voxel_size must be finite and > 0, got " + format_number(h),
+                  "voxel_size"};
   GridSpec g;
   g.voxel_size = h;
   uint32_t* dims[3] = {&g.nx, &g.ny, &g.nz};
@@ -26,8 +36,11 @@ StatusOr<GridSpec> make_grid(Vec3 lo, Vec3 hi, double voxel_size, int resolution
     const double cells = std::ceil(ext[a] / h * (1 - 1e-12));
     const double n = std::fmax(cells, 1.0) + 2.0 * margin;
     if (n > double(1u << 20))
-      return Status{Code::kTooLarge, "the grid would have " + std::to_string(uint64_t(n)) +
-                                         " voxels along one axis (limit 1048576); use a larger --voxel-size"};
+      return Status{
+          Code::kTooLarge,
+          "the grid would have " + std::to_string(uint64_t(n)) +
+              " voxels along one axis (limit 1048576): use a larger voxel_size (or a smaller resolution)",
+          voxel_size > 0 ? "voxel_size" : "resolution"};
     *dims[a] = uint32_t(n);
     g.origin[a] = lo[a] + ext[a] * 0.5 - n * h * 0.5;
   }

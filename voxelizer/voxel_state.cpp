@@ -3,10 +3,12 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 
 #include "runtime/src/simd_dispatch.h"
 #include "voxelizer/grid.h"
+#include "voxshell/voxmap.h"
 
 namespace voxshell {
 
@@ -17,6 +19,52 @@ size_t count_equal(const uint8_t* __restrict in, size_t n, uint8_t value) {
   size_t c = 0;
   for (size_t i = 0; i < n; ++i) c += in[i] == value;
   return c;
+}
+
+VoxelStates open_states(size_t n) {
+  VoxelStates state(n);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
+    std::memset(state.data() + r.begin(), kOpen, r.size());
+  });
+  return state;
+}
+
+static_assert(kOpen == 0 && kSurface == 1 && kExterior == 2 && VS_VOXEL_EXTERIOR == 0 &&
+                  VS_VOXEL_SURFACE == 1 && VS_VOXEL_INTERIOR == 2,
+              "class = 2 - state");
+VOXSHELL_WIDE_CLONES
+void classify_in_place(uint8_t* __restrict state, size_t n, uint64_t counts[3]) {
+  uint64_t surface = 0, exterior = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const uint8_t s = state[i];
+    state[i] = uint8_t(2 - s);
+    surface += s == kSurface;
+    exterior += s == kExterior;
+  }
+  counts[VS_VOXEL_SURFACE] = surface;
+  counts[VS_VOXEL_EXTERIOR] = exterior;
+  counts[VS_VOXEL_INTERIOR] = n - surface - exterior;
+}
+
+void classify_grid(VoxelStates& state, uint64_t counts[3]) {
+  std::atomic<uint64_t> total[3] = {0, 0, 0};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, state.size(), 1 << 16),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      uint64_t local[3];
+                      classify_in_place(state.data() + r.begin(), r.size(), local);
+                      for (int c = 0; c < 3; ++c) total[c].fetch_add(local[c], std::memory_order_relaxed);
+                    });
+  for (int c = 0; c < 3; ++c) counts[c] = total[c].load();
+}
+
+void classify_row(uint8_t* row, uint32_t nx, RowSpan span, uint64_t counts[3]) {
+  const int s0 = std::min(span.lo, int(nx)), s1 = std::max(span.hi, s0);
+  uint64_t c[3];
+  classify_in_place(row + s0, size_t(s1 - s0), c);
+  std::memset(row, VS_VOXEL_EXTERIOR, size_t(s0));
+  std::memset(row + s1, VS_VOXEL_EXTERIOR, nx - size_t(s1));
+  c[VS_VOXEL_EXTERIOR] += nx - size_t(s1 - s0);
+  for (int q = 0; q < 3; ++q) counts[q] += c[q];
 }
 
 void surface_seeds(const GridSpec& g, const VoxelStates& state, std::vector<uint64_t>& seeds,

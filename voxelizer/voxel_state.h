@@ -44,8 +44,22 @@ inline int last_not_end(const uint8_t* s, int lo, int hi, uint8_t v) {
   return hi;
 }
 
+// n voxels, every one kOpen (filled in parallel).
+VoxelStates open_states(size_t n);
+
 // How many of in[0 .. n) equal value (vectorised for the CPU at hand).
 size_t count_equal(const uint8_t* in, size_t n, uint8_t value);
+
+// Fill states to voxel classes (vs_voxel_class), in place: kOpen is interior, kSurface surface, kExterior
+// exterior. counts[c] receives how many of the n voxels are of class c.
+void classify_in_place(uint8_t* state, size_t n, uint64_t counts[3]);
+
+// The same for a whole grid, in parallel.
+void classify_grid(VoxelStates& state, uint64_t counts[3]);
+
+// The same for one row of nx voxels whose voxels outside `span` are all exterior (the distance passes' spans
+// hold every voxel that is not): those are written as exterior without being read. counts[c] += the row's.
+void classify_row(uint8_t* row, uint32_t nx, RowSpan span, uint64_t counts[3]);
 
 // The surface voxels as the seeds of the distance passes: seeds, their indices in raster order; row_start
 // (ny * nz + 1 entries), so that row j + k * ny holds seeds[row_start[row] .. row_start[row + 1]).

@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "core/progress.h"
+#include "core/stage_timer.h"
 #include "core/status.h"
+#include "core/warning.h"
 #include "formats/mesh.h"
 #include "formats/voxmap_file.h"
 
@@ -34,7 +36,7 @@ struct VoxelizeOptions {
 };
 
 struct VoxelizeReport {
-  std::vector<std::string> warnings;
+  Warnings warnings;               // codes and numbers (core/warning.h); none for a clean closed mesh
   uint64_t counts[3] = {0, 0, 0};  // exterior, surface, interior
   bool union_used = false;
   uint64_t buried_surface_voxels = 0, contested_triangles = 0, union_fragments = 0;
@@ -46,7 +48,7 @@ struct VoxelizeReport {
   bool leak_check_skipped =
       false;  // the mesh is closed (no boundary edge, mod 2): the flood fill cannot leak
   uint64_t memory_estimate = 0;
-  std::vector<std::pair<std::string, double>> stage_seconds;
+  StageSeconds stage_seconds;
 };
 
 // Bytes the pipeline needs for a grid of `voxels` and a mesh of `triangles`.
