@@ -1,16 +1,23 @@
-# Benchmarks: figures quoted in RESULTS.md come from these programs.
-add_executable(bench_voxelize bench_voxelize.cpp)
-target_link_libraries(bench_voxelize PRIVATE voxshell_voxelizer voxshell_formats OpenVDB::openvdb)
-target_compile_definitions(bench_voxelize PRIVATE VOXSHELL_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
-voxshell_warnings(bench_voxelize)
-add_executable(bench_pointshell bench_pointshell.cpp)
-target_link_libraries(bench_pointshell PRIVATE voxshell_pointshell)
-target_compile_definitions(bench_pointshell PRIVATE VOXSHELL_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
-voxshell_warnings(bench_pointshell)
-add_executable(bench_stages bench_stages.cpp)
-target_link_libraries(bench_stages PRIVATE voxshell_voxelizer voxshell_formats)
-target_compile_definitions(bench_stages PRIVATE VOXSHELL_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
-voxshell_warnings(bench_stages)
-add_executable(bench_memory bench_memory.cpp)
-target_link_libraries(bench_memory PRIVATE voxshell_core)
-voxshell_warnings(bench_memory)
+# The benchmarks: a library of harnesses (what `voxshell bench` runs, and the OpenVDB reference row), always
+# built since the CLI's thin bench subcommands call it, and the benchmark programs, under
+# VOXSHELL_BUILD_BENCHMARKS. Figures quoted in RESULTS.md come from these.
+add_library(voxshell_benchmarks STATIC
+  accuracy_bench.cpp
+  forces_bench.cpp
+  runtime_bench.cpp
+  stalls_bench.cpp
+  openvdb_reference.cpp
+)
+target_include_directories(voxshell_benchmarks PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(voxshell_benchmarks PUBLIC voxshell_pointshell voxshell_voxelizer voxshell_formats
+  nlohmann_json::nlohmann_json TBB::tbb PRIVATE OpenVDB::openvdb)
+voxshell_warnings(voxshell_benchmarks)
+
+if(VOXSHELL_BUILD_BENCHMARKS)
+  foreach(bench bench_voxelize bench_pointshell bench_stages bench_memory)
+    add_executable(${bench} ${bench}.cpp)
+    target_link_libraries(${bench} PRIVATE voxshell_benchmarks)
+    target_compile_definitions(${bench} PRIVATE VOXSHELL_MESH_DIR="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
+    voxshell_warnings(${bench})
+  endforeach()
+endif()

@@ -12,13 +12,14 @@
 #include <string>
 #include <vector>
 
-#include "bench_util.h"
+#include "core/stage_timer.h"
+#include "core/stats.h"
+#include "core/strings.h"
 #include "formats/mesh.h"
 #include "pointshell/point_grid.h"
 #include "pointshell/point_shell.h"
 
 using namespace voxshell;
-using bench::split;
 
 namespace {
 
@@ -59,10 +60,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--meshes")
-      meshes = split(v);
+      meshes = split_list(v);
     else if (a == "--points") {
       counts.clear();
-      for (const auto& c : split(v)) counts.push_back(std::stoul(c));
+      for (const auto& c : split_list(v)) counts.push_back(std::stoul(c));
     } else if (a == "--repeats")
       repeats = std::stoi(v);
     else if (a == "--mesh-dir")
@@ -91,14 +92,14 @@ int main(int argc, char** argv) {
           rep = {};
           const auto t0 = std::chrono::steady_clock::now();
           auto out = build_point_shell(mesh.value(), o, &rep);
-          t.push_back(bench::seconds_since(t0));
+          t.push_back(seconds_since(t0));
           if (!out.ok()) {
             std::fprintf(stderr, "%s\n", out.status().message().c_str());
             return 1;
           }
           s = std::move(out.value());
         }
-        const double med = bench::median(t);
+        const double med = median(t);
         const double gap = random_gap(mesh.value(), s, 200000);
         std::printf(
             "| %s | %zu | %s | %zu | %.4g | %zu (%zu + %zu) | %.3f | %.0f | %.3f | %.3f | %.3f | %.2g |\n",

@@ -15,7 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "bench_util.h"
+#include "core/stage_timer.h"
+#include "core/stats.h"
+#include "core/strings.h"
 #include "formats/mesh.h"
 #include "voxelizer/chamfer_distance.h"
 #include "voxelizer/flood_fill.h"
@@ -26,9 +28,6 @@
 #include "voxelizer/voxel_state.h"
 
 using namespace voxshell;
-using bench::median;
-using bench::seconds_since;
-using bench::split;
 
 int main(int argc, char** argv) {
   std::vector<std::string> meshes = {"armadillo.off", "fandisk.off"};
@@ -36,7 +35,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--meshes")
-      meshes = split(v);
+      meshes = split_list(v);
     else if (a == "--resolution")
       resolution = std::stoi(v);
     else if (a == "--repeats")

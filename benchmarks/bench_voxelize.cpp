@@ -15,14 +15,14 @@
 #include <string>
 #include <vector>
 
-#include "bench_util.h"
+#include "benchmarks/openvdb_reference.h"
+#include "core/stage_timer.h"
+#include "core/stats.h"
+#include "core/strings.h"
 #include "formats/mesh.h"
-#include "voxelizer/openvdb_reference.h"
 #include "voxelizer/voxelize.h"
 
 using namespace voxshell;
-using bench::median;
-using bench::split;
 
 namespace {
 
@@ -30,7 +30,7 @@ template <class F>
 double time_once(F&& f) {
   const auto t0 = std::chrono::steady_clock::now();
   f();
-  return bench::seconds_since(t0);
+  return seconds_since(t0);
 }
 
 struct ErrorStats {
@@ -72,16 +72,16 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--meshes")
-      meshes = split(v);
+      meshes = split_list(v);
     else if (a == "--resolutions") {
       resolutions.clear();
-      for (auto& r : split(v)) resolutions.push_back(std::stoi(r));
+      for (auto& r : split_list(v)) resolutions.push_back(std::stoi(r));
     } else if (a == "--repeats")
       repeats = std::stoi(v);
     else if (a == "--band-out")
       band_out = std::stod(v);
     else if (a == "--methods")
-      methods = split(v);
+      methods = split_list(v);
     else if (a == "--mesh-dir")
       mesh_dir = v;
   }
@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
           }
           maps[m] = {ms[m], std::move(out)};
         }
-        // OpenVDB on the same grid: index (i,j,k) at our voxel centre, full interior, the same exterior band
+        // OpenVDB on the same grid: index (i,j,k) at our voxel center, full interior, the same exterior band
         // (conversion only: the copy into our grid is not timed).
         if (with_vdb) {
           double tv = 0;

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Distinct cache lines and 4 KiB pages that `voxshell bench runtime`'s sphere touches per tick (a model: N
-points uniform on a sphere of radius G/4 voxels at the grid's centre, one voxel each), for an i16 voxmap's
+points uniform on a sphere of radius G/4 voxels at the grid's center, one voxel each), for an i16 voxmap's
 bricks (4x4x2 voxels a line; an f32 one's 4x2x2 for the line count) in rows of bricks (x fastest, a page 256 voxels of one brick row at G >= 256) and
 in tiles of 4 KiB (16x16x8 voxels). Usage: benchmarks/count_pages.py [G N]..."""
 import math

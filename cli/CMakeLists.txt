@@ -10,11 +10,9 @@ add_executable(voxshell
   cmd_pointshell.cpp
   cmd_force.cpp
   cmd_bench.cpp
-  bench_accuracy.cpp
-  bench_forces.cpp
-  bench_stability.cpp
   cmd_simulate.cpp
 )
-target_link_libraries(voxshell PRIVATE voxshell_pointshell voxshell_voxelizer voxshell_formats CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(voxshell PRIVATE voxshell_benchmarks voxshell_pointshell voxshell_voxelizer voxshell_formats CLI11::CLI11
+  nlohmann_json::nlohmann_json)
 voxshell_warnings(voxshell)
 install(TARGETS voxshell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -17,20 +17,17 @@ struct Args {
 };
 
 int run_force(const Args& a) {
-  std::istringstream in(a.pose);
   vs_pose pose;
-  if (!(in >> pose.p[0] >> pose.p[1] >> pose.p[2] >> pose.q[0] >> pose.q[1] >> pose.q[2] >> pose.q[3]))
-    return fail("force: --pose needs seven numbers \"tx ty tz qw qx qy qz\"", 2);
-  std::string extra;
-  if (in >> extra) return fail("force: --pose needs exactly seven numbers \"tx ty tz qw qx qy qz\"", 2);
-  std::string map_bytes, shell_bytes;
-  vs_voxmap map;
-  vs_pointshell shell;
-  if (int rc = open_voxmap_and_shell(a.map, a.shell, map_bytes, shell_bytes, map, shell)) return rc;
-  const vs_contact_params params{
-      a.stiffness, a.interp == "trilinear" ? uint32_t(VS_DEPTH_TRILINEAR) : uint32_t(VS_DEPTH_NEAREST), 0, 0};
-  vs_contact_result r;
-  const vs_status st = vs_contact_pair(&map, &shell, &pose, &params, &r);
+  if (!parse_pose(a.pose, &pose))
+    return fail("force: --pose needs exactly seven numbers \"tx ty tz qw qx qy qz\"", 2);
+  rt::Voxmap map;
+  rt::PointShell file_shell;
+  if (int rc = open_voxmap_and_shell(a.map, a.shell, map, file_shell)) return rc;
+  const vs_pointshell& shell = file_shell.view();
+  vs_status st;
+  const vs_contact_result r =
+      rt::contact(map.view(), shell, pose, a.stiffness,
+                  a.interp == "trilinear" ? VS_DEPTH_TRILINEAR : VS_DEPTH_NEAREST, &st);
   if (st != VS_OK)
     return fail("force: the pose is not a finite rotation and translation (a zero quaternion?)");
   if (a.json) {
@@ -46,7 +43,7 @@ int run_force(const Args& a) {
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
-  std::printf("force     %.9g %.9g %.9g\ntorque    %.9g %.9g %.9g (about the shell's centre of mass)\n",
+  std::printf("force     %.9g %.9g %.9g\ntorque    %.9g %.9g %.9g (about the shell's center of mass)\n",
               r.force[0], r.force[1], r.force[2], r.torque[0], r.torque[1], r.torque[2]);
   std::printf("contacts  %u of %u points (%u evaluated, %u clusters skipped), largest depth %.9g\n",
               r.contacts, shell.point_count, r.evaluated, r.skipped_clusters, r.max_depth);

@@ -58,7 +58,7 @@ int inspect_pointshell(const std::string& path, const std::string& bytes, bool j
               s.bbox_min[2], s.bbox_max[0], s.bbox_max[1], s.bbox_max[2]);
   std::printf("  mass          %.9g (volume %.9g, density %.9g, from the %s)\n", s.mass, s.volume, s.density,
               s.flags & VS_VPS_FLAG_CLOSED_MESH ? "closed mesh" : "voxelization");
-  std::printf("  centre        %.9g %.9g %.9g\n", s.center_of_mass[0], s.center_of_mass[1],
+  std::printf("  center        %.9g %.9g %.9g\n", s.center_of_mass[0], s.center_of_mass[1],
               s.center_of_mass[2]);
   for (int r = 0; r < 3; ++r)
     std::printf("  %s %.9g %.9g %.9g\n", r == 0 ? "inertia      " : "             ", s.inertia[r][0],

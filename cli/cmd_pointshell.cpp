@@ -50,7 +50,7 @@ int run_pointshell(const Args& a) {
     std::printf("  on surface    largest distance from a point to the mesh %.3g\n", rep.surface_error);
     std::printf("  mass          %.6g (volume %.6g, density %.6g, %s)\n", s.mass, s.volume, s.density,
                 s.mass_from_closed_mesh ? "closed mesh" : "voxelized");
-    std::printf("  centre        %.6g %.6g %.6g\n", s.center_of_mass.x, s.center_of_mass.y,
+    std::printf("  center        %.6g %.6g %.6g\n", s.center_of_mass.x, s.center_of_mass.y,
                 s.center_of_mass.z);
     std::printf("  principal     %.6g %.6g %.6g\n", s.principal_moments[0], s.principal_moments[1],
                 s.principal_moments[2]);

@@ -1,18 +1,13 @@
-// voxshell simulate VOXMAP POINTSHELL (--push DX,DY,DZ | --handle-path FILE) --duration T --rate HZ --csv
-// OUT.csv
-// [--device impedance|admittance] [--realtime [--json]]: the whole haptic loop (voxshell/simulation.h)
-// against a simulated device. The device is a hand holding the handle. Impedance: the handle is a mass pulled
-// by a critically damped spring towards the hand's scripted target and pushed by the force the loop renders,
-// so contact pushes back on the hand as on a real device. Admittance: that spring's pull on the commanded
-// handle is the user's force the device measures. In simulated time by default (every tick in the CSV); with
-// --realtime, on the haptic loop's thread at the rate for that long, reporting deadline misses and tick-time
-// percentiles.
+// voxshell simulate VOXMAP POINTSHELL (--push DX,DY,DZ | --handle-path FILE) --duration T --rate HZ
+// [--csv OUT.csv] [--device impedance|admittance] [--realtime [--json]]: the whole haptic loop
+// (voxshell/simulation.h) against a simulated hand holding a simulated device (voxshell/simulated_hand.hpp).
+// In simulated time by default (every tick in the CSV); with --realtime, on the haptic loop's thread at the
+// rate for that long, reporting deadline misses and tick-time percentiles.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -20,8 +15,8 @@
 
 #include "cli/common.h"
 #include "formats/atomic_file.h"
-#include "voxshell/haptic_loop.h"
-#include "voxshell/simulation.h"
+#include "voxshell/simulated_hand.hpp"
+#include "voxshell/voxshell.hpp"
 
 namespace voxshell::cli {
 namespace {
@@ -38,41 +33,37 @@ struct Args {
   unsigned threads = 1;
 };
 
-struct Waypoint {
-  double t, x[3];
-};
+// The hand's path: waypoints "t dx dy dz" from --handle-path, or a ramp by --push over the duration.
+// Returns 0, or the exit code of the error it printed.
+int read_path(const Args& a, std::vector<rt::HandWaypoint>& path) {
+  if (a.path.empty()) {
+    double d[3] = {0, 0, 0};
+    if (!a.push.empty()) {
+      std::string p = a.push;
+      std::replace(p.begin(), p.end(), ',', ' ');
+      std::istringstream in(p);
+      if (!(in >> d[0] >> d[1] >> d[2])) return fail("simulate: --push needs DX,DY,DZ", 2);
+    }
+    path = {{0, {0, 0, 0}}, {a.duration, {d[0], d[1], d[2]}}};
+    return 0;
+  }
+  std::ifstream in(a.path);
+  if (!in) return fail(a.path + ": cannot read the handle path");
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    rt::HandWaypoint w;
+    if (!(ls >> w.t >> w.x[0] >> w.x[1] >> w.x[2]) || (!path.empty() && !(w.t > path.back().t)))
+      return fail(a.path + ":" + std::to_string(n) + ": expected \"t dx dy dz\" with t increasing");
+    path.push_back(w);
+  }
+  return path.empty() ? fail(a.path + ": the handle path has no waypoints") : 0;
+}
 
-int run_simulate(const Args& a) {
-  std::string map_bytes, shell_bytes;
-  vs_voxmap map;
-  vs_pointshell shell;
-  if (int rc = open_voxmap_and_shell(a.map, a.shell, map_bytes, shell_bytes, map, shell)) return rc;
-  // The kernel's fast layouts, as a driver would attach them: the shell's compact blocks and the voxmap's
-  // clearance (the walk skips what is far from it) always, the voxmap's bricks once its values outgrow a
-  // core's second-level cache (a few MB).
-  std::vector<unsigned char> blocks(vs_pointshell_blocks_size(&shell)), bricks;
-  vs_pointshell_attach_blocks(&shell, blocks.data(), blocks.size());
-  std::vector<uint8_t> clearance(vs_voxmap_clearance_size(&map));
-  vs_voxmap_attach_clearance(&map, clearance.data(), clearance.size());
-  // --bricks i16: an f32 voxmap's bricks rounded to int16 codes (fewer cache lines a tick, the rounding
-  // reported in the statistics).
-  if (map.voxel_count * (map.encoding == VS_ENCODING_I16 ? 2 : 4) > (uint64_t(4) << 20)) {
-    const vs_encoding be = a.bricks == "i16" ? VS_ENCODING_I16 : vs_encoding(map.encoding);
-    bricks.resize(vs_voxmap_bricks_size_as(&map, be));
-    vs_voxmap_attach_bricks_as(&map, be, bricks.data(), bricks.size());  // refuses a grid it cannot index
-    if (map.bricks && map.bricks_error > 0)
-      std::fprintf(stderr,
-                   "simulate: the voxmap's bricks round its values to int16, within %.3g (%.2g of a voxel)\n",
-                   map.bricks_error, map.bricks_error / map.voxel_size);
-  }
-  vs_pose start;
-  {
-    std::istringstream in(a.start);
-    if (!(in >> start.p[0] >> start.p[1] >> start.p[2] >> start.q[0] >> start.q[1] >> start.q[2] >>
-          start.q[3]))
-      return fail("simulate: --start needs seven numbers \"tx ty tz qw qx qy qz\"", 2);
-  }
-  vs_sim_config cfg{};
+// The sim's configuration from the options; 0, or the exit code of the error it printed.
+int configure(const Args& a, vs_sim_config& cfg) {
+  cfg = vs_sim_config{};
   cfg.dt = 1.0 / a.rate;
   cfg.threads = a.threads;
   if (a.device == "admittance") {
@@ -81,9 +72,10 @@ int run_simulate(const Args& a) {
       return fail("simulate: --handle-damping must be below 2 x --handle-mass x --rate for a stable handle",
                   2);
   }
-  if (a.cpu >= 0 && unsigned(a.cpu) >= std::max(1u, std::thread::hardware_concurrency()))
+  const unsigned cpus = std::max(1u, std::thread::hardware_concurrency());
+  if (a.cpu >= 0 && unsigned(a.cpu) >= cpus)
     return fail("simulate: --cpu " + std::to_string(a.cpu) + " is not a CPU of this machine (it has " +
-                    std::to_string(std::max(1u, std::thread::hardware_concurrency())) + ")",
+                    std::to_string(cpus) + ")",
                 2);
   if (a.realtime && !a.csv.empty())
     return fail("simulate: --csv records simulated time; leave it out with --realtime", 2);
@@ -93,200 +85,84 @@ int run_simulate(const Args& a) {
   // device.
   cfg.contact_stiffness = a.stiffness > 0 ? a.stiffness : 10 * a.max_stiffness;
   cfg.depth_mode = a.interp == "trilinear" ? VS_DEPTH_TRILINEAR : VS_DEPTH_NEAREST;
-  vs_sim* sim = nullptr;
-  if (vs_sim_create(&cfg, &shell, &sim) != VS_OK)
-    return fail(a.shell + ": the shell's mass properties or the options are not usable");
-  const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}};
-  if (vs_sim_add_voxmap(sim, &map, &identity) != VS_OK || vs_sim_reset(sim, &start) != VS_OK) {
-    vs_sim_destroy(sim);
-    return fail("simulate: --start is not a finite pose");
-  }
-  // The hand's target: a ramp by --push over the duration, or waypoints "t x y z" (offsets from the start).
-  std::vector<Waypoint> path;
-  if (!a.path.empty()) {
-    std::ifstream in(a.path);
-    if (!in) {
-      vs_sim_destroy(sim);
-      return fail(a.path + ": cannot read the handle path");
-    }
-    std::string line;
-    int n = 0;
-    while (std::getline(in, line)) {
-      ++n;
-      if (line.empty() || line[0] == '#') continue;
-      std::istringstream ls(line);
-      Waypoint w;
-      if (!(ls >> w.t >> w.x[0] >> w.x[1] >> w.x[2]) || (!path.empty() && !(w.t > path.back().t))) {
-        vs_sim_destroy(sim);
-        return fail(a.path + ":" + std::to_string(n) + ": expected \"t dx dy dz\" with t increasing");
-      }
-      path.push_back(w);
-    }
-    if (path.empty()) {
-      vs_sim_destroy(sim);
-      return fail(a.path + ": the handle path has no waypoints");
-    }
-  } else {
-    double d[3] = {0, 0, 0};
-    if (!a.push.empty()) {
-      std::string p = a.push;
-      std::replace(p.begin(), p.end(), ',', ' ');
-      std::istringstream in(p);
-      if (!(in >> d[0] >> d[1] >> d[2])) {
-        vs_sim_destroy(sim);
-        return fail("simulate: --push needs DX,DY,DZ", 2);
-      }
-    }
-    path = {{0, {0, 0, 0}}, {a.duration, {d[0], d[1], d[2]}}};
-  }
-  auto target = [&](double t, double out[3]) {
-    if (t <= path.front().t) return (void)std::copy(path.front().x, path.front().x + 3, out);
-    if (t >= path.back().t) return (void)std::copy(path.back().x, path.back().x + 3, out);
-    size_t i = 1;
-    while (path[i].t < t) ++i;
-    const double u = (t - path[i - 1].t) / (path[i].t - path[i - 1].t);
-    for (int k = 0; k < 3; ++k) out[k] = path[i - 1].x[k] + u * (path[i].x[k] - path[i - 1].x[k]);
-  };
+  return 0;
+}
 
+// --realtime: the loop's own thread at --rate for --duration of wall-clock time, the hand in the device
+// callbacks.
+int run_realtime(const Args& a, rt::Sim& sim, rt::SimulatedHand& hand, const vs_voxmap& map,
+                 const vs_pointshell& shell) {
+  const vs_device dev = hand.device(a.device == "admittance" ? VS_DEVICE_ADMITTANCE : VS_DEVICE_IMPEDANCE);
+  rt::Loop loop;
+  const vs_loop_options lo{a.priority, a.spin_us, a.cpu, a.drop_missed ? 1u : 0u};
+  if (loop.create(sim, dev, a.rate) != VS_OK || loop.set_options(lo) != VS_OK || loop.start() != VS_OK)
+    return fail("simulate: could not start the haptic loop");
+  std::this_thread::sleep_for(std::chrono::duration<double>(a.duration));
+  loop.stop();
+  const vs_loop_stats st = loop.stats();
   vs_sim_output o{};
-  // The hand starts holding the object where it is: its centre of mass and orientation.
-  vs_body_state handle{};
-  {
-    const double n = std::sqrt(start.q[0] * start.q[0] + start.q[1] * start.q[1] + start.q[2] * start.q[2] +
-                               start.q[3] * start.q[3]);
-    const double w = start.q[0] / n, x = start.q[1] / n, y = start.q[2] / n, z = start.q[3] / n;
-    const double R[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
-                            {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
-                            {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}};
-    for (int r = 0; r < 3; ++r)
-      handle.p[r] = start.p[r] + R[r][0] * shell.center_of_mass[0] + R[r][1] * shell.center_of_mass[1] +
-                    R[r][2] * shell.center_of_mass[2];
-    handle.q[0] = w, handle.q[1] = x, handle.q[2] = y, handle.q[3] = z;
+  loop.latest(o);
+  if (a.json) {
+    const nlohmann::json j{
+        {"ticks", st.ticks},
+        {"misses", st.misses},
+        {"overruns", st.overruns},
+        {"dropped", st.dropped},
+        {"rate_hz", a.rate},
+        {"duration_s", a.duration},
+        {"points", shell.point_count},
+        {"device", a.device},
+        {"tick_us",
+         {{"p50", st.p50_tick_us},
+          {"p99", st.p99_tick_us},
+          {"p999", st.p999_tick_us},
+          {"max", st.max_tick_us},
+          {"mean", st.mean_tick_us}}},
+        {"max_period_us", st.max_period_us},
+        {"final_contacts", o.contacts},
+        {"error", o.error},
+        {"realtime_priority", st.realtime != 0},
+        {"spin_us", a.spin_us},
+        {"cpu", a.cpu},
+        {"bricks", map.bricks ? (map.bricks_encoding == VS_ENCODING_I16 ? "i16" : "f32") : "none"},
+        {"bricks_error", map.bricks ? map.bricks_error : 0.0}};
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf(
+        "ran %llu ticks at %.0f Hz for %.3f s (%s device, %u points): %llu deadline misses (%llu overruns), "
+        "%llu ticks dropped; tick p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us; longest period %.1f "
+        "us; final contacts %u; %s%s\n",
+        (unsigned long long)st.ticks, a.rate, a.duration, a.device.c_str(), shell.point_count,
+        (unsigned long long)st.misses, (unsigned long long)st.overruns, (unsigned long long)st.dropped,
+        st.p50_tick_us, st.p99_tick_us, st.p999_tick_us, st.max_tick_us, st.max_period_us, o.contacts,
+        st.realtime ? "real-time priority" : "time-shared (no real-time priority)", o.error ? ", ERROR" : "");
   }
-  // The simulated hand. Impedance: the handle is a mass the hand's spring pulls towards the target and the
-  // rendered force pushes. Admittance: the hand's spring to the commanded handle is the user's force.
-  struct Hand {
-    const Args& a;
-    double origin[3], c_hand, dt;
-    std::function<void(double, double*)> target;
-    vs_body_state handle;  // impedance: the physical handle; admittance: the last commanded one
-    long k = 0;
-    void user_force(double t, double f[3]) const {
-      double goal[3] = {0, 0, 0};
-      target(t, goal);
-      for (int i = 0; i < 3; ++i)
-        f[i] = a.hand_stiffness * (origin[i] + goal[i] - handle.p[i]) - c_hand * handle.v[i];
-    }
-    void rendered(double t, const double force[3]) {
-      double f[3];
-      user_force(t, f);
-      for (int i = 0; i < 3; ++i) {
-        handle.v[i] += dt * (f[i] + force[i]) / a.hand_mass;
-        handle.p[i] += dt * handle.v[i];
-      }
-    }
-  };
-  Hand hand{a,
-            {handle.p[0], handle.p[1], handle.p[2]},
-            2 * std::sqrt(a.hand_stiffness * a.hand_mass),
-            cfg.dt,
-            target,
-            handle};
+  return o.error ? 1 : 0;
+}
+
+// In simulated time: every tick in turn, each in the CSV.
+int run_simulated(const Args& a, rt::Sim& sim, rt::SimulatedHand& hand, double dt) {
   const bool admittance = a.device == "admittance";
   const long ticks = long(std::llround(a.duration * a.rate));
-  if (a.realtime) {
-    // The loop's own thread at --rate for --duration of wall-clock time, the hand in the device callbacks.
-    vs_device dev{};
-    dev.user = &hand;
-    dev.style = admittance ? VS_DEVICE_ADMITTANCE : VS_DEVICE_IMPEDANCE;
-    dev.read = [](void* u, vs_body_state* h) {
-      *h = static_cast<Hand*>(u)->handle;
-      return 0;
-    };
-    dev.write = [](void* u, const double f[3], const double*) {
-      Hand* H = static_cast<Hand*>(u);
-      H->rendered(double(++H->k) * H->dt, f);
-    };
-    dev.read_wrench = [](void* u, double f[3], double m[3]) {
-      Hand* H = static_cast<Hand*>(u);
-      H->user_force(double(++H->k) * H->dt, f);
-      m[0] = m[1] = m[2] = 0;
-      return 0;
-    };
-    dev.write_pose = [](void* u, const vs_body_state* h) { static_cast<Hand*>(u)->handle = *h; };
-    vs_loop* loop = nullptr;
-    const vs_loop_options lo{a.priority, a.spin_us, a.cpu, a.drop_missed ? 1u : 0u};
-    if (vs_loop_create(sim, &dev, a.rate, &loop) != VS_OK || vs_loop_set_options(loop, &lo) != VS_OK ||
-        vs_loop_start(loop) != VS_OK) {
-      vs_loop_destroy(loop);
-      vs_sim_destroy(sim);
-      return fail("simulate: could not start the haptic loop");
-    }
-    std::this_thread::sleep_for(std::chrono::duration<double>(a.duration));
-    vs_loop_stop(loop);
-    const vs_loop_stats st = vs_loop_get_stats(loop);
-    vs_loop_latest(loop, &o);
-    vs_loop_destroy(loop);
-    vs_sim_destroy(sim);
-    if (a.json) {
-      nlohmann::json j{
-          {"ticks", st.ticks},
-          {"misses", st.misses},
-          {"overruns", st.overruns},
-          {"dropped", st.dropped},
-          {"rate_hz", a.rate},
-          {"duration_s", a.duration},
-          {"points", shell.point_count},
-          {"device", a.device},
-          {"tick_us",
-           {{"p50", st.p50_tick_us},
-            {"p99", st.p99_tick_us},
-            {"p999", st.p999_tick_us},
-            {"max", st.max_tick_us},
-            {"mean", st.mean_tick_us}}},
-          {"max_period_us", st.max_period_us},
-          {"final_contacts", o.contacts},
-          {"error", o.error},
-          {"realtime_priority", st.realtime != 0},
-          {"spin_us", a.spin_us},
-          {"cpu", a.cpu},
-          {"bricks", map.bricks ? (map.bricks_encoding == VS_ENCODING_I16 ? "i16" : "f32") : "none"},
-          {"bricks_error", map.bricks ? map.bricks_error : 0.0}};
-      std::printf("%s\n", j.dump(2).c_str());
-    } else {
-      std::printf(
-          "ran %llu ticks at %.0f Hz for %.3f s (%s device, %u points): %llu deadline misses (%llu "
-          "overruns), %llu "
-          "ticks dropped; "
-          "tick p50 %.1f "
-          "us, "
-          "p99 %.1f us, p99.9 %.1f us, max %.1f us; longest period %.1f us; final contacts %u; %s%s\n",
-          (unsigned long long)st.ticks, a.rate, a.duration, a.device.c_str(), shell.point_count,
-          (unsigned long long)st.misses, (unsigned long long)st.overruns, (unsigned long long)st.dropped,
-          st.p50_tick_us, st.p99_tick_us, st.p999_tick_us, st.max_tick_us, st.max_period_us, o.contacts,
-          st.realtime ? "real-time priority" : "time-shared (no real-time priority)",
-          o.error ? ", ERROR" : "");
-    }
-    return o.error ? 1 : 0;
-  }
   std::string csv =
       "t,handle_x,handle_y,handle_z,handle_qw,handle_qx,handle_qy,handle_qz,object_x,object_y,object_z,"
       "object_qw,object_qx,object_qy,object_qz,force_x,force_y,force_z,torque_x,torque_y,torque_z,"
       "contacts,tick_us\n";
   double worst_force = 0, tick_sum = 0, tick_max = 0;
   long errors = 0;
+  vs_sim_output o{};
   char row[640];
   for (long k = 1; k <= ticks; ++k) {
-    const double t = double(k) * cfg.dt;
+    const double t = double(k) * dt;
     const auto t0 = std::chrono::steady_clock::now();
     vs_status s;
     if (admittance) {
       double f[3];
       const double none[3] = {0, 0, 0};
       hand.user_force(t, f);
-      s = vs_sim_tick_admittance(sim, f, none, &o);
+      s = sim.tick_admittance(f, none, o);
     } else {
-      s = vs_sim_tick(sim, &hand.handle, &o);
+      s = sim.tick(hand.handle(), o);
     }
     const double us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
@@ -296,10 +172,10 @@ int run_simulate(const Args& a) {
     worst_force = std::max(
         worst_force, std::sqrt(o.force[0] * o.force[0] + o.force[1] * o.force[1] + o.force[2] * o.force[2]));
     if (admittance)
-      hand.handle = o.handle;  // the device goes where it is commanded
+      hand.set_handle(o.handle);  // the device goes where it is commanded
     else
       hand.rendered(t, o.force);
-    const vs_body_state& hs = admittance ? o.handle : hand.handle;
+    const vs_body_state& hs = hand.handle();
     std::snprintf(row, sizeof row,
                   "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
                   "%.9g,%.9g,%.9g,%u,%.2f\n",
@@ -308,7 +184,6 @@ int run_simulate(const Args& a) {
                   o.force[0], o.force[1], o.force[2], o.torque[0], o.torque[1], o.torque[2], o.contacts, us);
     csv += row;
   }
-  vs_sim_destroy(sim);
   if (!a.csv.empty())
     if (Status s = write_file_atomic(a.csv, csv.data(), csv.size()); !s.ok()) return fail(s);
   std::printf(
@@ -317,6 +192,40 @@ int run_simulate(const Args& a) {
       a.duration, a.rate, ticks, worst_force, a.max_force, o.contacts, tick_sum / double(std::max(ticks, 1L)),
       tick_max, errors ? ", ERRORS" : "");
   return errors ? 1 : 0;
+}
+
+int run_simulate(const Args& a) {
+  rt::Voxmap map;
+  rt::PointShell shell;
+  if (int rc = open_voxmap_and_shell(a.map, a.shell, map, shell)) return rc;
+  // The kernel's layouts, by the runtime's policy (--bricks i16: an f32 voxmap's bricks rounded to int16).
+  rt::LayoutPolicy policy;
+  policy.round_bricks_to_i16 = a.bricks == "i16";
+  if (map.attach_layouts(policy) != VS_OK || shell.attach_layouts(policy) != VS_OK)
+    return fail("simulate: out of memory for the kernel's layouts");
+  const vs_voxmap& m = map.view();
+  if (m.bricks && m.bricks_error > 0)
+    std::fprintf(stderr,
+                 "simulate: the voxmap's bricks round its values to int16, within %.3g (%.2g of a voxel)\n",
+                 m.bricks_error, m.bricks_error / m.voxel_size);
+  vs_pose start;
+  if (!parse_pose(a.start, &start))
+    return fail("simulate: --start needs seven numbers \"tx ty tz qw qx qy qz\"", 2);
+  vs_sim_config cfg;
+  if (int rc = configure(a, cfg)) return rc;
+  std::vector<rt::HandWaypoint> path;
+  if (int rc = read_path(a, path)) return rc;
+  rt::Sim sim;
+  if (const vs_status s = sim.create(cfg, shell.view()); s != VS_OK)
+    return fail(a.shell + ": the shell's mass properties or the options are not usable (" +
+                vs_status_message(s) + ")");
+  const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}};
+  if (sim.add_voxmap(m, identity) != VS_OK || sim.reset(start) != VS_OK)
+    return fail("simulate: --start is not a finite pose");
+  // The hand starts holding the object where it is: its center of mass and orientation.
+  rt::SimulatedHand hand(rt::SimulatedHand::holding(start, shell.view()), std::move(path), a.hand_mass,
+                         a.hand_stiffness, cfg.dt);
+  return a.realtime ? run_realtime(a, sim, hand, m, shell.view()) : run_simulated(a, sim, hand, cfg.dt);
 }
 
 }  // namespace

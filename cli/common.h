@@ -9,6 +9,7 @@
 #include "core/warning.h"
 #include "voxshell/pointshell.h"
 #include "voxshell/voxmap.h"
+#include "voxshell/voxshell.hpp"
 
 namespace voxshell::cli {
 
@@ -24,10 +25,13 @@ std::string option_for_field(const std::string& field);
 // Prints each warning as "voxshell: warning: SOURCE: MESSAGE", with this command line's advice for its code.
 void print_warnings(const std::string& source, const Warnings& warnings);
 
-// Reads a voxmap and a point shell and opens fully verified views on their bytes (which the caller keeps).
-// Returns 0, or the exit code of the one-line error it printed.
-int open_voxmap_and_shell(const std::string& map_path, const std::string& shell_path, std::string& map_bytes,
-                          std::string& shell_bytes, vs_voxmap& map, vs_pointshell& shell);
+// Reads a voxmap and a point shell into the runtime's owning views, fully verified. Returns 0, or the exit
+// code of the one-line error it printed.
+int open_voxmap_and_shell(const std::string& map_path, const std::string& shell_path, rt::Voxmap& map,
+                          rt::PointShell& shell);
+
+// "tx ty tz qw qx qy qz", exactly seven numbers.
+bool parse_pose(const std::string& text, vs_pose* pose);
 
 // A progress callback that draws on stderr when it is a terminal, and stays silent otherwise.
 ProgressFn terminal_progress();

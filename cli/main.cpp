@@ -2,6 +2,9 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <exception>
+#include <new>
+#include <sstream>
 
 #include "cli/common.h"
 #include "formats/atomic_file.h"
@@ -40,19 +43,25 @@ void print_warnings(const std::string& source, const Warnings& warnings) {
   }
 }
 
-int open_voxmap_and_shell(const std::string& map_path, const std::string& shell_path, std::string& map_bytes,
-                          std::string& shell_bytes, vs_voxmap& map, vs_pointshell& shell) {
+int open_voxmap_and_shell(const std::string& map_path, const std::string& shell_path, rt::Voxmap& map,
+                          rt::PointShell& shell) {
   auto mb = read_file_bytes(map_path);
   if (!mb.ok()) return fail(mb.status());
+  vs_status st = map.open(mb->data(), mb->size());
+  if (st != VS_OK) return fail(map_path + ": " + vs_status_message(st) + " (expected a .vxm voxmap)");
   auto sb = read_file_bytes(shell_path);
   if (!sb.ok()) return fail(sb.status());
-  map_bytes = std::move(mb.value());
-  shell_bytes = std::move(sb.value());
-  vs_status st = vs_voxmap_open(map_bytes.data(), map_bytes.size(), VS_VERIFY_PAYLOAD, &map);
-  if (st != VS_OK) return fail(map_path + ": " + vs_status_message(st) + " (expected a .vxm voxmap)");
-  st = vs_pointshell_open(shell_bytes.data(), shell_bytes.size(), VS_VERIFY_PAYLOAD, &shell);
+  st = shell.open(sb->data(), sb->size());
   if (st != VS_OK) return fail(shell_path + ": " + vs_status_message(st) + " (expected a .vps point shell)");
   return 0;
+}
+
+bool parse_pose(const std::string& text, vs_pose* pose) {
+  std::istringstream in(text);
+  std::string extra;
+  return bool(in >> pose->p[0] >> pose->p[1] >> pose->p[2] >> pose->q[0] >> pose->q[1] >> pose->q[2] >>
+              pose->q[3]) &&
+         !(in >> extra);
 }
 
 ProgressFn terminal_progress() {
@@ -94,5 +103,15 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return fail(std::string(e.what()) + " (see voxshell --help)", 2);
   }
-  return run ? run() : 2;
+  // Every subcommand runs inside this handler: an exhausted allocation, an exception from TBB or a library
+  // ends as one line and a non-zero exit, never std::terminate.
+  try {
+    return run ? run() : 2;
+  } catch (const std::bad_alloc&) {
+    return fail("out of memory (try a smaller grid, fewer points or --threads 1)", 3);
+  } catch (const std::exception& e) {
+    return fail(std::string("internal error: ") + e.what(), 4);
+  } catch (...) {
+    return fail("internal error: an unknown exception", 4);
+  }
 }

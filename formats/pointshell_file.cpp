@@ -60,7 +60,7 @@ std::string encode_pointshell(const PointShellData& m) {
   for (uint32_t i = 0; i < k; ++i) {
     const vs_pointshell_node& nd = m.nodes[i];
     const size_t o = nodes_off + size_t(i) * VS_VPS_NODE_SIZE;
-    for (int a = 0; a < 3; ++a) put_f32(s, o + 4 * a, nd.centre[a]);
+    for (int a = 0; a < 3; ++a) put_f32(s, o + 4 * a, nd.center[a]);
     put_f32(s, o + 12, nd.radius);
     put_u32(s, o + 16, nd.first);
     put_u32(s, o + 20, nd.count);

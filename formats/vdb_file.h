@@ -1,7 +1,7 @@
 // OpenVDB export of a voxmap. OpenVDB's level-set convention is the opposite of voxshell's: negative inside,
 // positive outside. The exported FloatGrid (class level set, name "voxmap") therefore holds minus the
 // voxmap's values, its background is +band_out voxels (the far exterior), and its transform maps index
-// (i,j,k) to the voxel centre origin + (i+0.5, j+0.5, k+0.5) * voxel_size, so index coordinates equal
+// (i,j,k) to the voxel center origin + (i+0.5, j+0.5, k+0.5) * voxel_size, so index coordinates equal
 // voxshell's voxel indices. Every voxel that is not far exterior (interior, surface, and exterior within the
 // band) is active.
 #pragma once

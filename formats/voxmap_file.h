@@ -23,7 +23,7 @@ struct VoxmapData {
   double band_out = 0;  // voxels
   uint64_t source_hash = 0;
   std::string build_params;     // JSON
-  GridVector<float> values;     // signed distance at voxel centres, mesh units, x fastest
+  GridVector<float> values;     // signed distance at voxel centers, mesh units, x fastest
   GridVector<uint8_t> classes;  // vs_voxel_class per voxel
 
   size_t count() const { return size_t(dims[0]) * dims[1] * dims[2]; }

@@ -21,7 +21,7 @@ void subexpressions(double w0, double w1, double w2, double& f1, double& f2, dou
   g2 = f2 + w2 * (f1 + w2);
 }
 
-// Inertia about the centre of mass from the second moments about the origin of the frame the centre is in.
+// Inertia about the center of mass from the second moments about the origin of the frame the center is in.
 void inertia_about_com(MassProperties& m, double xx, double yy, double zz, double xy, double yz, double zx) {
   const Vec3 c = m.center_of_mass;
   const double v = m.volume;
@@ -77,23 +77,23 @@ MassProperties mesh_mass_properties(const std::vector<Vec3>& vertices,
   return m;
 }
 
-MassProperties voxel_mass_properties(const std::vector<Vec3>& centres, double h) {
+MassProperties voxel_mass_properties(const std::vector<Vec3>& centers, double h) {
   MassProperties m;
-  if (centres.empty() || !(h > 0)) return m;
-  const Vec3 origin = centres[centres.size() / 2];
+  if (centers.empty() || !(h > 0)) return m;
+  const Vec3 origin = centers[centers.size() / 2];
   const double cell = h * h * h;
   Vec3 sum{0, 0, 0};
   double xx = 0, yy = 0, zz = 0, xy = 0, yz = 0, zx = 0;
-  for (const Vec3& c : centres) {
+  for (const Vec3& c : centers) {
     const Vec3 r = c - origin;
     sum = sum + r;
     xx += r.x * r.x, yy += r.y * r.y, zz += r.z * r.z, xy += r.x * r.y, yz += r.y * r.z, zx += r.z * r.x;
   }
-  const double n = double(centres.size());
+  const double n = double(centers.size());
   m.volume = m.mass = n * cell;
   m.density = 1;
   m.center_of_mass = sum / n;
-  // Each cube's own second moment about its centre is h^2/12 per axis.
+  // Each cube's own second moment about its center is h^2/12 per axis.
   const double own = n * cell * h * h / 12.0;
   inertia_about_com(m, xx * cell + own, yy * cell + own, zz * cell + own, xy * cell, yz * cell, zx * cell);
   m.center_of_mass = m.center_of_mass + origin;

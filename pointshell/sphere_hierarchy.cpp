@@ -75,13 +75,13 @@ std::vector<vs_pointshell_node> build_sphere_hierarchy(std::vector<std::array<fl
       }
     vs_pointshell_node& nd = nodes[i];
     std::memset(&nd, 0, sizeof nd);
-    for (int a = 0; a < 3; ++a) nd.centre[a] = float(0.5 * (lo[a] + hi[a]));
+    for (int a = 0; a < 3; ++a) nd.center[a] = float(0.5 * (lo[a] + hi[a]));
     double r2 = 0, best = HUGE_VAL;
     uint32_t rep = r.first;
     for (uint32_t k = r.first; k < r.first + r.count; ++k) {
       double dc = 0, dm = 0;
       for (int a = 0; a < 3; ++a) {
-        dc += (points[k][a] - double(nd.centre[a])) * (points[k][a] - double(nd.centre[a]));
+        dc += (points[k][a] - double(nd.center[a])) * (points[k][a] - double(nd.center[a]));
         dm += (points[k][a] - mean[a]) * (points[k][a] - mean[a]);
       }
       r2 = std::max(r2, dc);

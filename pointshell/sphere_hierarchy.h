@@ -4,7 +4,7 @@
 // Haptic Rendering of Contact Between Geometrically Complex Reduced Deformable Models", IEEE ToH 2008, and M.
 // Sagardia et al.): each cluster is split in two along the longest side of its points' box at the median,
 // twice, into four children, down to at most 8 points a leaf. Points are reordered so that every cluster is a
-// contiguous range; its sphere is centred on its box and reaches its farthest point (rounded outwards in
+// contiguous range; its sphere is centered on its box and reaches its farthest point (rounded outwards in
 // float); its representative is the point nearest to its centroid, which can stand in for the cluster under a
 // point budget.
 #pragma once

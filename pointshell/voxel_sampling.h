@@ -1,7 +1,7 @@
 // Point shell by voxel sampling (W. McNeely, K. Puterbaugh and J. Troy, "Six Degree-of-Freedom Haptic
 // Rendering Using Voxel Sampling", SIGGRAPH 1999): the surface is scan-converted at voxel size h (exact
 // triangle-box tests, voxelizer/scan_convert.h) and every surface voxel contributes the point of the surface
-// closest to its centre (exact nearest-triangle search in double), with that triangle's normal. Voxels whose
+// closest to its center (exact nearest-triangle search in double), with that triangle's normal. Voxels whose
 // closest points coincide (around convex edges and corners) contribute one point.
 #pragma once
 #include <vector>

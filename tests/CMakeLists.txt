@@ -8,13 +8,14 @@ add_executable(voxshell_tests
   test_geometry.cpp
   test_voxelize.cpp
   test_voxelize_stages.cpp
+  test_stability.cpp
   test_meshes.cpp
   test_cli.cpp
   test_pointshell.cpp
   test_contact.cpp
   test_dynamics.cpp
 )
-target_link_libraries(voxshell_tests PRIVATE voxshell_pointshell voxshell_voxelizer voxshell_formats OpenMeshCore draco::draco GTest::gtest_main ${XXHASH_LIB} TBB::tbb
+target_link_libraries(voxshell_tests PRIVATE voxshell_benchmarks voxshell_pointshell voxshell_voxelizer voxshell_formats OpenMeshCore draco::draco GTest::gtest_main ${XXHASH_LIB} TBB::tbb
   nlohmann_json::nlohmann_json)
 add_dependencies(voxshell_tests voxshell)
 target_compile_definitions(voxshell_tests PRIVATE
@@ -31,8 +32,6 @@ target_compile_definitions(voxshell_sim_tests PRIVATE VOXSHELL_MESH_DIR="${VOXSH
 voxshell_warnings(voxshell_sim_tests)
 gtest_discover_tests(voxshell_sim_tests DISCOVERY_TIMEOUT 60)
 
-# The numerical extremes (issue 5): every case of `voxshell bench stability` must meet its stated expectation.
-add_test(NAME BenchStability.EveryCaseMeetsItsExpectation COMMAND voxshell bench stability --check)
 
 # Reference outputs, pinned by hash (tests/reference_outputs.txt), on the portable code paths.
 add_executable(voxshell_reference_tests test_reference_outputs.cpp)

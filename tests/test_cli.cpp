@@ -125,7 +125,7 @@ TEST(Cli, VoxelizeInspectQuerySliceExport) {
   EXPECT_EQ(total, map->count());
   EXPECT_GT(j["counts"]["interior"].get<uint64_t>(), 0u);
 
-  // Query: the centres of a few voxels give their stored values; a far point gives the far-exterior value.
+  // Query: the centers of a few voxels give their stored values; a far point gives the far-exterior value.
   std::ostringstream pts;
   std::vector<float> expect;
   for (size_t v = 0; v < map->count(); v += map->count() / 7) {
@@ -414,7 +414,7 @@ TEST(Cli, BenchAccuracyGivesTheDocumentedRows) {
     EXPECT_TRUE(m != "edt" || mx <= std::sqrt(3.0)) << mx;
     EXPECT_TRUE((m != "chamfer" && m != "chamfer5") || mx < 2.0) << m << " " << mx;
     EXPECT_TRUE(m == "openvdb" || row["wrong_side_fraction"].get<double>() == 0.0) << m;
-    // A lookup between voxel centres errs by up to half a voxel diagonal more than the centres do.
+    // A lookup between voxel centers errs by up to half a voxel diagonal more than the centers do.
     EXPECT_LE(row["nearest"]["max_error_voxels"].get<double>(), mx + 0.87 + 1e-6) << m;
     EXPECT_GT(row["seconds"].get<double>(), 0);
     EXPECT_TRUE(m == "openvdb" || row["envelope_violations"].get<int>() == 0) << m;

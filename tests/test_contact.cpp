@@ -42,7 +42,7 @@ std::string voxmap_bytes(const TriangleMesh& mesh, double h, vs_method method = 
   return encode_voxmap(m.value(), VS_ENCODING_F32);
 }
 
-// A shell of the given points and normals (one leaf), centre of mass `com`.
+// A shell of the given points and normals (one leaf), center of mass `com`.
 PointShellData hand_shell(const std::vector<std::array<float, 3>>& p,
                           const std::vector<std::array<float, 3>>& n, Vec3 com) {
   PointShellData s;
@@ -93,8 +93,21 @@ void ball_in_box(Scene& sc, double h, uint32_t points, double radius, int level)
   open_scene(sc);
 }
 
+// The kernel the tests ask for (vs_contact_params.kernel), and the one that then runs.
+uint32_t g_kernel = VS_KERNEL_AUTO;
+uint32_t kernel_in_effect() {
+  const vs_voxmap map{};
+  const vs_pointshell shell{};
+  const vs_contact_params params{1, 0, 0, 0, g_kernel};
+  return vs_contact_kernel_for(&map, &shell, &params);
+}
+uint32_t set_test_kernel(uint32_t kernel) {
+  g_kernel = kernel;
+  return kernel_in_effect();
+}
+
 vs_contact_result contact(const Scene& sc, vs_pose pose, double k, vs_depth_mode mode) {
-  const vs_contact_params params{k, uint32_t(mode), 0, 0};
+  const vs_contact_params params{k, uint32_t(mode), 0, 0, g_kernel};
   vs_contact_result r;
   EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &pose, &params, &r), VS_OK);
   return r;
@@ -111,12 +124,12 @@ constexpr uint32_t kSimdBlocksBricks = 5;
 class Contact : public ::testing::TestWithParam<uint32_t> {
  protected:
   void SetUp() override {
-    vs_contact_set_kernel(GetParam() >= kSimdBlocks ? uint32_t(VS_KERNEL_SIMD) : GetParam());
+    set_test_kernel(GetParam() >= kSimdBlocks ? uint32_t(VS_KERNEL_SIMD) : GetParam());
     g_attach_blocks = GetParam() == kSimdBlocks || GetParam() == kSimdBlocksBricks;
     g_attach_bricks = GetParam() == kSimdBricks || GetParam() == kSimdBlocksBricks;
   }
   void TearDown() override {
-    vs_contact_set_kernel(VS_KERNEL_AUTO);
+    set_test_kernel(VS_KERNEL_AUTO);
     g_attach_blocks = false;
     g_attach_bricks = false;
   }
@@ -134,7 +147,7 @@ INSTANTIATE_TEST_SUITE_P(Kernels, Contact,
 
 // Tolerance t for the double-precision kernel; float rounding (a few 1e-7 of the magnitude) for the SIMD one.
 double tol(double t, double magnitude) {
-  return vs_contact_kernel() == VS_KERNEL_SIMD ? std::max(t, 2e-6 * (1 + std::fabs(magnitude))) : t;
+  return kernel_in_effect() == VS_KERNEL_SIMD ? std::max(t, 2e-6 * (1 + std::fabs(magnitude))) : t;
 }
 
 // How far the shell's attached blocks may move a point (the largest block's rounding, scale / 2 per axis);
@@ -162,7 +175,7 @@ PointShellData as_blocks_hold(PointShellData s, const vs_pointshell& view) {
 TEST_P(Contact, OnePointUnderAFaceHasTheClosedFormForceAndTorque) {
   Scene sc;
   sc.map_bytes = voxmap_bytes(test::make_box({-1, -1, -1}, {1, 1, 1}), 0.05);
-  // A point 0.13 below the top face, off-centre, with normal +z (it belongs to something resting on the box).
+  // A point 0.13 below the top face, off-center, with normal +z (it belongs to something resting on the box).
   const std::array<float, 3> p{0.21f, -0.17f, 0.87f};
   sc.shell_bytes = encode_pointshell(hand_shell({p}, {{0, 0, 1}}, {0.2, -0.1, 1.5}));
   open_scene(sc);
@@ -309,8 +322,8 @@ TEST_P(Contact, ReverseOrderGivesTheSameResult) {
     const vs_pose pose{{0.3 * c, 0.2 * s, 0.05 * t - 1}, {c, 0.3 * s, 0.1, -0.2 * s}};
     for (vs_depth_mode mode : {VS_DEPTH_NEAREST, VS_DEPTH_TRILINEAR})
       for (uint32_t budget : {0u, 500u}) {
-        const vs_contact_params fwd{3, uint32_t(mode), budget, 0},
-            rev{3, uint32_t(mode), budget, VS_CONTACT_REVERSE};
+        const vs_contact_params fwd{3, uint32_t(mode), budget, 0, g_kernel},
+            rev{3, uint32_t(mode), budget, VS_CONTACT_REVERSE, g_kernel};
         vs_contact_result a, b;
         ASSERT_EQ(vs_contact_pair(&sc.map, &sc.shell, &pose, &fwd, &a), VS_OK);
         ASSERT_EQ(vs_contact_pair(&sc.map, &sc.shell, &pose, &rev, &b), VS_OK);
@@ -351,7 +364,7 @@ TEST_P(Contact, ClearanceSkipsTheFarExteriorAndChangesNothing) {
   const vs_contact_result gap = contact(cleared, kIdentity, 10, VS_DEPTH_NEAREST);
   EXPECT_EQ(gap.skipped_clusters, 1u);  // the root
   EXPECT_EQ(gap.evaluated, 0u);
-  // Without it no cluster there is clear by its centre's depth (far exterior: at least the band, no more),
+  // Without it no cluster there is clear by its center's depth (far exterior: at least the band, no more),
   // so every point is read (and found in the far exterior).
   EXPECT_EQ(contact(plain, kIdentity, 10, VS_DEPTH_NEAREST).skipped_clusters, 0u);
   int touching = 0;
@@ -398,17 +411,19 @@ TEST_P(Contact, BadArgumentsAreRefused) {
   sc.shell_bytes = encode_pointshell(hand_shell({{0, 0, 0}}, {{0, 0, 1}}, {0, 0, 0}));
   open_scene(sc);
   vs_contact_result r;
-  const vs_contact_params ok{1, VS_DEPTH_NEAREST, 0, 0};
+  const vs_contact_params ok{1, VS_DEPTH_NEAREST, 0, 0, g_kernel};
   vs_pose nan_pose = kIdentity;
   nan_pose.p[1] = NAN;
   EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &nan_pose, &ok, &r), VS_ERR_INVALID_ARGUMENT);
   const vs_pose zero_q{{0, 0, 0}, {0, 0, 0, 0}};
   EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &zero_q, &ok, &r), VS_ERR_INVALID_ARGUMENT);
-  const vs_contact_params bad_k{-1, VS_DEPTH_NEAREST, 0, 0}, bad_mode{1, 7, 0, 0};
+  const vs_contact_params bad_k{-1, VS_DEPTH_NEAREST, 0, 0, g_kernel}, bad_mode{1, 7, 0, 0, g_kernel};
   EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &kIdentity, &bad_k, &r), VS_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &kIdentity, &bad_mode, &r), VS_ERR_INVALID_ARGUMENT);
-  const vs_contact_params bad_flags{1, VS_DEPTH_NEAREST, 0, VS_CONTACT_REVERSE << 1};
+  const vs_contact_params bad_flags{1, VS_DEPTH_NEAREST, 0, VS_CONTACT_REVERSE << 1, g_kernel};
   EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &kIdentity, &bad_flags, &r), VS_ERR_INVALID_ARGUMENT);
+  const vs_contact_params bad_kernel{1, VS_DEPTH_NEAREST, 0, 0, VS_KERNEL_SIMD + 1};
+  EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &kIdentity, &bad_kernel, &r), VS_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(vs_contact_pair(nullptr, &sc.shell, &kIdentity, &ok, &r), VS_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(r.contacts, 0u);
   EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &kIdentity, &ok, nullptr), VS_ERR_INVALID_ARGUMENT);
@@ -430,7 +445,7 @@ TEST_P(Contact, PointBudgetGoesCoarseToFine) {
   // The ball half sunk through the top face: about half its points in contact.
   const vs_pose pose{{0.05, -0.02, 1.0}, {1, 0, 0, 0}};
   auto run = [&](uint32_t budget) {
-    const vs_contact_params params{100, uint32_t(VS_DEPTH_NEAREST), budget, 0};
+    const vs_contact_params params{100, uint32_t(VS_DEPTH_NEAREST), budget, 0, g_kernel};
     vs_contact_result r;
     EXPECT_EQ(vs_contact_pair(&sc.map, &sc.shell, &pose, &params, &r), VS_OK);
     return r;
@@ -477,7 +492,7 @@ TEST_P(Contact, SceneSumsPosedPairsAndCullsFarOnes) {
   // Shell 0 sunk into the top of voxmap 0; shell 1 sunk into the +y face of voxmap 1 (its local +x face).
   const vs_pointshell* shells[2] = {&box.shell, &ball.shell};
   const vs_pose shell_poses[2] = {{{0.1, 0, 1.1}, {1, 0, 0, 0}}, {{10.05, 1.1, 0.02}, {1, 0, 0, 0}}};
-  const vs_contact_params params{50, VS_DEPTH_NEAREST, 0, 0};
+  const vs_contact_params params{50, VS_DEPTH_NEAREST, 0, 0, g_kernel};
   vs_contact_result res[2];
   uint32_t culled = 99;
   ASSERT_EQ(vs_contact_scene(maps, map_poses, 2, shells, shell_poses, 2, &params, res, &culled), VS_OK);
@@ -521,7 +536,7 @@ TEST(ContactKernels, SubtreesPartitionTheShellAndSumToThePair) {
     for (uint32_t i = 0; i < sc.shell.point_count; ++i)
       ASSERT_EQ(seen[i], 1) << "point " << i << ", " << want;
     const vs_pose pose{{0.05, 0.02, 0.8}, {1, 0, 0, 0}};
-    const vs_contact_params params{10, VS_DEPTH_NEAREST, 0, 0};
+    const vs_contact_params params{10, VS_DEPTH_NEAREST, 0, 0, g_kernel};
     vs_contact_result whole, sum{};
     ASSERT_EQ(vs_contact_pair(&sc.map, &sc.shell, &pose, &params, &whole), VS_OK);
     for (uint32_t node : nodes) {
@@ -545,7 +560,7 @@ TEST(ContactPool, EachVoxmapGetsThePairsResult) {
   const vs_pose poses[3] = {{{0.05, 0.02, 0.8}, {1, 0, 0, 0}},
                             {{0, 0, 0}, {1, 0, 0, 0}},
                             {{-0.7, 0.1, 0.3}, {std::sqrt(0.5), 0, std::sqrt(0.5), 0}}};
-  const vs_contact_params params{10, VS_DEPTH_TRILINEAR, 0, 0};
+  const vs_contact_params params{10, VS_DEPTH_TRILINEAR, 0, 0, g_kernel};
   vs_contact_result want[3];
   for (int m : {0, 2}) ASSERT_EQ(vs_contact_pair(&sc.map, &sc.shell, &poses[m], &params, &want[m]), VS_OK);
   ASSERT_GT(want[0].contacts, 0u);
@@ -573,7 +588,7 @@ TEST(ContactPool, EachVoxmapGetsThePairsResult) {
     }
     // A point budget is a whole-shell walk, and more voxmaps than the pool holds: refused, outputs zeroed.
     vs_contact_result got[3];
-    const vs_contact_params budget{10, VS_DEPTH_NEAREST, 100, 0};
+    const vs_contact_params budget{10, VS_DEPTH_NEAREST, 100, 0, g_kernel};
     EXPECT_EQ(vs_contact_pool_run(pool, maps, poses, 3, &budget, got), VS_ERR_INVALID_ARGUMENT);
     EXPECT_EQ(got[0].contacts, 0u);
     EXPECT_EQ(vs_contact_pool_run(pool, maps, poses, VS_CONTACT_POOL_MAX_VOXMAPS + 1, &params, got),
@@ -839,9 +854,9 @@ TEST(VoxmapBricks, AScaleTooSmallForCodesReadsThePlainLayout) {
   const std::string sb = encode_pointshell(shell.value());
   vs_pointshell s;
   ASSERT_EQ(vs_pointshell_open(sb.data(), sb.size(), 0, &s), VS_OK);
-  vs_contact_set_kernel(VS_KERNEL_SIMD);
+  set_test_kernel(VS_KERNEL_SIMD);
   for (vs_depth_mode mode : {VS_DEPTH_NEAREST, VS_DEPTH_TRILINEAR}) {
-    const vs_contact_params params{1e30, uint32_t(mode), 0, 0};
+    const vs_contact_params params{1e30, uint32_t(mode), 0, 0, g_kernel};
     const vs_pose pose{{0.6, 0.1, 0}, {1, 0, 0, 0}};
     vs_contact_result a, b;
     ASSERT_EQ(vs_contact_pair(&plain, &s, &pose, &params, &a), VS_OK);
@@ -855,7 +870,7 @@ TEST(VoxmapBricks, AScaleTooSmallForCodesReadsThePlainLayout) {
       EXPECT_EQ(a.torque[i], b.torque[i]);
     }
   }
-  vs_contact_set_kernel(VS_KERNEL_AUTO);
+  set_test_kernel(VS_KERNEL_AUTO);
 }
 
 TEST(PointShellBlocks, HoldEveryPointWithinItsBlocksRounding) {
@@ -924,8 +939,8 @@ TEST(PointShellBlocks, HoldEveryPointWithinItsBlocksRounding) {
 // rounding, so a contact decision may differ only for a point within rounding of a voxel face or of zero
 // depth.
 TEST(ContactKernels, SimdAgreesWithScalar) {
-  if (vs_contact_set_kernel(VS_KERNEL_SIMD) != VS_KERNEL_SIMD) GTEST_SKIP() << "no SIMD kernel on this CPU";
-  vs_contact_set_kernel(VS_KERNEL_AUTO);
+  if (set_test_kernel(VS_KERNEL_SIMD) != VS_KERNEL_SIMD) GTEST_SKIP() << "no SIMD kernel on this CPU";
+  set_test_kernel(VS_KERNEL_AUTO);
   auto mesh = load_mesh(test::mesh_path("fandisk.off"));
   ASSERT_TRUE(mesh.ok());
   VoxelizeOptions vo;
@@ -976,16 +991,16 @@ TEST(ContactKernels, SimdAgreesWithScalar) {
       const double s = std::sin(0.7 * t), c = std::cos(0.45 * t);
       const vs_pose pose{{0.4 * c, 0.3 * s, 0.6 * std::sin(0.2 * t)}, {c, 0.3 * s, 0.5, -0.2 * s}};
       for (vs_depth_mode mode : {VS_DEPTH_NEAREST, VS_DEPTH_TRILINEAR}) {
-        vs_contact_set_kernel(VS_KERNEL_SCALAR);
+        set_test_kernel(VS_KERNEL_SCALAR);
         const vs_contact_result a = contact(sc, pose, 7, mode);
-        vs_contact_set_kernel(VS_KERNEL_SIMD);
+        set_test_kernel(VS_KERNEL_SIMD);
         const vs_contact_result b = contact(sc, pose, 7, mode);
-        vs_contact_set_kernel(VS_KERNEL_AUTO);
+        set_test_kernel(VS_KERNEL_AUTO);
         // The blocks give the scalar kernel's sums over the shell they hold (their 16-bit rounding of it):
         // the same per-point arithmetic in float.
-        vs_contact_set_kernel(VS_KERNEL_SCALAR);
+        set_test_kernel(VS_KERNEL_SCALAR);
         const vs_contact_result held_a = contact(held, pose, 7, mode);
-        vs_contact_set_kernel(VS_KERNEL_AUTO);
+        set_test_kernel(VS_KERNEL_AUTO);
         const vs_contact_result e = contact(blocks, pose, 7, mode);
         // The bricks hold the same values (int16 ones as float): the same sums as the file's layout.
         const vs_contact_result g = contact(bricked, pose, 7, mode);
@@ -1026,6 +1041,27 @@ TEST(ContactKernels, SimdAgreesWithScalar) {
     }
     EXPECT_GT(contacts, 20000u);  // the poses do press the shell in
   }
+}
+
+// vs_pose_apply / vs_pose_rotate: a quarter turn about z takes x to y; a quaternion of any length is
+// normalised; a zero one is refused with the output zeroed.
+TEST(Pose, AppliesItsRotationAndTranslation) {
+  const double c = std::sqrt(0.5);
+  const vs_pose quarter{{1, 2, 3}, {5 * c, 0, 0, 5 * c}};  // length 5
+  const double x[3] = {1, 0, 0};
+  double out[3];
+  ASSERT_EQ(vs_pose_rotate(&quarter, x, out), VS_OK);
+  EXPECT_NEAR(out[0], 0, 1e-15);
+  EXPECT_NEAR(out[1], 1, 1e-15);
+  EXPECT_NEAR(out[2], 0, 1e-15);
+  ASSERT_EQ(vs_pose_apply(&quarter, x, out), VS_OK);
+  EXPECT_NEAR(out[0], 1, 1e-15);
+  EXPECT_NEAR(out[1], 3, 1e-15);
+  EXPECT_NEAR(out[2], 3, 1e-15);
+  const vs_pose zero{{1, 2, 3}, {0, 0, 0, 0}};
+  EXPECT_EQ(vs_pose_apply(&zero, x, out), VS_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(out[0] == 0 && out[1] == 0 && out[2] == 0, true);
+  EXPECT_EQ(vs_pose_rotate(nullptr, x, out), VS_ERR_INVALID_ARGUMENT);
 }
 
 }  // namespace voxshell

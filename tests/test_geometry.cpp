@@ -40,7 +40,7 @@ TEST(TriangleBoxOverlap, KnownCases) {
   EXPECT_FALSE(triangle_box_overlap(c, h, {-1, 1.6, 0.5}, {2, 1.6, 0.5}, {0.5, 1.6, 0.5}));
 }
 
-// Overlap is equivalent to distance(box centre region) == 0; check against the closest-point distance from
+// Overlap is equivalent to distance(box center region) == 0; check against the closest-point distance from
 // dense samples of the box: if a sample lies on the triangle's plane within the triangle we must see overlap.
 TEST(TriangleBoxOverlap, AgreesWithDistanceToBox) {
   std::mt19937 rng(11);
@@ -62,12 +62,12 @@ TEST(TriangleBoxOverlap, AgreesWithDistanceToBox) {
     if (sample_inside) {
       EXPECT_TRUE(o) << trial;
     }
-    // And overlap means the box centre region is within the triangle's reach: distance from the box to the
+    // And overlap means the box center region is within the triangle's reach: distance from the box to the
     // triangle is zero, so some box point has distance 0; check via distance from the closest point to the
     // box.
     if (o) {
       ++overlaps;
-      // The closest point on the triangle to the box centre is within the box's half-diagonal.
+      // The closest point on the triangle to the box center is within the box's half-diagonal.
       const ClosestPoint cp = closest_on_triangle({0.5, 0.5, 0.5}, a, b, c, is_degenerate(a, b, c));
       EXPECT_LE(cp.dist2, 0.75 + 1e-12);
     }
@@ -258,7 +258,7 @@ TEST(TriangleBvh, NearestEqualsBruteForce) {
 }
 
 // Triangles that stress nearest-triangle searches, at grid-like coordinates (20..60): an icosphere (whose
-// centre is equidistant from every triangle), slivers, a zero-area triangle and duplicates, and a 96-sided
+// center is equidistant from every triangle), slivers, a zero-area triangle and duplicates, and a 96-sided
 // prism around the axis x = y = 25.5 (points on the axis are equidistant from its 192 side triangles).
 std::vector<Triangle> hard_triangles() {
   TriangleMesh m = test::make_icosphere({40.3, 61.7, 35.2}, 12.0, 3);
@@ -314,7 +314,7 @@ TEST(TriangleBvh, BlockQueryEqualsBruteForce) {
   std::uniform_int_distribution<int> coin(0, 3);
   int checked = 0;
   for (int q = 0; q < 3000; ++q) {
-    // A 4x2x2 block of voxel centres; every fifth block sits at the sphere's centre, every seventh on the
+    // A 4x2x2 block of voxel centers; every fifth block sits at the sphere's center, every seventh on the
     // prism's axis.
     Vec3 base{std::floor(u(rng)) + 0.5, std::floor(u(rng)) + 0.5, std::floor(u(rng)) + 0.5};
     if (q % 5 == 0) base = {39.5, 61.5, 34.5};
@@ -349,7 +349,7 @@ TEST(TriangleBvh, BlockQueryEqualsBruteForce) {
 
 // Scattering triangles over the surface voxels gives, for every surface voxel from scan conversion, exactly
 // the brute-force nearest triangle (the lowest index among equals, so ties at the icosphere's and prism's
-// equidistant centres are tested); voxels called surface that no triangle touches go to the tree, given or
+// equidistant centers are tested); voxels called surface that no triangle touches go to the tree, given or
 // built on demand.
 TEST(SurfaceVoxelDistance, EqualsBruteForce) {
   const std::vector<Triangle> tris = hard_triangles();
@@ -416,7 +416,7 @@ TEST(FastWindingNumber, InsideOneOutsideZeroAndCloseToExact) {
   // A larger beta is more exact.
   const FastWindingNumber w6(m.vertices, m.triangles, 6.0);
   EXPECT_LT(std::fabs(w6({0, 0, 0}) - 1.0), std::fabs(w({0, 0, 0}) - 1.0));
-  // A box with one face missing: 5/6 of the solid angle seen from the centre.
+  // A box with one face missing: 5/6 of the solid angle seen from the center.
   TriangleMesh open = test::make_box({-1, -1, -1}, {1, 1, 1});
   open.triangles.erase(open.triangles.begin(), open.triangles.begin() + 2);
   const FastWindingNumber wo(open.vertices, open.triangles);

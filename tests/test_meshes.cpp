@@ -216,17 +216,17 @@ TEST(SharedMeshes, AssemblyVoxmapsDoNotDependOnThreads) {
   EXPECT_EQ(one.values, many.values);
 }
 
-// Grid-local coordinates: a mesh far from the origin, or at a tiny scale, voxelizes like its centred or
+// Grid-local coordinates: a mesh far from the origin, or at a tiny scale, voxelizes like its centered or
 // rescaled copy.
 TEST(SharedMeshes, HugeOffsetsAndTinyScalesAreStable) {
   auto twin = load_mesh(mesh_path("Generic_Twin_7081.1.t0_left.obj"));
   ASSERT_TRUE(twin.ok());
-  TriangleMesh centred = twin.value();
-  const Vec3 mid = (centred.bbox_min() + centred.bbox_max()) * 0.5;
-  for (auto& p : centred.vertices) p = p - mid;
+  TriangleMesh centered = twin.value();
+  const Vec3 mid = (centered.bbox_min() + centered.bbox_max()) * 0.5;
+  for (auto& p : centered.vertices) p = p - mid;
   VoxelizeOptions opt;
   opt.resolution = 48;
-  const VoxmapData a = voxelize_ok(twin.value(), opt), b = voxelize_ok(centred, opt);
+  const VoxmapData a = voxelize_ok(twin.value(), opt), b = voxelize_ok(centered, opt);
   ASSERT_EQ(a.values.size(), b.values.size());
   EXPECT_EQ(a.classes, b.classes);
   for (size_t v = 0; v < a.count(); ++v) ASSERT_NEAR(a.values[v], b.values[v], 1e-6 * a.voxel_size);

@@ -65,11 +65,11 @@ std::vector<Vec3> area_samples(const TriangleMesh& m, size_t n, unsigned seed) {
   return out;
 }
 
-TEST(PointShell, SphereNormalsPointToTheCentreAndPointsLieOnTheSurface) {
+TEST(PointShell, SphereNormalsPointToTheCenterAndPointsLieOnTheSurface) {
   const Vec3 c{0.3, -0.2, 0.1};
   const double r = 2.0;
   const TriangleMesh m = test::make_icosphere(c, r, 4);
-  // The faces' angular radius bounds how far a face normal can turn from the direction to the centre.
+  // The faces' angular radius bounds how far a face normal can turn from the direction to the center.
   const double edge = norm(m.vertices[m.triangles[0][1]] - m.vertices[m.triangles[0][0]]);
   const double max_angle = edge / r;  // generous: about twice the face's angular radius
   for (vs_sampling method : {VS_SAMPLING_VOXEL, VS_SAMPLING_POISSON}) {
@@ -179,7 +179,7 @@ void expect_matrix_near(const double a[3][3], const double b[3][3], double tol) 
     for (int j = 0; j < 3; ++j) EXPECT_NEAR(a[i][j], b[i][j], tol) << i << "," << j;
 }
 
-TEST(MassProperties, BoxAndOffCentreBoxMatchTheClosedForm) {
+TEST(MassProperties, BoxAndOffCenterBoxMatchTheClosedForm) {
   const double a = 2, b = 3, c = 5, rho = 7.5;
   for (const Vec3 lo : {Vec3{-1, -1.5, -2.5}, Vec3{10, -20, 3}}) {
     const TriangleMesh m = test::make_box(lo, lo + Vec3{a, b, c});
@@ -266,8 +266,8 @@ TEST(PointShell, HierarchySpheresContainTheirPointsAndTileTheRanges) {
   for (uint32_t i = 0; i < s.nodes.size(); ++i) {
     const vs_pointshell_node& n = s.nodes[i];
     for (uint32_t k = n.first; k < n.first + n.count; ++k) {
-      const float dx = s.points[k][0] - n.centre[0], dy = s.points[k][1] - n.centre[1],
-                  dz = s.points[k][2] - n.centre[2];
+      const float dx = s.points[k][0] - n.center[0], dy = s.points[k][1] - n.center[1],
+                  dz = s.points[k][2] - n.center[2];
       ASSERT_LE(std::sqrt(dx * dx + dy * dy + dz * dz), n.radius);  // in float, as a runtime would test
     }
     ASSERT_GE(n.representative, n.first);
@@ -395,7 +395,7 @@ TEST(PointShellFile, CorruptTruncatedAndHostileFilesAreRefused) {
   EXPECT_EQ(open_bytes(with_node_field(0, 28, 99), 0), VS_ERR_BAD_HEADER);  // too many children
   EXPECT_EQ(open_bytes(with_node_field(1, 16, 7), 0), VS_ERR_BAD_HEADER);   // child range off its slot
   EXPECT_EQ(open_bytes(with_node_field(0, 32, 1u << 30), 0), VS_ERR_BAD_HEADER);
-  EXPECT_EQ(open_bytes(with_node_field(1, 0, 0x7FC00000u), 0), VS_ERR_BAD_HEADER);  // NaN centre
+  EXPECT_EQ(open_bytes(with_node_field(1, 0, 0x7FC00000u), 0), VS_ERR_BAD_HEADER);  // NaN center
   std::string count = good;
   const uint32_t huge = 0xFFFFFFFFu;
   std::memcpy(&count[VS_VPS_OFF_POINT_COUNT], &huge, 4);

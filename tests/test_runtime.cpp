@@ -22,7 +22,7 @@ TEST(XXH64, MatchesLibxxhash) {
       EXPECT_EQ(vs_xxh64(data.data(), len, seed), XXH64(data.data(), len, seed)) << len;
 }
 
-// A 3x2x2 map whose values are a known linear function of the voxel centre.
+// A 3x2x2 map whose values are a known linear function of the voxel center.
 VoxmapData linear_map() {
   VoxmapData m;
   m.dims[0] = 3;
@@ -111,7 +111,7 @@ TEST(VoxmapFile, RoundTripAndSampling) {
           const double p[3] = {10 + 0.5 * (i + 0.9), -5 + 0.5 * (j + 0.1), 0.25 + 0.5 * (k + 0.5)};
           EXPECT_NEAR(vs_voxmap_sample_nearest(&v, p), m.values[idx], tol);
         }
-    // Trilinear reproduces a linear field between centres: value = 0.25 i - 0.5 j + 0.125 k at centre
+    // Trilinear reproduces a linear field between centers: value = 0.25 i - 0.5 j + 0.125 k at center
     // (i,j,k).
     const double ci = 1.3, cj = 0.6, ck = 0.2;
     const double p[3] = {10 + 0.5 * (ci + 0.5), -5 + 0.5 * (cj + 0.5), 0.25 + 0.5 * (ck + 0.5)};

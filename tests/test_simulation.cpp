@@ -17,6 +17,7 @@
 #include "formats/voxmap_file.h"
 #include "pointshell/point_shell.h"
 #include "test_util.h"
+#include "tests/test_scenes.h"
 #include "voxelizer/voxelize.h"
 #include "voxshell/haptic_loop.h"
 #include "voxshell/simulation.h"
@@ -103,33 +104,9 @@ void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcep
 namespace voxshell {
 namespace {
 
-struct Table {
-  std::string map_bytes, shell_bytes;
-  vs_voxmap map;
-  vs_pointshell shell;
-  Table() {
-    VoxelizeOptions o;
-    o.voxel_size = 0.002;
-    auto m = voxelize(test::make_box({-0.2, -0.2, -0.1}, {0.2, 0.2, 0}), o);  // top face at z = 0
-    map_bytes = encode_voxmap(m.value(), VS_ENCODING_F32);
-    PointShellOptions po;
-    po.method = VS_SAMPLING_VOXEL;
-    po.spacing = 0.002;
-    po.density = 1000;
-    auto s =
-        build_point_shell(test::make_box({-0.02, -0.02, 0}, {0.02, 0.02, 0.04}), po);  // a 4 cm cube, 64 g
-    shell_bytes = encode_pointshell(s.value());
-    vs_voxmap_open(map_bytes.data(), map_bytes.size(), 0, &map);
-    vs_pointshell_open(shell_bytes.data(), shell_bytes.size(), 0, &shell);
-  }
-};
-
+using Table = test::TableScene;
 vs_sim_config config() {
-  vs_sim_config c{};
-  c.dt = 1e-3;
-  c.contact_stiffness = 20000;
-  c.limits = {8, 0.5, 2000, 4000, 0, {0, 0, 0}};
-  return c;
+  return test::table_config();
 }
 
 double norm3(const double v[3]) {
@@ -146,7 +123,7 @@ TEST(Simulation, CubePushedOntoATableRestsOnItAndPushesBack) {
   ASSERT_EQ(vs_sim_reset(sim, &start), VS_OK);
   // The hand holds the handle 1 cm below the cube's resting height: the cube presses on the table.
   vs_body_state handle{};
-  handle.p[2] = 0.02 - 0.01;  // the cube's centre of mass would be at z = 0.02 when resting
+  handle.p[2] = 0.02 - 0.01;  // the cube's center of mass would be at z = 0.02 when resting
   handle.q[0] = 1;
   vs_sim_output o{};
   double last[3] = {0, 0, 0};
@@ -189,7 +166,7 @@ TEST(Simulation, FreeMotionFollowsTheHandle) {
   const vs_pose start{{0, 0, 0.5}, {1, 0, 0, 0}};
   ASSERT_EQ(vs_sim_reset(sim, &start), VS_OK);
   vs_body_state handle{};
-  handle.p[0] = 0.01, handle.p[2] = 0.52;                    // 1 cm to the side of the centre of mass
+  handle.p[0] = 0.01, handle.p[2] = 0.52;                    // 1 cm to the side of the center of mass
   handle.q[0] = std::cos(0.1), handle.q[3] = std::sin(0.1);  // and turned by 0.2 rad
   vs_sim_output o{};
   for (int k = 0; k < 1000; ++k) ASSERT_EQ(vs_sim_tick(sim, &handle, &o), VS_OK);
@@ -426,11 +403,11 @@ TEST(Simulation, TheHandleStaysInTheWorkspace) {
   vs_sim_config cfg = config();
   cfg.handle = {0.2, 1e-3, 20, 0.02};
   cfg.limits.workspace_radius = 0.1;
-  cfg.limits.workspace_centre[2] = 0.5;  // far above the table: free space
+  cfg.limits.workspace_center[2] = 0.5;  // far above the table: free space
   vs_sim* sim = nullptr;
   ASSERT_EQ(vs_sim_create(&cfg, &t.shell, &sim), VS_OK);
   const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}},
-      start{{0, 0, 0.48}, {1, 0, 0, 0}};  // centre of mass at 0.5
+      start{{0, 0, 0.48}, {1, 0, 0, 0}};  // center of mass at 0.5
   ASSERT_EQ(vs_sim_add_voxmap(sim, &t.map, &identity), VS_OK);
   ASSERT_EQ(vs_sim_reset(sim, &start), VS_OK);
   const double push[3] = {1, 0, 0}, none[3] = {0, 0, 0};
@@ -444,7 +421,7 @@ TEST(Simulation, TheHandleStaysInTheWorkspace) {
   EXPECT_LE(farthest, 0.1 * (1 + 1e-12));
   EXPECT_NEAR(o.handle.p[0], 0.1, 1e-6);  // resting against the boundary
   EXPECT_EQ(o.clamped, 1u);
-  // Impedance: a handle reported 0.3 from the centre is used at 0.1.
+  // Impedance: a handle reported 0.3 from the center is used at 0.1.
   vs_body_state h{};
   h.q[0] = 1;
   h.p[0] = 0.3, h.p[2] = 0.5;

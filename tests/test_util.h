@@ -8,7 +8,7 @@
 #include <map>
 #include <string>
 
-#include "formats/analytic_shapes.h"
+#include "benchmarks/analytic_shapes.h"
 #include "formats/mesh.h"
 
 namespace voxshell::test {
@@ -44,7 +44,7 @@ class TempDir {
   std::string path_;
 };
 
-// The analytic meshes (formats/analytic_shapes.h), under their test names.
+// The analytic meshes (benchmarks/analytic_shapes.h), under their test names.
 using shapes::append;
 using shapes::box_signed_distance;
 using shapes::make_box;

@@ -16,7 +16,7 @@ namespace {
 
 using test::box_signed_distance;
 
-Vec3 centre(const VoxmapData& m, size_t v) {
+Vec3 center(const VoxmapData& m, size_t v) {
   const uint32_t i = uint32_t(v % m.dims[0]), j = uint32_t((v / m.dims[0]) % m.dims[1]),
                  k = uint32_t(v / (size_t(m.dims[0]) * m.dims[1]));
   return m.origin + Vec3{i + 0.5, j + 0.5, k + 0.5} * m.voxel_size;
@@ -45,7 +45,7 @@ TEST(VoxelizeBox, ExactMatchesClosedFormAtSeveralResolutions) {
     ASSERT_EQ(m.count(), m.values.size());
     size_t inside = 0;
     for (size_t v = 0; v < m.count(); ++v) {
-      const double ref = box_signed_distance(centre(m, v), kLo, kHi);
+      const double ref = box_signed_distance(center(m, v), kLo, kHi);
       const double clamped = std::max(ref, -opt.band_out * m.voxel_size);
       ASSERT_NEAR(m.values[v], clamped, tolerance(m, clamped)) << "res " << res << " voxel " << v;
       // Inside/outside exactly right: interior voxels are inside, exterior voxels outside.
@@ -79,7 +79,7 @@ TEST(VoxelizeSphere, ExactEqualsBruteForceAndTheSphereWithinItsFacets) {
     const VoxmapData m = run(sphere, opt);
     const double h = m.voxel_size;
     for (size_t v = 0; v < m.count(); ++v) {
-      const Vec3 p = centre(m, v);
+      const Vec3 p = center(m, v);
       const Vec3 pl = (p - m.origin) / h;
       double best = HUGE_VAL;
       bool inside = true;  // convex: inside iff behind every face plane
@@ -218,7 +218,7 @@ TEST(VoxelizeBands, ClampAndRecord) {
     EXPECT_EQ(m.band_out, 1.5);
     const double h = m.voxel_size;
     for (size_t v = 0; v < m.count(); ++v) {
-      const double ref = box_signed_distance(centre(m, v), kLo, kHi);
+      const double ref = box_signed_distance(center(m, v), kLo, kHi);
       ASSERT_LE(m.values[v], 2 * h * (1 + 1e-6));
       ASSERT_GE(m.values[v], -1.5 * h * (1 + 1e-6));
       if (method == VS_METHOD_EXACT) {
@@ -263,7 +263,7 @@ TEST(VoxelizeUnion, TwoOverlappingBoxesMeasureDepthToTheUnion) {
     EXPECT_GT(rep.buried_surface_voxels, 0u);
     size_t deep = 0;
     for (size_t v = 0; v < m.count(); ++v) {
-      const double ref = std::max(box_signed_distance(centre(m, v), {0, 0, 0}, {3, 1, 1}), -2 * m.voxel_size);
+      const double ref = std::max(box_signed_distance(center(m, v), {0, 0, 0}, {3, 1, 1}), -2 * m.voxel_size);
       if (method == VS_METHOD_EXACT) {
         ASSERT_NEAR(m.values[v], ref, tolerance(m, ref)) << v;
       } else {  // magnitude: never below exact, at most sqrt(3) voxels above; same sign
@@ -282,7 +282,7 @@ TEST(VoxelizeUnion, TwoOverlappingBoxesMeasureDepthToTheUnion) {
   const VoxmapData m = run(mesh, off);
   double worst = 0;
   for (size_t v = 0; v < m.count(); ++v)
-    worst = std::max(worst, box_signed_distance(centre(m, v), {0, 0, 0}, {3, 1, 1}) - double(m.values[v]));
+    worst = std::max(worst, box_signed_distance(center(m, v), {0, 0, 0}, {3, 1, 1}) - double(m.values[v]));
   EXPECT_GT(worst, 0.3);
 }
 
@@ -309,7 +309,7 @@ TEST(VoxelizeUnion, PartsThatDoNotCrossAreSignedByPseudonormals) {
     EXPECT_TRUE(rep.union_pseudonormal_signs);
     size_t checked = 0;
     for (size_t v = 0; v < m.count(); ++v) {
-      const double r = std::max(ref(centre(m, v)), -1 * m.voxel_size);
+      const double r = std::max(ref(center(m, v)), -1 * m.voxel_size);
       if (method == VS_METHOD_EXACT) {
         ASSERT_NEAR(m.values[v], r, tolerance(m, r)) << v;
       } else if (m.classes[v] == VS_VOXEL_SURFACE) {  // seeds: exact, and on the right side
@@ -369,7 +369,7 @@ TEST(VoxelizeUnion, ProtrudingPartIsExactToTheUnion) {
   const VoxmapData m = run(mesh, opt);
   size_t exact = 0, interior = 0;
   for (size_t v = 0; v < m.count(); ++v) {
-    const Vec3 p = centre(m, v);
+    const Vec3 p = center(m, v);
     if (!inside(p)) continue;
     ++interior;
     const double ref = dist(p);
@@ -410,7 +410,7 @@ TEST(VoxelizeUnion, ObliquePartsAreExactToTheUnion) {
   // is buried and the depth is larger than |p - q|.
   size_t resolved = 0, interior = 0;
   for (size_t v = 0; v < m.count(); ++v) {
-    const Vec3 p = centre(m, v);
+    const Vec3 p = center(m, v);
     if (!in_a(p) && !in_b(p)) continue;
     ++interior;
     ClosestPoint best{{0, 0, 0}, HUGE_VAL, TriFeature::kFace};

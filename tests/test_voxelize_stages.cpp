@@ -56,7 +56,7 @@ void prepare(Prepared& p, const VoxelizeOptions& opt) {
   p.values.assign(g.count(), p.clamp.far_exterior());
 }
 
-// The box's signed distance at the centre of voxel v, mesh units.
+// The box's signed distance at the center of voxel v, mesh units.
 double box_distance_at(const GridSpec& g, size_t v) {
   return test::box_signed_distance(g.origin + (g.corner_local(v) + Vec3{0.5, 0.5, 0.5}) * g.voxel_size, kLo,
                                    kHi);
@@ -104,7 +104,7 @@ void check_pass(vs_method method, double lo_error, double hi_error) {
   for (size_t v = 0; v < g.count(); ++v) {
     const double truth = box_distance_at(g, v);
     const uint8_t cls = p.state[v];
-    // Classes: a voxel whose centre is a voxel or more inside is interior, a voxel or more outside exterior.
+    // Classes: a voxel whose center is a voxel or more inside is interior, a voxel or more outside exterior.
     if (truth > h) {
       EXPECT_EQ(cls, VS_VOXEL_INTERIOR) << v;
     }

@@ -27,10 +27,9 @@ add_library(voxshell_voxelizer STATIC
   chamfer_distance_pass.cpp
   edt_distance_pass.cpp
   voxelize.cpp
-  openvdb_reference.cpp
 )
 target_include_directories(voxshell_voxelizer PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(voxshell_voxelizer PUBLIC voxshell_core voxshell_formats TBB::tbb PRIVATE OpenVDB::openvdb)
+target_link_libraries(voxshell_voxelizer PUBLIC voxshell_core voxshell_formats TBB::tbb)
 voxshell_warnings(voxshell_voxelizer)
 # Nothing here reads errno after a math function: without the flag every sqrt carries a branch to the library
 # call that would set it, and no loop with a sqrt vectorises.

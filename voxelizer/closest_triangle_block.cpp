@@ -1,4 +1,4 @@
-// Nearest triangles for a block of up to sixteen points (a 4x2x2 group of voxel centres) in one traversal of
+// Nearest triangles for a block of up to sixteen points (a 4x2x2 group of voxel centers) in one traversal of
 // the 4-wide BVH, with the point-triangle distances of all the points computed at once in float SIMD (sixteen
 // lanes with AVX-512, else two traversals of eight) and then confirmed in double. The idea of tracing
 // coherent queries together follows Wald, Slusallek, Benthin and Wagner, "Interactive rendering with coherent
@@ -15,7 +15,7 @@
 // always kept: its float distance is at most its true distance + M, which is at most the best float distance
 // + 2M. Double pass: the candidates that are still within 2M of the final best are evaluated with
 // closest_on_triangle() in double, so results are bit-identical to a brute-force search in double. A point
-// with too many candidates (many triangles at nearly the same distance, as at the centre of a sphere) falls
+// with too many candidates (many triangles at nearly the same distance, as at the center of a sphere) falls
 // back to the scalar query.
 #include <algorithm>
 #include <cfloat>
@@ -87,7 +87,7 @@ void TriangleBvh::prepare_block_data() {
     for (int a = 0; a < 3; ++a) f.n[a] = float(n[a]);
     f.inside_off = flat ? 1.0f : 0.0f;  // a flat triangle has no face region: only its edges count
     const Vec3 c = (t.a + t.b + t.c) / 3.0;
-    for (int a = 0; a < 3; ++a) f.centre[a] = float(c[a]);
+    for (int a = 0; a < 3; ++a) f.center[a] = float(c[a]);
     f.radius = round_up_f(std::sqrt(std::max({norm2(t.a - c), norm2(t.b - c), norm2(t.c - c)})));
   }
 }

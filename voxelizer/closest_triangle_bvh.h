@@ -39,7 +39,7 @@ class TriangleBvh {
   Hit nearest(Vec3 p, double limit2, uint32_t hint = kNone) const;
 
   // The nearest triangles for up to sixteen points at once (bit l of active says whether p[l] counts), such
-  // as the centres of a 4x2x2 block of voxels, in one traversal with float SIMD distances confirmed in
+  // as the centers of a 4x2x2 block of voxels, in one traversal with float SIMD distances confirmed in
   // double: out[l] has the distance that nearest(p[l], limit2[l]) returns and, among equidistant triangles,
   // the one with the lowest index. hints (triangles near the block, e.g. the previous block's) are tried
   // first. Coordinates must be below 1e18 in magnitude (float squares). lanes: 0 picks the widest kernel the
@@ -82,7 +82,7 @@ class TriangleBvh {
   // normal, the inward edge normals in the plane, and a bounding sphere. inside_off = 1 turns off the face
   // region of a degenerate triangle.
   struct TriF {
-    float v[3][3], e[3][3], m[3][3], n[3], il2[3], centre[3], radius, inside_off;
+    float v[3][3], e[3][3], m[3][3], n[3], il2[3], center[3], radius, inside_off;
   };
   void prepare_block_data();
   void nearest_lanes8(const Vec3* p, uint32_t active, const double* limit2, const uint32_t* hints,

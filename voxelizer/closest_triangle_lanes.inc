@@ -94,8 +94,8 @@ VOXSHELL_INLINE void nearest_lanes(const TriangleBvh& bvh, const Vec3* p, uint32
     const F ax = px - Ops::splat(t.v[0][0]), ay = py - Ops::splat(t.v[0][1]), az = pz - Ops::splat(t.v[0][2]);
     const F h = ax * Ops::splat(t.n[0]) + ay * Ops::splat(t.n[1]) + az * Ops::splat(t.n[2]);
     {
-      const F cx = px - Ops::splat(t.centre[0]), cy = py - Ops::splat(t.centre[1]),
-              cz = pz - Ops::splat(t.centre[2]);
+      const F cx = px - Ops::splat(t.center[0]), cy = py - Ops::splat(t.center[1]),
+              cz = pz - Ops::splat(t.center[2]);
       const F dc2 = cx * cx + cy * cy + cz * cz;
       const F reach = bestd + Ops::splat(m2 + t.radius);
       if (!Ops::any(Ops::both(Ops::le(dc2, reach * reach), Ops::le(h * h, thr)))) return;

@@ -146,8 +146,8 @@ Status edt_distance_pass(const DistancePassInput& in, const SurfaceSeeds& seeds,
                       " surface voxels; method edt handles fewer than 2^32 - 2: use method chamfer5 or a "
                       "larger voxel_size",
                   "method"};
-  // An exterior voxel whose nearest surface voxel centre is more than band_out + sqrt(3)/2 away is beyond the
-  // band (the surface point lies within sqrt(3)/2 of that centre), so only voxels within Chebyshev distance
+  // An exterior voxel whose nearest surface voxel center is more than band_out + sqrt(3)/2 away is beyond the
+  // band (the surface point lies within sqrt(3)/2 of that center), so only voxels within Chebyshev distance
   // sqrt(far2) of the solid need a value, and exterior ones farther than far2 from their nearest surface
   // voxel need no triangle distance. The transform reads no neighbours: its spans need no margin.
   const double band_out = in.clamp.band_out;

@@ -1,7 +1,7 @@
 // The EDT method's distance pass: each voxel's nearest surface voxel by an exact Euclidean distance transform
 // of the surface voxels (euclidean_distance_transform.h, Felzenszwalb & Huttenlocher 2012), then the distance
-// from the voxel's centre to that surface voxel's nearest triangle: a true distance to the surface, so never
-// below exact, and at most sqrt(3) voxels above it (the nearest surface voxel's centre is within sqrt(3)/2 of
+// from the voxel's center to that surface voxel's nearest triangle: a true distance to the surface, so never
+// below exact, and at most sqrt(3) voxels above it (the nearest surface voxel's center is within sqrt(3)/2 of
 // the surface, and of the voxel's true nearest surface point's voxel). The transform runs in the distance
 // grid's own words; each row it finishes becomes distances (a batch of triangle distances at a time,
 // triangle_frame_batch.h) and voxel classes while it is in cache.

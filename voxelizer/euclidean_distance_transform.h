@@ -1,6 +1,6 @@
 // Exact Euclidean distance transform with feature (nearest-seed) transform, in linear time by three separable
 // passes (P. Felzenszwalb & D. Huttenlocher, "Distance Transforms of Sampled Functions", Theory of Computing
-// 8, 2012). Each voxel receives the seed voxel whose centre is nearest to its own.
+// 8, 2012). Each voxel receives the seed voxel whose center is nearest to its own.
 //
 // The passes run along z, y, then x. The first is the 1D nearest seed of each z-line, two scans over whole
 // rows; the second takes lower envelopes of parabolas along y over blocks of neighbouring columns of one

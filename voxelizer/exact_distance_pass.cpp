@@ -52,8 +52,8 @@ Status exact_distance_pass(const DistancePassInput& in, DistancePassOutput& out,
   const VoxelStates& state = out.state;
   float* values = out.values.data();
   const double band_out = in.clamp.band_out, in_clamp = in.clamp.in_clamp;
-  // A voxel centre within band_out of the surface has its closest surface point in some surface voxel, whose
-  // centre is within band_out + 1/2 in every coordinate: index offsets of at most floor(band_out + 1/2).
+  // A voxel center within band_out of the surface has its closest surface point in some surface voxel, whose
+  // center is within band_out + 1/2 in every coordinate: index offsets of at most floor(band_out + 1/2).
   const int reach = int(std::floor(band_out + 0.5));
   const GridVector<uint8_t> band = surface_band(g, state, reach);
   // Every voxel the blocks must see (surface, interior, band) is within the band's reach of a solid voxel.

@@ -105,11 +105,11 @@ void FastWindingNumber::build(uint32_t begin, uint32_t end, uint32_t index,
     weighted += centroids[i] * area;
     area_sum += area;
   }
-  nd.centre = area_sum > 0 ? weighted / area_sum : (nd.lo + nd.hi) * 0.5;
+  nd.center = area_sum > 0 ? weighted / area_sum : (nd.lo + nd.hi) * 0.5;
   double r2 = 0;
   for (uint32_t k = begin; k < end; ++k) {
     const uint32_t i = order_[k];
-    r2 = std::max({r2, norm2(a_[i] - nd.centre), norm2(b_[i] - nd.centre), norm2(c_[i] - nd.centre)});
+    r2 = std::max({r2, norm2(a_[i] - nd.center), norm2(b_[i] - nd.center), norm2(c_[i] - nd.center)});
   }
   nd.radius2 = r2;
   const uint32_t n = end - begin;
@@ -145,7 +145,7 @@ double FastWindingNumber::operator()(Vec3 q) const {
   stack[top++] = 0;
   while (top > 0) {
     const Node& nd = nodes_[stack[--top]];
-    const Vec3 d = nd.centre - q;
+    const Vec3 d = nd.center - q;
     const double d2 = norm2(d);
     if (d2 > beta2_ * nd.radius2) {
       w += dot(d, nd.area_normal) / (4.0 * M_PI * d2 * std::sqrt(d2));

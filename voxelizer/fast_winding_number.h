@@ -29,9 +29,9 @@ class FastWindingNumber {
  private:
   struct Node {
     Vec3 lo, hi;
-    Vec3 centre;       // area-weighted centroid
+    Vec3 center;       // area-weighted centroid
     Vec3 area_normal;  // sum of triangle area vectors (half cross products)
-    double radius2;    // squared radius about centre enclosing the node's vertices
+    double radius2;    // squared radius about center enclosing the node's vertices
     uint32_t first_or_right, count;
   };
   static uint32_t node_count(uint32_t n);

@@ -1,6 +1,6 @@
 // The voxel grid: dimensions, origin (minimum corner of voxel (0,0,0)) and voxel size. Offline stages work in
 // grid-local coordinates, local = (world - origin) / voxel_size, in which voxel (i,j,k) spans
-// [i,i+1]x[j,j+1]x[k,k+1] and has its centre at (i+0.5, j+0.5, k+0.5): coordinates stay small and exact far
+// [i,i+1]x[j,j+1]x[k,k+1] and has its center at (i+0.5, j+0.5, k+0.5): coordinates stay small and exact far
 // from the world origin.
 #pragma once
 #include <cstddef>
@@ -19,7 +19,7 @@ struct GridSpec {
   size_t count() const { return size_t(nx) * ny * nz; }
   size_t index(uint32_t i, uint32_t j, uint32_t k) const { return i + size_t(nx) * (j + size_t(ny) * k); }
   Vec3 to_local(Vec3 world) const { return (world - origin) / voxel_size; }
-  // Grid-local minimum corner of the voxel with linear index v; its centre is this + 0.5.
+  // Grid-local minimum corner of the voxel with linear index v; its center is this + 0.5.
   Vec3 corner_local(size_t v) const {
     return {double(v % nx), double((v / nx) % ny), double(v / (size_t(nx) * ny))};
   }
@@ -32,7 +32,7 @@ struct RowSpan {
 };
 
 // Grid around [lo, hi] with voxel_size, or with `resolution` voxels along the longest side when voxel_size is
-// 0, padded by at least `margin` exterior voxels on every side (the bounding box is centred in the padded
+// 0, padded by at least `margin` exterior voxels on every side (the bounding box is centered in the padded
 // grid).
 StatusOr<GridSpec> make_grid(Vec3 lo, Vec3 hi, double voxel_size, int resolution, int margin);
 

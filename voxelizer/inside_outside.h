@@ -13,7 +13,7 @@
 namespace voxshell {
 
 // winding: null only in flood mode on a closed surface (every edge with an even number of faces), which
-// cannot leak: a face-adjacent step between voxel centres that crosses it crosses it inside one of the two
+// cannot leak: a face-adjacent step between voxel centers that crosses it crosses it inside one of the two
 // closed voxel boxes, which scan conversion has therefore marked as surface. So there the check is skipped.
 // Fills the report's leak fields and warnings. kCancelled if progress was cancelled.
 Status classify_inside_outside(const GridSpec& g, SignMode sign, const FastWindingNumber* winding,

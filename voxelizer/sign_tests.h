@@ -2,7 +2,7 @@
 // scan conversion): the faces' orientation (orient_faces()), the generalized winding number (winding mode,
 // union mode, the flood fill's leak check), the angle-weighted pseudonormals (a closed mesh's surface voxels
 // in flood mode), and an assembly's per-part winding numbers (union mode). surface_inside() picks among them
-// for a surface voxel's centre, from its nearest point on the surface.
+// for a surface voxel's center, from its nearest point on the surface.
 //
 // Both sign tests assume one orientation: faces that disagree with their neighbours are taken reversed, in
 // the winding number's copy of the triangles and in the pseudonormals.
@@ -40,7 +40,7 @@ class SignTests {
   bool build_union_pseudonormals();
   void set_parts(std::unique_ptr<PartWinding> parts) { parts_ = std::move(parts); }
 
-  // Whether the centre p of a surface voxel lies inside, from its nearest point on `on` (the triangles the
+  // Whether the center p of a surface voxel lies inside, from its nearest point on `on` (the triangles the
   // hit indexes): on the surface counts as inside; then the pseudonormals where built, else the parts'
   // winding numbers (union mode), else the winding number.
   bool surface_inside(Vec3 p, const TriangleBvh::Hit& hit, const std::vector<Triangle>& on) const {

@@ -1,5 +1,5 @@
 // The chamfer and EDT passes' seeds: every surface voxel with its exact distance to the surface, its nearest
-// triangle and which side of the surface its centre lies on (surface_voxel_distance.h finds the distances by
+// triangle and which side of the surface its center lies on (surface_voxel_distance.h finds the distances by
 // scattering triangles; sign_tests.h the sides).
 #pragma once
 #include <cstddef>
@@ -21,8 +21,8 @@ struct SurfaceSeeds {
   std::vector<size_t>
       row_start;  // ny * nz + 1: row j + k * ny holds voxels[row_start[row] .. row_start[row + 1])
   std::vector<uint32_t> triangle;  // per seed: its nearest triangle (an index into the triangles measured to)
-  std::vector<float> distance;     // per seed: the exact distance from its centre, voxels
-  std::vector<uint8_t> inside;     // per seed: its centre is inside
+  std::vector<float> distance;     // per seed: the exact distance from its center, voxels
+  std::vector<uint8_t> inside;     // per seed: its center is inside
 
   bool found() const { return !row_start.empty(); }
   size_t size() const { return voxels.size(); }

@@ -34,7 +34,7 @@ void surface_voxel_distance(const GridSpec& g, const std::vector<Triangle>& tris
   constexpr TriangleBvh::Hit kUnknown{kInf, TriangleBvh::kNone, Vec3{}, TriFeature::kFace};
   if (seeds.empty()) return;
 
-  // Each triangle's voxel range: centres i + 0.5 within [lo - reach, hi + reach].
+  // Each triangle's voxel range: centers i + 0.5 within [lo - reach, hi + reach].
   struct Range {
     int i0, i1, j0, j1, k0, k1;
   };
@@ -120,7 +120,7 @@ void surface_voxel_distance(const GridSpec& g, const std::vector<Triangle>& tris
         const uint32_t t = bins[b];
         const Triangle& tri = tris[t];
         const Range& r = ranges[t];
-        // Supporting plane (unit normal): most centres in the box are farther than the reach from it.
+        // Supporting plane (unit normal): most centers in the box are farther than the reach from it.
         Vec3 nrm = cross(tri.b - tri.a, tri.c - tri.a);
         const double len = std::sqrt(norm2(nrm));
         const bool use_plane = !tri.degenerate && len > 0;

@@ -1,7 +1,7 @@
-// Exact distance from the centre of every surface voxel to the nearest triangle, by scattering triangles
+// Exact distance from the center of every surface voxel to the nearest triangle, by scattering triangles
 // rather than gathering with a tree: a surface voxel touches some triangle, so its nearest triangle lies
-// within sqrt(3)/2 of its centre (the half-diagonal of a voxel), and enumerating, for each triangle, the
-// surface-voxel centres in its box grown by sqrt(3)/2 finds every triangle that close. Work is split into
+// within sqrt(3)/2 of its center (the half-diagonal of a voxel), and enumerating, for each triangle, the
+// surface-voxel centers in its box grown by sqrt(3)/2 finds every triangle that close. Work is split into
 // slabs of z-slices, each slab owning its voxels, so no two threads write the same answer and no atomics are
 // needed.
 #pragma once
@@ -18,7 +18,7 @@ namespace voxshell {
 // seeds: the surface voxels' indices in raster order; row_start (ny * nz + 1 entries): seeds of row j + k *
 // ny are seeds[row_start[row] .. row_start[row + 1]). Calls done(s, hit) once for every seed s with the
 // nearest of tris (grid-local voxel units) and, among equidistant ones, the lowest index: what
-// TriangleBvh::nearest( centre, +inf) over tris returns. The calls come from the worker threads, for
+// TriangleBvh::nearest( center, +inf) over tris returns. The calls come from the worker threads, for
 // different seeds at once, each as soon as its seed's answer is final (while the slab's triangles are still
 // in cache). A seed that no triangle comes within sqrt(3)/2 of (a voxel the caller calls surface for another
 // reason) is decided by a tree: bvh if given (it must hold tris, in that order), else one built from tris on

@@ -8,7 +8,7 @@ namespace {
 
 constexpr double kTouch = 1e-12;  // relative contact tolerance
 
-// Projects the triangle's vertices (relative to the box centre) on axis and compares with the box's radius.
+// Projects the triangle's vertices (relative to the box center) on axis and compares with the box's radius.
 inline bool separated(Vec3 axis, Vec3 v0, Vec3 v1, Vec3 v2, Vec3 half, double scale) {
   const double p0 = dot(axis, v0), p1 = dot(axis, v1), p2 = dot(axis, v2);
   const double l1 = std::fabs(axis.x) + std::fabs(axis.y) + std::fabs(axis.z);
@@ -19,8 +19,8 @@ inline bool separated(Vec3 axis, Vec3 v0, Vec3 v1, Vec3 v2, Vec3 half, double sc
 
 }  // namespace
 
-bool triangle_box_overlap(Vec3 centre, Vec3 half, Vec3 a, Vec3 b, Vec3 c) {
-  const Vec3 v0 = a - centre, v1 = b - centre, v2 = c - centre;
+bool triangle_box_overlap(Vec3 center, Vec3 half, Vec3 a, Vec3 b, Vec3 c) {
+  const Vec3 v0 = a - center, v1 = b - center, v2 = c - center;
   const double scale = 1 + std::max({std::fabs(v0.x), std::fabs(v0.y), std::fabs(v0.z), std::fabs(v1.x),
                                      std::fabs(v1.y), std::fabs(v1.z), std::fabs(v2.x), std::fabs(v2.y),
                                      std::fabs(v2.z), half.x, half.y, half.z});

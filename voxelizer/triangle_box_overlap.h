@@ -10,16 +10,16 @@
 
 namespace voxshell {
 
-// True if triangle (a,b,c) and the box centre +- half touch (closed sets: touching counts as overlap; contact
+// True if triangle (a,b,c) and the box center +- half touch (closed sets: touching counts as overlap; contact
 // within 1e-12 of the coordinates' magnitude counts too, against rounding).
-bool triangle_box_overlap(Vec3 centre, Vec3 half, Vec3 a, Vec3 b, Vec3 c);
+bool triangle_box_overlap(Vec3 center, Vec3 half, Vec3 a, Vec3 b, Vec3 c);
 
 // The same test against many unit voxels [i,i+1]x[j,j+1]x[k,k+1] of one triangle, with the triangle's side of
 // every axis computed once (the set-up of M. Schwarz and H.-P. Seidel, "Fast parallel surface and solid
 // voxelization on GPUs", SIGGRAPH Asia 2010): per voxel, one dot product for the plane and one for each of
 // the 9 edge axes. The box-face axes are not tested: callers only ask about voxels within the triangle's
 // bounding range. Coordinates are taken relative to an integer corner near the triangle, so that voxel
-// centres stay exact and small, and contact within 1e-12 (relative) counts as touching: the faces of a mesh's
+// centers stay exact and small, and contact within 1e-12 (relative) counts as touching: the faces of a mesh's
 // bounding box lie exactly on voxel faces, and such contacts must not be lost to rounding.
 class TriangleVoxelTest {
  public:

@@ -171,7 +171,7 @@ StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& o
   side.wait();
   clock.lap("trees (built alongside)");
   report_orientation(signs.orientation(), mesh.triangles.size(), rep);
-    if (geo.use_union) {
+  if (geo.use_union) {
     ASSIGN_OR_RETURN(bvh, union_surface(mesh, geo, hits, signs, state, rep, progress, clock));
   }
   if (bvh) geo.triangles = {};

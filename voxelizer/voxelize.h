@@ -1,6 +1,6 @@
 // The voxmap pipeline (McNeely, Puterbaugh & Troy, "Six Degree-of-Freedom Haptic Rendering Using Voxel
 // Sampling", SIGGRAPH 1999; lecture "The Voxmap-Pointshell Approach"): scan-convert the surface, flood-fill
-// the exterior from the grid border, mark the rest interior, and store at every voxel centre its signed
+// the exterior from the grid border, mark the rest interior, and store at every voxel center its signed
 // distance to the surface: positive inside (penetration depth), negative outside, in the mesh's units.
 //
 // Methods: exact (nearest triangle per voxel through a BVH, double precision), chamfer and chamfer5 (two-pass

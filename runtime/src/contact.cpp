@@ -64,15 +64,13 @@ struct Map {
   }
 };
 
-// The kernel in use: the widest the CPU runs, unless vs_contact_set_kernel() chose. Set at load time (no
-// guard on the per-tick path), read with a relaxed atomic load.
+// The widest SIMD kernel the process runs (null: none), chosen once while the library loads, so that no
+// tick pays for the choice.
 const voxshell::detail::ContactRangeFn g_simd = voxshell::detail::contact_range_avx512();
-std::atomic<uint32_t> g_kernel{VS_KERNEL_AUTO};
 
-voxshell::detail::ContactRangeFn kernel_for(const vs_voxmap* map, const vs_pointshell* shell) {
-  const uint32_t k = g_kernel.load(std::memory_order_relaxed);
+voxshell::detail::ContactRangeFn kernel_for(const vs_voxmap* map, uint32_t requested) {
   // The SIMD kernel indexes voxels with 32-bit integers, and bricks as bricks_indexable() says.
-  if (k != VS_KERNEL_SCALAR && g_simd && map->voxel_count < (uint64_t(1) << 31) &&
+  if (requested != VS_KERNEL_SCALAR && g_simd && map->voxel_count < (uint64_t(1) << 31) &&
       (!map->bricks || voxshell::detail::bricks_indexable(*map, map->bricks_encoding)))
     return g_simd;
   return &voxshell::detail::contact_range_scalar;
@@ -94,7 +92,7 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
       !shell->nodes || node >= shell->node_count)
     return VS_ERR_INVALID_ARGUMENT;
   if (!std::isfinite(params->stiffness) || params->stiffness < 0 || params->depth_mode > VS_DEPTH_TRILINEAR ||
-      (params->flags & ~uint32_t(VS_CONTACT_REVERSE)))
+      (params->flags & ~uint32_t(VS_CONTACT_REVERSE)) || params->kernel > VS_KERNEL_SIMD)
     return VS_ERR_INVALID_ARGUMENT;
   Rotation R;
   if (!rotation_of(pose->q, R) || !std::isfinite(pose->p[0]) || !std::isfinite(pose->p[1]) ||
@@ -118,12 +116,12 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
     for (int c = 0; c < 3; ++c) frame.R[a][c] = R.m[a][c], frame.A[a][c] = R.m[a][c] * m.inv_h;
   }
   // Stored distances may overstate the true one: chamfer by up to 10.6 %, edt by up to sqrt(3) voxels; a
-  // nearest lookup reads a centre up to sqrt(3)/2 voxels from the query.
+  // nearest lookup reads a center up to sqrt(3)/2 voxels from the query.
   const bool exact = map->method == VS_METHOD_EXACT;
   const double lookup_slack = std::sqrt(3.0) * m.h + (exact ? 0.0 : 2.0 * m.h);
   const double relative_slack = exact ? 0.0 : 0.11;
 
-  const voxshell::detail::ContactRangeFn kernel = kernel_for(map, shell);
+  const voxshell::detail::ContactRangeFn kernel = kernel_for(map, params->kernel);
   uint64_t cells[3];
   voxshell::detail::clearance_counts(*map, cells);
   voxshell::detail::ContactSums sums;
@@ -141,14 +139,14 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
     run_first = first, run_end = first + count;
   };
   // A cluster is clear of the obstacle when its sphere misses the grid, when the voxmap's clearance keeps
-  // every voxel its points can read in the far exterior, or when the depth at its centre is more negative
+  // every voxel its points can read in the far exterior, or when the depth at its center is more negative
   // than its radius plus the lookup's slack (signed distance is 1-Lipschitz). It is inside when that depth
   // is more positive than the same margin: then no cluster under it can be clear, and its points are taken
-  // in one run without testing any of them. A centre outside the grid is tested at the grid's point nearest
+  // in one run without testing any of them. A center outside the grid is tested at the grid's point nearest
   // it: the points of the sphere inside the grid (the only ones that count) are as close to that point.
   enum Verdict { kStraddles, kClear, kInside };
   auto classify = [&](const vs_pointshell_node& nd) {
-    const double cl[3] = {nd.centre[0], nd.centre[1], nd.centre[2]};
+    const double cl[3] = {nd.center[0], nd.center[1], nd.center[2]};
     double c[3];
     R.apply(cl, c);
     for (int a = 0; a < 3; ++a) c[a] += pose->p[a];
@@ -243,14 +241,28 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
   return VS_OK;
 }
 
-extern "C" uint32_t vs_contact_set_kernel(uint32_t kernel) {
-  if (kernel <= VS_KERNEL_SIMD) g_kernel.store(kernel, std::memory_order_relaxed);
-  return vs_contact_kernel();
+extern "C" uint32_t vs_contact_kernel_for(const vs_voxmap* map, const vs_pointshell* shell,
+                                          const vs_contact_params* params) {
+  if (!map || !shell || !params) return VS_KERNEL_SCALAR;
+  return kernel_for(map, params->kernel) == g_simd && g_simd ? VS_KERNEL_SIMD : VS_KERNEL_SCALAR;
 }
 
-extern "C" uint32_t vs_contact_kernel(void) {
-  return g_kernel.load(std::memory_order_relaxed) != VS_KERNEL_SCALAR && g_simd ? VS_KERNEL_SIMD
-                                                                                : VS_KERNEL_SCALAR;
+extern "C" vs_status vs_pose_rotate(const vs_pose* pose, const double v[3], double v_out[3]) {
+  if (!v_out) return VS_ERR_INVALID_ARGUMENT;
+  Rotation R;
+  if (!pose || !v || !rotation_of(pose->q, R)) {
+    v_out[0] = v_out[1] = v_out[2] = 0;
+    return VS_ERR_INVALID_ARGUMENT;
+  }
+  R.apply(v, v_out);
+  return VS_OK;
+}
+
+extern "C" vs_status vs_pose_apply(const vs_pose* pose, const double x[3], double x_out[3]) {
+  const vs_status s = vs_pose_rotate(pose, x, x_out);
+  if (s == VS_OK)
+    for (int a = 0; a < 3; ++a) x_out[a] += pose->p[a];
+  return s;
 }
 
 extern "C" void vs_contact_accumulate(vs_contact_result* sum, const vs_contact_result* part) {

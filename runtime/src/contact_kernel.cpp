@@ -38,7 +38,7 @@ void contact_range_scalar(const ContactFrame& F, const vs_pointshell& shell, uin
     for (int a = 0; a < 3; ++a) u[a] = F.A[a][0] * q[0] + F.A[a][1] * q[1] + F.A[a][2] * q[2] + F.b[a];
     double d;
     if (F.trilinear) {
-      // Between voxel centres, clamped to the outermost centres; the far exterior outside the grid.
+      // Between voxel centers, clamped to the outermost centers; the far exterior outside the grid.
       uint64_t base = 0, step[3];
       double t[3];
       bool in = true;
@@ -79,7 +79,7 @@ void contact_range_scalar(const ContactFrame& F, const vs_pointshell& shell, uin
       if (!in) continue;
       const float v = stored_value(m, index);
       if (!(v > F.far)) continue;
-      // Plane through the voxel centre with the point's normal: d = v + (c - p) . n, n = R N.
+      // Plane through the voxel center with the point's normal: d = v + (c - p) . n, n = R N.
       d = v;
       for (int a = 0; a < 3; ++a) {
         const double n = F.R[a][0] * nl[0] + F.R[a][1] * nl[1] + F.R[a][2] * nl[2];

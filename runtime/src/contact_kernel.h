@@ -4,7 +4,7 @@
 //
 // Sums are kept in the shell's local frame, so that a point costs no rotation of its force or lever arm:
 //   F = k R sum d_i N_i,   M = sum (p_i - C) x F_i = k R sum d_i (P_i - C_local) x N_i,
-// with P_i, N_i the local point and normal, R the shell's rotation and C_local its centre of mass.
+// with P_i, N_i the local point and normal, R the shell's rotation and C_local its center of mass.
 #pragma once
 #include <cstdint>
 #include <cstring>
@@ -18,8 +18,8 @@ struct ContactFrame {
   const vs_voxmap* map;
   double R[3][3];     // shell-local to voxmap rotation
   double A[3][3];     // R / voxel_size
-  double b[3];        // grid coordinates (voxel units) of the centre of mass: u = A (P - C_local) + b
-  double c_local[3];  // the centre of mass, local
+  double b[3];        // grid coordinates (voxel units) of the center of mass: u = A (P - C_local) + b
+  double c_local[3];  // the center of mass, local
   double far;  // value_min rounded to float, as values are read: values at or below it are the far exterior
   bool trilinear;
   bool reverse;  // VS_CONTACT_REVERSE: a range's points last to first

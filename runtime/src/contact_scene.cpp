@@ -67,7 +67,7 @@ extern "C" vs_status vs_contact_scene(const vs_voxmap* const* maps, const vs_pos
       if (!relative(map_poses[m], shell_poses[s], rel, qm)) return VS_ERR_INVALID_ARGUMENT;
       // Pair culling: the shell's root sphere against the voxmap's grid box, both in the voxmap's frame.
       const vs_pointshell_node& root = sh->nodes[0];
-      const double c_local[3] = {root.centre[0], root.centre[1], root.centre[2]};
+      const double c_local[3] = {root.center[0], root.center[1], root.center[2]};
       double c[3];
       qrotate(rel.q, c_local, c);
       double d2 = 0;

@@ -125,8 +125,8 @@ vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_p
   for (uint32_t i = 0; i < s.node_count; ++i) {
     vs_pointshell_node n;
     std::memcpy(&n, b + nodes_off + uint64_t(i) * VS_VPS_NODE_SIZE, sizeof n);
-    const bool sphere_ok = std::isfinite(n.centre[0]) && std::isfinite(n.centre[1]) &&
-                           std::isfinite(n.centre[2]) && std::isfinite(n.radius) && n.radius >= 0;
+    const bool sphere_ok = std::isfinite(n.center[0]) && std::isfinite(n.center[1]) &&
+                           std::isfinite(n.center[2]) && std::isfinite(n.radius) && n.radius >= 0;
     if (!sphere_ok || n.count == 0 || n.first > s.point_count || n.count > s.point_count - n.first ||
         n.representative < n.first || n.representative - n.first >= n.count ||
         n.reserved[0] | n.reserved[1] | n.reserved[2])

@@ -54,13 +54,13 @@ bool clamp(double v[3], double limit) {
 bool hold_in_workspace(const vs_device_limits& lim, vs_body_state& h) {
   if (!(lim.workspace_radius > 0)) return false;
   double d[3], r2 = 0;
-  for (int a = 0; a < 3; ++a) d[a] = h.p[a] - lim.workspace_centre[a], r2 += d[a] * d[a];
+  for (int a = 0; a < 3; ++a) d[a] = h.p[a] - lim.workspace_center[a], r2 += d[a] * d[a];
   const double r = std::sqrt(r2);
   if (r <= lim.workspace_radius) return false;
   const double u[3] = {d[0] / r, d[1] / r, d[2] / r};
   const double vout = h.v[0] * u[0] + h.v[1] * u[1] + h.v[2] * u[2];
   for (int a = 0; a < 3; ++a) {
-    h.p[a] = lim.workspace_centre[a] + u[a] * lim.workspace_radius;
+    h.p[a] = lim.workspace_center[a] + u[a] * lim.workspace_radius;
     if (vout > 0) h.v[a] -= vout * u[a];
   }
   return true;
@@ -85,10 +85,10 @@ vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell,
   *out = nullptr;
   if (!config || !shell || !(config->dt > 0) || !std::isfinite(config->dt) ||
       !(config->contact_stiffness >= 0) || !std::isfinite(config->contact_stiffness) ||
-      config->depth_mode > VS_DEPTH_TRILINEAR || !finite(&config->limits.max_force, 4) ||
-      !(config->limits.max_force > 0) || !(config->limits.max_torque > 0) ||
-      !(config->limits.max_stiffness > 0) || config->limits.max_force_rate < 0 ||
-      !finite(&config->coupling.k_t, 4))
+      config->depth_mode > VS_DEPTH_TRILINEAR || config->kernel > VS_KERNEL_SIMD ||
+      !finite(&config->limits.max_force, 4) || !(config->limits.max_force > 0) ||
+      !(config->limits.max_torque > 0) || !(config->limits.max_stiffness > 0) ||
+      config->limits.max_force_rate < 0 || !finite(&config->coupling.k_t, 4))
     return VS_ERR_INVALID_ARGUMENT;
   // An admittance handle, if given, must be a body whose explicit damping is stable at this step.
   const vs_handle_body& hb = config->handle;
@@ -119,7 +119,7 @@ vs_status vs_sim_create(const vs_sim_config* config, const vs_pointshell* shell,
   }
   // The contacts at their stiffest must not make the step unstable either: with every point pushing, point i
   // adds at most k_v / N to the translational stiffness and k_v |r_i|^2 / N to the rotational one (r_i from
-  // the centre of mass), so k_v and k_v mean(|r|^2) bound them.
+  // the center of mass), so k_v and k_v mean(|r|^2) bound them.
   double r2 = 0;
   for (uint32_t i = 0; i < shell->point_count; ++i)
     for (int a = 0; a < 3; ++a) {
@@ -214,7 +214,7 @@ vs_status vs_sim_tick(vs_sim* sim, const vs_body_state* handle, vs_sim_output* o
   // Every other tick the shell last to first: a tick starts with what the one before read last, in cache.
   const vs_contact_params params{sim->config.contact_stiffness, sim->config.depth_mode,
                                  sim->config.point_budget,
-                                 (sim->ticks++ & 1) ? uint32_t(VS_CONTACT_REVERSE) : 0u};
+                                 (sim->ticks++ & 1) ? uint32_t(VS_CONTACT_REVERSE) : 0u, sim->config.kernel};
   vs_pose shell_pose;
   std::memcpy(shell_pose.p, shell_t, sizeof shell_pose.p);
   std::memcpy(shell_pose.q, st.q, sizeof shell_pose.q);

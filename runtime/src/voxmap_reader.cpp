@@ -144,7 +144,7 @@ float vs_voxmap_sample_trilinear(const vs_voxmap* m, const double p[3]) {
   for (int a = 0; a < 3; ++a) {
     double u = (p[a] - m->origin[a]) / m->voxel_size;
     if (!(u >= 0.0 && u <= double(m->dims[a]))) return float(m->value_min);
-    double c = u - 0.5;  // centre coordinates
+    double c = u - 0.5;  // center coordinates
     double hi = double(m->dims[a] - 1);
     if (c < 0) c = 0;
     if (c > hi) c = hi;

@@ -1,13 +1,21 @@
 /* voxshell runtime: Voxmap-PointShell contact forces between one point shell and one voxmap.
  *
- * The force on one point (McNeely, Puterbaugh & Troy 1999; lecture "The Force Acting on one Point"): the
- * shell point P_i with inward normal n_i is carried by the shell's pose into the voxmap's frame; the voxel
- * that holds it gives the depth of its centre c (positive inside the obstacle), and the depth of the point
- * itself is d_i = depth(c) + (c - P_i) . n_i     (nearest mode: deeper along -n_i means more depth) d_i =
- * trilinear depth at P_i          (trilinear mode: continuous in P_i) A point with d_i > 0 is in contact and
- * contributes F_i = k d_i n_i, and the torque (P_i - C) x F_i about the shell's centre of mass C (in the
- * voxmap's frame). Depth saturates at the voxmap's stored band: it never grows past what the file holds.
- * Points outside the grid, and in the far exterior, contribute nothing.
+ * The force on one point (McNeely, Puterbaugh & Troy 1999; the lecture's "The Force Acting on one Point").
+ * The shell point P_i, with inward unit normal n_i, is carried by the shell's pose into the voxmap's frame.
+ * Its depth d_i (positive inside the obstacle) is, in nearest mode,
+ *
+ *     d_i = depth(c) + (c - P_i) . n_i
+ *
+ * with c the center of the voxel that holds P_i and depth(c) the value stored there: the depth of the plane
+ * through c normal to n_i, so that moving P_i along -n_i adds depth continuously within the voxel. In
+ * trilinear mode d_i is the trilinear interpolation of the stored depths at P_i (continuous everywhere).
+ * A point with d_i > 0 is in contact and contributes
+ *
+ *     F_i = k d_i n_i,      M_i = (P_i - C) x F_i
+ *
+ * with C the shell's center of mass (voxmap frame); the result is their sums. Depth saturates at the voxmap's
+ * stored band: it never grows past what the file holds. Points outside the grid, and in the far exterior,
+ * contribute nothing.
  *
  * Contracts
  * - Units: SI when the files are (metres, newtons, N/m for k); frames: the result is in the voxmap's frame.
@@ -20,15 +28,15 @@
  * points above it that are evaluated one by one are the small clusters met on the way. The hierarchy is
  * coarse to fine, so a larger budget refines the answer; `represented` says how many points were stood in
  * for. The counting pass costs one more culling walk (no point reads).
- * - Kernels: the points are evaluated 16 at a time with AVX-512 where the CPU has it (float arithmetic,
- * depths within about 1e-5 voxel of the double-precision scalar kernel), else by the portable scalar kernel
- * (double). With the shell's compact blocks attached (vs_pointshell_attach_blocks) the SIMD kernel reads
- * their 16-bit rounding of the points instead (see vs_pointshell_block); with the voxmap's bricks attached
- * (vs_voxmap_attach_bricks), the same values in an order that a surface touches fewer cache lines and pages
- * of. For a shell of 100k points against a 256^3 grid the two together take half the time of the files'
- * layouts (1.2-1.3 ns a point on one core, benchmarks/RESULTS.md); flip VS_CONTACT_REVERSE every tick too.
- * With the voxmap's clearance attached (vs_voxmap_attach_clearance) the walk also skips clusters in the
- * grid's far exterior that are larger than the stored band.
+ * - Kernels (params->kernel): a SIMD kernel evaluates the points 16 at a time where the CPU has one
+ *   (vs_cpu_isa(); float arithmetic, depths within about 1e-5 voxel of the scalar kernel), else the portable
+ *   scalar kernel does (double). With the shell's compact blocks attached (vs_pointshell_attach_blocks) the
+ *   SIMD kernel reads their 16-bit rounding of the points instead (see vs_pointshell_block); with the
+ *   voxmap's bricks attached (vs_voxmap_attach_bricks), the same values in an order that a surface touches
+ *   fewer cache lines and pages of: for a large voxmap the two together halve a tick. Flip
+ *   VS_CONTACT_REVERSE every tick too. With the voxmap's clearance attached (vs_voxmap_attach_clearance) the
+ *   walk also skips clusters in the grid's far exterior that are larger than the stored band.
+ * - Cost: O(points read), plus the culling walk over the hierarchy's clusters near the obstacle.
  * - No allocation, locking, exceptions or logging; reentrant; the voxmap and shell views are only read.
  */
 #ifndef VOXSHELL_CONTACT_H
@@ -60,11 +68,18 @@ enum {
   VS_CONTACT_REVERSE = 1u
 };
 
+typedef enum vs_contact_kernel_kind {
+  VS_KERNEL_AUTO = 0,   /* the widest the CPU runs (the default) */
+  VS_KERNEL_SCALAR = 1, /* portable, double precision */
+  VS_KERNEL_SIMD = 2    /* the SIMD kernel when the CPU has one (vs_cpu_isa()); else as AUTO */
+} vs_contact_kernel_kind;
+
 typedef struct vs_contact_params {
   double stiffness;      /* k, force per unit depth per point (N/m) */
   uint32_t depth_mode;   /* vs_depth_mode */
   uint32_t point_budget; /* 0: every point; else at most about this many point reads (see below) */
   uint32_t flags;        /* VS_CONTACT_* bits, 0 for none; other bits are VS_ERR_INVALID_ARGUMENT */
+  uint32_t kernel;       /* vs_contact_kernel_kind (0: VS_KERNEL_AUTO); others are VS_ERR_INVALID_ARGUMENT */
 } vs_contact_params;
 
 typedef struct vs_contact_result {
@@ -96,13 +111,13 @@ VS_API vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshell* s
 VS_API void vs_contact_accumulate(vs_contact_result* sum, const vs_contact_result* part);
 
 /* One pair with both objects posed in a common world frame: the shell's frame at shell_pose, the voxmap's at
- * map_pose. Force and torque (about the shell's centre of mass) in the world frame. */
+ * map_pose. Force and torque (about the shell's center of mass) in the world frame. */
 VS_API vs_status vs_contact_posed(const vs_voxmap* map, const vs_pose* map_pose, const vs_pointshell* shell,
                                   const vs_pose* shell_pose, const vs_contact_params* params,
                                   vs_contact_result* out);
 
 /* A scene: every shell against every voxmap, all posed in the world. per_shell[s] (shell_count entries,
- * caller owned) receives the sum over voxmaps of the wrench on shell s, world frame, torque about its centre
+ * caller owned) receives the sum over voxmaps of the wrench on shell s, world frame, torque about its center
  * of mass. A pair whose shell's bounding sphere misses the voxmap's grid box is culled before any point is
  * read, and counted in *culled_pairs (may be null). A dynamic object that is both a shell and a voxmap must
  * not be paired with itself: give it as a shell and leave its own voxmap out of that call. Allocation-free,
@@ -112,17 +127,17 @@ VS_API vs_status vs_contact_scene(const vs_voxmap* const* maps, const vs_pose* m
                                   uint32_t shell_count, const vs_contact_params* params,
                                   vs_contact_result* per_shell, uint32_t* culled_pairs);
 
-typedef enum vs_contact_kernel_kind {
-  VS_KERNEL_AUTO = 0,   /* the widest the CPU runs (the default) */
-  VS_KERNEL_SCALAR = 1, /* portable, double precision */
-  VS_KERNEL_SIMD = 2    /* AVX-512 (F, DQ) when available; else as AUTO */
-} vs_contact_kernel_kind;
+/* The kernel a call with these params evaluates this shell against this voxmap with: VS_KERNEL_SCALAR or
+ * VS_KERNEL_SIMD (SIMD needs a CPU with one, fewer than 2^31 voxels, and bricks, when attached, that it can
+ * index). O(1). */
+VS_API uint32_t vs_contact_kernel_for(const vs_voxmap* map, const vs_pointshell* shell,
+                                      const vs_contact_params* params);
 
-/* Chooses the kernel for every later vs_contact_pair() in the process (for tests and benchmarks; not while a
- * tick runs on another thread). Returns the kernel now in effect, VS_KERNEL_SCALAR or VS_KERNEL_SIMD. */
-VS_API uint32_t vs_contact_set_kernel(uint32_t kernel);
-/* The kernel in effect, VS_KERNEL_SCALAR or VS_KERNEL_SIMD. */
-VS_API uint32_t vs_contact_kernel(void);
+/* x_out = R(q) x + p for the pose's unit quaternion (q normalised here), and the rotation alone: for a
+ * driver's own frames, with the rotation the contact functions use. VS_ERR_INVALID_ARGUMENT (outputs zeroed)
+ * for a null pointer or a zero or non-finite quaternion. */
+VS_API vs_status vs_pose_apply(const vs_pose* pose, const double x[3], double x_out[3]);
+VS_API vs_status vs_pose_rotate(const vs_pose* pose, const double v[3], double v_out[3]);
 
 #ifdef __cplusplus
 }

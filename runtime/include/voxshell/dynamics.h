@@ -17,10 +17,10 @@
  * w x J w at a constant step dt, by semi-implicit (symplectic) Euler: velocities first, then the pose with
  * the new velocities; the orientation is a unit quaternion, turned by the exact rotation of the new angular
  * velocity and renormalised every step; Euler's equations are applied in the body frame with the body's
- * inertia tensor about its centre of mass, the gyroscopic term implicitly (one Newton step), so a tumbling
+ * inertia tensor about its center of mass, the gyroscopic term implicitly (one Newton step), so a tumbling
  * body gains no energy.
  *
- * Contracts: SI units (m, kg, s, N, N m, rad); poses are the centre of mass in the world and the orientation
+ * Contracts: SI units (m, kg, s, N, N m, rad); poses are the center of mass in the world and the orientation
  * (w, x, y, z) mapping body to world. No allocation, locking, exceptions or logging; reentrant. A non-finite
  * input leaves the state unchanged and returns VS_ERR_INVALID_ARGUMENT.
  */
@@ -40,11 +40,11 @@ typedef struct vs_coupling {
 
 typedef struct vs_body {
   double mass;          /* kg, > 0 */
-  double inertia[3][3]; /* body frame, about the centre of mass, kg m^2, symmetric positive definite */
+  double inertia[3][3]; /* body frame, about the center of mass, kg m^2, symmetric positive definite */
 } vs_body;
 
 typedef struct vs_body_state {
-  double p[3]; /* centre of mass, world */
+  double p[3]; /* center of mass, world */
   double q[4]; /* orientation, unit quaternion w, x, y, z: body to world */
   double v[3]; /* linear velocity, world */
   double w[3]; /* angular velocity, world */
@@ -67,7 +67,7 @@ VS_API vs_status vs_coupling_defaults(const vs_body* body, double max_stiffness,
 VS_API vs_status vs_coupling_stable(const vs_body* body, const vs_coupling* coupling, double k_t_extra,
                                     double k_r_extra, double dt);
 
-/* One step of dt seconds under the total force and torque (world frame, about the centre of mass). */
+/* One step of dt seconds under the total force and torque (world frame, about the center of mass). */
 VS_API vs_status vs_body_step(const vs_body* body, vs_body_state* state, const double force[3],
                               const double torque[3], double dt);
 

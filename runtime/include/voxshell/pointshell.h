@@ -6,9 +6,9 @@
  * and a hierarchy of bounding spheres over the points.
  *
  * Contracts
- * - Frame and units: points, normals, the centre of mass and the inertia tensor are in the object's local
+ * - Frame and units: points, normals, the center of mass and the inertia tensor are in the object's local
  * frame, the coordinates of the source mesh, in its units (SI metres and kilograms when the mesh was in
- * metres and the density in kg/m^3). The inertia tensor is about the centre of mass: I = integral of (|r|^2 E
+ * metres and the density in kg/m^3). The inertia tensor is about the center of mass: I = integral of (|r|^2 E
  * - r r^T) dm.
  * - Normals point into the object. A point on a sharp edge or corner carries the normal of the face it was
  *   sampled from, never an average, so its force cannot flip direction as the object moves.
@@ -38,7 +38,7 @@ typedef enum vs_sampling { VS_SAMPLING_VOXEL = 0, VS_SAMPLING_POISSON = 1 } vs_s
 
 /* One cluster of the hierarchy, exactly as stored (48 bytes, little-endian). */
 typedef struct vs_pointshell_node {
-  float centre[3];
+  float center[3];
   float radius;
   uint32_t first, count;             /* points[first .. first + count) */
   uint32_t first_child, child_count; /* nodes[first_child .. first_child + child_count); 0 children: a leaf */
@@ -58,7 +58,7 @@ typedef struct vs_pointshell {
   double bbox_min[3], bbox_max[3]; /* of the points */
   double mass, volume, density;
   double center_of_mass[3];
-  double inertia[3][3];        /* about the centre of mass */
+  double inertia[3][3];        /* about the center of mass */
   double principal_moments[3]; /* ascending */
   double principal_axes[3][3]; /* row r: the unit axis of principal_moments[r]; right-handed */
   uint64_t source_hash;        /* XXH64 of the source mesh file's bytes */
@@ -75,7 +75,7 @@ typedef struct vs_pointshell {
 } vs_pointshell;
 
 /* One block of the compact layout: points 16 b .. 16 b + 15 (lanes past point_count are zero), 208 bytes.
- * q = P - C (C the centre of mass) is stored as q = origin + scale * q16, per block, so that it is within
+ * q = P - C (C the center of mass) is stored as q = origin + scale * q16, per block, so that it is within
  * scale / 2 (1 / 65534 of the block's extent) of the double-precision value; the unit normal as N = n16 /
  * 32767, within 1.6e-5 per component. */
 typedef struct vs_pointshell_block {
@@ -108,7 +108,7 @@ VS_API uint32_t vs_pointshell_subtrees(const vs_pointshell* shell, uint32_t at_l
  * across. Not needed for correctness. vs_pointshell_blocks_size() gives the bytes to provide (alignment slack
  * included); vs_pointshell_attach_blocks() fills `memory` and points shell->blocks into it. The memory must
  * outlive every use of the shell. VS_ERR_INVALID_ARGUMENT for a too small `size`, and for points 1e30 or
- * more from the centre of mass or normals longer than one (possible in a file opened without
+ * more from the center of mass or normals longer than one (possible in a file opened without
  * VS_VERIFY_PAYLOAD). */
 VS_API size_t vs_pointshell_blocks_size(const vs_pointshell* shell);
 VS_API vs_status vs_pointshell_attach_blocks(vs_pointshell* shell, void* memory, size_t size);

@@ -36,10 +36,10 @@ typedef struct vs_device_limits {
   double max_stiffness;  /* N/m: the largest spring the device renders stably at its rate */
   double max_force_rate; /* N/s: the largest change of the output per second (0: unlimited) */
   /* Workspace (as CHAI3D's cGenericHapticDevice describes one): a sphere of this radius (m) about
-   * workspace_centre in the world; 0: unbounded. A handle outside it is brought back to its surface
+   * workspace_center in the world; 0: unbounded. A handle outside it is brought back to its surface
    * (flagged). */
   double workspace_radius;
-  double workspace_centre[3];
+  double workspace_center[3];
 } vs_device_limits;
 
 /* Admittance-style devices (the device measures the user's wrench and is commanded to a pose): the handle is
@@ -65,7 +65,7 @@ typedef struct vs_sim_config {
    * are created with the sim and spin between ticks (no sleeping, no locks): give them cores of their own.
    * With a point budget the contacts run on the ticking thread alone. */
   uint32_t threads;
-  uint32_t reserved;
+  uint32_t kernel; /* vs_contact_params.kernel: VS_KERNEL_AUTO (0), or a kernel forced, for measurements */
 } vs_sim_config;
 
 typedef struct vs_sim_output {
@@ -84,7 +84,7 @@ typedef struct vs_sim_output {
 typedef struct vs_sim vs_sim;
 
 /* The shell's mass properties give the body (mass, inertia rotated into the shell's frame is the body frame:
- * the object's pose is that of the shell's frame, placed so that its centre of mass is at object.p). */
+ * the object's pose is that of the shell's frame, placed so that its center of mass is at object.p). */
 /* A zero coupling takes vs_coupling_defaults() at the device's max_stiffness, capped at a natural frequency
  * of 1/(2 dt) for the body. The coupling with the contacts at their stiffest must pass vs_coupling_stable()
  * at dt; a configuration that does not is refused with VS_ERR_UNSTABLE (lower contact_stiffness, the

@@ -1,14 +1,14 @@
 /* voxshell runtime: read-only access to a compact voxmap (.vxm) file.
  *
  * The voxmap is the static half of the Voxmap-PointShell method (McNeely, Puterbaugh & Troy, SIGGRAPH 1999):
- * a regular grid whose voxels store the signed distance from their centre to the obstacle's surface.
+ * a regular grid whose voxels store the signed distance from their center to the obstacle's surface.
  *
  * Contracts
  * - Sign: positive inside the solid (penetration depth), negative outside, in the units of the source mesh
  *   (SI metres when the mesh was in metres). Values beyond the bands are clamped: inside to +band_in voxels,
  *   outside to -band_out voxels; a point outside the grid reads as value_min (the far exterior).
  * - Geometry: voxel (i,j,k) spans origin + [i,i+1]x[j,j+1]x[k,k+1] * voxel_size; its value is the signed
- * distance at its centre origin + (i+0.5, j+0.5, k+0.5) * voxel_size. Values are stored x fastest, then y,
+ * distance at its center origin + (i+0.5, j+0.5, k+0.5) * voxel_size. Values are stored x fastest, then y,
  * then z.
  * - Memory: the caller owns the file bytes (read or memory-mapped) and keeps them alive and unchanged while
  * the vs_voxmap that views them is used. Nothing here allocates, locks, throws or logs; all functions are
@@ -135,7 +135,7 @@ VS_API vs_voxel_class vs_voxmap_class(const vs_voxmap* map, uint32_t i, uint32_t
 /* Value of the voxel that contains p (mesh units); value_min outside the grid or for a non-finite p. */
 VS_API float vs_voxmap_sample_nearest(const vs_voxmap* map, const double p[3]);
 
-/* Trilinear interpolation between voxel centres (clamped to the outermost centres); value_min outside the
+/* Trilinear interpolation between voxel centers (clamped to the outermost centers); value_min outside the
  * grid or for a non-finite p. */
 VS_API float vs_voxmap_sample_trilinear(const vs_voxmap* map, const double p[3]);
 

@@ -26,7 +26,7 @@
 #define VS_VPS_OFF_VOLUME 112u            /* f64 */
 #define VS_VPS_OFF_DENSITY 120u           /* f64 */
 #define VS_VPS_OFF_CENTER_OF_MASS 128u    /* f64[3] */
-#define VS_VPS_OFF_INERTIA 152u           /* f64[9], row-major, about the centre of mass */
+#define VS_VPS_OFF_INERTIA 152u           /* f64[9], row-major, about the center of mass */
 #define VS_VPS_OFF_PRINCIPAL_MOMENTS 224u /* f64[3], ascending */
 #define VS_VPS_OFF_PRINCIPAL_AXES 248u    /* f64[9], row r = unit axis of moment r, right-handed */
 #define VS_VPS_OFF_SOURCE_HASH 320u       /* u64 */

@@ -1,4 +1,4 @@
-#include "voxelizer/openvdb_reference.h"
+#include "benchmarks/openvdb_reference.h"
 
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/MeshToVolume.h>

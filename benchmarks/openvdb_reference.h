@@ -1,6 +1,6 @@
 // OpenVDB's mesh-to-volume conversion (tools::meshToSignedDistanceField, Museth 2013 "VDB", and the mesh
 // conversion of OpenVDB's tools/MeshToVolume.h) on one of our grids, as the reference row of the benchmarks:
-// index (i,j,k) at our voxel centre, the whole interior, the same exterior band. Values come back in our sign
+// index (i,j,k) at our voxel center, the whole interior, the same exterior band. Values come back in our sign
 // convention (positive inside, mesh units). Kept in this one translation unit: OpenVDB's headers are heavy.
 #pragma once
 #include "core/grid_vector.h"

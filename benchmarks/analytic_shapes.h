@@ -1,4 +1,4 @@
-// Analytic meshes with known distances, for tests and for the stability bench (cli/bench_stability.cpp): a
+// Analytic meshes with known distances, for the tests and the benchmarks' synthetic scenes: a
 // box, an icosphere, and the box's exact signed distance.
 #pragma once
 #include <algorithm>
@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "formats/mesh.h"
+#include "core/triangle_mesh.h"
 
 namespace voxshell::shapes {
 
@@ -30,7 +30,7 @@ inline void append(TriangleMesh& a, const TriangleMesh& b) {
 }
 
 // Icosphere: icosahedron subdivided `level` times, vertices projected on the sphere; outward-oriented.
-inline TriangleMesh make_icosphere(Vec3 centre, double radius, int level) {
+inline TriangleMesh make_icosphere(Vec3 center, double radius, int level) {
   const double t = (1 + std::sqrt(5.0)) / 2;
   std::vector<Vec3> v = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
                          {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
@@ -60,8 +60,33 @@ inline TriangleMesh make_icosphere(Vec3 centre, double radius, int level) {
     f = std::move(g);
   }
   TriangleMesh m;
-  for (auto& p : v) m.vertices.push_back(centre + p * radius);
+  for (auto& p : v) m.vertices.push_back(center + p * radius);
   m.triangles = f;
+  return m;
+}
+
+// Octahedron subdivided `level` times (each triangle into four), vertices projected on the unit sphere:
+// 8 * 4^level triangles, outward-oriented (the runtime benchmark's shell).
+inline TriangleMesh make_octasphere(int level) {
+  TriangleMesh m;
+  m.vertices = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  m.triangles = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  for (int l = 0; l < level; ++l) {
+    std::vector<std::array<uint32_t, 3>> next;
+    for (const auto& t : m.triangles) {
+      uint32_t mid[3];
+      for (int e = 0; e < 3; ++e) {
+        const Vec3 p = m.vertices[t[e]] + m.vertices[t[(e + 1) % 3]];
+        mid[e] = uint32_t(m.vertices.size());
+        m.vertices.push_back(p / norm(p));
+      }
+      next.push_back({t[0], mid[0], mid[2]});
+      next.push_back({mid[0], t[1], mid[1]});
+      next.push_back({mid[2], mid[1], t[2]});
+      next.push_back({mid[0], mid[1], mid[2]});
+    }
+    m.triangles = std::move(next);
+  }
   return m;
 }
 
