@@ -1,9 +1,9 @@
 // voxshell check MESH [--json]: is this mesh fit to voxelize? (core/mesh_check.h)
 #include <cstdio>
-#include <nlohmann/json.hpp>
 
 #include "cli/common.h"
 #include "core/mesh_check.h"
+#include "formats/describe.h"
 #include "formats/mesh.h"
 
 namespace voxshell::cli {
@@ -13,26 +13,8 @@ int run_check(const std::string& path, bool json) {
   auto mesh = load_mesh(path);
   if (!mesh.ok()) return fail(mesh.status());
   const MeshCheck c = check_mesh(mesh.value());
-  nlohmann::json j;
-  j["kind"] = "mesh";
-  j["file"] = path;
-  j["triangles"] = c.triangles;
-  j["vertices"] = c.vertices;
-  j["polygons_triangulated"] = mesh->polygons_triangulated;
-  j["bbox"] = {{"min", {c.bbox_min.x, c.bbox_min.y, c.bbox_min.z}},
-               {"max", {c.bbox_max.x, c.bbox_max.y, c.bbox_max.z}}};
-  j["components"] = c.components;
-  j["watertight"] = c.watertight;
-  j["boundary_edges"] = c.boundary_edges;
-  j["non_manifold_edges"] = c.non_manifold_edges;
-  j["inconsistent_orientation_edges"] = c.inconsistent_edges;
-  j["degenerate_triangles"] = c.degenerate_triangles;
-  j["duplicate_triangles"] = c.duplicate_triangles;
-  j["self_intersecting_pairs"] = c.self_intersecting_pairs;
-  j["self_intersecting_triangles"] = c.self_intersecting_triangles;
-  j["volume"] = c.watertight ? nlohmann::json(c.volume) : nlohmann::json(nullptr);
   if (json) {
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", describe_mesh_check(path, mesh.value(), c).dump(2).c_str());
     return 0;
   }
   std::printf("%s: %llu triangles, %llu vertices, %llu components\n", path.c_str(),

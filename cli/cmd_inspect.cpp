@@ -1,10 +1,10 @@
 // voxshell inspect FILE [--json]: what a voxshell file (voxmap or point shell) holds.
 #include <cstdio>
 #include <cstring>
-#include <nlohmann/json.hpp>
 
 #include "cli/common.h"
 #include "formats/atomic_file.h"
+#include "formats/describe.h"
 #include "voxelizer/voxelize.h"
 #include "voxshell/pointshell.h"
 #include "voxshell/voxmap.h"
@@ -17,36 +17,9 @@ int inspect_pointshell(const std::string& path, const std::string& bytes, bool j
   vs_pointshell s;
   const vs_status st = vs_pointshell_open(bytes.data(), bytes.size(), VS_VERIFY_PAYLOAD, &s);
   if (st != VS_OK) return fail(path + ": " + vs_status_message(st) + " (not a valid .vps point shell)");
-  auto vec = [](const double* v) { return nlohmann::json{v[0], v[1], v[2]}; };
-  nlohmann::json j;
-  j["kind"] = "pointshell";
-  j["version"] = s.version;
-  j["points"] = s.point_count;
-  j["method"] = s.method == VS_SAMPLING_VOXEL ? "voxel" : "poisson";
-  j["spacing"] = s.spacing;
-  j["coverage"] = s.coverage;
-  j["surface_error"] = s.surface_error;
-  j["bbox"] = {vec(s.bbox_min), vec(s.bbox_max)};
-  j["mass"] = s.mass;
-  j["volume"] = s.volume;
-  j["density"] = s.density;
-  j["mass_from"] = s.flags & VS_VPS_FLAG_CLOSED_MESH ? "closed mesh" : "voxelization";
-  j["center_of_mass"] = vec(s.center_of_mass);
-  j["inertia"] = {vec(s.inertia[0]), vec(s.inertia[1]), vec(s.inertia[2])};
-  j["principal_moments"] = vec(s.principal_moments);
-  j["principal_axes"] = {vec(s.principal_axes[0]), vec(s.principal_axes[1]), vec(s.principal_axes[2])};
-  j["hierarchy_nodes"] = s.node_count;
-  char hash[24];
-  std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)s.source_hash);
-  j["source_hash"] = hash;
-  j["file_bytes"] = bytes.size();
-  try {
-    j["build_params"] = nlohmann::json::parse(std::string(s.build_params, s.build_params_size));
-  } catch (const std::exception&) {
-    j["build_params"] = std::string(s.build_params, s.build_params_size);
-  }
+  const std::string hash = hex64(s.source_hash);
   if (json) {
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", describe_pointshell(s, bytes.size()).dump(2).c_str());
     return 0;
   }
   std::printf("%s: point shell v%u, %u points (%s sampling), spacing %.9g\n", path.c_str(), s.version,
@@ -65,8 +38,8 @@ int inspect_pointshell(const std::string& path, const std::string& bytes, bool j
                 s.inertia[r][1], s.inertia[r][2]);
   std::printf("  principal     %.9g %.9g %.9g\n", s.principal_moments[0], s.principal_moments[1],
               s.principal_moments[2]);
-  std::printf("  hierarchy     %u spheres\n  source hash   %s\n  built with    %.*s\n", s.node_count, hash,
-              int(s.build_params_size), s.build_params);
+  std::printf("  hierarchy     %u spheres\n  source hash   %s\n  built with    %.*s\n", s.node_count,
+              hash.c_str(), int(s.build_params_size), s.build_params);
   return 0;
 }
 
@@ -81,31 +54,9 @@ int run_inspect(const std::string& path, bool json) {
     return fail(path +
                 ": not a voxshell file (unknown magic bytes); expected a .vxm voxmap or a .vps point shell");
   if (st != VS_OK) return fail(path + ": " + vs_status_message(st) + " (not a valid .vxm voxmap)");
-  nlohmann::json j;
-  j["kind"] = "voxmap";
-  j["version"] = m.version;
-  j["dims"] = {m.dims[0], m.dims[1], m.dims[2]};
-  j["origin"] = {m.origin[0], m.origin[1], m.origin[2]};
-  j["voxel_size"] = m.voxel_size;
-  j["method"] = method_name(vs_method(m.method));
-  j["sign"] = m.sign_mode == VS_SIGN_FLOOD ? "flood" : "winding";
-  j["encoding"] = m.encoding == VS_ENCODING_F32 ? "f32" : "i16";
-  if (m.encoding == VS_ENCODING_I16) j["value_scale"] = m.value_scale;
-  j["band_in"] = m.band_in < 0 ? nlohmann::json(nullptr) : nlohmann::json(m.band_in);
-  j["band_out"] = m.band_out;
-  j["value_range"] = {m.value_min, m.value_max};
-  j["counts"] = {{"exterior", m.counts[0]}, {"surface", m.counts[1]}, {"interior", m.counts[2]}};
-  char hash[24];
-  std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)m.source_hash);
-  j["source_hash"] = hash;
-  j["file_bytes"] = bytes->size();
-  try {
-    j["build_params"] = nlohmann::json::parse(std::string(m.build_params, m.build_params_size));
-  } catch (const std::exception&) {
-    j["build_params"] = std::string(m.build_params, m.build_params_size);
-  }
+  const std::string hash = hex64(m.source_hash);
   if (json) {
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", describe_voxmap(m, bytes->size()).dump(2).c_str());
     return 0;
   }
   std::printf("%s: voxmap v%u, %ux%ux%u voxels of %.9g (%s, %s)\n", path.c_str(), m.version, m.dims[0],
@@ -122,7 +73,8 @@ int run_inspect(const std::string& path, bool json) {
   std::printf("  values        %.9g .. %.9g\n", m.value_min, m.value_max);
   std::printf("  voxels        exterior %llu, surface %llu, interior %llu\n", (unsigned long long)m.counts[0],
               (unsigned long long)m.counts[1], (unsigned long long)m.counts[2]);
-  std::printf("  source hash   %s\n  built with    %.*s\n", hash, int(m.build_params_size), m.build_params);
+  std::printf("  source hash   %s\n  built with    %.*s\n", hash.c_str(), int(m.build_params_size),
+              m.build_params);
   return 0;
 }
 

@@ -57,12 +57,7 @@ int run_pointshell(const Args& a) {
     std::printf("  hierarchy     %zu spheres\n", s.nodes.size());
   }
   if (a.verbose) {
-    double total = 0;
-    for (const auto& [stage, sec] : rep.stage_seconds) {
-      std::fprintf(stderr, "  %-18s %8.3f s\n", stage.c_str(), sec);
-      total += sec;
-    }
-    std::fprintf(stderr, "  %-18s %8.3f s\n", "total", total);
+    print_stage_seconds(rep.stage_seconds);
   }
   return 0;
 }

@@ -52,13 +52,10 @@ int run_voxelize(const Args& a) {
                 report.union_used ? " (union of overlapping parts)" : "");
   }
   if (a.verbose) {
-    double total = 0;
-    for (const auto& [stage, sec] : report.stage_seconds) {
-      std::fprintf(stderr, "  %-18s %8.3f s\n", stage.c_str(), sec);
-      total += sec;
-    }
-    std::fprintf(stderr, "  %-18s %8.3f s (memory estimate %.1f MiB)\n", "total", total,
-                 double(report.memory_estimate) / (1 << 20));
+    char estimate[64];
+    std::snprintf(estimate, sizeof estimate, " (memory estimate %.1f MiB)",
+                  double(report.memory_estimate) / (1 << 20));
+    print_stage_seconds(report.stage_seconds, estimate);
     if (report.leak_samples)
       std::fprintf(stderr, "  leak check: %llu of %llu sampled voxels disagree with the winding number\n",
                    (unsigned long long)report.leak_mismatches, (unsigned long long)report.leak_samples);

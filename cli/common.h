@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/progress.h"
+#include "core/stage_timer.h"
 #include "core/status.h"
 #include "core/warning.h"
 #include "voxshell/pointshell.h"
@@ -32,6 +33,9 @@ int open_voxmap_and_shell(const std::string& map_path, const std::string& shell_
 
 // "tx ty tz qw qx qy qz", exactly seven numbers.
 bool parse_pose(const std::string& text, vs_pose* pose);
+
+// Each stage's time on stderr, and their total (followed by `after_total`): what -v prints.
+void print_stage_seconds(const StageSeconds& stages, const std::string& after_total = "");
 
 // A progress callback that draws on stderr when it is a terminal, and stays silent otherwise.
 ProgressFn terminal_progress();

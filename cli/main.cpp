@@ -64,6 +64,15 @@ bool parse_pose(const std::string& text, vs_pose* pose) {
          !(in >> extra);
 }
 
+void print_stage_seconds(const StageSeconds& stages, const std::string& after_total) {
+  double total = 0;
+  for (const auto& [stage, sec] : stages) {
+    std::fprintf(stderr, "  %-18s %8.3f s\n", stage.c_str(), sec);
+    total += sec;
+  }
+  std::fprintf(stderr, "  %-18s %8.3f s%s\n", "total", total, after_total.c_str());
+}
+
 ProgressFn terminal_progress() {
   if (!::isatty(2)) return nullptr;
   return [](const std::string& stage, double f) {

@@ -10,9 +10,10 @@ add_library(voxshell_formats STATIC
   pointcloud_draco.cpp
   vdb_file.cpp
   png_image.cpp
+  describe.cpp
 )
 target_include_directories(voxshell_formats PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(voxshell_formats PUBLIC voxshell_core voxshell::runtime PRIVATE OpenMeshCore TinyGLTF::TinyGLTF draco::draco
+target_link_libraries(voxshell_formats PUBLIC voxshell_core voxshell::runtime nlohmann_json::nlohmann_json PRIVATE OpenMeshCore TinyGLTF::TinyGLTF draco::draco
   OpenVDB::openvdb)
 target_include_directories(voxshell_formats PRIVATE /usr/include/stb)
 voxshell_warnings(voxshell_formats)
