@@ -41,3 +41,22 @@ target_compile_definitions(voxshell_reference_tests PRIVATE VOXSHELL_MESH_DIR="$
   VOXSHELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 voxshell_warnings(voxshell_reference_tests)
 gtest_discover_tests(voxshell_reference_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT VOXSHELL_ISA=portable)
+
+# The examples (examples/), run on a voxmap and a point shell of the bundled spot that the CLI makes first.
+set(example_dir ${CMAKE_CURRENT_BINARY_DIR}/example_inputs)
+file(MAKE_DIRECTORY ${example_dir})
+add_test(NAME Examples.MakeVoxmap COMMAND voxshell voxelize ${PROJECT_SOURCE_DIR}/examples/spot.obj
+  -o ${example_dir}/spot.vxm --resolution 48 -q)
+add_test(NAME Examples.MakePointShell COMMAND voxshell pointshell ${PROJECT_SOURCE_DIR}/examples/spot.obj
+  -o ${example_dir}/spot.vps --points 3000 --mass 0.2 -q)
+set_tests_properties(Examples.MakeVoxmap Examples.MakePointShell PROPERTIES FIXTURES_SETUP example_inputs)
+add_test(NAME Examples.ContactForceC COMMAND contact_force_c ${example_dir}/spot.vxm ${example_dir}/spot.vps)
+set_tests_properties(Examples.ContactForceC PROPERTIES FIXTURES_REQUIRED example_inputs
+  PASS_REGULAR_EXPRESSION "contacts [1-9][0-9]* of 3[0-9][0-9][0-9] points")
+add_test(NAME Examples.HapticTickCpp COMMAND haptic_tick_cpp ${example_dir}/spot.vxm ${example_dir}/spot.vps)
+set_tests_properties(Examples.HapticTickCpp PROPERTIES FIXTURES_REQUIRED example_inputs
+  PASS_REGULAR_EXPRESSION "contacts [1-9]")
+
+# The runtime exports its API (VS_API) and nothing else: the list is runtime/exported_symbols.txt.
+add_test(NAME Runtime.ExportsOnlyTheApi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_exported_symbols.sh
+  $<TARGET_FILE:voxshell_runtime> ${PROJECT_SOURCE_DIR}/runtime/exported_symbols.txt)

@@ -53,6 +53,7 @@ TEST(Cli, HelpForEveryCommand) {
 }
 
 TEST(Cli, BadInputGivesOneLineNamingTheFileAndLeavesNoOutput) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   test::TempDir tmp;
   const std::string out = tmp.file("out.vxm");
   // Missing, empty, corrupt and wrong-format inputs.
@@ -99,6 +100,7 @@ TEST(Cli, BadInputGivesOneLineNamingTheFileAndLeavesNoOutput) {
 }
 
 TEST(Cli, VoxelizeInspectQuerySliceExport) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   test::TempDir tmp;
   const std::string vxm = tmp.file("spot.vxm");
   CliRun r = voxshell(tmp, "voxelize " + test::mesh_path("spot_triangulated.obj") + " -o " + vxm +
@@ -177,6 +179,7 @@ TEST(Cli, VoxelizeInspectQuerySliceExport) {
 }
 
 TEST(Cli, PointshellInspectExport) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   test::TempDir tmp;
   const std::string vps = tmp.file("spot.vps");
   CliRun r = voxshell(tmp, "pointshell " + test::mesh_path("spot_triangulated.obj") + " -o " + vps +
@@ -238,6 +241,7 @@ TEST(Cli, PointshellInspectExport) {
 }
 
 TEST(Cli, ForceGivesTheDocumentedJson) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   test::TempDir tmp;
   const std::string vxm = tmp.file("box.vxm"), vps = tmp.file("ball.vps");
   // The fandisk as the static object, spot as the dynamic one: they overlap around the origin.
@@ -292,6 +296,7 @@ TEST(Cli, ForceGivesTheDocumentedJson) {
 }
 
 TEST(Cli, SimulateAdmittanceDeviceAndTheRealTimeLoop) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   test::TempDir tmp;
   const std::string vxm = tmp.file("f.vxm"), vps = tmp.file("s.vps");
   ASSERT_EQ(
@@ -370,6 +375,7 @@ TEST(Cli, SimulateAdmittanceDeviceAndTheRealTimeLoop) {
 // the voxels shrink (median error at 64 below that at 16, in both depth modes; trilinear below nearest at
 // 64).
 TEST(Cli, BenchForcesRowsConvergeAsVoxelsShrink) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   test::TempDir tmp;
   CliRun r = voxshell(tmp, "bench forces " + test::mesh_path("fandisk.off") + " " +
                                test::mesh_path("spot_triangulated.obj") +
@@ -394,6 +400,7 @@ TEST(Cli, BenchForcesRowsConvergeAsVoxelsShrink) {
 }
 
 TEST(Cli, BenchAccuracyGivesTheDocumentedRows) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   test::TempDir tmp;
   CliRun r = voxshell(tmp, "bench accuracy " + test::mesh_path("fandisk.off") +
                                " --resolutions 24,40 --methods exact,edt,chamfer,chamfer5,openvdb --samples "
@@ -429,6 +436,7 @@ TEST(Cli, BenchAccuracyGivesTheDocumentedRows) {
 }
 
 TEST(Cli, OpenMeshWarnsOnStderr) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   test::TempDir tmp;
   const CliRun r = voxshell(tmp, "voxelize " + test::mesh_path("elephant-with-holes.off") + " -o " +
                                      tmp.file("e.vxm") + " --resolution 64");

@@ -263,6 +263,7 @@ TEST_P(Contact, CubeShellPressedIntoAFace) {
 }
 
 TEST_P(Contact, CullingNeverChangesTheResult) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   // The same scene with the hierarchy and with one flat leaf (nothing skipped) must agree exactly, for every
   // method.
   auto mesh = load_mesh(test::mesh_path("fandisk.off"));
@@ -305,6 +306,7 @@ TEST_P(Contact, CullingNeverChangesTheResult) {
 // VS_CONTACT_REVERSE visits the clusters, runs and spans last to first: the same points, so the same counts
 // and largest depth, and sums equal to the rounding of their order; with and without a point budget.
 TEST_P(Contact, ReverseOrderGivesTheSameResult) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   auto mesh = load_mesh(test::mesh_path("fandisk.off"));
   ASSERT_TRUE(mesh.ok());
   PointShellOptions o;
@@ -939,6 +941,7 @@ TEST(PointShellBlocks, HoldEveryPointWithinItsBlocksRounding) {
 // rounding, so a contact decision may differ only for a point within rounding of a voxel face or of zero
 // depth.
 TEST(ContactKernels, SimdAgreesWithScalar) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   if (set_test_kernel(VS_KERNEL_SIMD) != VS_KERNEL_SIMD) GTEST_SKIP() << "no SIMD kernel on this CPU";
   set_test_kernel(VS_KERNEL_AUTO);
   auto mesh = load_mesh(test::mesh_path("fandisk.off"));

@@ -44,6 +44,7 @@ const Expected kMeshes[] = {
 };
 
 TEST(SharedMeshes, EveryFileLoadsWithItsTrianglesAndBounds) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   for (const Expected& e : kMeshes) {
     auto m = load_mesh(mesh_path(e.file));
     ASSERT_TRUE(m.ok()) << m.status().message();
@@ -65,6 +66,7 @@ VoxmapData voxelize_ok(const TriangleMesh& mesh, VoxelizeOptions opt, VoxelizeRe
 }
 
 TEST(SharedMeshes, TheSameMeshInTwoFormatsGivesTheSameVoxmap) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   test::TempDir tmp;
   auto off = load_mesh(mesh_path("armadillo.off"));
   ASSERT_TRUE(off.ok());
@@ -83,6 +85,7 @@ TEST(SharedMeshes, TheSameMeshInTwoFormatsGivesTheSameVoxmap) {
 // built). The claim is checked here against the winding number itself: no voxel that the flood fill calls
 // exterior is inside by winding number.
 TEST(SharedMeshes, ClosedMeshesGiveNoLeakWarning) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   for (const char* f : {"armadillo.off", "spot_triangulated.obj", "fandisk.off", "lever.stl", "hinge.stl"}) {
     auto m = load_mesh(mesh_path(f));
     ASSERT_TRUE(m.ok());
@@ -108,6 +111,7 @@ TEST(SharedMeshes, ClosedMeshesGiveNoLeakWarning) {
 }
 
 TEST(SharedMeshes, HolesAreDetectedAndWindingSignClassifiesThem) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   auto m = load_mesh(mesh_path("elephant-with-holes.off"));
   ASSERT_TRUE(m.ok());
   VoxelizeOptions opt;
@@ -187,6 +191,7 @@ TEST(SharedMeshes, DracoReferencesOutOfRangeAreErrors) {
 }
 
 TEST(SharedMeshes, DegenerateTrianglesGiveNoNaN) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   for (const char* f : {"2CylinderEngine.glb", "2CylinderEngine.gltf"}) {
     auto m = load_mesh(mesh_path(f));
     ASSERT_TRUE(m.ok());
@@ -205,6 +210,7 @@ TEST(SharedMeshes, DegenerateTrianglesGiveNoNaN) {
 // An assembly's union boundary is cut into pieces by whichever threads are free; the voxmap must not depend
 // on them (the EDT takes its triangles from the pieces, so their order once decided equidistant ties).
 TEST(SharedMeshes, AssemblyVoxmapsDoNotDependOnThreads) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   auto m = load_mesh(mesh_path("cycloidal.ply"));
   ASSERT_TRUE(m.ok());
   VoxelizeOptions opt;
@@ -219,6 +225,7 @@ TEST(SharedMeshes, AssemblyVoxmapsDoNotDependOnThreads) {
 // Grid-local coordinates: a mesh far from the origin, or at a tiny scale, voxelizes like its centered or
 // rescaled copy.
 TEST(SharedMeshes, HugeOffsetsAndTinyScalesAreStable) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   auto twin = load_mesh(mesh_path("Generic_Twin_7081.1.t0_left.obj"));
   ASSERT_TRUE(twin.ok());
   TriangleMesh centered = twin.value();
@@ -242,6 +249,7 @@ TEST(SharedMeshes, HugeOffsetsAndTinyScalesAreStable) {
 }
 
 TEST(SharedMeshes, VxmAndVdbRoundTrips) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   test::TempDir tmp;
   auto m = load_mesh(mesh_path("spot_triangulated.obj"));
   ASSERT_TRUE(m.ok());
@@ -268,6 +276,7 @@ TEST(SharedMeshes, VxmAndVdbRoundTrips) {
 }
 
 TEST(SharedMeshes, CorruptFilesGiveErrorsNotCrashes) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   test::TempDir tmp;
   const char* sources[] = {"lever.stl",     "hinge.stl",           "spot_triangulated.obj", "fandisk.off",
                            "cycloidal.ply", "2CylinderEngine.glb", "2CylinderEngine.gltf"};

@@ -126,6 +126,7 @@ TEST(PointShell, CubeNormalsAreExactFaceNormalsAndPointInwards) {
 }
 
 TEST(PointShell, CoverageHoldsOnSharedMeshesAndCountFollowsTheArea) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   for (const char* name : {"armadillo.off", "fandisk.off", "lever.stl", "elephant-with-holes.off"}) {
     auto mesh = load_mesh(test::mesh_path(name));
     ASSERT_TRUE(mesh.ok());
@@ -254,6 +255,7 @@ TEST(MassProperties, OpenMeshFallsBackToItsVoxelization) {
 }
 
 TEST(PointShell, HierarchySpheresContainTheirPointsAndTileTheRanges) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   auto mesh = load_mesh(test::mesh_path("fandisk.off"));
   ASSERT_TRUE(mesh.ok());
   const PointShellData s =
@@ -478,6 +480,7 @@ TEST(PointShell, BadOptionsAreRefusedWithAReason) {
 }
 
 TEST(PointShell, PointsOptionGivesAboutThatMany) {
+  VOXSHELL_REQUIRE_SHARED_MESHES();
   auto mesh = load_mesh(test::mesh_path("spot_triangulated.obj"));
   ASSERT_TRUE(mesh.ok());
   for (vs_sampling method : {VS_SAMPLING_VOXEL, VS_SAMPLING_POISSON}) {

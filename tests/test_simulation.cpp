@@ -20,6 +20,7 @@
 #include "tests/test_scenes.h"
 #include "voxelizer/voxelize.h"
 #include "voxshell/haptic_loop.h"
+#include "voxshell/simulated_hand.hpp"
 #include "voxshell/simulation.h"
 #include "voxshell/voxshell.hpp"
 
@@ -558,6 +559,115 @@ TEST(Simulation, TheCppLayerOwnsAndForwards) {
       rt::contact(t.map, t.shell, vs_pose{{0, 0, -0.001}, {1, 0, 0, 0}}, 100, VS_DEPTH_NEAREST, &st);
   EXPECT_EQ(st, VS_OK);
   EXPECT_GT(r.force[2], 0);
+}
+
+// The C++ layer's owning views: a voxmap and a shell opened from bytes that are then gone, their layouts
+// attached by the policy (clearance always, bricks only above its size threshold, the shell's blocks), the
+// same forces as the C views over the original bytes; a corrupt file refused.
+TEST(Simulation, TheCppLayerOwnsItsBytesAndLayouts) {
+  Table t;
+  rt::Voxmap map;
+  rt::PointShell shell;
+  {
+    const std::string map_copy = t.map_bytes, shell_copy = t.shell_bytes;
+    ASSERT_EQ(map.open(map_copy.data(), map_copy.size()), VS_OK);
+    ASSERT_EQ(shell.open(shell_copy.data(), shell_copy.size()), VS_OK);
+  }
+  // The table's float values (200 x 200 x 50 voxels and the margins) are about 10 MB: bricks from 16 MB on
+  // leave them plain.
+  ASSERT_GT(map.view().voxel_count * 4, size_t(4) << 20);
+  ASSERT_LT(map.view().voxel_count * 4, size_t(16) << 20);
+  rt::LayoutPolicy above;
+  above.bricks_from_bytes = size_t(16) << 20;
+  ASSERT_EQ(map.attach_layouts(above), VS_OK);
+  ASSERT_EQ(shell.attach_layouts(above), VS_OK);
+  EXPECT_NE(map.view().clearance, nullptr);
+  EXPECT_EQ(map.view().bricks, nullptr);
+  EXPECT_NE(shell.view().blocks, nullptr);
+  ASSERT_EQ(map.attach_layouts(), VS_OK);  // the default: from 4 MB
+  EXPECT_NE(map.view().bricks, nullptr);
+  EXPECT_EQ(map.view().bricks_error, 0);
+  rt::Voxmap moved = std::move(map);
+  const vs_pose pose{{0, 0, -0.001}, {1, 0, 0, 0}};
+  const vs_contact_result a = rt::contact(moved.view(), shell.view(), pose, 100, VS_DEPTH_NEAREST, nullptr,
+                                          VS_KERNEL_SCALAR),
+                          b = rt::contact(t.map, t.shell, pose, 100, VS_DEPTH_NEAREST, nullptr,
+                                          VS_KERNEL_SCALAR);
+  EXPECT_GT(a.contacts, 0u);
+  EXPECT_EQ(a.contacts, b.contacts);
+  EXPECT_EQ(a.force[2], b.force[2]);
+  std::string corrupt = t.map_bytes;
+  corrupt[corrupt.size() / 2] ^= 1;
+  rt::Voxmap bad;
+  EXPECT_EQ(bad.open(corrupt.data(), corrupt.size()), VS_ERR_PAYLOAD_CHECKSUM);
+}
+
+// The simulated hand (voxshell/simulated_hand.hpp): its grip is a critically damped spring (a step of the
+// target is followed without more than a trace of overshoot, and reached), a steady rendered force F is
+// balanced where the spring pulls F back (offset F / K), the path is linear between waypoints and held
+// outside them, and the device callbacks route each tick without allocating.
+TEST(SimulatedHand, FollowsItsPathAndFeelsTheRenderedForce) {
+  const double m = 0.1, K = 300, dt = 1e-3;
+  vs_body_state start{};
+  start.q[0] = 1;
+  start.p[0] = 0.5;
+  rt::SimulatedHand step(start, {{0, {0.01, 0, 0}}}, m, K, dt);
+  double peak = 0;
+  const double zero[3] = {0, 0, 0};
+  for (int k = 1; k <= 400; ++k) {
+    step.rendered(k * dt, zero);
+    peak = std::max(peak, step.handle().p[0] - 0.5);
+  }
+  EXPECT_NEAR(step.handle().p[0] - 0.5, 0.01, 1e-4);  // 400 ms is 22 time constants of sqrt(m / K)
+  EXPECT_LT(peak, 0.01 * 1.01);
+
+  rt::SimulatedHand pushed(start, {{0, {0, 0, 0}}}, m, K, dt);
+  const double F[3] = {0, 0, 1.5};
+  for (int k = 1; k <= 2000; ++k) pushed.rendered(k * dt, F);
+  EXPECT_NEAR(pushed.handle().p[2], 1.5 / K, 1e-6);
+  double f[3];
+  pushed.user_force(2.0, f);
+  EXPECT_NEAR(f[2], -1.5, 1e-4);  // the user's hand holds against the device
+
+  rt::SimulatedHand path(start, {{1, {0, 0, 0}}, {2, {0.1, -0.2, 0.3}}}, m, K, dt);
+  double x[3];
+  path.target(0.5, x);
+  EXPECT_EQ(x[0], 0);
+  path.target(1.5, x);
+  EXPECT_NEAR(x[0], 0.05, 1e-15);
+  EXPECT_NEAR(x[1], -0.1, 1e-15);
+  EXPECT_NEAR(x[2], 0.15, 1e-15);
+  path.target(9, x);
+  EXPECT_NEAR(x[2], 0.3, 1e-15);
+
+  rt::SimulatedHand dev_hand(start, {{0, {0, 0.02, 0}}}, m, K, dt);
+  const vs_device imp = dev_hand.device(VS_DEVICE_IMPEDANCE), adm = dev_hand.device(VS_DEVICE_ADMITTANCE);
+  EXPECT_EQ(imp.user, &dev_hand);
+  EXPECT_EQ(adm.style, uint32_t(VS_DEVICE_ADMITTANCE));
+  const uint64_t before = g_allocations.load();
+  vs_body_state read{};
+  EXPECT_EQ(imp.read(imp.user, &read), 0);
+  EXPECT_EQ(read.p[0], 0.5);
+  imp.write(imp.user, zero, zero);  // one tick: the spring pulls towards +y
+  EXPECT_GT(dev_hand.handle().v[1], 0);
+  double user[3], torque[3];
+  EXPECT_EQ(adm.read_wrench(adm.user, user, torque), 0);
+  EXPECT_GT(user[1], 0);
+  EXPECT_EQ(torque[0], 0);
+  vs_body_state commanded = start;
+  commanded.p[1] = 0.02;
+  adm.write_pose(adm.user, &commanded);
+  EXPECT_EQ(dev_hand.handle().p[1], 0.02);
+  EXPECT_EQ(g_allocations.load(), before) << "a device callback allocated";
+
+  // holding(): the handle at the shell's center of mass, carried by the start pose.
+  vs_pointshell shell{};
+  shell.center_of_mass[0] = 1;
+  const double c = std::sqrt(0.5);
+  const vs_body_state h = rt::SimulatedHand::holding(vs_pose{{0, 0, 1}, {c, 0, 0, c}}, shell);
+  EXPECT_NEAR(h.p[0], 0, 1e-15);
+  EXPECT_NEAR(h.p[1], 1, 1e-15);
+  EXPECT_NEAR(h.p[2], 1, 1e-15);
 }
 
 }  // namespace

@@ -25,6 +25,17 @@ inline std::string mesh_path(const std::string& name) {
 }
 inline constexpr const char* kMeshDirHint =
     "the shared test meshes are missing; set VOXSHELL_MESH_DIR (environment or CMake cache) to their folder";
+inline bool have_shared_meshes() {
+  return std::filesystem::is_directory(mesh_dir());
+}
+
+// First statement of a test that reads the shared meshes: skips it, saying why, when they are absent.
+#define VOXSHELL_REQUIRE_SHARED_MESHES()                                                               \
+  do {                                                                                                 \
+    if (!::voxshell::test::have_shared_meshes())                                                       \
+      GTEST_SKIP() << ::voxshell::test::kMeshDirHint << " (looked in " << ::voxshell::test::mesh_dir() \
+                   << ")";                                                                             \
+  } while (0)
 
 // A fresh temporary folder per test, removed at the end.
 class TempDir {

@@ -91,10 +91,12 @@ typedef struct vs_loop vs_loop;
 /* sim and device must outlive the loop; rate_hz in (0, 100000]. */
 VS_API vs_status vs_loop_create(vs_sim* sim, const vs_device* device, double rate_hz, vs_loop** out);
 VS_API vs_status vs_loop_set_options(vs_loop* loop, const vs_loop_options* options);
-VS_API vs_status
-vs_loop_start(vs_loop* loop);            /* starts the thread; VS_ERR_INVALID_ARGUMENT if it runs already */
-VS_API void vs_loop_stop(vs_loop* loop); /* stops and joins the thread; the device gets a zero wrench last */
-VS_API void vs_loop_destroy(vs_loop* loop); /* stops first if needed */
+/* Starts the thread: VS_ERR_INVALID_ARGUMENT if it runs already, VS_ERR_SYSTEM if it could not start. */
+VS_API vs_status vs_loop_start(vs_loop* loop);
+/* Stops and joins the thread; the device gets a zero wrench last. */
+VS_API void vs_loop_stop(vs_loop* loop);
+/* Stops first if needed. */
+VS_API void vs_loop_destroy(vs_loop* loop);
 VS_API vs_status vs_loop_publish(vs_loop* loop, const vs_scene_update* update);
 VS_API vs_loop_stats vs_loop_get_stats(const vs_loop* loop);
 /* The latest simulation output (copied at the end of each tick through the same kind of triple buffer). */
