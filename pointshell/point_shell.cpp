@@ -64,19 +64,21 @@ StatusOr<TriangleMesh> usable_faces(const TriangleMesh& input, double* area) {
 Status spacing_and_count(const PointShellOptions& opt, double area, double* spacing, size_t* count) {
   *spacing = opt.spacing;
   *count = opt.points;
+  // The count a spacing asks for, in double: a tiny spacing asks for more than a size_t holds.
+  double wanted = double(*count);
   if (opt.method == VS_SAMPLING_POISSON) {
     if (*count == 0)
-      *count = size_t(std::ceil(2.0 * area / (std::sqrt(3.0) * *spacing * *spacing)));
+      wanted = std::ceil(2.0 * area / (std::sqrt(3.0) * *spacing * *spacing));
     else
       *spacing = poisson_spacing(area, double(*count));
   } else if (*spacing == 0) {
     *spacing = std::sqrt(kVoxelsPerArea * area / double(*count));
   }
-  const double expected =
-      opt.method == VS_SAMPLING_POISSON ? double(*count) : kVoxelsPerArea * area / (*spacing * *spacing);
+  const double expected = opt.method == VS_SAMPLING_POISSON ? wanted : kVoxelsPerArea * area / (*spacing * *spacing);
+  if (expected <= kMaxPoints && opt.method == VS_SAMPLING_POISSON) *count = size_t(wanted);
   if (!(expected <= kMaxPoints))
     return Status{Code::kTooLarge,
-                  "the spacing asks for about " + std::to_string(uint64_t(expected)) +
+                  "the spacing asks for about " + format_number(expected) +
                       " points (at most 50 million): use a larger spacing or fewer points",
                   opt.points > 0 ? "points" : "spacing"};
   return Status::Ok();

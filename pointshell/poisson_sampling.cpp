@@ -14,25 +14,24 @@ double poisson_spacing(double area, double count) {
   return 2.0 * std::sqrt(area / (2.0 * std::sqrt(3.0) * count));
 }
 
-namespace {}  // namespace
+namespace {
 
-StatusOr<std::vector<SurfaceSample>> poisson_samples(const TriangleMesh& mesh, size_t count, uint64_t seed,
-                                                     Progress& progress) {
-  // Candidates uniform by area: a triangle by its area (cumulative table), then a uniform point in it.
-  std::vector<double> cdf(mesh.triangles.size());
-  double area = 0;
-  for (size_t t = 0; t < cdf.size(); ++t) {
-    const auto& f = mesh.triangles[t];
-    area += 0.5 *
-            norm(cross(mesh.vertices[f[1]] - mesh.vertices[f[0]], mesh.vertices[f[2]] - mesh.vertices[f[0]]));
-    cdf[t] = area;
+// The elimination's weight of a neighbour at distance d, (1 - d / d_max)^8 (poisson_sampling.h): d_min limits
+// the weight of pairs closer than the sample count makes likely.
+struct Weight {
+  double d_min, d_max;
+  double operator()(double d) const {
+    const double x = 1 - std::max(d, d_min) / d_max;
+    const double x2 = x * x, x4 = x2 * x2;
+    return x4 * x4;
   }
-  if (!(area > 0)) return Status{Code::kInvalidInput, "the mesh has no area to sample"};
-  if (count == 0) return Status{Code::kInvalidInput, "no points requested"};
-  const size_t m = std::max<size_t>(5 * count, count + 1);
-  if (m > (size_t(1) << 31)) return Status{Code::kTooLarge, "too many points requested"};
-  // In chunks with their own generators (seeded from the seed and the chunk), so that the result does not
-  // depend on the number of threads.
+};
+
+// m candidates uniform by area: a triangle by its area (cumulative table cdf), then a uniform point in it; in
+// chunks with their own generators (seeded from the seed and the chunk), so that the result does not depend
+// on the number of threads.
+std::vector<SurfaceSample> candidates(const TriangleMesh& mesh, const std::vector<double>& cdf, double area,
+                                      size_t m, uint64_t seed) {
   std::vector<SurfaceSample> cand(m);
   constexpr size_t kChunk = 1 << 14;
   tbb::parallel_for(
@@ -52,54 +51,56 @@ StatusOr<std::vector<SurfaceSample>> poisson_samples(const TriangleMesh& mesh, s
           }
         }
       });
-  if (count >= m) return cand;
+  return cand;
+}
 
-  const double d_max = poisson_spacing(area, double(count));
-  const double d_min = d_max * (1 - std::pow(double(count) / double(m), 1.5)) * 0.65;
-  auto weight = [&](double d) {
-    const double x = 1 - std::max(d, d_min) / d_max;
-    const double x2 = x * x, x4 = x2 * x2;
-    return x4 * x4;
+// The candidates in Morton order of their cells of edge `cell`, so that neighbours have nearby indices and
+// the elimination's scattered updates stay in cache.
+void morton_order(std::vector<SurfaceSample>& cand, double cell) {
+  const size_t m = cand.size();
+  Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL};
+  for (const auto& c : cand) lo = vmin(lo, c.p);
+  auto spread = [](uint64_t v) {  // 21 bits to every third of 63
+    v &= 0x1FFFFF;
+    v = (v | v << 32) & 0x1F00000000FFFFull;
+    v = (v | v << 16) & 0x1F0000FF0000FFull;
+    v = (v | v << 8) & 0x100F00F00F00F00Full;
+    v = (v | v << 4) & 0x10C30C30C30C30C3ull;
+    v = (v | v << 2) & 0x1249249249249249ull;
+    return v;
   };
-  // Candidates in Morton order of their d_max cells, so that neighbours have nearby indices and the
-  // elimination's scattered updates stay in cache; then neighbours within d_max, through a grid of d_max
-  // cells.
-  {
-    Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL};
-    for (const auto& c : cand) lo = vmin(lo, c.p);
-    auto spread = [](uint64_t v) {  // 21 bits to every third of 63
-      v &= 0x1FFFFF;
-      v = (v | v << 32) & 0x1F00000000FFFFull;
-      v = (v | v << 16) & 0x1F0000FF0000FFull;
-      v = (v | v << 8) & 0x100F00F00F00F00Full;
-      v = (v | v << 4) & 0x10C30C30C30C30C3ull;
-      v = (v | v << 2) & 0x1249249249249249ull;
-      return v;
-    };
-    std::vector<std::pair<uint64_t, uint32_t>> key(m);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, m, 4096), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t i = r.begin(); i != r.end(); ++i) {
-        const Vec3 q = (cand[i].p - lo) / d_max;
-        key[i] = {spread(uint64_t(q.x)) | spread(uint64_t(q.y)) << 1 | spread(uint64_t(q.z)) << 2,
-                  uint32_t(i)};
-      }
-    });
-    std::sort(key.begin(), key.end());
-    std::vector<SurfaceSample> sorted(m);
-    for (size_t k = 0; k < m; ++k) sorted[k] = cand[key[k].second];
-    cand.swap(sorted);
-  }
+  std::vector<std::pair<uint64_t, uint32_t>> key(m);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, m, 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      const Vec3 q = (cand[i].p - lo) / cell;
+      key[i] = {spread(uint64_t(q.x)) | spread(uint64_t(q.y)) << 1 | spread(uint64_t(q.z)) << 2, uint32_t(i)};
+    }
+  });
+  std::sort(key.begin(), key.end());
+  std::vector<SurfaceSample> sorted(m);
+  for (size_t k = 0; k < m; ++k) sorted[k] = cand[key[k].second];
+  cand.swap(sorted);
+}
+
+// Every candidate's neighbours within d_max and its summed weight, through a grid of d_max cells: the lists
+// in one flat array (candidate i's are near[start[i] .. start[i + 1])), found in parallel per chunk of
+// candidates into the chunk's buffer, then placed in candidate order.
+struct Neighbours {
+  std::vector<uint32_t> start;
+  std::vector<std::pair<uint32_t, float>> near;
+  std::vector<double> w;
+};
+Neighbours neighbours(const std::vector<SurfaceSample>& cand, const Weight& weight, Progress& progress) {
+  const size_t m = cand.size();
   std::vector<Vec3> pos(m);
   for (size_t i = 0; i < m; ++i) pos[i] = cand[i].p;
-  const PointGrid grid(pos, d_max);
-  // Neighbour lists in one flat array: found in parallel per chunk of candidates into the chunk's buffer,
-  // then placed in candidate order.
+  const PointGrid grid(pos, weight.d_max);
   constexpr size_t kNearChunk = 4096;
   const size_t chunks = (m + kNearChunk - 1) / kNearChunk;
   std::vector<std::vector<std::pair<uint32_t, float>>> found(chunks);
-  std::vector<uint32_t> start(m + 1, 0);
-  std::vector<double> w(m, 0.0);
-  progress.stage("sample elimination", m);
+  Neighbours n;
+  n.start.assign(m + 1, 0);
+  n.w.assign(m, 0.0);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t chunk = r.begin(); chunk != r.end(); ++chunk) {
       auto& buf = found[chunk];
@@ -107,31 +108,37 @@ StatusOr<std::vector<SurfaceSample>> poisson_samples(const TriangleMesh& mesh, s
       for (size_t i = chunk * kNearChunk; i < end; ++i) {
         const size_t before = buf.size();
         double wi = 0;
-        grid.for_each_within(pos[i], d_max, [&](uint32_t j, double d2) {
+        grid.for_each_within(pos[i], weight.d_max, [&](uint32_t j, double d2) {
           if (j == i) return;
           const float d = float(std::sqrt(d2));
           buf.emplace_back(j, d);
           wi += weight(d);
         });
-        w[i] = wi;
-        start[i + 1] = uint32_t(buf.size() - before);
+        n.w[i] = wi;
+        n.start[i + 1] = uint32_t(buf.size() - before);
       }
       progress.advance(end - chunk * kNearChunk);
     }
   });
-  for (size_t i = 0; i < m; ++i) start[i + 1] += start[i];
-  std::vector<std::pair<uint32_t, float>> near(start[m]);
+  for (size_t i = 0; i < m; ++i) n.start[i + 1] += n.start[i];
+  n.near.resize(n.start[m]);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t chunk = r.begin(); chunk != r.end(); ++chunk) {
-      std::copy(found[chunk].begin(), found[chunk].end(), near.begin() + start[chunk * kNearChunk]);
+      std::copy(found[chunk].begin(), found[chunk].end(), n.near.begin() + n.start[chunk * kNearChunk]);
       found[chunk] = {};
     }
   });
-  if (progress.cancelled()) return Status{Code::kCancelled, "cancelled while sampling"};
-  // Elimination, most crowded first, through a bucket queue: weights quantized to 2^16 levels, each level an
-  // intrusive list, so that a weight's fall is an O(1) move between lists and finding the most crowded
-  // candidate is a scan down from the last level used (weights only fall). Candidates within one level
-  // (1/65536 of the largest weight apart) go in a fixed order: the result is deterministic.
+  return n;
+}
+
+// Elimination down to `count`, most crowded first, through a bucket queue: weights quantized to 2^16 levels,
+// each level an intrusive list, so that a weight's fall is an O(1) move between lists and finding the most
+// crowded candidate is a scan down from the last level used (weights only fall). Candidates within one level
+// (1/65536 of the largest weight apart) go in a fixed order: the result is deterministic. Returns the
+// removed flags.
+std::vector<uint8_t> eliminate(Neighbours& n, const Weight& weight, size_t count) {
+  const size_t m = n.w.size();
+  std::vector<double>& w = n.w;
   constexpr uint32_t kLevels = 1u << 16;
   constexpr uint32_t kNil = 0xFFFFFFFFu;
   double w_top = 0;
@@ -161,8 +168,8 @@ StatusOr<std::vector<SurfaceSample>> poisson_samples(const TriangleMesh& mesh, s
     const uint32_t i = head[top];
     unlink(i);
     removed[i] = 1;
-    for (uint32_t k = start[i]; k < start[i + 1]; ++k) {
-      const auto [j, d] = near[k];
+    for (uint32_t k = n.start[i]; k < n.start[i + 1]; ++k) {
+      const auto [j, d] = n.near[k];
       if (removed[j]) continue;
       w[j] -= weight(d);
       const uint32_t l = level(w[j]);
@@ -172,6 +179,34 @@ StatusOr<std::vector<SurfaceSample>> poisson_samples(const TriangleMesh& mesh, s
       }
     }
   }
+  return removed;
+}
+
+}  // namespace
+
+StatusOr<std::vector<SurfaceSample>> poisson_samples(const TriangleMesh& mesh, size_t count, uint64_t seed,
+                                                     Progress& progress) {
+  std::vector<double> cdf(mesh.triangles.size());
+  double area = 0;
+  for (size_t t = 0; t < cdf.size(); ++t) {
+    const auto& f = mesh.triangles[t];
+    area += 0.5 *
+            norm(cross(mesh.vertices[f[1]] - mesh.vertices[f[0]], mesh.vertices[f[2]] - mesh.vertices[f[0]]));
+    cdf[t] = area;
+  }
+  if (!(area > 0)) return Status{Code::kInvalidInput, "the mesh has no area to sample"};
+  if (count == 0) return Status{Code::kInvalidInput, "no points requested", "points"};
+  const size_t m = std::max<size_t>(5 * count, count + 1);
+  if (m > (size_t(1) << 31)) return Status{Code::kTooLarge, "too many points requested", "points"};
+  std::vector<SurfaceSample> cand = candidates(mesh, cdf, area, m, seed);
+  if (count >= m) return cand;
+  const double d_max = poisson_spacing(area, double(count));
+  const Weight weight{d_max * (1 - std::pow(double(count) / double(m), 1.5)) * 0.65, d_max};
+  morton_order(cand, d_max);
+  progress.stage("sample elimination", m);
+  Neighbours n = neighbours(cand, weight, progress);
+  if (progress.cancelled()) return Status{Code::kCancelled, "cancelled while sampling"};
+  const std::vector<uint8_t> removed = eliminate(n, weight, count);
   std::vector<SurfaceSample> out;
   out.reserve(count);
   for (uint32_t i = 0; i < m; ++i)

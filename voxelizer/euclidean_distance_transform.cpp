@@ -350,27 +350,29 @@ void x_row_window_input(const int64_t* __restrict partial, const int64_t* __rest
   }
 }
 
-template <bool kWide>
-void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std::vector<size_t>& row_start,
-               int64_t cap2, AliasU32* ids, const EdtLastPass& last, const std::vector<RowSpan>* region) {
-  const uint32_t nx = g.nx, ny = g.ny, nz = g.nz;
-  const size_t plane = size_t(nx) * ny;
-  // The seeds' coordinates the passes look up: z alone for the y pass (half the cache lines), y and z for the
-  // last.
-  // (One entry at least: a voxel without a seed reads seed 0's, and discards it.)
-  std::vector<SeedYz> yz(std::max<size_t>(1, seeds.size()));
-  std::vector<int32_t> seed_z(yz.size());
+// The seeds' coordinates the passes look up: z alone for the y pass (half the cache lines), y and z for the
+// last. (One entry at least: a voxel without a seed reads seed 0's, and discards it.)
+void seed_coordinates(const GridSpec& g, const std::vector<uint64_t>& seeds, std::vector<SeedYz>& yz,
+                      std::vector<int32_t>& seed_z) {
+  const size_t plane = size_t(g.nx) * g.ny;
+  yz.resize(std::max<size_t>(1, seeds.size()));
+  seed_z.resize(yz.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, seeds.size(), 4096),
                     [&](const tbb::blocked_range<size_t>& r) {
                       for (size_t s = r.begin(); s != r.end(); ++s) {
-                        yz[s] = {int32_t(seeds[s] / nx % ny), int32_t(seeds[s] / plane)};
+                        yz[s] = {int32_t(seeds[s] / g.nx % g.ny), int32_t(seeds[s] / plane)};
                         seed_z[s] = yz[s].z;
                       }
                     });
+}
 
-  // z: each voxel's nearest seed along its z-line (ties below), by a scan up and a scan down the slab of rows
-  // with the same y, whole rows at a time. The scan up leaves the last seed at or below in the words and its
-  // z in `below` (a sentinel far below if none); the scan down compares it with the next seed at or above.
+// z: each voxel's nearest seed along its z-line (ties below), by a scan up and a scan down the slab of rows
+// with the same y, whole rows at a time. The scan up leaves the last seed at or below in the words and its z
+// in `below` (a sentinel far below if none); the scan down compares it with the next seed at or above.
+void z_pass(const GridSpec& g, const std::vector<uint64_t>& seeds, const std::vector<size_t>& row_start,
+            int64_t cap2, AliasU32* ids, const std::vector<RowSpan>* region) {
+  const uint32_t nx = g.nx, ny = g.ny, nz = g.nz;
+  const size_t plane = size_t(nx) * ny;
   // The largest distance along z within the cap:
   int64_t reach = int64_t(std::sqrt(double(std::min(cap2, int64_t(kZFar) * kZFar))));
   while (reach * reach > cap2) --reach;
@@ -409,18 +411,17 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
       }
     }
   });
+}
 
+// y: lines (i, *, k), kLanes neighbours in x at a time, by the window if it is enough, else each line by the
+// envelope.
+template <bool kWide>
+void y_pass(const GridSpec& g, const std::vector<int32_t>& seed_z, int64_t cap2, AliasU32* ids,
+            const std::vector<RowSpan>* region, tbb::enumerable_thread_specific<LineBuffers>& buffers) {
+  const uint32_t nx = g.nx, ny = g.ny, nz = g.nz;
   const bool narrow = cap2 < kMaxValue - int64_t(kWindow) * kWindow;  // else every line takes the envelope
-#if VOXSHELL_OFFLINE_SIMD
-  // (The gather's indices are signed 32-bit.)
-  const bool gather = simd::avx512() && seeds.size() < (size_t(1) << 31);
-#endif
   const int32_t window_cap = narrow ? int32_t(cap2) : 0;
-  tbb::enumerable_thread_specific<LineBuffers> buffers;
-  tbb::enumerable_thread_specific<RowBuffers> row_buffers;
   tbb::enumerable_thread_specific<BlockBuffers> block_buffers;
-  // y: lines (i, *, k), kLanes neighbours in x at a time, by the window if it is enough, else each line by
-  // the envelope.
   const uint32_t chunks = (nx + kLanes - 1) / kLanes;
   // A plane's blocks one after another on one thread, so that each block's row segments follow the previous
   // block's in memory.
@@ -488,9 +489,22 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
       }
     }
   });
+}
 
-  if (last.ready) last.ready();
-  // x: each row in place, under the caller's caps (by the window, else by the envelope), then to the caller.
+// x: each row in place, under the caller's caps (by the window, else by the envelope), then to the caller.
+template <bool kWide>
+void x_pass(const GridSpec& g, const std::vector<SeedYz>& yz, size_t seed_count, int64_t cap2, AliasU32* ids,
+            const EdtLastPass& last, const std::vector<RowSpan>* region,
+            tbb::enumerable_thread_specific<LineBuffers>& buffers) {
+  const uint32_t nx = g.nx, ny = g.ny, nz = g.nz;
+  const bool narrow = cap2 < kMaxValue - int64_t(kWindow) * kWindow;  // else every line takes the envelope
+#if VOXSHELL_OFFLINE_SIMD
+  // (The gather's indices are signed 32-bit.)
+  const bool gather = simd::avx512() && seed_count < (size_t(1) << 31);
+#else
+  (void)seed_count;
+#endif
+  tbb::enumerable_thread_specific<RowBuffers> row_buffers;
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, size_t(ny) * nz, 16), [&](const tbb::blocked_range<size_t>& r) {
         LineBuffers& b = buffers.local();
@@ -550,6 +564,19 @@ void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std:
           last.finish(view, nearest, dist2);
         }
       });
+}
+
+template <bool kWide>
+void transform(const GridSpec& g, const std::vector<uint64_t>& seeds, const std::vector<size_t>& row_start,
+               int64_t cap2, AliasU32* ids, const EdtLastPass& last, const std::vector<RowSpan>* region) {
+  std::vector<SeedYz> yz;
+  std::vector<int32_t> seed_z;
+  seed_coordinates(g, seeds, yz, seed_z);
+  z_pass(g, seeds, row_start, cap2, ids, region);
+  tbb::enumerable_thread_specific<LineBuffers> buffers;
+  y_pass<kWide>(g, seed_z, cap2, ids, region, buffers);
+  if (last.ready) last.ready();
+  x_pass<kWide>(g, yz, seeds.size(), cap2, ids, last, region, buffers);
 }
 
 }  // namespace

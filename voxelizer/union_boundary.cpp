@@ -193,14 +193,13 @@ bool PartWinding::inside_other(Vec3 q, uint32_t own) const {
   return false;
 }
 
-StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Triangle>& tris,
-                                       std::vector<SurfaceHit>& hits, const std::vector<uint32_t>& component,
-                                       const PartWinding& parts, Progress& progress) {
-  progress.stage("union boundary", hits.size());
-  // Voxels that triangles of two or more parts touch, and the triangles that touch such a voxel.
-  tbb::parallel_sort(hits.begin(), hits.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
-    return a.voxel < b.voxel || (a.voxel == b.voxel && a.triangle < b.triangle);
-  });
+namespace {
+
+// Triangles that share a voxel with another part's (non-degenerate) triangle: the only ones another part's
+// surface can cross. hits are sorted by voxel.
+std::vector<uint8_t> contested_triangles(const std::vector<Triangle>& tris,
+                                         const std::vector<SurfaceHit>& hits,
+                                         const std::vector<uint32_t>& component) {
   std::vector<uint8_t> contested(tris.size(), 0);
   for (size_t b = 0; b < hits.size();) {
     size_t e = b;
@@ -215,141 +214,137 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
       for (size_t h = b; h < e; ++h) contested[hits[h].triangle] = 1;
     b = e;
   }
-  // The probe leaves the surface by kContact voxels along the face normal: a face that touches another part
-  // from outside, or lies within kContact of its inside, is buried.
-  auto probe = [&](Vec3 point, const Triangle& t) {
-    const Vec3 normal = cross(t.b - t.a, t.c - t.a);
-    return parts.inside_other(point + normal * (kContact / norm(normal)),
-                              component[t.source]);  // true: buried
-  };
-  // Whole triangles first.
-  std::vector<uint8_t> buried_tri(tris.size(), 0);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, tris.size(), 256),
-                    [&](const tbb::blocked_range<size_t>& r) {
-                      for (size_t t = r.begin(); t != r.end(); ++t)
-                        if (!contested[t] && !tris[t].degenerate)
-                          buried_tri[t] = probe((tris[t].a + tris[t].b + tris[t].c) / 3.0, tris[t]);
-                    });
+  return contested;
+}
 
-  // Every hit of a contested triangle, with the range of its voxel's hits, by triangle.
-  struct Cell {
-    uint32_t triangle;
-    uint64_t voxel;
-    size_t begin, end;
-  };
+// Every hit of a contested triangle, with the range of its voxel's hits; sorted by triangle, then voxel.
+struct Cell {
+  uint32_t triangle;
+  uint64_t voxel;
+  size_t begin, end;
+};
+struct ContestedCells {
   std::vector<Cell> cells;
+  std::vector<size_t> starts;  // triangle k's cells are cells[starts[k] .. starts[k + 1])
+};
+ContestedCells contested_cells(const std::vector<Triangle>& tris, const std::vector<SurfaceHit>& hits,
+                               const std::vector<uint8_t>& contested) {
+  ContestedCells out;
   for (size_t b = 0; b < hits.size();) {
     size_t e = b;
     while (e < hits.size() && hits[e].voxel == hits[b].voxel) ++e;
     for (size_t h = b; h < e; ++h)
       if (contested[hits[h].triangle] && !tris[hits[h].triangle].degenerate)
-        cells.push_back({hits[h].triangle, hits[h].voxel, b, e});
+        out.cells.push_back({hits[h].triangle, hits[h].voxel, b, e});
     b = e;
   }
-  tbb::parallel_sort(cells.begin(), cells.end(), [](const Cell& a, const Cell& b) {
+  tbb::parallel_sort(out.cells.begin(), out.cells.end(), [](const Cell& a, const Cell& b) {
     return a.triangle < b.triangle || (a.triangle == b.triangle && a.voxel < b.voxel);
   });
-  std::vector<size_t> starts;
-  for (size_t c = 0; c < cells.size(); ++c)
-    if (c == 0 || cells[c].triangle != cells[c - 1].triangle) starts.push_back(c);
-  starts.push_back(cells.size());
+  for (size_t c = 0; c < out.cells.size(); ++c)
+    if (c == 0 || out.cells[c].triangle != out.cells[c - 1].triangle) out.starts.push_back(c);
+  out.starts.push_back(out.cells.size());
+  return out;
+}
 
-  struct Local {
-    std::vector<Triangle> prims;
-    std::vector<uint64_t> kept_voxels, buried_voxels;
-    std::vector<Piece> pieces, next;
-    std::vector<uint32_t> others;
-    std::vector<uint8_t> buried;
-    std::vector<Vec3> a, b;
-    uint64_t fragments = 0, buried_count = 0;
-  };
-  tbb::enumerable_thread_specific<Local> locals;
-  // Uncontested triangles: each voxel they touch holds kept or buried surface.
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, hits.size(), 4096),
-                    [&](const tbb::blocked_range<size_t>& r) {
-                      Local& L = locals.local();
-                      for (size_t h = r.begin(); h != r.end(); ++h) {
-                        const uint32_t ti = hits[h].triangle;
-                        if (contested[ti] || tris[ti].degenerate) continue;
-                        (buried_tri[ti] ? L.buried_voxels : L.kept_voxels).push_back(hits[h].voxel);
-                      }
-                      progress.advance(r.size());
-                    });
-  if (progress.cancelled()) return Status{Code::kCancelled, "cancelled while classifying buried faces"};
-  progress.stage("union boundary: crossed faces", starts.size() - 1);
-  // Contested triangles: every other part's surface that crosses one touches a voxel the triangle touches.
-  // The triangle is split along each such triangle's trace, so that no piece is crossed and each piece lies
-  // wholly inside or outside the other parts; one probe classifies a piece.
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, starts.size() - 1, 16),
-                    [&](const tbb::blocked_range<size_t>& r) {
-                      Local& L = locals.local();
-                      for (size_t tg = r.begin(); tg != r.end(); ++tg) {
-                        const size_t c0 = starts[tg], c1 = starts[tg + 1];
-                        const Triangle& t = tris[cells[c0].triangle];
-                        const uint32_t own = component[t.source];
-                        L.others.clear();
-                        for (size_t c = c0; c < c1; ++c)
-                          for (size_t o = cells[c].begin; o < cells[c].end; ++o) {
-                            const uint32_t u = hits[o].triangle;
-                            if (!tris[u].degenerate && component[tris[u].source] != own)
-                              L.others.push_back(u);
-                          }
-                        std::sort(L.others.begin(), L.others.end());
-                        L.others.erase(std::unique(L.others.begin(), L.others.end()), L.others.end());
-                        Vec3 nrm = cross(t.b - t.a, t.c - t.a);
-                        nrm = nrm / norm(nrm);
-                        L.pieces.assign(1, Piece{t.a, t.b, t.c});
-                        Piece up, down;
-                        for (uint32_t ui : L.others) {
-                          // The trace on the plane the probes lie in, kContact above the face, brought down
-                          // onto the face: the probe's answer is then the same all over each piece.
-                          Vec3 p, q;
-                          if (!trace(tris[ui], t.a + nrm * kContact, nrm, p, q)) continue;
-                          p -= nrm * kContact;
-                          q -= nrm * kContact;
-                          const Vec3 m = cross(q - p, nrm);
-                          L.next.clear();
-                          for (Piece& P : L.pieces) {
-                            if (!crosses(P, nrm, p, q)) {
-                              L.next.push_back(std::move(P));
-                              continue;
-                            }
-                            split(P, m, p, up, down);
-                            for (Piece* s : {&up, &down})
-                              if (s->size() >= 3 && twice_area(*s) > 1e-18) L.next.push_back(*s);
-                          }
-                          L.pieces.swap(L.next);
-                        }
-                        L.buried.resize(L.pieces.size());
-                        for (size_t i = 0; i < L.pieces.size(); ++i) {
-                          const Piece& P = L.pieces[i];
-                          Vec3 centroid{0, 0, 0};
-                          for (const Vec3& v : P) centroid += v;
-                          centroid = centroid / double(P.size());
-                          L.buried[i] = probe(centroid, t);
-                          ++L.fragments;
-                          L.buried_count += L.buried[i];
-                          if (L.buried[i]) continue;
-                          for (size_t k = 1; k + 1 < P.size(); ++k) {
-                            Triangle f{P[0], P[k], P[k + 1], t.source, false};
-                            f.degenerate = is_degenerate(f.a, f.b, f.c);
-                            L.prims.push_back(f);
-                          }
-                        }
-                        for (size_t c = c0; c < c1; ++c) {
-                          const Vec3 lo = g.corner_local(cells[c].voxel);
-                          bool kept = false, buried = false;
-                          for (size_t i = 0; i < L.pieces.size() && !(kept && buried); ++i) {
-                            if ((L.buried[i] ? buried : kept) || !covers(L.pieces[i], lo, L.a, L.b)) continue;
-                            (L.buried[i] ? buried : kept) = true;
-                          }
-                          if (kept) L.kept_voxels.push_back(cells[c].voxel);
-                          if (buried) L.buried_voxels.push_back(cells[c].voxel);
-                        }
-                      }
-                      progress.advance(r.size());
-                    });
-  if (progress.cancelled()) return Status{Code::kCancelled, "cancelled while classifying buried faces"};
+// What one thread collects: kept fragments, the voxels that hold kept or buried surface, and scratch.
+struct Local {
+  std::vector<Triangle> prims;
+  std::vector<uint64_t> kept_voxels, buried_voxels;
+  std::vector<Piece> pieces, next;
+  std::vector<uint32_t> others;
+  std::vector<uint8_t> buried;
+  std::vector<Vec3> a, b;
+  uint64_t fragments = 0, buried_count = 0;
+};
+
+// The probe leaves the surface by kContact voxels along the face normal: a face that touches another part
+// from outside, or lies within kContact of its inside, is buried.
+struct Probe {
+  const PartWinding& parts;
+  const std::vector<uint32_t>& component;
+  bool operator()(Vec3 point, const Triangle& t) const {
+    const Vec3 normal = cross(t.b - t.a, t.c - t.a);
+    return parts.inside_other(point + normal * (kContact / norm(normal)),
+                              component[t.source]);  // true: buried
+  }
+};
+
+// One contested triangle (the cells [c0, c1) are its own): split along the trace of every other part's
+// triangle that shares a voxel with it, taken on the plane of the probes (kContact above the face) and
+// brought down onto it, so that no piece is crossed; each piece classified by one probe at its centroid; the
+// kept pieces fanned into L.prims; each of its voxels recorded as holding kept and/or buried surface.
+void split_and_classify(const GridSpec& g, const std::vector<Triangle>& tris,
+                        const std::vector<SurfaceHit>& hits, const std::vector<uint32_t>& component,
+                        const ContestedCells& cc, size_t c0, size_t c1, const Probe& probe, Local& L) {
+  const std::vector<Cell>& cells = cc.cells;
+  const Triangle& t = tris[cells[c0].triangle];
+  const uint32_t own = component[t.source];
+  L.others.clear();
+  for (size_t c = c0; c < c1; ++c)
+    for (size_t o = cells[c].begin; o < cells[c].end; ++o) {
+      const uint32_t u = hits[o].triangle;
+      if (!tris[u].degenerate && component[tris[u].source] != own) L.others.push_back(u);
+    }
+  std::sort(L.others.begin(), L.others.end());
+  L.others.erase(std::unique(L.others.begin(), L.others.end()), L.others.end());
+  Vec3 nrm = cross(t.b - t.a, t.c - t.a);
+  nrm = nrm / norm(nrm);
+  L.pieces.assign(1, Piece{t.a, t.b, t.c});
+  Piece up, down;
+  for (uint32_t ui : L.others) {
+    // The trace on the plane the probes lie in, kContact above the face, brought down onto the face: the
+    // probe's answer is then the same all over each piece.
+    Vec3 p, q;
+    if (!trace(tris[ui], t.a + nrm * kContact, nrm, p, q)) continue;
+    p -= nrm * kContact;
+    q -= nrm * kContact;
+    const Vec3 m = cross(q - p, nrm);
+    L.next.clear();
+    for (Piece& P : L.pieces) {
+      if (!crosses(P, nrm, p, q)) {
+        L.next.push_back(std::move(P));
+        continue;
+      }
+      split(P, m, p, up, down);
+      for (Piece* s : {&up, &down})
+        if (s->size() >= 3 && twice_area(*s) > 1e-18) L.next.push_back(*s);
+    }
+    L.pieces.swap(L.next);
+  }
+  L.buried.resize(L.pieces.size());
+  for (size_t i = 0; i < L.pieces.size(); ++i) {
+    const Piece& P = L.pieces[i];
+    Vec3 centroid{0, 0, 0};
+    for (const Vec3& v : P) centroid += v;
+    centroid = centroid / double(P.size());
+    L.buried[i] = probe(centroid, t);
+    ++L.fragments;
+    L.buried_count += L.buried[i];
+    if (L.buried[i]) continue;
+    for (size_t k = 1; k + 1 < P.size(); ++k) {
+      Triangle f{P[0], P[k], P[k + 1], t.source, false};
+      f.degenerate = is_degenerate(f.a, f.b, f.c);
+      L.prims.push_back(f);
+    }
+  }
+  for (size_t c = c0; c < c1; ++c) {
+    const Vec3 lo = g.corner_local(cells[c].voxel);
+    bool kept = false, buried = false;
+    for (size_t i = 0; i < L.pieces.size() && !(kept && buried); ++i) {
+      if ((L.buried[i] ? buried : kept) || !covers(L.pieces[i], lo, L.a, L.b)) continue;
+      (L.buried[i] ? buried : kept) = true;
+    }
+    if (kept) L.kept_voxels.push_back(cells[c].voxel);
+    if (buried) L.buried_voxels.push_back(cells[c].voxel);
+  }
+}
+
+// The whole triangles kept, then every thread's fragments in the order of their faces; the buried voxels:
+// those that hold buried surface and no kept.
+UnionBoundary assemble(const std::vector<Triangle>& tris, const std::vector<uint8_t>& contested,
+                       const std::vector<uint8_t>& buried_tri,
+                       tbb::enumerable_thread_specific<Local>& locals) {
   UnionBoundary out;
   for (size_t t = 0; t < tris.size(); ++t) {
     out.contested_triangles += contested[t];
@@ -375,6 +370,53 @@ StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Tria
   std::set_difference(buried.begin(), buried.end(), kept.begin(), kept.end(),
                       std::back_inserter(out.buried_voxels));
   return out;
+}
+
+}  // namespace
+
+StatusOr<UnionBoundary> union_boundary(const GridSpec& g, const std::vector<Triangle>& tris,
+                                       std::vector<SurfaceHit>& hits, const std::vector<uint32_t>& component,
+                                       const PartWinding& parts, Progress& progress) {
+  progress.stage("union boundary", hits.size());
+  // Voxels that triangles of two or more parts touch, and the triangles that touch such a voxel.
+  tbb::parallel_sort(hits.begin(), hits.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
+    return a.voxel < b.voxel || (a.voxel == b.voxel && a.triangle < b.triangle);
+  });
+  const std::vector<uint8_t> contested = contested_triangles(tris, hits, component);
+  const Probe probe{parts, component};
+  // Whole triangles first.
+  std::vector<uint8_t> buried_tri(tris.size(), 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, tris.size(), 256),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t t = r.begin(); t != r.end(); ++t)
+                        if (!contested[t] && !tris[t].degenerate)
+                          buried_tri[t] = probe((tris[t].a + tris[t].b + tris[t].c) / 3.0, tris[t]);
+                    });
+  const ContestedCells cc = contested_cells(tris, hits, contested);
+  tbb::enumerable_thread_specific<Local> locals;
+  // Uncontested triangles: each voxel they touch holds kept or buried surface.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, hits.size(), 4096),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      Local& L = locals.local();
+                      for (size_t h = r.begin(); h != r.end(); ++h) {
+                        const uint32_t ti = hits[h].triangle;
+                        if (contested[ti] || tris[ti].degenerate) continue;
+                        (buried_tri[ti] ? L.buried_voxels : L.kept_voxels).push_back(hits[h].voxel);
+                      }
+                      progress.advance(r.size());
+                    });
+  if (progress.cancelled()) return Status{Code::kCancelled, "cancelled while classifying buried faces"};
+  progress.stage("union boundary: crossed faces", cc.starts.size() - 1);
+  // Contested triangles: every other part's surface that crosses one touches a voxel the triangle touches.
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, cc.starts.size() - 1, 16), [&](const tbb::blocked_range<size_t>& r) {
+        Local& L = locals.local();
+        for (size_t tg = r.begin(); tg != r.end(); ++tg)
+          split_and_classify(g, tris, hits, component, cc, cc.starts[tg], cc.starts[tg + 1], probe, L);
+        progress.advance(r.size());
+      });
+  if (progress.cancelled()) return Status{Code::kCancelled, "cancelled while classifying buried faces"};
+  return assemble(tris, contested, buried_tri, locals);
 }
 
 namespace {
