@@ -104,7 +104,7 @@ Status sniff_mesh_file(const std::string& path, const std::string& ext, int64_t*
 
 StatusOr<TriangleMesh> load_mesh_openmesh(const std::string& path, const std::string& ext) {
   int64_t expected = -1;
-  if (Status s = sniff_mesh_file(path, ext, &expected); !s.ok()) return s;
+  RETURN_IF_ERROR(sniff_mesh_file(path, ext, &expected));
   // OpenMesh reports problems on its own streams; the caller gets one clear message instead.
   omerr().disable();
   omout().disable();

@@ -80,10 +80,9 @@ Status write_pointshell(const PointShellData& shell, const std::string& path) {
 }
 
 StatusOr<PointShellData> read_pointshell(const std::string& path) {
-  auto bytes = read_file_bytes(path);
-  if (!bytes.ok()) return bytes.status();
+  ASSIGN_OR_RETURN(const std::string bytes, read_file_bytes(path));
   vs_pointshell v;
-  const vs_status st = vs_pointshell_open(bytes->data(), bytes->size(), VS_VERIFY_PAYLOAD, &v);
+  const vs_status st = vs_pointshell_open(bytes.data(), bytes.size(), VS_VERIFY_PAYLOAD, &v);
   if (st != VS_OK)
     return Status{Code::kInvalidInput,
                   path + ": " + vs_status_message(st) + " (not a valid .vps point shell)"};

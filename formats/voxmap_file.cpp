@@ -91,10 +91,9 @@ Status write_voxmap(const VoxmapData& map, vs_encoding encoding, const std::stri
 }
 
 StatusOr<VoxmapData> read_voxmap(const std::string& path, vs_encoding* encoding) {
-  auto bytes = read_file_bytes(path);
-  if (!bytes.ok()) return bytes.status();
+  ASSIGN_OR_RETURN(const std::string bytes, read_file_bytes(path));
   vs_voxmap v;
-  vs_status st = vs_voxmap_open(bytes->data(), bytes->size(), VS_VERIFY_PAYLOAD, &v);
+  vs_status st = vs_voxmap_open(bytes.data(), bytes.size(), VS_VERIFY_PAYLOAD, &v);
   if (st != VS_OK)
     return Status{Code::kInvalidInput, path + ": " + vs_status_message(st) + " (not a valid .vxm voxmap)"};
   VoxmapData m;

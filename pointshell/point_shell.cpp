@@ -74,7 +74,8 @@ Status spacing_and_count(const PointShellOptions& opt, double area, double* spac
   } else if (*spacing == 0) {
     *spacing = std::sqrt(kVoxelsPerArea * area / double(*count));
   }
-  const double expected = opt.method == VS_SAMPLING_POISSON ? wanted : kVoxelsPerArea * area / (*spacing * *spacing);
+  const double expected =
+      opt.method == VS_SAMPLING_POISSON ? wanted : kVoxelsPerArea * area / (*spacing * *spacing);
   if (expected <= kMaxPoints && opt.method == VS_SAMPLING_POISSON) *count = size_t(wanted);
   if (!(expected <= kMaxPoints))
     return Status{Code::kTooLarge,

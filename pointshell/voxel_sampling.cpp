@@ -14,16 +14,15 @@
 namespace voxshell {
 
 StatusOr<std::vector<SurfaceSample>> voxel_samples(const TriangleMesh& mesh, double h, Progress& progress) {
-  auto grid_or = make_grid(mesh.bbox_min(), mesh.bbox_max(), h, 0, 1);
-  if (!grid_or.ok()) return grid_or.status();
-  const GridSpec g = grid_or.value();
+  ASSIGN_OR_RETURN(const GridSpec g, make_grid(mesh.bbox_min(), mesh.bbox_max(), h, 0, 1));
   if (g.count() > (uint64_t(1) << 31))
-    return Status{Code::kTooLarge, "the spacing asks for a " + std::to_string(g.nx) + "x" +
-                                       std::to_string(g.ny) + "x" + std::to_string(g.nz) +
-                                       " voxel grid; use a larger --spacing or fewer --points"};
+    return Status{Code::kTooLarge,
+                  "the spacing asks for a " + std::to_string(g.nx) + "x" + std::to_string(g.ny) + "x" +
+                      std::to_string(g.nz) + " voxel grid: use a larger spacing or fewer points",
+                  "spacing"};
   std::vector<Triangle> tris = grid_triangles(g, mesh.vertices, mesh.triangles);
   VoxelStates state(g.count(), kOpen);
-  if (Status s = scan_convert(g, tris, state, nullptr, progress); !s.ok()) return s;
+  RETURN_IF_ERROR(scan_convert(g, tris, state, nullptr, progress));
   std::vector<uint64_t> surface;
   for (size_t v = 0; v < state.size(); ++v)
     if (state[v] == kSurface) surface.push_back(v);

@@ -1,6 +1,6 @@
 // The per-point part of vs_contact_pair(): depths and force sums over a contiguous range of shell points, in
 // a portable scalar form (double) and an AVX-512 form (16 points at a time, float, gathers), chosen at
-// start-up from the CPU (vs_contact_set_kernel() overrides it).
+// start-up from the CPU (vs_cpu_isa(); a call's vs_contact_params.kernel can ask for the scalar one).
 //
 // Sums are kept in the shell's local frame, so that a point costs no rotation of its force or lever arm:
 //   F = k R sum d_i N_i,   M = sum (p_i - C) x F_i = k R sum d_i (P_i - C_local) x N_i,
@@ -40,9 +40,9 @@ void contact_range_scalar(const ContactFrame&, const vs_pointshell& shell, uint3
 // One point (index i) whose contribution counts `weight` times: a representative under a point budget.
 void contact_point_weighted(const ContactFrame&, const vs_pointshell& shell, uint32_t i, double weight,
                             ContactSums&);
-// Null where the compiler or the CPU lacks AVX-512 (F and DQ). It reads the shell's attached layout when
-// shell.blocks is set and the voxmap's bricks when map->bricks is. Grids of 2^31 voxels or more take the
-// scalar path.
+// Null where the compiler or the process lacks AVX-512 (simd_dispatch.h). It reads the shell's attached
+// layout when shell.blocks is set and the voxmap's bricks when map->bricks is. Grids of 2^31 voxels or more
+// take the scalar path.
 ContactRangeFn contact_range_avx512();
 
 }  // namespace voxshell::detail

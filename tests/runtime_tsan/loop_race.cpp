@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include <voxshell/voxshell.hpp>
 
 namespace {
 
@@ -63,10 +64,10 @@ int main(int argc, char** argv) {
     cfg.limits = {5, 0.5, 1000, 5000, 0, {0, 0, 0}};
     cfg.handle = {0.2, 1e-3, 10, 0.01};
     cfg.threads = style == VS_DEVICE_IMPEDANCE ? 2 : 1;  // the contact pool's hand-offs too
-    vs_sim* sim = nullptr;
+    voxshell::rt::Sim sim;
     const vs_pose identity{{0, 0, 0}, {1, 0, 0, 0}};
-    if (vs_sim_create(&cfg, &shell, &sim) != VS_OK || vs_sim_add_voxmap(sim, &map, &identity) != VS_OK ||
-        vs_sim_reset(sim, &identity) != VS_OK) {
+    if (sim.create(cfg, shell) != VS_OK || sim.add_voxmap(map, identity) != VS_OK ||
+        sim.reset(identity) != VS_OK) {
       std::fprintf(stderr, "loop_race: the scene was refused\n");
       return 1;
     }
@@ -79,8 +80,8 @@ int main(int argc, char** argv) {
     dev.write = &Hand::write;
     dev.read_wrench = &Hand::read_wrench;
     dev.write_pose = &Hand::write_pose;
-    vs_loop* loop = nullptr;
-    if (vs_loop_create(sim, &dev, 1000, &loop) != VS_OK || vs_loop_start(loop) != VS_OK) {
+    voxshell::rt::Loop loop;
+    if (loop.create(sim, dev, 1000) != VS_OK || loop.start() != VS_OK) {
       std::fprintf(stderr, "loop_race: the loop did not start\n");
       return 1;
     }
@@ -89,17 +90,15 @@ int main(int argc, char** argv) {
     vs_sim_output out;
     // Until the loop has run 300 ticks (however slowly the sanitizer lets it), or a minute has passed.
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    for (int k = 0; vs_loop_get_stats(loop).ticks < 300 && std::chrono::steady_clock::now() < give_up; ++k) {
+    for (int k = 0; loop.stats().ticks < 300 && std::chrono::steady_clock::now() < give_up; ++k) {
       u.active[0] = (k / 200) % 2 == 0;
       u.poses[0] = identity;
       u.poses[0].p[0] = 1e-4 * (k % 10);
-      vs_loop_publish(loop, &u);
-      vs_loop_latest(loop, &out);
+      loop.publish(u);
+      loop.latest(out);
     }
-    vs_loop_stop(loop);
-    const vs_loop_stats st = vs_loop_get_stats(loop);
-    vs_loop_destroy(loop);
-    vs_sim_destroy(sim);
+    loop.stop();
+    const vs_loop_stats st = loop.stats();
     if (st.ticks < 300 || hand.calls.load() < 2 * st.ticks - 2) {
       std::fprintf(stderr, "loop_race: the loop did not run (%llu ticks)\n", (unsigned long long)st.ticks);
       return 1;

@@ -62,9 +62,9 @@ typedef struct vs_pose {
 enum {
   /* Visit the shell's points last to first. The result is the same up to the rounding of the sums' order. A
    * caller that evaluates the same shell tick after tick should flip it every tick: each tick then begins
-   * with the points and voxels the previous one read last, still in the core's caches (when they exceed the
-   * second-level cache: 100k points against 512^3 take about 15 % less time). vs_sim does; a pool run with
-   * it also takes each thread's subtrees last to first. */
+   * with the points and voxels the previous one read last, still in the core's caches (which pays when they
+   * exceed the second-level cache). vs_sim does; a pool run with it also takes each thread's subtrees last to
+   * first. */
   VS_CONTACT_REVERSE = 1u
 };
 

@@ -19,7 +19,8 @@ extern "C" {
 typedef enum vs_isa {
   VS_ISA_PORTABLE = 0, /* standard C++ only */
   VS_ISA_AVX2 = 1,     /* x86-64 with AVX2 and FMA */
-  VS_ISA_AVX512 = 2    /* x86-64 with AVX-512 F, DQ, BW and VL (every AVX-512 server and desktop core) */
+  VS_ISA_AVX512 =
+      2 /* x86-64 with AVX-512 F, DQ, BW and VL (x86-64-v4: Skylake-SP, Ice Lake, Zen 4 and later) */
 } vs_isa;
 
 /* The widest instruction set this CPU runs, as lowered by VOXSHELL_ISA: a vs_isa. */

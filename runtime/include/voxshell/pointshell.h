@@ -101,9 +101,9 @@ VS_API uint32_t vs_pointshell_subtrees(const vs_pointshell* shell, uint32_t at_l
 /* The SIMD contact kernel's layout of a shell, built once in caller-owned memory: the points in blocks of 16
  * (vs_pointshell_block), 13 bytes a point instead of the file's 24, so that a shell of 100k points and the
  * voxels it touches come close to fitting a core's second-level cache from one tick to the next (a tick
- * streams its points from there rather than from the last level, at several times the bandwidth). With the
- * voxmap's bricks, 100k points against 256^3 take about 1.2-1.3 ns a point on one core instead of 2.3-2.6
- * (AVX-512, benchmarks/RESULTS.md). The price is the 16-bit rounding described at
+ * streams its points from there rather than from the last level, at several times the bandwidth); with the
+ * voxmap's bricks, a tick of a large shell takes about half the time of the files' layouts (the figures are
+ * in benchmarks/RESULTS.md). O(points) to build. The price is the 16-bit rounding described at
  * vs_pointshell_block: depths within about 1e-4 of a voxel of the file's floats for blocks a few voxels
  * across. Not needed for correctness. vs_pointshell_blocks_size() gives the bytes to provide (alignment slack
  * included); vs_pointshell_attach_blocks() fills `memory` and points shell->blocks into it. The memory must

@@ -89,7 +89,7 @@ VS_API vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, v
  * value_scale, as in the file; tiles of 16 x 16 x 8), so that a surface touches about a third fewer lines. A
  * point's voxel and its neighbours, and the eight corners of a trilinear lookup, then mostly share a cache
  * line, and a surface touches few pages (few TLB entries); with the plain layout they sit in rows and planes
- * far apart in memory. It pays for grids larger than a core's second-level cache.
+ * far apart in memory. It pays for grids larger than a core's second-level cache. O(voxels) to build.
  * vs_voxmap_bricks_size() gives the bytes to provide (page-alignment slack included), 0 for a grid whose
  * bricks the kernel cannot index (2^31 values or more in them; or, along y or z, more than 2^19 voxels or
  * than 32767 tiles from one 16 voxels to the next: an i16 voxmap of more than about 2,900 x 2,900 voxels in x
@@ -102,9 +102,9 @@ VS_API vs_status vs_voxmap_attach_bricks(vs_voxmap* map, void* memory, size_t si
 /* The same with the bricks' encoding chosen: the voxmap's own (as above), or VS_ENCODING_I16 for an f32
  * voxmap, whose values the bricks then hold rounded to int16 codes of the scale the i16 file encoding would
  * use (the largest magnitude at code 32767): 32 voxels a cache line instead of 16, so that a surface touches
- * about a third fewer lines (100k points against 512^3 on one core: 1.7-2.0 ns a point instead of 2.2-2.3,
- * benchmarks/RESULTS.md), for a rounding of up to one code, map->bricks_error (about 1/250 of a voxel for a
- * 512^3 grid whose largest depth is half of it; the nearest mode's own step between voxels is up to one).
+ * about a third fewer lines, for a rounding of up to one code, map->bricks_error (a code is 1/32767 of the
+ * largest stored magnitude; the nearest mode's own step between voxels is up to one voxel). O(voxels) to
+ * build.
  * The kernels read the bricks; the walk and the scalar kernel read the file's values. A value above the far
  * exterior stays above its code, so the same points are evaluated. VS_ERR_INVALID_ARGUMENT for f32 bricks of
  * an i16 voxmap and for a header whose values no code can hold. vs_voxmap_bricks_size_as() gives the bytes
@@ -117,9 +117,8 @@ VS_API vs_status vs_voxmap_attach_bricks_as(vs_voxmap* map, vs_encoding bricks, 
  * most 255, to the nearest cell with a voxel above the far exterior (a value the kernels read as contact or
  * proximity). The field stores no distance beyond its band, so without it the walk can skip, inside the
  * grid, only clusters of a shell smaller than the band; with it, any cluster whose sphere keeps a cell's
- * clearance away from every such voxel, whatever its size. The results are the same, with fewer points read
- * (103k points of a shell pressed into a 126 x 74 x 136 voxmap: 25k read a tick instead of 33k, a tick 20 %
- * shorter with the kernel's layouts attached, 40 % without). O(voxels) to build. vs_voxmap_clearance_size()
+ * clearance away from every such voxel, whatever its size. The results are the same, with fewer points read.
+ * O(voxels) to build. vs_voxmap_clearance_size()
  * gives the bytes to provide; vs_voxmap_attach_clearance() fills `memory` and points map->clearance into it.
  * The memory must outlive every use of the map. */
 #define VS_CLEARANCE_CELL 4
