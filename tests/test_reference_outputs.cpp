@@ -44,9 +44,18 @@ uint64_t get_u64(const std::string& bytes, size_t offset) {
   return v;
 }
 
+// Every number as a double: 3 and 3.0 are the same value, however a writer prints it.
+void numbers_as_doubles(nlohmann::json& j) {
+  if (j.is_number()) j = j.get<double>();
+  if (j.is_structured())  // (a primitive iterates over itself)
+    for (auto& element : j) numbers_as_doubles(element);
+}
+
 uint64_t params_hash(const std::string& bytes, size_t params_at, size_t size_offset) {
   const size_t size = size_t(get_u64(bytes, size_offset) & 0xFFFFFFFFu);
-  const std::string canonical = nlohmann::json::parse(bytes.substr(params_at, size)).dump();
+  nlohmann::json params = nlohmann::json::parse(bytes.substr(params_at, size));
+  numbers_as_doubles(params);
+  const std::string canonical = params.dump();
   return vs_xxh64(canonical.data(), canonical.size(), 0);
 }
 
