@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <nlohmann/json.hpp>
 
 #include "core/mesh_check.h"
 #include "core/stage_timer.h"
@@ -155,16 +156,19 @@ void set_mass_properties(const MassProperties& mp, PointShellData& out) {
   }
 }
 
+// The build parameters the file records (JSON, formats/VPS_SPEC.md): what made it, to reproduce it.
 std::string build_params(const PointShellOptions& opt, double spacing, double density,
                          const PointShellReport& rep, size_t triangles) {
-  char params[512];
-  std::snprintf(params, sizeof params,
-                "{\"tool\":\"voxshell " VS_VERSION_STRING
-                "\",\"method\":\"%s\",\"spacing\":%.17g,\"points_requested\":%zu,"
-                "\"density\":%.17g,\"seed\":%llu,\"sampled\":%zu,\"added\":%zu,\"triangles\":%zu}",
-                sampling_name(opt.method), spacing, opt.points, density, (unsigned long long)opt.seed,
-                rep.sampled, rep.added, triangles);
-  return params;
+  return nlohmann::ordered_json{{"tool", "voxshell " VS_VERSION_STRING},
+                                {"method", sampling_name(opt.method)},
+                                {"spacing", spacing},
+                                {"points_requested", opt.points},
+                                {"density", density},
+                                {"seed", opt.seed},
+                                {"sampled", rep.sampled},
+                                {"added", rep.added},
+                                {"triangles", triangles}}
+      .dump();
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "core/task_group.h"
 #include "voxelizer/chamfer_distance.h"
@@ -85,15 +86,18 @@ Status distance_pass(vs_method method, const DistancePassInput& in, const Surfac
   return Status{Code::kInvalidInput, "unknown method " + std::to_string(int(method)), "method"};
 }
 
+// The build parameters the file records (JSON, formats/VXM_SPEC.md): what made it, to reproduce it.
 std::string build_params(const VoxelizeOptions& opt, const GridSpec& g, bool use_union, size_t triangles) {
-  char params[512];
-  std::snprintf(params, sizeof params,
-                "{\"tool\":\"voxshell " VS_VERSION_STRING
-                "\",\"method\":\"%s\",\"voxel_size\":%.17g,\"resolution\":%d,"
-                "\"band_in\":%.17g,\"band_out\":%.17g,\"sign\":\"%s\",\"union\":%s,\"triangles\":%zu}",
-                method_name(opt.method), g.voxel_size, opt.resolution, opt.band_in, opt.band_out,
-                opt.sign == SignMode::kFlood ? "flood" : "winding", use_union ? "true" : "false", triangles);
-  return params;
+  return nlohmann::ordered_json{{"tool", "voxshell " VS_VERSION_STRING},
+                                {"method", method_name(opt.method)},
+                                {"voxel_size", g.voxel_size},
+                                {"resolution", opt.resolution},
+                                {"band_in", opt.band_in},
+                                {"band_out", opt.band_out},
+                                {"sign", opt.sign == SignMode::kFlood ? "flood" : "winding"},
+                                {"union", use_union},
+                                {"triangles", triangles}}
+      .dump();
 }
 
 }  // namespace
