@@ -3,7 +3,6 @@
 // McNeely et al. (1999) with the tangent-plane depth correction, or trilinear depth.
 #include "voxshell/contact.h"
 
-#include <atomic>
 #include <cfloat>
 #include <cmath>
 #include <cstring>
@@ -83,69 +82,109 @@ extern "C" vs_status vs_contact_pair(const vs_voxmap* map, const vs_pointshell* 
   return vs_contact_subtree(map, shell, 0, pose, params, out);
 }
 
-extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshell* shell, uint32_t node,
-                                        const vs_pose* pose, const vs_contact_params* params,
-                                        vs_contact_result* out) {
-  if (!out) return VS_ERR_INVALID_ARGUMENT;
-  std::memset(out, 0, sizeof *out);
-  if (!map || !shell || !pose || !params || !map->values || !shell->points || !shell->normals ||
-      !shell->nodes || node >= shell->node_count)
-    return VS_ERR_INVALID_ARGUMENT;
-  if (!std::isfinite(params->stiffness) || params->stiffness < 0 || params->depth_mode > VS_DEPTH_TRILINEAR ||
-      (params->flags & ~uint32_t(VS_CONTACT_REVERSE)) || params->kernel > VS_KERNEL_SIMD)
-    return VS_ERR_INVALID_ARGUMENT;
-  Rotation R;
-  if (!rotation_of(pose->q, R) || !std::isfinite(pose->p[0]) || !std::isfinite(pose->p[1]) ||
-      !std::isfinite(pose->p[2]))
-    return VS_ERR_INVALID_ARGUMENT;
+namespace {
 
-  const Map m{map, map->encoding == VS_ENCODING_F32, 1 / map->voxel_size, map->voxel_size};
-  const double k = params->stiffness;
-  voxshell::detail::ContactFrame frame;
-  frame.map = map;
-  frame.trilinear = params->depth_mode == VS_DEPTH_TRILINEAR;
-  const bool reverse = params->flags & VS_CONTACT_REVERSE;
-  frame.reverse = reverse;
-  frame.far = voxshell::detail::far_as_read(*map);
-  double com[3];
-  R.apply(shell->center_of_mass, com);
-  for (int a = 0; a < 3; ++a) {
-    com[a] += pose->p[a];
-    frame.c_local[a] = shell->center_of_mass[a];
-    frame.b[a] = (com[a] - map->origin[a]) * m.inv_h;
-    for (int c = 0; c < 3; ++c) frame.R[a][c] = R.m[a][c], frame.A[a][c] = R.m[a][c] * m.inv_h;
+bool valid_args(const vs_voxmap* map, const vs_pointshell* shell, uint32_t node, const vs_pose* pose,
+                const vs_contact_params* params) {
+  return map && shell && pose && params && map->values && shell->points && shell->normals && shell->nodes &&
+         node < shell->node_count && std::isfinite(params->stiffness) && params->stiffness >= 0 &&
+         params->depth_mode <= VS_DEPTH_TRILINEAR && !(params->flags & ~uint32_t(VS_CONTACT_REVERSE)) &&
+         params->kernel <= VS_KERNEL_SIMD && std::isfinite(pose->p[0]) && std::isfinite(pose->p[1]) &&
+         std::isfinite(pose->p[2]);
+}
+
+enum Verdict { kStraddles, kClear, kInside };
+
+// The hierarchy's depths a walk can hold, and its counts per depth for the budget's cut.
+constexpr int kStack = 64;
+struct DepthCounts {
+  uint32_t nodes[kStack] = {}, run_points[kStack] = {};
+};
+
+// The deepest cut whose clusters and shallower runs fit the budget; kStack (none) if everything fits.
+uint32_t cut_for(const DepthCounts& at, uint32_t budget) {
+  uint64_t full = 0;
+  for (int d = 0; d < kStack; ++d) full += at.run_points[d];
+  if (full <= budget) return kStack;
+  uint32_t cut = 0;
+  uint64_t runs_above = 0;
+  for (uint32_t d = 0; d < uint32_t(kStack); ++d) {
+    if (at.nodes[d] == 0 || runs_above + at.nodes[d] > budget) break;
+    cut = d;
+    runs_above += at.run_points[d];
   }
-  // Stored distances may overstate the true one: chamfer by up to 10.6 %, edt by up to sqrt(3) voxels; a
-  // nearest lookup reads a center up to sqrt(3)/2 voxels from the query.
-  const bool exact = map->method == VS_METHOD_EXACT;
-  const double lookup_slack = std::sqrt(3.0) * m.h + (exact ? 0.0 : 2.0 * m.h);
-  const double relative_slack = exact ? 0.0 : 0.11;
+  return cut;
+}
 
-  const voxshell::detail::ContactRangeFn kernel = kernel_for(map, params->kernel);
+// One evaluation of a subtree: the frame the kernel reads, the culling test, and the runs of points the walk
+// hands the kernel.
+struct Walk {
+  const vs_voxmap* map;
+  const vs_pointshell* shell;
+  const vs_pose* pose;
+  Rotation R;
+  Map m;
+  voxshell::detail::ContactFrame frame;
+  voxshell::detail::ContactRangeFn kernel;
   uint64_t cells[3];
-  voxshell::detail::clearance_counts(*map, cells);
+  double lookup_slack, relative_slack;
+  bool reverse;
   voxshell::detail::ContactSums sums;
-  uint32_t skipped = 0;
+  uint32_t skipped = 0, represented = 0;
   // Points of the clusters that need them, in runs: sibling clusters hold adjacent ranges, which the kernel
   // takes in one go (met in the order of the walk: the next range starts where the run ends, or in reverse
   // ends where it starts).
   uint32_t run_first = 0, run_end = 0;
-  auto take = [&](uint32_t first, uint32_t count) {
+
+  Walk(const vs_voxmap* map_, const vs_pointshell* shell_, const vs_pose* pose_, const Rotation& R_,
+       const vs_contact_params& params)
+      : map(map_),
+        shell(shell_),
+        pose(pose_),
+        R(R_),
+        m{map_, map_->encoding == VS_ENCODING_F32, 1 / map_->voxel_size, map_->voxel_size} {
+    frame.map = map;
+    frame.trilinear = params.depth_mode == VS_DEPTH_TRILINEAR;
+    reverse = params.flags & VS_CONTACT_REVERSE;
+    frame.reverse = reverse;
+    frame.far = voxshell::detail::far_as_read(*map);
+    double com[3];
+    R.apply(shell->center_of_mass, com);
+    for (int a = 0; a < 3; ++a) {
+      com[a] += pose->p[a];
+      frame.c_local[a] = shell->center_of_mass[a];
+      frame.b[a] = (com[a] - map->origin[a]) * m.inv_h;
+      for (int c = 0; c < 3; ++c) frame.R[a][c] = R.m[a][c], frame.A[a][c] = R.m[a][c] * m.inv_h;
+    }
+    // Stored distances may overstate the true one: chamfer by up to 10.6 %, edt by up to sqrt(3) voxels; a
+    // nearest lookup reads a center up to sqrt(3)/2 voxels from the query.
+    const bool exact = map->method == VS_METHOD_EXACT;
+    lookup_slack = std::sqrt(3.0) * m.h + (exact ? 0.0 : 2.0 * m.h);
+    relative_slack = exact ? 0.0 : 0.11;
+    kernel = kernel_for(map, params.kernel);
+    voxshell::detail::clearance_counts(*map, cells);
+  }
+
+  void take(uint32_t first, uint32_t count) {
     if (run_end > run_first && (reverse ? first + count == run_first : first == run_end)) {
       (reverse ? run_first : run_end) = reverse ? first : run_end + count;
       return;
     }
-    if (run_end > run_first) kernel(frame, *shell, run_first, run_end - run_first, sums);
+    flush();
     run_first = first, run_end = first + count;
-  };
+  }
+  void flush() {
+    if (run_end > run_first) kernel(frame, *shell, run_first, run_end - run_first, sums);
+    run_first = run_end = 0;
+  }
+
   // A cluster is clear of the obstacle when its sphere misses the grid, when the voxmap's clearance keeps
   // every voxel its points can read in the far exterior, or when the depth at its center is more negative
-  // than its radius plus the lookup's slack (signed distance is 1-Lipschitz). It is inside when that depth
-  // is more positive than the same margin: then no cluster under it can be clear, and its points are taken
-  // in one run without testing any of them. A center outside the grid is tested at the grid's point nearest
-  // it: the points of the sphere inside the grid (the only ones that count) are as close to that point.
-  enum Verdict { kStraddles, kClear, kInside };
-  auto classify = [&](const vs_pointshell_node& nd) {
+  // than its radius plus the lookup's slack (signed distance is 1-Lipschitz). It is inside when that depth is
+  // more positive than the same margin: then no cluster under it can be clear, and its points are taken in
+  // one run without testing any of them. A center outside the grid is tested at the grid's point nearest it:
+  // the points of the sphere inside the grid (the only ones that count) are as close to that point.
+  Verdict classify(const vs_pointshell_node& nd) const {
     const double cl[3] = {nd.center[0], nd.center[1], nd.center[2]};
     double c[3];
     R.apply(cl, c);
@@ -163,19 +202,15 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
     }
     const double v = m.value(m.index(ijk)) * (1 - relative_slack), margin = double(nd.radius) + lookup_slack;
     return -v >= margin ? kClear : (v >= margin ? kInside : kStraddles);
-  };
+  }
 
-  // The walk, depth first. Pass 0 with a budget only counts what each cut depth would cost; the evaluating
-  // pass represents every cluster reached at depth `cut` by its representative point, weighted by its count.
-  struct Entry {
-    uint32_t node, depth;
-  };
-  constexpr int kStack = 64;
-  uint32_t nodes_at[kStack] = {}, run_points_at[kStack] = {};
-  uint32_t cut = kStack;  // no cut
-  uint32_t represented = 0;
-  const uint32_t budget = params->point_budget;
-  for (int pass = budget ? 0 : 1; pass < 2; ++pass) {
+  // The walk, depth first from `node`. With `counts`, a budget's first pass: it only counts what each cut
+  // depth would cost. Else the evaluating pass, which represents every cluster reached at depth `cut` by its
+  // representative point, weighted by its count.
+  void walk(uint32_t node, uint32_t budget, uint32_t cut, DepthCounts* counts) {
+    struct Entry {
+      uint32_t node, depth;
+    };
     Entry stack[kStack];
     int top = 0;
     stack[top++] = {node, 0};
@@ -185,7 +220,7 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
       // Small clusters are evaluated without a test: their points cost about what the test would.
       const Verdict verdict = nd.count > kUntestedPoints || e.depth == 0 ? classify(nd) : kStraddles;
       if (verdict == kClear) {
-        skipped += pass == 1;
+        skipped += !counts;
         continue;
       }
       // A small cluster or a leaf, or a hierarchy deeper than the stack (a hostile file): all its points.
@@ -193,10 +228,10 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
       const bool run = nd.child_count == 0 || nd.count <= kUntestedPoints ||
                        (verdict == kInside && !budget) || top + int(nd.child_count) > kStack ||
                        e.depth + 1 >= uint32_t(kStack);
-      if (pass == 0) {
-        ++nodes_at[e.depth];
+      if (counts) {
+        ++counts->nodes[e.depth];
         if (run) {
-          run_points_at[e.depth] += nd.count;
+          counts->run_points[e.depth] += nd.count;
           continue;
         }
       } else if (e.depth == cut) {
@@ -211,33 +246,38 @@ extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshel
       for (uint32_t c = 0; c < nd.child_count; ++c)
         stack[top++] = {nd.first_child + (reverse ? c : nd.child_count - 1 - c), e.depth + 1};
     }
-    if (pass == 0) {
-      // The deepest cut whose clusters and shallower runs fit the budget; none if everything fits.
-      uint64_t full = 0;
-      for (int d = 0; d < kStack; ++d) full += run_points_at[d];
-      if (full > budget) {
-        cut = 0;
-        uint64_t runs_above = 0;
-        for (uint32_t d = 0; d < uint32_t(kStack); ++d) {
-          if (nodes_at[d] == 0) break;
-          if (runs_above + nodes_at[d] > budget) break;
-          cut = d;
-          runs_above += run_points_at[d];
-        }
-      }
-    }
   }
-  if (run_end > run_first) kernel(frame, *shell, run_first, run_end - run_first, sums);  // the last run
+};
 
+}  // namespace
+
+extern "C" vs_status vs_contact_subtree(const vs_voxmap* map, const vs_pointshell* shell, uint32_t node,
+                                        const vs_pose* pose, const vs_contact_params* params,
+                                        vs_contact_result* out) {
+  if (!out) return VS_ERR_INVALID_ARGUMENT;
+  std::memset(out, 0, sizeof *out);
+  Rotation R;
+  if (!valid_args(map, shell, node, pose, params) || !rotation_of(pose->q, R)) return VS_ERR_INVALID_ARGUMENT;
+  Walk w(map, shell, pose, R, *params);
+  uint32_t cut = kStack;  // no cut
+  if (params->point_budget) {
+    DepthCounts counts;
+    w.walk(node, params->point_budget, cut, &counts);
+    cut = cut_for(counts, params->point_budget);
+  }
+  w.walk(node, params->point_budget, cut, nullptr);
+  w.flush();  // the last run
+
+  const double k = params->stiffness;
   double f_local[3], t_local[3];
-  for (int a = 0; a < 3; ++a) f_local[a] = k * sums.dn[a], t_local[a] = k * sums.dqn[a];
+  for (int a = 0; a < 3; ++a) f_local[a] = k * w.sums.dn[a], t_local[a] = k * w.sums.dqn[a];
   R.apply(f_local, out->force);
   R.apply(t_local, out->torque);
-  out->max_depth = sums.max_depth;
-  out->contacts = sums.contacts;
-  out->evaluated = sums.evaluated;
-  out->skipped_clusters = skipped;
-  out->represented = represented;
+  out->max_depth = w.sums.max_depth;
+  out->contacts = w.sums.contacts;
+  out->evaluated = w.sums.evaluated;
+  out->skipped_clusters = w.skipped;
+  out->represented = w.represented;
   return VS_OK;
 }
 
