@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <string>
@@ -57,6 +59,8 @@ int main(int argc, char** argv) {
   std::vector<size_t> counts = {10000, 30000, 100000};
   int repeats = 3;
   std::string mesh_dir = VOXSHELL_MESH_DIR;
+  std::string json_path;  // --json FILE: the rows as JSON too (benchmarks/results/)
+  nlohmann::json rows = nlohmann::json::array();
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--meshes")
@@ -68,6 +72,8 @@ int main(int argc, char** argv) {
       repeats = std::stoi(v);
     else if (a == "--mesh-dir")
       mesh_dir = v;
+    else if (a == "--json")
+      json_path = v;
   }
   std::printf(
       "| mesh | triangles | method | points asked | spacing | points (sampled + added) | median s | "
@@ -106,8 +112,22 @@ int main(int argc, char** argv) {
             name.c_str(), mesh->triangles.size(), sampling_name(method), n, s.spacing, s.points.size(),
             rep.sampled, rep.added, med, double(s.points.size()) / med / 1000, s.coverage / s.spacing,
             rep.probe_gap / s.spacing, gap / s.spacing, s.surface_error);
+        rows.push_back({{"mesh", name},
+                        {"triangles", mesh->triangles.size()},
+                        {"method", sampling_name(method)},
+                        {"points_asked", n},
+                        {"spacing", s.spacing},
+                        {"points", s.points.size()},
+                        {"sampled", rep.sampled},
+                        {"added", rep.added},
+                        {"median_s", med},
+                        {"coverage_over_spacing", s.coverage / s.spacing},
+                        {"probe_gap_over_spacing", rep.probe_gap / s.spacing},
+                        {"random_gap_over_spacing", gap / s.spacing},
+                        {"surface_error", s.surface_error}});
         std::fflush(stdout);
       }
   }
+  if (!json_path.empty()) std::ofstream(json_path) << nlohmann::json{{"rows", rows}}.dump(1) << "\n";
   return 0;
 }

@@ -11,6 +11,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -67,6 +69,8 @@ int main(int argc, char** argv) {
   double band_out = 3;
   bool stages = false;
   std::vector<std::string> methods;  // empty: all, and OpenVDB
+  std::string json_path;             // --json FILE: the rows as JSON too (benchmarks/results/)
+  nlohmann::json rows = nlohmann::json::array();
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--stages") stages = true;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -84,6 +88,8 @@ int main(int argc, char** argv) {
       methods = split_list(v);
     else if (a == "--mesh-dir")
       mesh_dir = v;
+    else if (a == "--json")
+      json_path = v;
   }
   std::printf(
       "| mesh | N | grid | method | median s | Mvoxels/s | vs exact | max err (vox) | mean err (vox) | wrong "
@@ -143,6 +149,16 @@ int main(int argc, char** argv) {
         std::printf("| %s | %d | %s | %s | %.3f | %.1f | %.2fx | %.4f | %.4f | %.3f%% |\n", name.c_str(), res,
                     grid, method_name(ms[m]), tm, voxels / tm / 1e6, t_exact / tm, e.max, e.mean,
                     100 * e.wrong_side);
+        rows.push_back({{"mesh", name},
+                        {"resolution", res},
+                        {"grid", {ex.dims[0], ex.dims[1], ex.dims[2]}},
+                        {"method", method_name(ms[m])},
+                        {"median_s", tm},
+                        {"mvoxels_per_s", voxels / tm / 1e6},
+                        {"speedup_over_exact", t_exact / tm},
+                        {"max_error_voxels", e.max},
+                        {"mean_error_voxels", e.mean},
+                        {"wrong_side_fraction", e.wrong_side}});
       }
       if (!with_vdb) continue;
       const double tv = median(t[ms.size()]);
@@ -151,8 +167,19 @@ int main(int argc, char** argv) {
           "| %s | %d | %s | OpenVDB meshToSignedDistanceField | %.3f | %.1f | %.2fx | %.4f | %.4f | %.3f%% "
           "|\n",
           name.c_str(), res, grid, tv, voxels / tv / 1e6, t_exact / tv, e.max, e.mean, 100 * e.wrong_side);
+      rows.push_back({{"mesh", name},
+                      {"resolution", res},
+                      {"grid", {ex.dims[0], ex.dims[1], ex.dims[2]}},
+                      {"method", "openvdb"},
+                      {"median_s", tv},
+                      {"mvoxels_per_s", voxels / tv / 1e6},
+                      {"speedup_over_exact", t_exact / tv},
+                      {"max_error_voxels", e.max},
+                      {"mean_error_voxels", e.mean},
+                      {"wrong_side_fraction", e.wrong_side}});
       std::fflush(stdout);
     }
   }
+  if (!json_path.empty()) std::ofstream(json_path) << nlohmann::json{{"rows", rows}}.dump(1) << "\n";
   return 0;
 }
