@@ -30,11 +30,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 
 #include "benchmarks/openvdb_reference.h"
 #include "core/proc_stats.h"
 #include "core/stats.h"
+#include "core/strings.h"
 #include "formats/mesh.h"
 #include "formats/voxmap_file.h"
 #include "voxelizer/closest_triangle_bvh.h"
@@ -410,6 +412,31 @@ nlohmann::json accuracy_json(const std::vector<AccuracyRow>& rows) {
                            {"error_by_depth", bins},
                            {"envelope_violations", r.violations}});
   }
+  return out;
+}
+
+std::vector<std::string> accuracy_violations(const std::vector<AccuracyRow>& rows) {
+  std::vector<std::string> out;
+  for (const AccuracyRow& r : rows)
+    if (r.violations)
+      out.push_back(r.mesh + " at " + std::to_string(r.resolution) + ", " + r.method +
+                    " leaves its envelope at " + std::to_string(r.violations) +
+                    " of the sampled centers; first: " + r.first_violation);
+  return out;
+}
+
+StatusOr<std::vector<int>> parse_resolutions(const std::string& list, int max) {
+  std::vector<int> out;
+  for (const std::string& r : split_list(list)) {
+    char* end = nullptr;
+    const long v = std::strtol(r.c_str(), &end, 10);
+    if (*end || v < 8 || v > max)
+      return Status{Code::kInvalidInput,
+                    "resolutions takes numbers 8.." + std::to_string(max) + ", got \"" + r + "\"",
+                    "resolutions"};
+    out.push_back(int(v));
+  }
+  if (out.empty()) return Status{Code::kInvalidInput, "resolutions is empty", "resolutions"};
   return out;
 }
 

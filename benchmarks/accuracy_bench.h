@@ -65,5 +65,10 @@ std::string accuracy_table_header();
 std::string accuracy_table_row(const AccuracyRow& row);
 nlohmann::json accuracy_json(const std::vector<AccuracyRow>& rows);
 std::string accuracy_csv(const std::vector<AccuracyRow>& rows);
+// One line for each row that leaves its method's envelope: where, how often, and its first violation.
+std::vector<std::string> accuracy_violations(const std::vector<AccuracyRow>& rows);
+
+// "32,64,128": numbers from 8 to max; kInvalidInput (field "resolutions") otherwise.
+StatusOr<std::vector<int>> parse_resolutions(const std::string& list, int max);
 
 }  // namespace voxshell::bench

@@ -183,6 +183,25 @@ nlohmann::json runtime_row_json(const RuntimeRow& r) {
           {"nearest", timing(r.nearest)}, {"trilinear", timing(r.trilinear)}};
 }
 
+nlohmann::json runtime_json(const std::vector<RuntimeRow>& rows) {
+  nlohmann::json all = nlohmann::json::array();
+  for (const RuntimeRow& r : rows) all.push_back(runtime_row_json(r));
+  return all.size() == 1 ? all[0] : nlohmann::json{{"rows", all}};
+}
+
+std::string runtime_rounding_note(const std::vector<RuntimeRow>& rows) {
+  double worst = -1;
+  for (const RuntimeRow& r : rows)
+    if (r.kernel == "simd_blocks_bricks_i16") worst = std::max(worst, r.bricks_error_voxels);
+  if (worst < 0) return {};
+  char buf[160];
+  std::snprintf(
+      buf, sizeof buf,
+      "simd_blocks_bricks_i16: the f32 voxmap's values rounded to int16 codes, within %.2g of a voxel\n",
+      worst);
+  return buf;
+}
+
 std::string runtime_table_header() {
   return "| points | grid | threads | kernel | nearest ns/point | nearest tick us | trilinear ns/point | "
          "trilinear tick us |\n|---:|---|---:|---|---:|---:|---:|---:|\n";

@@ -54,6 +54,10 @@ StatusOr<std::vector<RuntimeRow>> measure_runtime(const RuntimeBenchOptions& opt
                                                   const std::function<void(const RuntimeRow&)>& on_row);
 
 nlohmann::json runtime_row_json(const RuntimeRow& row);
+// One row: its fields at the top level (ns_per_point is the nearest mode's); several: {"rows": [...]}.
+nlohmann::json runtime_json(const std::vector<RuntimeRow>& rows);
+// A line on the int16 bricks' rounding when the rows measured it, else empty.
+std::string runtime_rounding_note(const std::vector<RuntimeRow>& rows);
 std::string runtime_table_header();
 std::string runtime_table_row(const RuntimeRow& row);
 

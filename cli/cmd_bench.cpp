@@ -15,22 +15,6 @@
 namespace voxshell::cli {
 namespace {
 
-// "32,64,128" into numbers 8..max; false, with the error printed, otherwise.
-bool parse_resolutions(const std::string& list, long max, const std::string& what, std::vector<int>* out) {
-  out->clear();
-  for (const std::string& r : split_list(list)) {
-    char* end = nullptr;
-    const long v = std::strtol(r.c_str(), &end, 10);
-    if (*end || v < 8 || v > max) {
-      fail(what + ": --resolutions takes numbers 8.." + std::to_string(max) + ", got \"" + r + "\"", 2);
-      return false;
-    }
-    out->push_back(int(v));
-  }
-  if (out->empty()) fail(what + ": --resolutions is empty", 2);
-  return !out->empty();
-}
-
 struct RuntimeArgs {
   bench::RuntimeBenchOptions o;
   size_t points = 100000;
@@ -130,7 +114,9 @@ struct AccuracyArgs {
 
 int run_accuracy(const AccuracyArgs& a) {
   bench::AccuracyOptions o = a.o;
-  if (!parse_resolutions(a.resolutions, 2048, "bench accuracy", &o.resolutions)) return 2;
+  auto resolutions = bench::parse_resolutions(a.resolutions, 2048);
+  if (!resolutions.ok()) return fail(resolutions.status().prefixed("bench accuracy"));
+  o.resolutions = *resolutions;
   o.methods = split_list(a.methods);
   o.winding = a.sign == "winding";
   const bool table = !a.json && !a.csv;
@@ -148,18 +134,12 @@ int run_accuracy(const AccuracyArgs& a) {
         if (table) std::fprintf(stderr, "bench accuracy: %s\n", note.c_str());
       });
   if (!rows.ok()) return fail(rows.status());
-  size_t violations = 0;
-  for (const bench::AccuracyRow& r : *rows) {
-    violations += r.violations;
-    if (a.check && r.violations)
-      std::fprintf(
-          stderr,
-          "bench accuracy: %s at %d, %s leaves its envelope at %zu of the sampled centers; first: %s\n",
-          r.mesh.c_str(), r.resolution, r.method.c_str(), r.violations, r.first_violation.c_str());
-  }
+  const std::vector<std::string> violations = bench::accuracy_violations(*rows);
+  if (a.check)
+    for (const std::string& v : violations) std::fprintf(stderr, "bench accuracy: %s\n", v.c_str());
   if (a.json) std::printf("%s\n", bench::accuracy_json(*rows).dump(2).c_str());
   if (a.csv) std::printf("%s", bench::accuracy_csv(*rows).c_str());
-  return a.check && violations ? 1 : 0;
+  return a.check && !violations.empty() ? 1 : 0;
 }
 
 void add_accuracy(CLI::App& bench, Runner& run) {
@@ -193,7 +173,9 @@ struct ForcesArgs {
 
 int run_forces(const ForcesArgs& a) {
   bench::ForcesOptions o = a.o;
-  if (!parse_resolutions(a.resolutions, 1024, "bench forces", &o.resolutions)) return 2;
+  auto resolutions = bench::parse_resolutions(a.resolutions, 1024);
+  if (!resolutions.ok()) return fail(resolutions.status().prefixed("bench forces"));
+  o.resolutions = *resolutions;
   o.spacings.clear();
   for (const std::string& r : split_list(a.spacings)) {
     char* end = nullptr;

@@ -15,6 +15,7 @@
 
 #include "cli/common.h"
 #include "formats/atomic_file.h"
+#include "formats/describe.h"
 #include "voxshell/simulated_hand.hpp"
 #include "voxshell/voxshell.hpp"
 
@@ -103,29 +104,17 @@ int run_realtime(const Args& a, rt::Sim& sim, rt::SimulatedHand& hand, const vs_
   vs_sim_output o{};
   loop.latest(o);
   if (a.json) {
-    const nlohmann::json j{
-        {"ticks", st.ticks},
-        {"misses", st.misses},
-        {"overruns", st.overruns},
-        {"dropped", st.dropped},
-        {"rate_hz", a.rate},
-        {"duration_s", a.duration},
-        {"points", shell.point_count},
-        {"device", a.device},
-        {"tick_us",
-         {{"p50", st.p50_tick_us},
-          {"p99", st.p99_tick_us},
-          {"p999", st.p999_tick_us},
-          {"max", st.max_tick_us},
-          {"mean", st.mean_tick_us}}},
-        {"max_period_us", st.max_period_us},
-        {"final_contacts", o.contacts},
-        {"error", o.error},
-        {"realtime_priority", st.realtime != 0},
-        {"spin_us", a.spin_us},
-        {"cpu", a.cpu},
-        {"bricks", map.bricks ? (map.bricks_encoding == VS_ENCODING_I16 ? "i16" : "f32") : "none"},
-        {"bricks_error", map.bricks ? map.bricks_error : 0.0}};
+    nlohmann::json j = describe_loop_stats(st);
+    j.update({{"rate_hz", a.rate},
+              {"duration_s", a.duration},
+              {"points", shell.point_count},
+              {"device", a.device},
+              {"final_contacts", o.contacts},
+              {"error", o.error},
+              {"spin_us", a.spin_us},
+              {"cpu", a.cpu},
+              {"bricks", map.bricks ? (map.bricks_encoding == VS_ENCODING_I16 ? "i16" : "f32") : "none"},
+              {"bricks_error", map.bricks ? map.bricks_error : 0.0}});
     std::printf("%s\n", j.dump(2).c_str());
   } else {
     std::printf(

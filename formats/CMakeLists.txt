@@ -11,6 +11,7 @@ add_library(voxshell_formats STATIC
   vdb_file.cpp
   png_image.cpp
   describe.cpp
+  voxmap_slice.cpp
 )
 target_include_directories(voxshell_formats PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(voxshell_formats PUBLIC voxshell_core voxshell::runtime nlohmann_json::nlohmann_json PRIVATE OpenMeshCore TinyGLTF::TinyGLTF draco::draco

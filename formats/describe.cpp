@@ -61,6 +61,21 @@ nlohmann::json describe_mesh_check(const std::string& file, const TriangleMesh& 
           {"volume", c.watertight ? nlohmann::json(c.volume) : nlohmann::json(nullptr)}};
 }
 
+nlohmann::json describe_loop_stats(const vs_loop_stats& st) {
+  return {{"ticks", st.ticks},
+          {"misses", st.misses},
+          {"overruns", st.overruns},
+          {"dropped", st.dropped},
+          {"tick_us",
+           {{"p50", st.p50_tick_us},
+            {"p99", st.p99_tick_us},
+            {"p999", st.p999_tick_us},
+            {"max", st.max_tick_us},
+            {"mean", st.mean_tick_us}}},
+          {"max_period_us", st.max_period_us},
+          {"realtime_priority", st.realtime != 0}};
+}
+
 nlohmann::json describe_voxmap(const vs_voxmap& m, uint64_t file_bytes) {
   nlohmann::json j{{"kind", "voxmap"},
                    {"version", m.version},

@@ -7,6 +7,7 @@
 
 #include "core/mesh_check.h"
 #include "core/triangle_mesh.h"
+#include "voxshell/haptic_loop.h"
 #include "voxshell/pointshell.h"
 #include "voxshell/voxmap.h"
 
@@ -18,6 +19,9 @@ nlohmann::json describe_mesh_check(const std::string& file, const TriangleMesh& 
 // An opened voxmap or point shell whose file has file_bytes bytes.
 nlohmann::json describe_voxmap(const vs_voxmap& map, uint64_t file_bytes);
 nlohmann::json describe_pointshell(const vs_pointshell& shell, uint64_t file_bytes);
+
+// A haptic loop's statistics (vs_loop_get_stats()).
+nlohmann::json describe_loop_stats(const vs_loop_stats& stats);
 
 // A 64-bit hash as 16 hexadecimal digits.
 std::string hex64(uint64_t v);
