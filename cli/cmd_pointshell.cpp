@@ -1,6 +1,4 @@
 // voxshell pointshell MESH -o OUT.vps: the point-shell pipeline (pointshell/point_shell.h).
-#include <tbb/global_control.h>
-
 #include <cstdio>
 #include <memory>
 
@@ -30,9 +28,7 @@ int run_pointshell(const Args& a) {
   opt.mass = a.mass;
   opt.seed = a.seed;
   opt.progress = a.quiet ? nullptr : terminal_progress();
-  std::unique_ptr<tbb::global_control> threads;
-  if (a.threads > 0)
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, a.threads);
+  const auto threads = limit_threads(a.threads);
   auto mesh = load_mesh(a.mesh);
   if (!mesh.ok()) return fail(mesh.status());
   PointShellReport rep;

@@ -1,6 +1,4 @@
 // voxshell voxelize MESH -o OUT.vxm: the voxmap pipeline (voxelizer/voxelize.h).
-#include <tbb/global_control.h>
-
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -31,9 +29,7 @@ int run_voxelize(const Args& a) {
   opt.union_mode =
       a.union_mode == "on" ? UnionMode::kOn : (a.union_mode == "off" ? UnionMode::kOff : UnionMode::kAuto);
   opt.progress = a.quiet ? nullptr : terminal_progress();
-  std::unique_ptr<tbb::global_control> threads;
-  if (a.threads > 0)
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, a.threads);
+  const auto threads = limit_threads(a.threads);
 
   auto mesh = load_mesh(a.mesh);
   if (!mesh.ok()) return fail(mesh.status());

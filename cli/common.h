@@ -1,7 +1,10 @@
 // Shared glue for the subcommands: one-line errors, progress on a terminal.
 #pragma once
+#include <tbb/global_control.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "core/progress.h"
@@ -33,6 +36,9 @@ int open_voxmap_and_shell(const std::string& map_path, const std::string& shell_
 
 // "tx ty tz qw qx qy qz", exactly seven numbers.
 bool parse_pose(const std::string& text, vs_pose* pose);
+
+// At most `threads` worker threads while the result lives (0: all cores).
+std::unique_ptr<tbb::global_control> limit_threads(int threads);
 
 // Each stage's time on stderr, and their total (followed by `after_total`): what -v prints.
 void print_stage_seconds(const StageSeconds& stages, const std::string& after_total = "");

@@ -64,6 +64,11 @@ bool parse_pose(const std::string& text, vs_pose* pose) {
          !(in >> extra);
 }
 
+std::unique_ptr<tbb::global_control> limit_threads(int threads) {
+  if (threads <= 0) return nullptr;
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
+}
+
 void print_stage_seconds(const StageSeconds& stages, const std::string& after_total) {
   double total = 0;
   for (const auto& [stage, sec] : stages) {

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "formats/voxmap_file.h"
 #include "voxshell/vps_layout.h"
 
 namespace voxshell {
@@ -16,20 +17,6 @@ nlohmann::json build_params(const char* text, uint32_t size) {
   const std::string s(text, size);
   const nlohmann::json j = nlohmann::json::parse(s, nullptr, false);
   return j.is_discarded() ? nlohmann::json(s) : j;
-}
-
-const char* method_of(uint32_t m) {
-  switch (m) {
-    case VS_METHOD_EXACT:
-      return "exact";
-    case VS_METHOD_CHAMFER:
-      return "chamfer";
-    case VS_METHOD_CHAMFER5:
-      return "chamfer5";
-    case VS_METHOD_EDT:
-      return "edt";
-  }
-  return "unknown";
 }
 
 }  // namespace
@@ -82,7 +69,7 @@ nlohmann::json describe_voxmap(const vs_voxmap& m, uint64_t file_bytes) {
                    {"dims", {m.dims[0], m.dims[1], m.dims[2]}},
                    {"origin", vec3(m.origin)},
                    {"voxel_size", m.voxel_size},
-                   {"method", method_of(m.method)},
+                   {"method", method_name(vs_method(m.method))},
                    {"sign", m.sign_mode == VS_SIGN_FLOOD ? "flood" : "winding"},
                    {"encoding", m.encoding == VS_ENCODING_F32 ? "f32" : "i16"}};
   if (m.encoding == VS_ENCODING_I16) j["value_scale"] = m.value_scale;

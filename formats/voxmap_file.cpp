@@ -17,6 +17,29 @@ size_t align_up(size_t v) {
 
 }  // namespace
 
+const char* method_name(vs_method m) {
+  switch (m) {
+    case VS_METHOD_EXACT:
+      return "exact";
+    case VS_METHOD_CHAMFER:
+      return "chamfer";
+    case VS_METHOD_CHAMFER5:
+      return "chamfer5";
+    case VS_METHOD_EDT:
+      return "edt";
+  }
+  return "unknown";
+}
+
+bool parse_method(const std::string& s, vs_method* m) {
+  for (vs_method c : {VS_METHOD_EXACT, VS_METHOD_CHAMFER, VS_METHOD_CHAMFER5, VS_METHOD_EDT})
+    if (s == method_name(c)) {
+      *m = c;
+      return true;
+    }
+  return false;
+}
+
 std::string encode_voxmap(const VoxmapData& m, vs_encoding encoding) {
   const size_t n = m.count();
   const uint32_t params = uint32_t(m.build_params.size());

@@ -30,6 +30,10 @@ struct VoxmapData {
   double value_min() const { return -band_out * voxel_size; }
 };
 
+// "exact", "chamfer", "chamfer5", "edt" ("unknown" for another value); parse_method() the reverse.
+const char* method_name(vs_method m);
+bool parse_method(const std::string& s, vs_method* m);
+
 // Serializes to the .vxm bytes (f32, or i16 with the scale chosen from the value range).
 std::string encode_voxmap(const VoxmapData& map, vs_encoding encoding);
 

@@ -102,29 +102,6 @@ std::string build_params(const VoxelizeOptions& opt, const GridSpec& g, bool use
 
 }  // namespace
 
-const char* method_name(vs_method m) {
-  switch (m) {
-    case VS_METHOD_EXACT:
-      return "exact";
-    case VS_METHOD_CHAMFER:
-      return "chamfer";
-    case VS_METHOD_CHAMFER5:
-      return "chamfer5";
-    case VS_METHOD_EDT:
-      return "edt";
-  }
-  return "unknown";
-}
-
-bool parse_method(const std::string& s, vs_method* m) {
-  for (vs_method c : {VS_METHOD_EXACT, VS_METHOD_CHAMFER, VS_METHOD_CHAMFER5, VS_METHOD_EDT})
-    if (s == method_name(c)) {
-      *m = c;
-      return true;
-    }
-  return false;
-}
-
 uint64_t estimate_memory(uint64_t voxels, uint64_t triangles, vs_method method, bool union_mode) {
   // state 1 + classes 1 + values 4 + encoded output up to 4.25 bytes a voxel (+ the span fill's stack).
   double per_voxel = 11.25;

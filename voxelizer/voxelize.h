@@ -57,7 +57,4 @@ uint64_t estimate_memory(uint64_t voxels, uint64_t triangles, vs_method method, 
 StatusOr<VoxmapData> voxelize(const TriangleMesh& mesh, const VoxelizeOptions& options,
                               VoxelizeReport* report = nullptr);
 
-const char* method_name(vs_method m);
-bool parse_method(const std::string& s, vs_method* m);
-
 }  // namespace voxshell
