@@ -190,6 +190,7 @@ TEST(SharedMeshes, DracoReferencesOutOfRangeAreErrors) {
   }
 }
 
+// Not run under ASan + UBSan (scripts/test): 45 s there, for what the Release run already holds.
 TEST(SharedMeshes, DegenerateTrianglesGiveNoNaN) {
   VOXSHELL_REQUIRE_SHARED_MESHES();
   for (const char* f : {"2CylinderEngine.glb", "2CylinderEngine.gltf"}) {
