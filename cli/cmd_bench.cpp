@@ -94,7 +94,7 @@ void add_stalls(CLI::App& bench, Runner& run) {
   CLI::App* c = bench.add_subcommand("stalls", "How long this machine holds a spinning thread off the CPU");
   c->add_option("--duration", *duration, "Seconds to watch")
       ->capture_default_str()
-      ->check(CLI::Range(0.01, 3600.0));
+      ->check(finite_range(0.01, 3600.0));
   c->add_flag("--json", *json, "Machine-readable output");
   c->callback([duration, json, &run] {
     run = [duration, json] {

@@ -21,6 +21,9 @@ void add_export(CLI::App& app, Runner& run) {
   c->add_option("--drc", a->drc, "Point shell to a Draco point cloud (positions and normals)");
   c->callback([a, &run] {
     run = [a] {
+      for (const auto& [out, option] : {std::pair{a->vdb, "--vdb"}, {a->ply, "--ply"}, {a->drc, "--drc"}})
+        if (!out.empty())
+          if (int rc = check_output(out, {a->in}, option)) return rc;
       const bool shell = is_pointshell_file(a->in);
       if (shell) {
         if (!a->vdb.empty())

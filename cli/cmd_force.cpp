@@ -19,7 +19,9 @@ struct Args {
 int run_force(const Args& a) {
   vs_pose pose;
   if (!parse_pose(a.pose, &pose))
-    return fail("force: --pose needs exactly seven numbers \"tx ty tz qw qx qy qz\"", 2);
+    return fail(
+        "force: --pose needs exactly seven finite numbers \"tx ty tz qw qx qy qz\" (a non-zero quaternion)",
+        2);
   rt::Voxmap map;
   rt::PointShell file_shell;
   if (int rc = open_voxmap_and_shell(a.map, a.shell, map, file_shell)) return rc;
@@ -62,7 +64,7 @@ void add_force(CLI::App& app, Runner& run) {
       ->capture_default_str();
   c->add_option("--stiffness", a->stiffness, "Force per unit depth per point (N/m)")
       ->required()
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_non_negative());
   c->add_option("--interp", a->interp,
                 "Depth: nearest (voxel depth plus the tangent-plane term) or trilinear")
       ->check(CLI::IsMember({"nearest", "trilinear"}))

@@ -29,6 +29,7 @@ int run_pointshell(const Args& a) {
   opt.seed = a.seed;
   opt.progress = a.quiet ? nullptr : terminal_progress();
   const auto threads = limit_threads(a.threads);
+  if (int rc = check_output(a.out, {a.mesh}, "--output")) return rc;
   auto mesh = load_mesh(a.mesh);
   if (!mesh.ok()) return fail(mesh.status());
   PointShellReport rep;
@@ -68,7 +69,7 @@ void add_pointshell(CLI::App& app, Runner& run) {
   c->add_option("-o,--output", a->out, "Output point shell (.vps)")->required();
   auto* sp =
       c->add_option("--spacing", a->spacing, "Every surface point gets a shell point within this, mesh units")
-          ->check(CLI::PositiveNumber);
+          ->check(finite_positive());
   auto* np =
       c->add_option("--points", a->points, "About this many points (the spacing follows from the area)")
           ->check(CLI::Range(size_t(1), size_t(50000000)));
@@ -78,13 +79,12 @@ void add_pointshell(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"voxel", "poisson"}))
       ->capture_default_str();
   auto* de =
-      c->add_option("--density", a->density, "Mass per unit volume (default 1)")->check(CLI::PositiveNumber);
+      c->add_option("--density", a->density, "Mass per unit volume (default 1)")->check(finite_positive());
   auto* ma = c->add_option("--mass", a->mass, "Total mass (the density follows from the volume)")
-                 ->check(CLI::PositiveNumber);
+                 ->check(finite_positive());
   de->excludes(ma);
   c->add_option("--seed", a->seed, "Random seed of the poisson sampling")->capture_default_str();
-  c->add_option("--threads", a->threads, "Worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  c->add_option("--threads", a->threads, "Worker threads (default: all cores)")->check(finite_non_negative());
   c->add_flag("-q,--quiet", a->quiet, "Print nothing but warnings and errors");
   c->add_flag("-v,--verbose", a->verbose, "Print the time each stage took");
   c->callback([a, &run] {

@@ -19,11 +19,12 @@ int run_query(const std::string& path, const std::string& points, const std::str
   vs_voxmap m;
   const vs_status st = vs_voxmap_open(bytes->data(), bytes->size(), VS_VERIFY_PAYLOAD, &m);
   if (st != VS_OK) return fail(path + ": " + vs_status_message(st) + " (not a valid .vxm voxmap)");
-  std::ifstream file;
+  std::istringstream file;
   std::istream* in = &std::cin;
   if (points != "-") {
-    file.open(points);
-    if (!file) return fail(points + ": cannot open the points file");
+    auto text = read_file_bytes(points);
+    if (!text.ok()) return fail(text.status().message() + " (the points file)");
+    file.str(std::move(text.value()));
     in = &file;
   }
   const bool tri = interp == "trilinear";

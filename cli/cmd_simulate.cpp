@@ -43,20 +43,26 @@ int read_path(const Args& a, std::vector<rt::HandWaypoint>& path) {
       std::string p = a.push;
       std::replace(p.begin(), p.end(), ',', ' ');
       std::istringstream in(p);
-      if (!(in >> d[0] >> d[1] >> d[2])) return fail("simulate: --push needs DX,DY,DZ", 2);
+      std::string extra;
+      if (!(in >> d[0] >> d[1] >> d[2]) || (in >> extra) || !std::isfinite(d[0] + d[1] + d[2]))
+        return fail("simulate: --push needs three finite numbers DX,DY,DZ, got '" + a.push + "'", 2);
     }
     path = {{0, {0, 0, 0}}, {a.duration, {d[0], d[1], d[2]}}};
     return 0;
   }
-  std::ifstream in(a.path);
-  if (!in) return fail(a.path + ": cannot read the handle path");
+  auto text = read_file_bytes(a.path);
+  if (!text.ok()) return fail(text.status().message() + " (the handle path)");
+  std::istringstream in(text.value());
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream ls(line);
     rt::HandWaypoint w;
-    if (!(ls >> w.t >> w.x[0] >> w.x[1] >> w.x[2]) || (!path.empty() && !(w.t > path.back().t)))
-      return fail(a.path + ":" + std::to_string(n) + ": expected \"t dx dy dz\" with t increasing");
+    std::string extra;
+    if (!(ls >> w.t >> w.x[0] >> w.x[1] >> w.x[2]) || (ls >> extra) ||
+        !std::isfinite(w.t + w.x[0] + w.x[1] + w.x[2]) || (!path.empty() && !(w.t > path.back().t)))
+      return fail(a.path + ":" + std::to_string(n) +
+                  ": expected four finite numbers \"t dx dy dz\" with t increasing");
     path.push_back(w);
   }
   return path.empty() ? fail(a.path + ": the handle path has no waypoints") : 0;
@@ -80,6 +86,8 @@ int configure(const Args& a, vs_sim_config& cfg) {
                 2);
   if (a.realtime && !a.csv.empty())
     return fail("simulate: --csv records simulated time; leave it out with --realtime", 2);
+  if (!a.csv.empty())
+    if (int rc = check_output(a.csv, {a.map, a.shell, a.path}, "--csv")) return rc;
   cfg.limits = {a.max_force, a.max_torque, a.max_stiffness, a.max_force_rate, 0, {0, 0, 0}};
   // Default contact stiffness: ten times the device's. The lecture's 1/N makes it the stiffness of the whole
   // shell pressed in, and a contact involves a fraction of the points; the coupling filters it for the
@@ -199,7 +207,8 @@ int run_simulate(const Args& a) {
                  m.bricks_error, m.bricks_error / m.voxel_size);
   vs_pose start;
   if (!parse_pose(a.start, &start))
-    return fail("simulate: --start needs seven numbers \"tx ty tz qw qx qy qz\"", 2);
+    return fail(
+        "simulate: --start needs seven finite numbers \"tx ty tz qw qx qy qz\" (a non-zero quaternion)", 2);
   vs_sim_config cfg;
   if (int rc = configure(a, cfg)) return rc;
   std::vector<rt::HandWaypoint> path;
@@ -232,14 +241,15 @@ void add_simulate(CLI::App& app, Runner& run) {
       ->capture_default_str();
   c->add_option("--duration", a->duration, "Seconds of simulated time")
       ->capture_default_str()
-      ->check(CLI::Range(1e-3, 3600.0));
+      ->check(finite_range(1e-3, 3600.0));
   c->add_option("--rate", a->rate, "Ticks per second")
       ->capture_default_str()
-      ->check(CLI::Range(10.0, 100000.0));
+      ->check(finite_range(10.0, 100000.0));
   c->add_option("--csv", a->csv,
                 "Write every tick: t, handle pose, object pose, force, torque, contacts, tick_us");
   c->add_option("--stiffness", a->stiffness,
-                "Contact stiffness of the whole shell, N/m (default: 10 x --max-stiffness)");
+                "Contact stiffness of the whole shell, N/m (default: 10 x --max-stiffness)")
+      ->check(finite_positive());
   c->add_option(
        "--bricks", a->bricks,
        "The kernel's bricks of a voxmap over 4 MB: exact (its own values) or i16 (an f32 voxmap's "
@@ -250,16 +260,16 @@ void add_simulate(CLI::App& app, Runner& run) {
       ->capture_default_str();
   c->add_option("--max-force", a->max_force, "Device force limit, N")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive());
   c->add_option("--max-torque", a->max_torque, "Device torque limit, N m")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive());
   c->add_option("--max-stiffness", a->max_stiffness, "Device stiffness limit, N/m")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive());
   c->add_option("--max-force-rate", a->max_force_rate, "Largest change of the output, N/s (0: unlimited)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_non_negative());
   c->add_option(
        "--device", a->device,
        "impedance (the hand moves the handle) or admittance (the hand's force moves a virtual handle)")
@@ -267,10 +277,10 @@ void add_simulate(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"impedance", "admittance"}));
   c->add_option("--handle-mass", a->handle_mass, "Admittance: the virtual handle's mass, kg")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive());
   c->add_option("--handle-damping", a->handle_damping, "Admittance: the virtual handle's damping, N s/m")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_non_negative());
   c->add_flag("--realtime", a->realtime,
               "Run the haptic loop thread for --duration of wall-clock time; report its tick statistics");
   c->add_flag("--json", a->json, "With --realtime: the statistics as JSON");

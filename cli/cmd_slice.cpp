@@ -11,6 +11,7 @@ namespace voxshell::cli {
 namespace {
 
 int run_slice(const std::string& path, const std::string& axis, double at, const std::string& out) {
+  if (int rc = check_output(out, {path}, "--output")) return rc;
   auto map = read_voxmap(path);
   if (!map.ok()) return fail(map.status());
   const int ax = axis == "x" ? 0 : (axis == "y" ? 1 : 2);
@@ -34,7 +35,7 @@ void add_slice(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"x", "y", "z"}))
       ->capture_default_str();
   c->add_option("--at", a->at, "Position in 0..1 of the grid's extent")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(finite_range(0.0, 1.0))
       ->capture_default_str();
   c->add_option("-o,--output", a->out, "Output PNG")->required();
   c->callback([a, &run] { run = [a] { return run_slice(a->map, a->axis, a->at, a->out); }; });

@@ -30,6 +30,7 @@ int run_voxelize(const Args& a) {
       a.union_mode == "on" ? UnionMode::kOn : (a.union_mode == "off" ? UnionMode::kOff : UnionMode::kAuto);
   opt.progress = a.quiet ? nullptr : terminal_progress();
   const auto threads = limit_threads(a.threads);
+  if (int rc = check_output(a.out, {a.mesh}, "--output")) return rc;
 
   auto mesh = load_mesh(a.mesh);
   if (!mesh.ok()) return fail(mesh.status());
@@ -76,8 +77,8 @@ void add_voxelize(CLI::App& app, Runner& run) {
   CLI::App* c = app.add_subcommand("voxelize", "Turn a static mesh into a voxmap of signed distances (.vxm)");
   c->add_option("mesh", a->mesh, "Input mesh (.obj .stl .ply .off .gltf .glb)")->required();
   c->add_option("-o,--output", a->out, "Output voxmap (.vxm)")->required();
-  auto* vs = c->add_option("--voxel-size", a->voxel_size, "Voxel edge length, mesh units")
-                 ->check(CLI::PositiveNumber);
+  auto* vs =
+      c->add_option("--voxel-size", a->voxel_size, "Voxel edge length, mesh units")->check(finite_positive());
   auto* res =
       c->add_option("--resolution", a->resolution, "Voxels along the longest side of the bounding box")
           ->check(CLI::Range(1, 1 << 20));
@@ -87,7 +88,7 @@ void add_voxelize(CLI::App& app, Runner& run) {
       ->capture_default_str();
   c->add_option("--band-in", a->band_in, "Voxels of depth stored inside (default: the whole interior)");
   c->add_option("--band-out", a->band_out, "Voxels of negative distance stored outside the surface")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finite_non_negative())
       ->capture_default_str();
   c->add_option("--sign", a->sign,
                 "Inside/outside: flood (exterior flood fill) or winding (fast winding number)")
@@ -100,8 +101,7 @@ void add_voxelize(CLI::App& app, Runner& run) {
   c->add_option("--encoding", a->encoding, "Stored values: f32 or i16 (quantized, scale in the header)")
       ->check(CLI::IsMember({"f32", "i16"}))
       ->capture_default_str();
-  c->add_option("--threads", a->threads, "Worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  c->add_option("--threads", a->threads, "Worker threads (default: all cores)")->check(finite_non_negative());
   c->add_flag("-q,--quiet", a->quiet, "Print nothing but warnings and errors");
   c->add_flag("-v,--verbose", a->verbose, "Print the time each stage took");
   c->callback([a, &run] {

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/progress.h"
 #include "core/stage_timer.h"
@@ -22,6 +23,17 @@ int fail(const std::string& message, int code = 1);
 // The same for a library status: its message, and the command-line option its field() is (--voxel-size for
 // voxel_size); exit code 2 for a bad option, 130 for a cancellation, 1 otherwise.
 int fail(const Status& s);
+
+// Refuses, before any work is done, an output path (given as `option`) that is one of the inputs (after
+// resolving links), a directory, a FIFO, a device or a socket. Returns 0 or the exit code (2) of the error
+// it printed.
+int check_output(const std::string& out, const std::vector<std::string>& inputs, const char* option);
+
+// CLI11's Range, PositiveNumber and NonNegativeNumber let NaN through (every comparison with it is false)
+// and take infinity: these accept finite numbers only.
+CLI::Validator finite_range(double lo, double hi);
+CLI::Validator finite_positive();      // > 0
+CLI::Validator finite_non_negative();  // >= 0
 
 // The command-line option for a field of the library's options: "--" and the field with '_' as '-'.
 std::string option_for_field(const std::string& field);

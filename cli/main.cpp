@@ -1,7 +1,10 @@
 // voxshell: offline tools for Voxmap-PointShell haptic rendering. One file per subcommand in this folder.
 #include <unistd.h>
 
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <new>
 #include <sstream>
@@ -18,6 +21,44 @@ int fail(const std::string& message, int code) {
     if (c == '\n') c = ' ';
   std::fprintf(stderr, "voxshell: error: %s\n", one_line.c_str());
   return code;
+}
+
+int check_output(const std::string& out, const std::vector<std::string>& inputs, const char* option) {
+  auto target = resolve_output(out, inputs);
+  return target.ok() ? 0 : fail(target.status().message() + " (option " + option + ")", 2);
+}
+
+namespace {
+
+// A finite number in [lo, hi] (an empty message), or what is wrong with the text.
+std::string finite_in(const std::string& text, double lo, double hi, bool open_low) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end) return "'" + text + "' is not a number";
+  if (!std::isfinite(v) || errno == ERANGE) return "'" + text + "' is not a finite number";
+  if (v < lo || v > hi || (open_low && v == lo)) {
+    std::ostringstream range;
+    range << "'" << text << "' is not in " << (open_low ? "(" : "[") << lo << ", " << hi << "]";
+    return range.str();
+  }
+  return {};
+}
+
+}  // namespace
+
+CLI::Validator finite_range(double lo, double hi) {
+  std::ostringstream name;
+  name << "FINITE in [" << lo << ", " << hi << "]";
+  return CLI::Validator([lo, hi](std::string& s) { return finite_in(s, lo, hi, false); }, name.str());
+}
+
+CLI::Validator finite_positive() {
+  return CLI::Validator([](std::string& s) { return finite_in(s, 0, HUGE_VAL, true); }, "FINITE > 0");
+}
+
+CLI::Validator finite_non_negative() {
+  return CLI::Validator([](std::string& s) { return finite_in(s, 0, HUGE_VAL, false); }, "FINITE >= 0");
 }
 
 std::string option_for_field(const std::string& field) {
@@ -59,9 +100,14 @@ int open_voxmap_and_shell(const std::string& map_path, const std::string& shell_
 bool parse_pose(const std::string& text, vs_pose* pose) {
   std::istringstream in(text);
   std::string extra;
-  return bool(in >> pose->p[0] >> pose->p[1] >> pose->p[2] >> pose->q[0] >> pose->q[1] >> pose->q[2] >>
-              pose->q[3]) &&
-         !(in >> extra);
+  if (!(in >> pose->p[0] >> pose->p[1] >> pose->p[2] >> pose->q[0] >> pose->q[1] >> pose->q[2] >>
+        pose->q[3]) ||
+      (in >> extra))
+    return false;
+  double q2 = 0, sum = 0;
+  for (int i = 0; i < 4; ++i) q2 += pose->q[i] * pose->q[i];
+  for (int i = 0; i < 3; ++i) sum += pose->p[i];
+  return std::isfinite(sum) && std::isfinite(q2) && q2 > 1e-12;  // a rotation: a quaternion that normalizes
 }
 
 std::unique_ptr<tbb::global_control> limit_threads(int threads) {
@@ -95,6 +141,7 @@ int main(int argc, char** argv) {
   CLI::App app{"voxshell: voxmaps and point shells for Voxmap-PointShell haptic rendering"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "voxshell " VS_VERSION_STRING);
+  voxshell::install_temp_cleanup();
   Runner run;
   add_check(app, run);
   add_voxelize(app, run);

@@ -109,10 +109,8 @@ StatusOr<PointShellData> read_pointshell(const std::string& path) {
 }
 
 bool is_pointshell_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  char magic[8] = {};
-  in.read(magic, 8);
-  return in.gcount() == 8 && std::memcmp(magic, VS_VPS_MAGIC, 8) == 0;
+  const auto head = read_file_prefix(path, 8);
+  return head.ok() && head->size() == 8 && std::memcmp(head->data(), VS_VPS_MAGIC, 8) == 0;
 }
 
 Status write_points_ply(const PointShellData& m, const std::string& path) {

@@ -30,6 +30,7 @@ Status write_vdb(const VoxmapData& m, const std::string& path) {
   grid->insertMeta("voxshell_method", openvdb::StringMetadata(std::to_string(int(m.method))));
   grid->insertMeta("voxshell_sign_convention", openvdb::StringMetadata("openvdb: negative inside"));
   AtomicFile out(path);
+  RETURN_IF_ERROR(out.status());
   try {
     openvdb::io::File file(out.temp_path());
     openvdb::GridPtrVec grids{grid};

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli_run.h"
 #include "formats/atomic_file.h"
 #include "formats/pointshell_file.h"
 #include "formats/voxmap_file.h"
@@ -20,20 +21,8 @@
 namespace voxshell {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-CliRun voxshell(const test::TempDir& tmp, const std::string& args) {
-  const std::string out = tmp.file("stdout.txt"), err = tmp.file("stderr.txt");
-  const std::string cmd = std::string(VOXSHELL_CLI) + " " + args + " >" + out + " 2>" + err + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, "", ""};
-  r.out = read_file_bytes(out).value();
-  r.err = read_file_bytes(err).value();
-  return r;
-}
+using test::CliRun;
+using test::voxshell;
 
 int lines(const std::string& s) {
   return int(std::count(s.begin(), s.end(), '\n'));
@@ -266,7 +255,7 @@ TEST(Cli, ForceGivesTheDocumentedJson) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["force"][0], 0.0);
   // Usage and input errors.
   EXPECT_EQ(voxshell(tmp, "force " + vxm + " " + vps + " --stiffness 1 --pose \"1 2 3\"").code, 2);
-  EXPECT_EQ(voxshell(tmp, "force " + vxm + " " + vps + " --stiffness 1 --pose \"0 0 0 0 0 0 0\"").code, 1);
+  EXPECT_EQ(voxshell(tmp, "force " + vxm + " " + vps + " --stiffness 1 --pose \"0 0 0 0 0 0 0\"").code, 2);
   r = voxshell(tmp, "force " + vps + " " + vxm + " --stiffness 1");
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(lines(r.err), 1);

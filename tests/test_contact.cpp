@@ -3,6 +3,7 @@
 // input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -698,9 +699,9 @@ TEST(VoxmapBricks, HoldEveryVoxelWhereTheHeaderSays) {
   EXPECT_EQ(vs_voxmap_bricks_size_as(&i16_file, vs_encoding(7)), 0u);
 }
 
-// A header whose far exterior is its largest value (value_min = value_max = 1 mm, above most of the values:
-// possible in a file opened without checking its payload): every code is the far exterior's, 32767, and the
-// rounding says how far the values are from it; nothing wraps around.
+// A map whose far exterior is its largest value (value_min = value_max = 1 mm, above most of the values): no
+// file can say so (the reader refuses such a header), but a caller can fill the struct itself. Every code is
+// the far exterior's, 32767, and the rounding says how far the values are from it; nothing wraps around.
 TEST(VoxmapBricks, RoundedBricksOfAHeaderPastEveryCode) {
   VoxelizeOptions o;
   o.voxel_size = 0.1;
@@ -708,16 +709,23 @@ TEST(VoxmapBricks, RoundedBricksOfAHeaderPastEveryCode) {
   auto vm = voxelize(test::make_box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5}), o);
   ASSERT_TRUE(vm.ok());
   std::string bytes = encode_voxmap(vm.value(), VS_ENCODING_F32);
-  auto* h = reinterpret_cast<unsigned char*>(bytes.data());
   const double mm = 1e-3;
-  std::memcpy(h + VS_VXM_OFF_VALUE_MIN, &mm, sizeof mm);
-  std::memcpy(h + VS_VXM_OFF_VALUE_MAX, &mm, sizeof mm);
-  uint32_t header_size;
-  std::memcpy(&header_size, h + VS_VXM_OFF_HEADER_SIZE, sizeof header_size);
-  const uint64_t hash = vs_vxm_header_hash(h, header_size);
-  std::memcpy(h + VS_VXM_OFF_HEADER_HASH, &hash, sizeof hash);
+  {
+    std::string tampered = bytes;
+    auto* t = reinterpret_cast<unsigned char*>(tampered.data());
+    std::memcpy(t + VS_VXM_OFF_VALUE_MIN, &mm, sizeof mm);
+    std::memcpy(t + VS_VXM_OFF_VALUE_MAX, &mm, sizeof mm);
+    uint32_t header_size;
+    std::memcpy(&header_size, t + VS_VXM_OFF_HEADER_SIZE, sizeof header_size);
+    const uint64_t hash = vs_vxm_header_hash(t, header_size);
+    std::memcpy(t + VS_VXM_OFF_HEADER_HASH, &hash, sizeof hash);
+    vs_voxmap refused;
+    EXPECT_EQ(vs_voxmap_open(tampered.data(), tampered.size(), 0, &refused), VS_ERR_BAD_HEADER);
+  }
   vs_voxmap m;
   ASSERT_EQ(vs_voxmap_open(bytes.data(), bytes.size(), 0, &m), VS_OK);
+  m.value_min = mm;
+  m.value_max = mm;
   std::vector<unsigned char> mem(vs_voxmap_bricks_size_as(&m, VS_ENCODING_I16));
   ASSERT_EQ(vs_voxmap_attach_bricks_as(&m, VS_ENCODING_I16, mem.data(), mem.size()), VS_OK);
   EXPECT_DOUBLE_EQ(m.bricks_scale, mm / 32767);
@@ -880,12 +888,15 @@ TEST(PointShellBlocks, HoldEveryPointWithinItsBlocksRounding) {
   o.points = 1001;
   auto shell = build_point_shell(test::make_icosphere({0.3, -0.2, 0.1}, 0.5, 3), o);
   ASSERT_TRUE(shell.ok());
-  // Sixteen equal points: a block whose extent is zero along every axis.
-  for (int k = 0; k < 16; ++k) shell->points[16 + k] = shell->points[16];
   Scene sc;
   sc.shell_bytes = encode_pointshell(shell.value());
   ASSERT_EQ(vs_pointshell_open(sc.shell_bytes.data(), sc.shell_bytes.size(), 0, &sc.shell), VS_OK);
   const uint32_t n = sc.shell.point_count;
+  // Sixteen equal points: a block whose extent is zero along every axis. No file holds them (its hierarchy
+  // spheres would not bound them), but a caller can fill the struct itself.
+  std::vector<float> points(sc.shell.points, sc.shell.points + 3 * size_t(n));
+  for (int k = 0; k < 16; ++k) std::copy_n(&points[3 * 16], 3, &points[3 * (16 + k)]);
+  sc.shell.points = points.data();
   ASSERT_NE(n % 16, 0u);
   std::vector<unsigned char> mem(vs_pointshell_blocks_size(&sc.shell));
   EXPECT_EQ(vs_pointshell_attach_blocks(&sc.shell, mem.data(), mem.size() - 1), VS_ERR_INVALID_ARGUMENT);
@@ -922,14 +933,20 @@ TEST(PointShellBlocks, HoldEveryPointWithinItsBlocksRounding) {
   }
   // The block of equal points: no extent but the float origin's rounding.
   EXPECT_LE(sc.shell.blocks[1].scale, 1e-7f * 0.5f / 32767);
-  // What 16 bits cannot hold, from a file opened without checking its payload: refused.
+  // What 16 bits cannot hold: the reader refuses such a file; filled in by the caller, attaching refuses it.
   for (int bad = 0; bad < 2; ++bad) {
     PointShellData s = shell.value();
     if (bad == 0) s.normals[5] = {2, 0, 0};
     if (bad == 1) s.points[7] = {3e30f, 0, 0};
     const std::string bytes = encode_pointshell(s);
     vs_pointshell v;
-    ASSERT_EQ(vs_pointshell_open(bytes.data(), bytes.size(), 0, &v), VS_OK);
+    EXPECT_EQ(vs_pointshell_open(bytes.data(), bytes.size(), 0, &v), VS_ERR_BAD_PAYLOAD) << bad;
+    ASSERT_EQ(vs_pointshell_open(sc.shell_bytes.data(), sc.shell_bytes.size(), 0, &v), VS_OK);
+    std::vector<float> p(v.points, v.points + 3 * size_t(n)), nn(v.normals, v.normals + 3 * size_t(n));
+    if (bad == 0) nn[3 * 5] = 2, nn[3 * 5 + 1] = nn[3 * 5 + 2] = 0;
+    if (bad == 1) p[3 * 7] = 3e30f, p[3 * 7 + 1] = p[3 * 7 + 2] = 0;
+    v.points = p.data();
+    v.normals = nn.data();
     std::vector<unsigned char> m2(vs_pointshell_blocks_size(&v));
     EXPECT_EQ(vs_pointshell_attach_blocks(&v, m2.data(), m2.size()), VS_ERR_INVALID_ARGUMENT) << bad;
     EXPECT_EQ(v.blocks, nullptr);

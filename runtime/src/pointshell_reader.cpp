@@ -36,6 +36,50 @@ bool section_ok(uint64_t offset, uint64_t bytes, uint32_t header_size, size_t si
   return offset >= header_size && offset % VS_VPS_ALIGN == 0 && offset <= size && bytes <= size - offset;
 }
 
+// The payload beyond the structure: points finite and inside the header's bounding box, unit normals (to
+// 1e-3, far above the float rounding of a normalized vector and far below what changes a force), every
+// hierarchy sphere bounding its points, the center of mass inside the box (grown by the spacing: the points
+// sample the surface), and principal moments that a positive mass can have (each at most the sum of the
+// other two). O(points x hierarchy depth).
+vs_status check_payload(const vs_pointshell& s) {
+  const uint64_t n = s.point_count;
+  double diagonal2 = 0;
+  for (int a = 0; a < 3; ++a) diagonal2 += (s.bbox_max[a] - s.bbox_min[a]) * (s.bbox_max[a] - s.bbox_min[a]);
+  const double box_slack = 1e-6 * std::sqrt(diagonal2) + 1e-30;
+  bool bad = false;
+  for (uint64_t i = 0; i < n; ++i) {
+    double len2 = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double p = s.points[3 * i + a], nn = s.normals[3 * i + a];
+      bad |= !(p >= s.bbox_min[a] - box_slack && p <= s.bbox_max[a] + box_slack);
+      len2 += nn * nn;
+    }
+    bad |= !(std::fabs(len2 - 1) <= 2e-3);
+  }
+  if (bad) return VS_ERR_BAD_PAYLOAD;
+  for (uint32_t k = 0; k < s.node_count; ++k) {
+    const vs_pointshell_node& nd = s.nodes[k];
+    const double r = double(nd.radius) * (1 + 1e-6) + 1e-30;
+    for (uint64_t i = nd.first; i < uint64_t(nd.first) + nd.count; ++i) {
+      double d2 = 0;
+      for (int a = 0; a < 3; ++a) {
+        const double d = double(s.points[3 * i + a]) - nd.center[a];
+        d2 += d * d;
+      }
+      bad |= !(d2 <= r * r);
+    }
+  }
+  if (bad) return VS_ERR_BAD_PAYLOAD;
+  for (int a = 0; a < 3; ++a) {
+    const double grow = s.spacing + box_slack, c = s.center_of_mass[a];
+    const double m0 = s.principal_moments[a], m1 = s.principal_moments[(a + 1) % 3],
+                 m2 = s.principal_moments[(a + 2) % 3];
+    if (!(c >= s.bbox_min[a] - grow && c <= s.bbox_max[a] + grow) || !(m0 <= (m1 + m2) * (1 + 1e-6)))
+      return VS_ERR_BAD_PAYLOAD;
+  }
+  return VS_OK;
+}
+
 }  // namespace
 
 extern "C" {
@@ -151,9 +195,9 @@ vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_p
     const uint64_t end = nodes_off + node_bytes;
     if (vs_xxh64(b + points_off, size_t(end - points_off), 0) != rd_u64(b + VS_VPS_OFF_PAYLOAD_HASH))
       return fail(out, VS_ERR_PAYLOAD_CHECKSUM);
-    for (uint64_t i = 0; i < 3 * uint64_t(s.point_count); ++i)
-      if (!std::isfinite(s.points[i]) || !std::isfinite(s.normals[i])) return fail(out, VS_ERR_BAD_HEADER);
   }
+  // A checksum proves integrity, not sanity: what the kernels rely on is checked whatever the flags.
+  if (const vs_status st = check_payload(s); st != VS_OK) return fail(out, st);
   *out = s;
   return VS_OK;
 }

@@ -26,6 +26,9 @@ const char* vs_status_message(vs_status status) {
       return "out of memory (an allocation the call needs failed)";
     case VS_ERR_SYSTEM:
       return "the operating system refused a resource the call needs (a thread could not start)";
+    case VS_ERR_BAD_PAYLOAD:
+      return "the data is out of range (a non-finite or out-of-range value, a normal that is not of unit "
+             "length, or a hierarchy sphere that does not bound its points)";
   }
   return "unknown status";
 }

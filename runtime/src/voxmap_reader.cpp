@@ -30,6 +30,58 @@ bool is_finite(double v) {
   return std::isfinite(v);
 }
 
+// The header's numbers, beyond being finite: a voxel size and bands in range, a grid whose corners are
+// coordinates a float distance can span, and a value range that the bands and the grid's diagonal allow
+// (value_min is the far exterior, -band_out voxels; no depth exceeds the diagonal, or band_in voxels).
+bool header_ranges_ok(const vs_voxmap& m) {
+  const double h = m.voxel_size;
+  if (!(h >= VS_VXM_MIN_VOXEL_SIZE && h <= VS_VXM_MAX_VOXEL_SIZE) || !(m.band_out >= 0) ||
+      !(m.band_out <= VS_VXM_MAX_BAND) || !(m.band_in <= VS_VXM_MAX_BAND))
+    return false;
+  double diagonal2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double far = m.origin[a] + double(m.dims[a]) * h;
+    if (!(std::fabs(m.origin[a]) <= VS_VXM_MAX_COORDINATE && std::fabs(far) <= VS_VXM_MAX_COORDINATE))
+      return false;
+    diagonal2 += double(m.dims[a]) * m.dims[a];
+  }
+  const double slack = 1 + 1e-6;  // the float rounding of the stored values
+  const double deepest =
+      (m.band_in >= 0 ? std::min(m.band_in, std::sqrt(diagonal2)) : std::sqrt(diagonal2)) * h;
+  const double far_exterior = -m.band_out * h;
+  return m.value_min <= 0 && m.value_max >= 0 && m.value_max <= deepest * slack &&
+         m.value_min >= far_exterior * slack && m.value_min <= far_exterior / slack;
+}
+
+// Every stored value: finite and inside [value_min, value_max] (int16 codes within one code of it, the
+// rounding of the encoding); every class code one of the three. O(voxels), branch-free in the loops.
+vs_status check_payload(const vs_voxmap& m) {
+  bool bad = false;
+  if (m.encoding == VS_ENCODING_F32) {
+    const float lo = float(m.value_min), hi = float(m.value_max);
+    for (uint64_t v = 0; v < m.voxel_count; ++v) {
+      const float f = voxshell::detail::stored_value(m, v);
+      bad |= !(f >= lo && f <= hi);  // NaN fails too
+    }
+  } else {
+    const double lo = m.value_min / m.value_scale - 1, hi = m.value_max / m.value_scale + 1;
+    for (uint64_t v = 0; v < m.voxel_count; ++v) {
+      const unsigned char* p = m.values + 2 * v;
+      const double q = double(int16_t(uint16_t(p[0]) | uint16_t(p[1]) << 8));
+      bad |= !(q >= lo && q <= hi && q >= -32767);
+    }
+  }
+  const uint64_t full_bytes = m.voxel_count / 4;
+  for (uint64_t i = 0; i < full_bytes; ++i) {
+    const unsigned c = m.classes[i];
+    // A code of 3 has both bits set: bit 1 of a 2-bit field and bit 0 below it.
+    bad |= ((c & (c >> 1)) & 0x55u) != 0;
+  }
+  for (uint64_t v = full_bytes * 4; v < m.voxel_count; ++v)
+    bad |= ((m.classes[v >> 2] >> (2 * (v & 3))) & 3u) == 3u;
+  return bad ? VS_ERR_BAD_PAYLOAD : VS_OK;
+}
+
 }  // namespace
 
 extern "C" {
@@ -60,12 +112,12 @@ vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxma
   uint64_t count = 1;
   for (int a = 0; a < 3; ++a) {
     m.dims[a] = rd_u32(b + VS_VXM_OFF_DIMS + 4 * a);
-    if (m.dims[a] == 0 || m.dims[a] > (1u << 20)) return fail(out, VS_ERR_BAD_HEADER);
+    if (m.dims[a] == 0 || m.dims[a] > VS_VXM_MAX_DIM) return fail(out, VS_ERR_BAD_HEADER);
     count *= m.dims[a];
     m.origin[a] = rd_f64(b + VS_VXM_OFF_ORIGIN + 8 * a);
     if (!is_finite(m.origin[a])) return fail(out, VS_ERR_BAD_HEADER);
   }
-  if (count > (uint64_t(1) << 40)) return fail(out, VS_ERR_BAD_HEADER);
+  if (count > VS_VXM_MAX_VOXELS) return fail(out, VS_ERR_BAD_HEADER);
   m.voxel_count = count;
   m.encoding = rd_u32(b + VS_VXM_OFF_ENCODING);
   m.method = rd_u32(b + VS_VXM_OFF_METHOD);
@@ -80,7 +132,7 @@ vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxma
   m.value_max = rd_f64(b + VS_VXM_OFF_VALUE_MAX);
   if (!is_finite(m.voxel_size) || !(m.voxel_size > 0) || !is_finite(m.band_in) || !is_finite(m.band_out) ||
       m.band_out < 0 || !is_finite(m.value_scale) || !(m.value_scale > 0) || !is_finite(m.value_min) ||
-      !is_finite(m.value_max) || m.value_min > m.value_max)
+      !is_finite(m.value_max) || m.value_min > m.value_max || !header_ranges_ok(m))
     return fail(out, VS_ERR_BAD_HEADER);
   m.source_hash = rd_u64(b + VS_VXM_OFF_SOURCE_HASH);
   uint64_t total = 0;
@@ -112,6 +164,8 @@ vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxma
         rd_u64(b + VS_VXM_OFF_PAYLOAD_HASH))
       return fail(out, VS_ERR_PAYLOAD_CHECKSUM);
   }
+  // A checksum proves integrity, not sanity: what the kernels rely on is checked whatever the flags.
+  if (const vs_status s = check_payload(m); s != VS_OK) return fail(out, s);
   *out = m;
   return VS_OK;
 }

@@ -85,9 +85,12 @@ typedef struct vs_pointshell_block {
   int16_t n16[3][16];
 } vs_pointshell_block;
 
-/* Validate a point shell held in data[0..size) and fill *out with a view into it. The header and the
- * hierarchy (every index in range, children after their parent and covering its points) are always checked,
- * O(nodes); VS_VERIFY_PAYLOAD also checks the payload checksum and that every point and normal is finite.
+/* Validate a point shell held in data[0..size) and fill *out with a view into it. Always checked: the header
+ * and the hierarchy (every index in range, children after their parent and covering its points;
+ * VS_ERR_BAD_HEADER), and the payload (VS_ERR_BAD_PAYLOAD): points finite and inside the header's bounding
+ * box, unit normals (within 1e-3), every hierarchy sphere bounding its points, the center of mass inside the
+ * box and principal moments a positive mass can have, so that what opens never gives the kernels a NaN or an
+ * unbounded force. O(points x hierarchy depth); VS_VERIFY_PAYLOAD also checks the payload checksum.
  * Returns VS_OK or the first problem found; *out is then zeroed. */
 VS_API vs_status vs_pointshell_open(const void* data, size_t size, uint32_t flags, vs_pointshell* out);
 

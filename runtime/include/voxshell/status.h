@@ -1,9 +1,10 @@
 /* voxshell runtime: the status every function of the C API returns.
  *
  * Codes tell a caller's own bug (VS_ERR_INVALID_ARGUMENT: a null, non-finite or out-of-range argument; fix
- * the call) from bad data (VS_ERR_TRUNCATED to VS_ERR_PAYLOAD_CHECKSUM: the bytes are not a valid file; get
- * another file) and from an exhausted or failing system (VS_ERR_OUT_OF_MEMORY, VS_ERR_SYSTEM: the call was
- * right and may succeed later or elsewhere). Values are stable: new codes are appended. */
+ * the call) from bad data (VS_ERR_TRUNCATED to VS_ERR_PAYLOAD_CHECKSUM, VS_ERR_BAD_PAYLOAD: the bytes are
+ * not a valid file; get another file) and from an exhausted or failing system (VS_ERR_OUT_OF_MEMORY,
+ * VS_ERR_SYSTEM: the call was right and may succeed later or elsewhere). Values are stable: new codes are
+ * appended. */
 #ifndef VOXSHELL_STATUS_H
 #define VOXSHELL_STATUS_H
 
@@ -24,7 +25,8 @@ typedef enum vs_status {
   VS_ERR_INVALID_ARGUMENT = 7,    /* a null pointer, a non-finite value or an option out of its range */
   VS_ERR_UNSTABLE = 8,      /* the stiffness cannot be integrated stably at this time step (dynamics.h) */
   VS_ERR_OUT_OF_MEMORY = 9, /* an allocation the call needs failed */
-  VS_ERR_SYSTEM = 10        /* the operating system refused a resource (a thread could not start) */
+  VS_ERR_SYSTEM = 10,       /* the operating system refused a resource (a thread could not start) */
+  VS_ERR_BAD_PAYLOAD = 11   /* a value, point, normal or hierarchy sphere is out of its range */
 } vs_status;
 
 /* A static English sentence for a status (never null; "unknown status" for a value not listed above). */

@@ -78,8 +78,11 @@ typedef struct vs_voxmap {
   double bricks_error;
 } vs_voxmap;
 
-/* Validate the header of a voxmap held in data[0..size) and fill *out with a view into it.
- * Returns VS_OK or the first problem found; *out is then zeroed. O(1) unless VS_VERIFY_PAYLOAD is set. */
+/* Validate a voxmap held in data[0..size) and fill *out with a view into it. Returns VS_OK or the first
+ * problem found; *out is then zeroed. Beyond the header's fields and sections (VS_ERR_BAD_HEADER and the
+ * others), every value must be finite and inside the header's [value_min, value_max], which the bands and the
+ * grid bound, and every class code valid (VS_ERR_BAD_PAYLOAD): what opens never gives the kernels a NaN or an
+ * unbounded depth. O(voxels), a few ns each; VS_VERIFY_PAYLOAD also hashes the payload. */
 VS_API vs_status vs_voxmap_open(const void* data, size_t size, uint32_t flags, vs_voxmap* out);
 
 /* The SIMD contact kernel's layout of a large voxmap, built once in caller-owned memory: the values in bricks

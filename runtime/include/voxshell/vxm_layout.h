@@ -8,6 +8,14 @@
 #define VS_VXM_FIXED_HEADER 256u /* fixed fields; build parameters follow */
 #define VS_VXM_ALIGN 64u         /* header size and section offsets are multiples of this */
 
+/* The ranges a reader accepts (formats/VXM_SPEC.md, "Limits"); the writer produces nothing else. */
+#define VS_VXM_MAX_DIM (1u << 20)      /* voxels along an axis */
+#define VS_VXM_MAX_VOXELS (1ull << 40) /* voxels in all */
+#define VS_VXM_MIN_VOXEL_SIZE 1e-9     /* mesh units */
+#define VS_VXM_MAX_VOXEL_SIZE 1e9      /* mesh units */
+#define VS_VXM_MAX_BAND 1048576.0      /* band_in and band_out, voxels */
+#define VS_VXM_MAX_COORDINATE 1e15     /* |origin| and |origin + dims * voxel_size|, mesh units */
+
 #define VS_VXM_OFF_MAGIC 0u            /* char[8] */
 #define VS_VXM_OFF_VERSION 8u          /* u32 */
 #define VS_VXM_OFF_HEADER_SIZE 12u     /* u32 */
