@@ -9,8 +9,8 @@
 namespace voxshell::cli {
 namespace {
 
-int run_check(const std::string& path, bool json) {
-  auto mesh = load_mesh(path);
+int run_check(const std::string& path, bool json, const MeshReadOptions& read) {
+  auto mesh = load_mesh(path, read);
   if (!mesh.ok()) return fail(mesh.status());
   const MeshCheck c = check_mesh(mesh.value());
   if (json) {
@@ -28,9 +28,16 @@ int run_check(const std::string& path, bool json) {
               (unsigned long long)c.inconsistent_edges);
   std::printf("  degenerate    %llu zero-area, %llu duplicate triangles\n",
               (unsigned long long)c.degenerate_triangles, (unsigned long long)c.duplicate_triangles);
-  std::printf("  self-intersections  %llu pairs, %llu triangles\n",
-              (unsigned long long)c.self_intersecting_pairs,
-              (unsigned long long)c.self_intersecting_triangles);
+  std::printf(
+      "  self-intersections  %llu pairs, %llu triangles%s\n", (unsigned long long)c.self_intersecting_pairs,
+      (unsigned long long)c.self_intersecting_triangles, c.self_intersections_complete ? "" : " at least");
+  if (!c.self_intersections_complete)
+    std::fprintf(
+        stderr,
+        "voxshell: warning: %s: the self-intersection test stopped after %llu candidate pairs (64 per "
+        "triangle and 50 million more): the triangles' boxes overlap far more than a surface's do (a "
+        "polygon fanned into thin triangles?); the counts are a lower bound\n",
+        path.c_str(), (unsigned long long)c.self_intersection_candidates);
   if (c.watertight) std::printf("  volume        %.9g\n", c.volume);
   return 0;
 }
@@ -40,10 +47,12 @@ int run_check(const std::string& path, bool json) {
 void add_check(CLI::App& app, Runner& run) {
   auto path = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
+  auto read = std::make_shared<MeshReadOptions>();
   CLI::App* c = app.add_subcommand("check", "Report a mesh's size, topology, defects and volume");
   c->add_option("mesh", *path, "Input mesh (.obj .stl .ply .off .gltf .glb)")->required();
   c->add_flag("--json", *json, "Machine-readable output");
-  c->callback([=, &run] { run = [=] { return run_check(*path, *json); }; });
+  add_mesh_read_options(c, *read);
+  c->callback([=, &run] { run = [=] { return run_check(*path, *json, *read); }; });
 }
 
 }  // namespace voxshell::cli

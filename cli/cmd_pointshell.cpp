@@ -17,6 +17,7 @@ struct Args {
   uint64_t seed = 1;
   int threads = 0;
   bool quiet = false, verbose = false;
+  MeshReadOptions read;
 };
 
 int run_pointshell(const Args& a) {
@@ -30,7 +31,7 @@ int run_pointshell(const Args& a) {
   opt.progress = a.quiet ? nullptr : terminal_progress();
   const auto threads = limit_threads(a.threads);
   if (int rc = check_output(a.out, {a.mesh}, "--output")) return rc;
-  auto mesh = load_mesh(a.mesh);
+  auto mesh = load_mesh(a.mesh, a.read);
   if (!mesh.ok()) return fail(mesh.status());
   PointShellReport rep;
   auto shell = build_point_shell(mesh.value(), opt, &rep);
@@ -85,6 +86,7 @@ void add_pointshell(CLI::App& app, Runner& run) {
   de->excludes(ma);
   c->add_option("--seed", a->seed, "Random seed of the poisson sampling")->capture_default_str();
   c->add_option("--threads", a->threads, "Worker threads (default: all cores)")->check(finite_non_negative());
+  add_mesh_read_options(c, a->read);
   c->add_flag("-q,--quiet", a->quiet, "Print nothing but warnings and errors");
   c->add_flag("-v,--verbose", a->verbose, "Print the time each stage took");
   c->callback([a, &run] {

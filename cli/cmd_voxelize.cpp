@@ -7,6 +7,7 @@
 #include "formats/mesh.h"
 #include "formats/voxmap_file.h"
 #include "voxelizer/voxelize.h"
+#include "voxshell/vxm_layout.h"
 
 namespace voxshell::cli {
 namespace {
@@ -16,6 +17,7 @@ struct Args {
   double voxel_size = 0, band_in = -1, band_out = 3;
   int resolution = 0, threads = 0;
   bool quiet = false, verbose = false;
+  MeshReadOptions read;
 };
 
 int run_voxelize(const Args& a) {
@@ -32,7 +34,7 @@ int run_voxelize(const Args& a) {
   const auto threads = limit_threads(a.threads);
   if (int rc = check_output(a.out, {a.mesh}, "--output")) return rc;
 
-  auto mesh = load_mesh(a.mesh);
+  auto mesh = load_mesh(a.mesh, a.read);
   if (!mesh.ok()) return fail(mesh.status());
   VoxelizeReport report;
   auto map = voxelize(mesh.value(), opt, &report);
@@ -77,8 +79,8 @@ void add_voxelize(CLI::App& app, Runner& run) {
   CLI::App* c = app.add_subcommand("voxelize", "Turn a static mesh into a voxmap of signed distances (.vxm)");
   c->add_option("mesh", a->mesh, "Input mesh (.obj .stl .ply .off .gltf .glb)")->required();
   c->add_option("-o,--output", a->out, "Output voxmap (.vxm)")->required();
-  auto* vs =
-      c->add_option("--voxel-size", a->voxel_size, "Voxel edge length, mesh units")->check(finite_positive());
+  auto* vs = c->add_option("--voxel-size", a->voxel_size, "Voxel edge length, mesh units")
+                 ->check(finite_range(VS_VXM_MIN_VOXEL_SIZE, VS_VXM_MAX_VOXEL_SIZE));
   auto* res =
       c->add_option("--resolution", a->resolution, "Voxels along the longest side of the bounding box")
           ->check(CLI::Range(1, 1 << 20));
@@ -86,9 +88,10 @@ void add_voxelize(CLI::App& app, Runner& run) {
   c->add_option("--method", a->method, "Interior distance: exact, chamfer (<3,4,5>), chamfer5 (5x5x5) or edt")
       ->check(CLI::IsMember({"exact", "chamfer", "chamfer5", "edt"}))
       ->capture_default_str();
-  c->add_option("--band-in", a->band_in, "Voxels of depth stored inside (default: the whole interior)");
+  c->add_option("--band-in", a->band_in, "Voxels of depth stored inside (default: the whole interior)")
+      ->check(finite_range(-HUGE_VAL, VS_VXM_MAX_BAND));
   c->add_option("--band-out", a->band_out, "Voxels of negative distance stored outside the surface")
-      ->check(finite_non_negative())
+      ->check(finite_range(0, VS_VXM_MAX_BAND))
       ->capture_default_str();
   c->add_option("--sign", a->sign,
                 "Inside/outside: flood (exterior flood fill) or winding (fast winding number)")
@@ -102,6 +105,7 @@ void add_voxelize(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"f32", "i16"}))
       ->capture_default_str();
   c->add_option("--threads", a->threads, "Worker threads (default: all cores)")->check(finite_non_negative());
+  add_mesh_read_options(c, a->read);
   c->add_flag("-q,--quiet", a->quiet, "Print nothing but warnings and errors");
   c->add_flag("-v,--verbose", a->verbose, "Print the time each stage took");
   c->callback([a, &run] {

@@ -12,6 +12,7 @@
 #include "core/stage_timer.h"
 #include "core/status.h"
 #include "core/warning.h"
+#include "formats/mesh.h"
 #include "voxshell/pointshell.h"
 #include "voxshell/voxmap.h"
 #include "voxshell/voxshell.hpp"
@@ -34,6 +35,9 @@ int check_output(const std::string& out, const std::vector<std::string>& inputs,
 CLI::Validator finite_range(double lo, double hi);
 CLI::Validator finite_positive();      // > 0
 CLI::Validator finite_non_negative();  // >= 0
+
+// --uri-root DIR: the folder glTF buffer URIs may reach (default: the glTF file's own).
+void add_mesh_read_options(CLI::App* command, MeshReadOptions& options);
 
 // The command-line option for a field of the library's options: "--" and the field with '_' as '-'.
 std::string option_for_field(const std::string& field);

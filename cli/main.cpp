@@ -61,6 +61,13 @@ CLI::Validator finite_non_negative() {
   return CLI::Validator([](std::string& s) { return finite_in(s, 0, HUGE_VAL, false); }, "FINITE >= 0");
 }
 
+void add_mesh_read_options(CLI::App* command, MeshReadOptions& options) {
+  command
+      ->add_option("--uri-root", options.uri_root,
+                   "Folder a glTF's buffer URIs may reach (default: the glTF file's own folder)")
+      ->check(CLI::ExistingDirectory);
+}
+
 std::string option_for_field(const std::string& field) {
   std::string flag = "--" + field;
   for (char& c : flag)

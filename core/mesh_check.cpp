@@ -59,7 +59,11 @@ MeshCheck check_mesh(const TriangleMesh& mesh, bool self_intersections) {
   if (r.watertight) r.volume = std::fabs(r.signed_volume);
   if (self_intersections) {
     std::vector<uint8_t> flagged;
-    r.self_intersecting_pairs = find_self_intersections(mesh, &flagged);
+    const SelfIntersections si =
+        find_self_intersections(mesh, &flagged, self_intersection_budget(mesh.triangles.size()));
+    r.self_intersecting_pairs = si.pairs;
+    r.self_intersections_complete = si.complete;
+    r.self_intersection_candidates = si.candidates;
     r.self_intersecting_triangles = uint64_t(std::count(flagged.begin(), flagged.end(), 1));
   }
   return r;

@@ -8,14 +8,15 @@
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
 
-#include <mutex>
+#include <algorithm>
 
 #include "core/mesh_check.h"
 #include "core/point_triangle_distance.h"
 
 namespace voxshell {
 
-uint64_t find_self_intersections(const TriangleMesh& mesh, std::vector<uint8_t>* flagged) {
+SelfIntersections find_self_intersections(const TriangleMesh& mesh, std::vector<uint8_t>* flagged,
+                                          uint64_t budget) {
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   using P = K::Point_3;
   using Box = CGAL::Box_intersection_d::Box_with_handle_d<double, 3, std::size_t,
@@ -33,8 +34,10 @@ uint64_t find_self_intersections(const TriangleMesh& mesh, std::vector<uint8_t>*
     boxes.emplace_back(blo, bhi, t);
   }
   if (flagged) flagged->assign(T.size(), 0);
-  uint64_t pairs = 0;
+  uint64_t pairs = 0, candidates = 0;
+  struct Budget {};  // thrown out of CGAL's traversal when the budget is spent
   auto test = [&](const Box& bx, const Box& by) {
+    if (++candidates > budget) throw Budget{};
     const auto& t1 = T[bx.handle()];
     const auto& t2 = T[by.handle()];
     int shared = 0, s1[3], s2[3];
@@ -65,8 +68,16 @@ uint64_t find_self_intersections(const TriangleMesh& mesh, std::vector<uint8_t>*
       if (flagged) (*flagged)[bx.handle()] = (*flagged)[by.handle()] = 1;
     }
   };
-  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), test);
-  return pairs;
+  SelfIntersections r;
+  try {
+    CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), test);
+    r.complete = true;
+  } catch (const Budget&) {
+    r.complete = false;
+  }
+  r.pairs = pairs;
+  r.candidates = std::min(candidates, budget);
+  return r;
 }
 
 }  // namespace voxshell

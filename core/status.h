@@ -51,10 +51,12 @@ class StatusOr {
   StatusOr(T value) : v_(std::move(value)) {}  // NOLINT: implicit on purpose, like absl::StatusOr
   StatusOr(Status status) : v_(std::move(status)) { assert(!std::get<Status>(v_).ok()); }
   bool ok() const { return std::holds_alternative<T>(v_); }
-  const Status& status() const {
+  const Status& status() const& {
     static const Status kOk;
     return ok() ? kOk : std::get<Status>(v_);
   }
+  // Of a temporary, a copy: a reference into it would dangle past the full expression (RETURN_IF_ERROR).
+  Status status() && { return ok() ? Status() : std::get<Status>(std::move(v_)); }
   T& value() & { return std::get<T>(v_); }
   const T& value() const& { return std::get<T>(v_); }
   T&& value() && { return std::get<T>(std::move(v_)); }

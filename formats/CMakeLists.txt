@@ -2,8 +2,11 @@
 add_library(voxshell_formats STATIC
   atomic_file.cpp
   mesh.cpp
-  mesh_openmesh.cpp
-  mesh_sniff.cpp
+  mesh_builder.cpp
+  mesh_obj.cpp
+  mesh_stl.cpp
+  mesh_ply.cpp
+  mesh_off.cpp
   mesh_gltf.cpp
   voxmap_file.cpp
   pointshell_file.cpp
@@ -14,7 +17,7 @@ add_library(voxshell_formats STATIC
   voxmap_slice.cpp
 )
 target_include_directories(voxshell_formats PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(voxshell_formats PUBLIC voxshell_core voxshell::runtime nlohmann_json::nlohmann_json PRIVATE OpenMeshCore TinyGLTF::TinyGLTF draco::draco
+target_link_libraries(voxshell_formats PUBLIC voxshell_core voxshell::runtime nlohmann_json::nlohmann_json PRIVATE TinyGLTF::TinyGLTF draco::draco
   OpenVDB::openvdb)
 target_include_directories(voxshell_formats PRIVATE /usr/include/stb)
 voxshell_warnings(voxshell_formats)

@@ -44,6 +44,8 @@ nlohmann::json describe_mesh_check(const std::string& file, const TriangleMesh& 
           {"degenerate_triangles", c.degenerate_triangles},
           {"duplicate_triangles", c.duplicate_triangles},
           {"self_intersecting_pairs", c.self_intersecting_pairs},
+          {"self_intersections_complete", c.self_intersections_complete},
+          {"self_intersection_candidates", c.self_intersection_candidates},
           {"self_intersecting_triangles", c.self_intersecting_triangles},
           {"volume", c.watertight ? nlohmann::json(c.volume) : nlohmann::json(nullptr)}};
 }

@@ -1,16 +1,13 @@
 #include "formats/mesh.h"
 
-#include <sys/stat.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <unordered_map>
 
 #include "formats/atomic_file.h"
+#include "formats/mesh_builder.h"
 #include "voxshell/voxmap.h"
 
 namespace voxshell {
@@ -67,40 +64,45 @@ uint64_t hash_file(const std::string& path) {
   return vs_xxh64(bytes->data(), bytes->size(), 0);
 }
 
-StatusOr<TriangleMesh> load_mesh(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)
-    return Status{Code::kNotFound, path + ": cannot open the mesh: " + std::strerror(errno)};
-  if (S_ISDIR(st.st_mode)) return Status{Code::kInvalidInput, path + ": is a directory, not a mesh file"};
-  if (st.st_size == 0) return Status{Code::kInvalidInput, path + ": the file is empty"};
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) return Status{Code::kIoError, path + ": cannot read the file: " + std::strerror(errno)};
-  }
-  const std::string ext = lower_ext(path);
-  StatusOr<TriangleMesh> r = Status{Code::kUnsupported, ""};
-  if (ext == "obj" || ext == "stl" || ext == "ply" || ext == "off") {
-    r = load_mesh_openmesh(path, ext);
-  } else if (ext == "gltf" || ext == "glb") {
-    r = load_mesh_gltf(path);
-  } else {
-    return Status{Code::kUnsupported,
-                  path + ": unknown mesh format '." + ext + "'; supported: .obj .stl .ply .off .gltf .glb"};
-  }
+namespace {
+bool known_format(const std::string& ext) {
+  return ext == "obj" || ext == "stl" || ext == "ply" || ext == "off" || ext == "gltf" || ext == "glb";
+}
+Status unknown_format(const std::string& path, const std::string& ext) {
+  return {Code::kUnsupported,
+          path + ": unknown mesh format '." + ext + "'; supported: .obj .stl .ply .off .gltf .glb"};
+}
+}  // namespace
+
+StatusOr<TriangleMesh> parse_mesh(std::string_view bytes, const std::string& path, const std::string& ext,
+                                  const MeshReadOptions& options) {
+  if (!known_format(ext)) return unknown_format(path, ext);
+  if (bytes.empty()) return Status{Code::kInvalidInput, path + ": the file is empty"};
+  StatusOr<TriangleMesh> r = ext == "obj"   ? parse_obj(bytes, path)
+                             : ext == "stl" ? parse_stl(bytes, path)
+                             : ext == "ply" ? parse_ply(bytes, path)
+                             : ext == "off" ? parse_off(bytes, path)
+                                            : parse_gltf(bytes, path, ext == "glb", options);
   if (!r.ok()) return r;
   TriangleMesh& mesh = r.value();
-  for (const auto& v : mesh.vertices)
-    if (!all_finite(v))
-      return Status{Code::kInvalidInput,
-                    path +
-                        ": a vertex has a non-finite coordinate (NaN or infinity); the file "
-                        "is corrupt"};
+  if (mesh.triangles.size() > options.max_triangles)
+    return Status{Code::kInvalidInput, path + ": " + std::to_string(mesh.triangles.size()) +
+                                           " triangles, more than the " +
+                                           std::to_string(options.max_triangles) + " one mesh may have"};
   weld_identical_vertices(mesh);
   if (mesh.triangles.empty())
     return Status{Code::kInvalidInput,
                   path + ": the file holds no triangles (a point cloud, or an empty mesh)"};
-  mesh.source_hash = hash_file(path);
   return r;
+}
+
+StatusOr<TriangleMesh> load_mesh(const std::string& path, const MeshReadOptions& options) {
+  const std::string ext = lower_ext(path);
+  if (!known_format(ext)) return unknown_format(path, ext);
+  ASSIGN_OR_RETURN(const std::string bytes, read_file_bytes(path));
+  ASSIGN_OR_RETURN(TriangleMesh mesh, parse_mesh(bytes, path, ext, options));
+  mesh.source_hash = vs_xxh64(bytes.data(), bytes.size(), 0);
+  return mesh;
 }
 
 namespace {

@@ -8,7 +8,29 @@
 
 namespace voxshell {
 
+namespace {
+Status write_vdb_grid(const VoxmapData& m, const std::string& path);
+}  // namespace
+
+// OpenVDB's linear transforms refuse a scale whose cube is within its tolerance of 0 (voxels below about
+// 1.45e-5 units) and throw for other maps it cannot build: each becomes a status naming the file.
 Status write_vdb(const VoxmapData& m, const std::string& path) {
+  const double h = m.voxel_size;
+  if (!(h * h * h > 3e-15))
+    return {Code::kInvalidInput,
+            path + ": OpenVDB cannot hold a voxel size of " + std::to_string(h) +
+                " (its transforms need voxel_size^3 > 3e-15, a voxel of at least 1.45e-5 units): export a "
+                "voxmap of the mesh in smaller units (millimetres instead of metres, say)",
+            "voxel_size"};
+  try {
+    return write_vdb_grid(m, path);
+  } catch (const std::exception& e) {
+    return {Code::kInvalidInput, path + ": OpenVDB cannot write this voxmap: " + e.what()};
+  }
+}
+
+namespace {
+Status write_vdb_grid(const VoxmapData& m, const std::string& path) {
   openvdb::initialize();
   const float background = float(m.band_out * m.voxel_size);
   auto grid = openvdb::FloatGrid::create(background);
@@ -41,6 +63,7 @@ Status write_vdb(const VoxmapData& m, const std::string& path) {
   }
   return out.commit();
 }
+}  // namespace
 
 StatusOr<VoxmapData> read_vdb(const std::string& path, const uint32_t dims[3]) {
   openvdb::initialize();

@@ -14,6 +14,8 @@ add_executable(voxshell_tests
   test_pointshell.cpp
   test_contact.cpp
   test_dynamics.cpp
+  test_mesh_readers.cpp
+  openmesh_reader.cpp
 )
 target_link_libraries(voxshell_tests PRIVATE voxshell_benchmarks voxshell_pointshell voxshell_voxelizer voxshell_formats OpenMeshCore draco::draco GTest::gtest_main ${XXHASH_LIB} TBB::tbb
   nlohmann_json::nlohmann_json)

@@ -229,6 +229,9 @@ TEST(SharedMeshes, HugeOffsetsAndTinyScalesAreStable) {
   VOXSHELL_REQUIRE_SHARED_MESHES();
   auto twin = load_mesh(mesh_path("Generic_Twin_7081.1.t0_left.obj"));
   ASSERT_TRUE(twin.ok());
+  // Positions rounded to float, so that moving them by the (double) center below is exact: the two meshes
+  // are then the same shape, bit for bit.
+  for (auto& p : twin->vertices) p = {double(float(p.x)), double(float(p.y)), double(float(p.z))};
   TriangleMesh centered = twin.value();
   const Vec3 mid = (centered.bbox_min() + centered.bbox_max()) * 0.5;
   for (auto& p : centered.vertices) p = p - mid;

@@ -462,9 +462,24 @@ TEST(VoxelizeGuards, RefusesAGridThatCannotFitAndCancels) {
   EXPECT_EQ(voxelize(box, bad).status().field(), "band_in");
   bad.band_in = -1;
   bad.resolution = 0;
-  bad.voxel_size = 1e-300;  // 2^20 voxels along an axis at most
+  bad.voxel_size = 1e-7;  // 2^20 voxels along an axis at most
   EXPECT_EQ(voxelize(box, bad).status().code(), Code::kTooLarge);
   EXPECT_EQ(voxelize(box, bad).status().field(), "voxel_size");
+  // What a voxmap file cannot hold, and bands past its limit (2147483647 once overflowed the margin).
+  for (double h : {1e-300, 1e300, 1e-10}) {
+    bad.voxel_size = h;
+    EXPECT_EQ(voxelize(box, bad).status().code(), Code::kInvalidInput) << h;
+    EXPECT_EQ(voxelize(box, bad).status().field(), "voxel_size") << h;
+  }
+  bad.voxel_size = 0.1;
+  for (double band : {2147483647.0, 1e12, 1048577.0}) {
+    bad.band_out = band;
+    EXPECT_EQ(voxelize(box, bad).status().field(), "band_out") << band;
+    bad.band_out = 3;
+    bad.band_in = band;
+    EXPECT_EQ(voxelize(box, bad).status().field(), "band_in") << band;
+    bad.band_in = -1;
+  }
 }
 
 }  // namespace

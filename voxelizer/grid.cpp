@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/strings.h"
+#include "voxshell/vxm_layout.h"
 
 namespace voxshell {
 
@@ -25,9 +26,13 @@ StatusOr<GridSpec> make_grid(Vec3 lo, Vec3 hi, double voxel_size, int resolution
                     "voxel_size"};
     h = longest / resolution;
   }
-  if (!std::isfinite(h) || !(h > 0))
-    return Status{Code::kInvalidInput, "voxel_size must be finite and > 0, got " + format_number(h),
-                  "voxel_size"};
+  if (!std::isfinite(h) || !(h >= VS_VXM_MIN_VOXEL_SIZE && h <= VS_VXM_MAX_VOXEL_SIZE))
+    return Status{
+        Code::kInvalidInput,
+        "voxel_size must be in [1e-9, 1e9] mesh units (what a voxmap file can hold), got " + format_number(h),
+        "voxel_size"};
+  if (margin < 0 || margin > int(VS_VXM_MAX_DIM))
+    return Status{Code::kInvalidInput, "the band margin must be in [0, 1048576] voxels", "band_out"};
   GridSpec g;
   g.voxel_size = h;
   uint32_t* dims[3] = {&g.nx, &g.ny, &g.nz};

@@ -9,6 +9,7 @@
 #include "core/strings.h"
 #include "voxelizer/grid_triangles.h"
 #include "voxelizer/union_boundary.h"
+#include "voxshell/vxm_layout.h"
 
 namespace voxshell {
 namespace {
@@ -22,15 +23,21 @@ std::string gib(uint64_t bytes) {
 }  // namespace
 
 Status check_voxelize_options(const TriangleMesh& mesh, const VoxelizeOptions& opt) {
-  if (!std::isfinite(opt.band_out) || opt.band_out < 0)
+  // The bands' limit is the file format's (a band wider than the largest grid means nothing).
+  if (!std::isfinite(opt.band_out) || opt.band_out < 0 || opt.band_out > VS_VXM_MAX_BAND)
     return Status{Code::kInvalidInput,
-                  "band_out must be a finite number of voxels >= 0, got " + format_number(opt.band_out),
+                  "band_out must be a number of voxels in [0, 1048576], got " + format_number(opt.band_out),
                   "band_out"};
-  if (std::isnan(opt.band_in) || std::isinf(opt.band_in))
+  if (std::isnan(opt.band_in) || std::isinf(opt.band_in) || opt.band_in > VS_VXM_MAX_BAND)
     return Status{Code::kInvalidInput,
-                  "band_in must be a finite number of voxels (negative: the whole interior), got " +
+                  "band_in must be a number of voxels up to 1048576 (negative: the whole interior), got " +
                       format_number(opt.band_in),
                   "band_in"};
+  if (opt.voxel_size != 0 &&
+      !(opt.voxel_size >= VS_VXM_MIN_VOXEL_SIZE && opt.voxel_size <= VS_VXM_MAX_VOXEL_SIZE))
+    return Status{Code::kInvalidInput,
+                  "voxel_size must be in [1e-9, 1e9] mesh units, got " + format_number(opt.voxel_size),
+                  "voxel_size"};
   if (mesh.triangles.empty()) return Status{Code::kInvalidInput, "the mesh has no triangles"};
   return Status::Ok();
 }

@@ -40,6 +40,8 @@
 #define VS_VPS_FLAG_CLOSED_MESH 1u /* mass properties from the closed mesh; else from its voxelization */
 
 #include <stdint.h>
+
+#include "voxshell/export.h"
 #ifdef __cplusplus
 extern "C" {
 #endif

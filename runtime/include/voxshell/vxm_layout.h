@@ -41,6 +41,8 @@
 #define VS_VXM_OFF_HEADER_HASH 192u    /* u64, XXH64 of bytes [0, header_size) with this field zero */
 
 #include <stdint.h>
+
+#include "voxshell/export.h"
 #ifdef __cplusplus
 extern "C" {
 #endif

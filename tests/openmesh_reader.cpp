@@ -1,7 +1,8 @@
-// OBJ, STL, PLY and OFF through OpenMesh's readers. A raw importer collects vertices and faces as the file
-// lists them: OpenMesh's half-edge meshes refuse non-manifold faces, and CAD exports have plenty, so nothing
-// may be dropped on the way in.
-#include "formats/mesh.h"
+// OBJ, STL, PLY and OFF through OpenMesh's readers: an independent reference for voxshell's own (tests
+// compare the two on the shared meshes). A raw importer collects vertices and faces as the file lists them:
+// OpenMesh's half-edge meshes refuse non-manifold faces, and CAD exports have plenty, so nothing may be
+// dropped on the way in. Only for well-formed files: OpenMesh 9 can hang or over-allocate on corrupt ones.
+#include "tests/openmesh_reader.h"
 
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
@@ -100,11 +101,7 @@ class RawImporter : public OpenMesh::IO::BaseImporter {
 
 }  // namespace
 
-Status sniff_mesh_file(const std::string& path, const std::string& ext, int64_t* expected_faces);
-
-StatusOr<TriangleMesh> load_mesh_openmesh(const std::string& path, const std::string& ext) {
-  int64_t expected = -1;
-  RETURN_IF_ERROR(sniff_mesh_file(path, ext, &expected));
+StatusOr<TriangleMesh> load_mesh_openmesh(const std::string& path) {
   // OpenMesh reports problems on its own streams; the caller gets one clear message instead.
   omerr().disable();
   omout().disable();
@@ -120,10 +117,6 @@ StatusOr<TriangleMesh> load_mesh_openmesh(const std::string& path, const std::st
   if (importer.bad_index())
     return Status{Code::kInvalidInput,
                   path + ": a face refers to a vertex that does not exist; the file is corrupt"};
-  if (expected >= 0 && importer.faces() != expected)
-    return Status{Code::kInvalidInput, path + ": the header declares " + std::to_string(expected) +
-                                           " faces but " + std::to_string(importer.faces()) +
-                                           " could be read; the file is truncated or corrupt"};
   return mesh;
 }
 
