@@ -24,7 +24,10 @@ void add_export(CLI::App& app, Runner& run) {
       for (const auto& [out, option] : {std::pair{a->vdb, "--vdb"}, {a->ply, "--ply"}, {a->drc, "--drc"}})
         if (!out.empty())
           if (int rc = check_output(out, {a->in}, option)) return rc;
-      const bool shell = is_pointshell_file(a->in);
+      // By the file's magic; a file with neither (corrupt, truncated) is read as what the outputs ask for, so
+      // that its reader names the problem.
+      const bool shell = is_pointshell_file(a->in) ||
+                         (!is_voxmap_file(a->in) && a->vdb.empty() && (!a->ply.empty() || !a->drc.empty()));
       if (shell) {
         if (!a->vdb.empty())
           return fail(a->in + ": --vdb exports voxmaps; a point shell goes to --ply or --drc", 2);

@@ -145,4 +145,9 @@ StatusOr<VoxmapData> read_voxmap(const std::string& path, vs_encoding* encoding)
   return m;
 }
 
+bool is_voxmap_file(const std::string& path) {
+  const auto head = read_file_prefix(path, 8);
+  return head.ok() && head->size() == 8 && std::memcmp(head->data(), VS_VXM_MAGIC, 8) == 0;
+}
+
 }  // namespace voxshell

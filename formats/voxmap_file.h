@@ -37,6 +37,9 @@ bool parse_method(const std::string& s, vs_method* m);
 // Serializes to the .vxm bytes (f32, or i16 with the scale chosen from the value range).
 std::string encode_voxmap(const VoxmapData& map, vs_encoding encoding);
 
+// True when the file starts with the .vxm magic.
+bool is_voxmap_file(const std::string& path);
+
 // Writes atomically (temporary file, then rename).
 Status write_voxmap(const VoxmapData& map, vs_encoding encoding, const std::string& path);
 

@@ -13,19 +13,64 @@
 namespace voxshell {
 namespace {
 
-// Probes of triangle t: barycentric lattice points (i/m, j/m), i + j <= m.
+// How triangle t is probed: the barycentric lattice (i/m, j/m), i + j <= m, m from the longest edge; or, for
+// a sliver, where that lattice would take far more probes than the triangle's area needs, rows parallel to
+// the longest edge ab (the foot of the altitude from c lies on ab, so each row's segment holds the projection
+// of every point above it): K + 1 rows at most row_step apart, each sampled at most row_step apart with both
+// ends. A point is then within hypot(row_step, row_step / 2) = delta of a probe of the row below it.
+struct ProbePlan {
+  Vec3 a, b, c;
+  int64_t m = 0;     // > 0: the barycentric lattice
+  int64_t rows = 0;  // > 0: K, the row lattice
+  double step = 0;
+  uint64_t count = 0;
+};
+
+ProbePlan plan_probes(const TriangleMesh& mesh, size_t t, double delta) {
+  const auto& f = mesh.triangles[t];
+  ProbePlan p;
+  Vec3 v[3] = {mesh.vertices[f[0]], mesh.vertices[f[1]], mesh.vertices[f[2]]};
+  const double e2[3] = {norm2(v[1] - v[0]), norm2(v[2] - v[1]), norm2(v[0] - v[2])};
+  const int longest = e2[0] >= e2[1] && e2[0] >= e2[2] ? 0 : (e2[1] >= e2[2] ? 1 : 2);
+  const double length = std::sqrt(e2[longest]);
+  // The caps only keep the arithmetic finite: build_point_shell refuses a total past kMaxCoverageProbes.
+  const double cap = double(int64_t(1) << 40);
+  const double m = std::clamp(std::ceil(length / (std::sqrt(3.0) * delta)), 1.0, cap);
+  const double lattice = (m + 1) * (m + 2) / 2;
+  p.a = v[longest], p.b = v[(longest + 1) % 3], p.c = v[(longest + 2) % 3];
+  const Vec3 u = length > 0 ? (p.b - p.a) * (1 / length) : Vec3{0, 0, 0};
+  const double height = norm((p.c - p.a) - u * dot(p.c - p.a, u));
+  p.step = 2 * delta / std::sqrt(5.0);
+  const double k = std::clamp(std::ceil(height / p.step), 1.0, cap);
+  const double rows = (k + 1) * (std::min(length / p.step, cap) / 2 + 2);
+  if (lattice <= 4 * rows) {
+    p.a = v[0], p.b = v[1],
+    p.c = v[2];  // the lattice from the first corner, as the fill has always visited it
+    p.m = int64_t(m);
+    p.count = uint64_t(std::min(lattice, 1e19));
+  } else {
+    p.rows = int64_t(k);
+    p.count = uint64_t(std::min(rows, 1e19));
+  }
+  return p;
+}
+
 template <class Fn>
 void for_each_probe(const TriangleMesh& mesh, size_t t, double delta, Fn&& fn) {
-  const auto& f = mesh.triangles[t];
-  const Vec3 a = mesh.vertices[f[0]], b = mesh.vertices[f[1]], c = mesh.vertices[f[2]];
-  const double longest = std::sqrt(std::max({norm2(b - a), norm2(c - b), norm2(a - c)}));
-  // The caller bounds the point count, and with it the probe count; the cap only keeps the arithmetic finite.
-  const int64_t m =
-      std::clamp<int64_t>(int64_t(std::ceil(longest / (std::sqrt(3.0) * delta))), 1, int64_t(1) << 24);
-  const double inv = 1.0 / double(m);
-  for (int64_t i = 0; i <= m; ++i) {
-    const Vec3 row = a + (b - a) * (double(i) * inv);
-    for (int64_t j = 0, jmax = m - i; j <= jmax; ++j) fn(row + (c - a) * (double(j) * inv));
+  const ProbePlan p = plan_probes(mesh, t, delta);
+  if (p.m > 0) {
+    const double inv = 1.0 / double(p.m);
+    for (int64_t i = 0; i <= p.m; ++i) {
+      const Vec3 row = p.a + (p.b - p.a) * (double(i) * inv);
+      for (int64_t j = 0, jmax = p.m - i; j <= jmax; ++j) fn(row + (p.c - p.a) * (double(j) * inv));
+    }
+    return;
+  }
+  for (int64_t k = 0; k <= p.rows; ++k) {
+    const double s = double(k) / double(p.rows);
+    const Vec3 left = p.a + (p.c - p.a) * s, right = p.b + (p.c - p.b) * s;
+    const int64_t n = std::max<int64_t>(1, int64_t(std::ceil(norm(right - left) / p.step)));
+    for (int64_t j = 0; j <= n; ++j) fn(left + (right - left) * (double(j) / double(n)));
   }
 }
 
@@ -59,6 +104,15 @@ class AddedPoints {
 };
 
 }  // namespace
+
+uint64_t coverage_probe_count(const TriangleMesh& mesh, double spacing) {
+  uint64_t total = 0;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    total += plan_probes(mesh, t, spacing / 4).count;
+    if (total > (uint64_t(1) << 62)) break;
+  }
+  return total;
+}
 
 CoverageReport ensure_coverage(const TriangleMesh& mesh, double spacing, std::vector<SurfaceSample>& samples,
                                Progress& progress) {
@@ -105,8 +159,10 @@ CoverageReport ensure_coverage(const TriangleMesh& mesh, double spacing, std::ve
   // Sequential fill, in triangle order: an uncovered probe becomes a point.
   std::sort(gap_triangles.begin(), gap_triangles.end());
   AddedPoints added(spacing);
-  for (uint32_t t : gap_triangles)
+  const size_t most = std::max<size_t>(4 * samples.size(), max_added_floor);
+  for (uint32_t t : gap_triangles) {
     for_each_probe(mesh, t, delta, [&](Vec3 q) {
+      if (rep.added > most) return;
       const double d2 = std::min(grid.nearest2_within(q, reach), added.nearest2_within(q));
       if (d2 <= reach * reach) {
         gap2 = std::max(gap2, d2);
@@ -116,6 +172,11 @@ CoverageReport ensure_coverage(const TriangleMesh& mesh, double spacing, std::ve
       samples.push_back({q, t});
       ++rep.added;
     });
+    if (rep.added > most) {
+      rep.too_many = most;
+      break;
+    }
+  }
   rep.probe_gap = std::sqrt(gap2);
   rep.bound = rep.probe_gap + delta;
   return rep;

@@ -206,8 +206,21 @@ StatusOr<PointShellData> build_point_shell(const TriangleMesh& input, const Poin
   }
   rep.sampled = samples.size();
   clock.lap("sampling");
+  if (const uint64_t probes = coverage_probe_count(mesh, spacing); probes > kMaxCoverageProbes)
+    return Status{Code::kTooLarge,
+                  "the coverage check would take " + std::to_string(probes) + " probes (at most " +
+                      std::to_string(kMaxCoverageProbes) +
+                      "): the surface's area or its edges are far larger " + "than the spacing " +
+                      format_number(spacing) +
+                      " (a corrupt vertex far away?); give a larger spacing or fewer points"};
   const CoverageReport cov = ensure_coverage(mesh, spacing, samples, progress);
   if (progress.cancelled()) return Status{Code::kCancelled, "cancelled during the coverage check"};
+  if (cov.too_many)
+    return Status{Code::kTooLarge, "the coverage fill needed more than " + std::to_string(cov.too_many) +
+                                       " points beyond the " + std::to_string(rep.sampled) +
+                                       " sampled: triangles far longer than the spacing " +
+                                       format_number(spacing) +
+                                       " (a corrupt vertex far away?): check the mesh (voxshell check)"};
   rep.added = cov.added;
   rep.probes = cov.probes;
   rep.probe_gap = cov.probe_gap;

@@ -26,11 +26,19 @@ StatusOr<GridSpec> make_grid(Vec3 lo, Vec3 hi, double voxel_size, int resolution
                     "voxel_size"};
     h = longest / resolution;
   }
-  if (!std::isfinite(h) || !(h >= VS_VXM_MIN_VOXEL_SIZE && h <= VS_VXM_MAX_VOXEL_SIZE))
-    return Status{
-        Code::kInvalidInput,
-        "voxel_size must be in [1e-9, 1e9] mesh units (what a voxmap file can hold), got " + format_number(h),
-        "voxel_size"};
+  if (!std::isfinite(h) || !(h >= VS_VXM_MIN_VOXEL_SIZE && h <= VS_VXM_MAX_VOXEL_SIZE)) {
+    if (voxel_size > 0)
+      return Status{Code::kInvalidInput,
+                    "voxel_size must be in [1e-9, 1e9] mesh units (what a voxmap file can hold), got " +
+                        format_number(h),
+                    "voxel_size"};
+    // Derived from the mesh: the mesh, not the option, is out of range.
+    return Status{Code::kInvalidInput,
+                  "the mesh's longest side, " + format_number(longest) + ", at resolution " +
+                      std::to_string(resolution) + " gives voxels of " + format_number(h) +
+                      ", outside the [1e-9, 1e9] mesh units a voxmap can hold: the mesh is "
+                      "corrupt or in other units"};
+  }
   if (margin < 0 || margin > int(VS_VXM_MAX_DIM))
     return Status{Code::kInvalidInput, "the band margin must be in [0, 1048576] voxels", "band_out"};
   GridSpec g;
