@@ -20,8 +20,7 @@ Status write_vdb(const VoxmapData& m, const std::string& path) {
     return {Code::kInvalidInput,
             path + ": OpenVDB cannot hold a voxel size of " + std::to_string(h) +
                 " (its transforms need voxel_size^3 > 3e-15, a voxel of at least 1.45e-5 units): export a "
-                "voxmap of the mesh in smaller units (millimetres instead of metres, say)",
-            "voxel_size"};
+                "voxmap of the mesh in smaller units (millimetres instead of metres, say)"};
   try {
     return write_vdb_grid(m, path);
   } catch (const std::exception& e) {

@@ -15,6 +15,7 @@ add_executable(voxshell_tests
   test_contact.cpp
   test_dynamics.cpp
   test_mesh_readers.cpp
+  test_hostile_input.cpp
   openmesh_reader.cpp
 )
 target_link_libraries(voxshell_tests PRIVATE voxshell_benchmarks voxshell_pointshell voxshell_voxelizer voxshell_formats OpenMeshCore draco::draco GTest::gtest_main ${XXHASH_LIB} TBB::tbb
@@ -69,3 +70,10 @@ add_executable(voxshell_hostile_corpus hostile/make_corpus.cpp)
 target_link_libraries(voxshell_hostile_corpus PRIVATE voxshell_pointshell voxshell_voxelizer voxshell_formats TBB::tbb)
 target_include_directories(voxshell_hostile_corpus PRIVATE ${PROJECT_SOURCE_DIR})
 voxshell_warnings(voxshell_hostile_corpus)
+add_test(NAME HostileCorpus COMMAND ${PROJECT_SOURCE_DIR}/tests/hostile/run_corpus $<TARGET_FILE:voxshell>
+  $<TARGET_FILE:voxshell_hostile_corpus> ${VOXSHELL_MESH_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile)
+# Under the sanitizers every run takes longer: every second file there (the Release run takes them all).
+if(VOXSHELL_SANITIZE)
+  set(voxshell_corpus_env VOXSHELL_CORPUS_SANITIZED=1 VOXSHELL_CORPUS_EVERY=2 VOXSHELL_CORPUS_TIMEOUT=60)
+endif()
+set_tests_properties(HostileCorpus PROPERTIES TIMEOUT 2400 SKIP_RETURN_CODE 77 ENVIRONMENT "${voxshell_corpus_env}")

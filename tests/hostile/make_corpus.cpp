@@ -195,12 +195,15 @@ const char* kBadNumbers[] = {"nan", "inf",   "-inf",  "1e38", "-3e12", "1e400",
 
 void mesh_mutations(Corpus& c, const std::string& stem, const std::string& ext, const std::string& bytes,
                     bool counted, const char* commands) {
-  // Truncations: refused wherever the format can tell (counts, lengths, end markers); OBJ cannot.
-  const char* cut_expect = counted ? "reject" : "any";
+  // Truncations: refused wherever the format can tell (counts, lengths, end markers); OBJ cannot. Nor can a
+  // text format whose last number is cut short ("3 10 20 3001" cut to "3 10 20 30" is another valid face):
+  // the last cut, inside the last line, may stay valid there.
+  const bool text = ext == "obj" || ext == "off" || (ext == "ply" && bytes.find("format ascii") < 64);
   const size_t cuts[] = {1, 16, 83, bytes.size() / 3, bytes.size() / 2, bytes.size() - 3};
   for (size_t k = 0; k < std::size(cuts); ++k)
     if (cuts[k] < bytes.size())
-      c.add(stem + "-cut" + std::to_string(k) + "." + ext, bytes.substr(0, cuts[k]), cut_expect, commands);
+      c.add(stem + "-cut" + std::to_string(k) + "." + ext, bytes.substr(0, cuts[k]),
+            counted && !(text && k + 1 == std::size(cuts)) ? "reject" : "any", commands);
   c.add(stem + "-empty." + ext, "", "reject", commands);
   // Bit flips, anywhere: the file may stay valid.
   uint64_t seed = std::hash<std::string>()(stem + ext);
