@@ -5,7 +5,7 @@
 namespace voxshell {
 
 // MemAvailable (/proc/meminfo), bytes: what a new allocation can take without swapping; 8 GiB where the
-// kernel does not say.
+// kernel does not say. Under an address-space limit (RLIMIT_AS), no more than what is left of it.
 uint64_t available_memory();
 
 // The peak resident size of the process (VmHWM, /proc/self/status), bytes; 0 where the kernel does not say.

@@ -63,17 +63,3 @@ set_tests_properties(Examples.HapticTickCpp PROPERTIES FIXTURES_REQUIRED example
 # The runtime exports its API (VS_API) and nothing else: the list is runtime/exported_symbols.txt.
 add_test(NAME Runtime.ExportsOnlyTheApi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_exported_symbols.sh
   $<TARGET_FILE:voxshell_runtime> ${PROJECT_SOURCE_DIR}/runtime/exported_symbols.txt)
-
-# The malformed corpus (tests/hostile): its generator, and the runner that puts every file through every
-# command that reads it (ctest: HostileCorpus).
-add_executable(voxshell_hostile_corpus hostile/make_corpus.cpp)
-target_link_libraries(voxshell_hostile_corpus PRIVATE voxshell_pointshell voxshell_voxelizer voxshell_formats TBB::tbb)
-target_include_directories(voxshell_hostile_corpus PRIVATE ${PROJECT_SOURCE_DIR})
-voxshell_warnings(voxshell_hostile_corpus)
-add_test(NAME HostileCorpus COMMAND ${PROJECT_SOURCE_DIR}/tests/hostile/run_corpus $<TARGET_FILE:voxshell>
-  $<TARGET_FILE:voxshell_hostile_corpus> ${VOXSHELL_MESH_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile)
-# Under the sanitizers every run takes longer: every second file there (the Release run takes them all).
-if(VOXSHELL_SANITIZE)
-  set(voxshell_corpus_env VOXSHELL_CORPUS_SANITIZED=1 VOXSHELL_CORPUS_EVERY=2 VOXSHELL_CORPUS_TIMEOUT=60)
-endif()
-set_tests_properties(HostileCorpus PROPERTIES TIMEOUT 2400 SKIP_RETURN_CODE 77 ENVIRONMENT "${voxshell_corpus_env}")

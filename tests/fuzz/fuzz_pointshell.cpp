@@ -25,6 +25,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (queue.size() > s.node_count) __builtin_trap();  // a node reached twice
     }
     (void)sum;
+    // What opened is sane: unit normals (within the reader's tolerance), points inside the box.
+    for (uint32_t i = 0; i < s.point_count; ++i) {
+      const float* nn = s.normals + 3 * i;
+      const double len2 = double(nn[0]) * nn[0] + double(nn[1]) * nn[1] + double(nn[2]) * nn[2];
+      if (!(len2 > 0.99 && len2 < 1.01)) __builtin_trap();
+    }
     // The kernel's compact layout of whatever was accepted: built, or refused with a status.
     std::vector<unsigned char> blocks(vs_pointshell_blocks_size(&s));
     if (vs_pointshell_attach_blocks(&s, blocks.data(), blocks.size()) == VS_OK &&

@@ -10,8 +10,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   vs_voxmap m;
   if (vs_voxmap_open(data, size, VS_VERIFY_PAYLOAD, &m) == VS_OK) {
     double p[3] = {m.origin[0] + 0.5 * m.voxel_size, m.origin[1], m.origin[2]};
-    (void)vs_voxmap_sample_nearest(&m, p);
-    (void)vs_voxmap_sample_trilinear(&m, p);
+    // What opened is sane (issue 20: a checksum proves integrity, not sanity): finite values in range.
+    const float a = vs_voxmap_sample_nearest(&m, p), b = vs_voxmap_sample_trilinear(&m, p);
+    for (float v : {a, b})
+      if (!(v >= m.value_min - 1e-6 * m.voxel_size && v <= m.value_max + 1e-6 * m.voxel_size))
+        __builtin_trap();
     (void)vs_voxmap_value(&m, m.dims[0] - 1, m.dims[1] - 1, m.dims[2] - 1);
     (void)vs_voxmap_class(&m, 0, 0, 0);
     // The kernel's bricks of an accepted (small) grid: every voxel copied, the padding filled (0 bytes: a
