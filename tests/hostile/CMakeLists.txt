@@ -9,8 +9,8 @@ if(NOT VOXSHELL_BUILD_TESTS)
 endif()
 add_test(NAME HostileCorpus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_corpus $<TARGET_FILE:voxshell>
   $<TARGET_FILE:voxshell_hostile_corpus> ${VOXSHELL_MESH_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work)
-# Under the sanitizers every run takes longer: every second file there (the Release run takes them all).
+# Under the sanitizers: ASan's memory limits instead of an address-space limit, and twice the time a run.
 if(VOXSHELL_SANITIZE)
-  set(voxshell_corpus_env VOXSHELL_CORPUS_SANITIZED=1 VOXSHELL_CORPUS_EVERY=2 VOXSHELL_CORPUS_TIMEOUT=60)
+  set(voxshell_corpus_env VOXSHELL_CORPUS_SANITIZED=1 VOXSHELL_CORPUS_TIMEOUT=60)
 endif()
 set_tests_properties(HostileCorpus PROPERTIES TIMEOUT 2400 SKIP_RETURN_CODE 77 ENVIRONMENT "${voxshell_corpus_env}")
