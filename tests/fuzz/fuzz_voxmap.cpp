@@ -1,5 +1,6 @@
 // libFuzzer target: the runtime's .vxm reader must return a status for any bytes, never read out of bounds,
 // and an accepted voxmap's bricks and clearance must build.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -12,9 +13,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     double p[3] = {m.origin[0] + 0.5 * m.voxel_size, m.origin[1], m.origin[2]};
     // What opened is sane (issue 20: a checksum proves integrity, not sanity): finite values in range.
     const float a = vs_voxmap_sample_nearest(&m, p), b = vs_voxmap_sample_trilinear(&m, p);
+        // (Within the reader's tolerance: an int16 code may lie one code outside, floats round once.)
+    const double slack = (m.encoding == VS_ENCODING_I16 ? m.value_scale : 0) +
+                         1e-6 * (std::fabs(m.value_min) + std::fabs(m.value_max));
     for (float v : {a, b})
-      if (!(v >= m.value_min - 1e-6 * m.voxel_size && v <= m.value_max + 1e-6 * m.voxel_size))
-        __builtin_trap();
+      if (!(v >= m.value_min - slack && v <= m.value_max + slack)) __builtin_trap();
     (void)vs_voxmap_value(&m, m.dims[0] - 1, m.dims[1] - 1, m.dims[2] - 1);
     (void)vs_voxmap_class(&m, 0, 0, 0);
     // The kernel's bricks of an accepted (small) grid: every voxel copied, the padding filled (0 bytes: a
