@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/strings.h"
 #include "formats/atomic_file.h"
 
 namespace voxshell {
@@ -18,7 +19,7 @@ Status write_vdb(const VoxmapData& m, const std::string& path) {
   const double h = m.voxel_size;
   if (!(h * h * h > 3e-15))
     return {Code::kInvalidInput,
-            path + ": OpenVDB cannot hold a voxel size of " + std::to_string(h) +
+            path + ": OpenVDB cannot hold a voxel size of " + format_number(h) +
                 " (its transforms need voxel_size^3 > 3e-15, a voxel of at least 1.45e-5 units): export a "
                 "voxmap of the mesh in smaller units (millimetres instead of metres, say)"};
   try {
