@@ -3,16 +3,20 @@
 // option values that must be refused where they are parsed, voxshell files whose checksums are right and
 // whose payloads are not, and inputs that must not block.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "core/mesh_check.h"
+#include "core/proc_stats.h"
 #include "formats/atomic_file.h"
 #include "formats/pointshell_file.h"
 #include "formats/voxmap_file.h"
@@ -259,6 +263,51 @@ TEST(HostileInputs, SanePayloadsOnlyOpen) {
   });
   refused("point outside its box", [](PointShellData& s) { s.points[3][0] = 50; });
   refused("NaN point", [](PointShellData& s) { s.points[3][1] = NAN; });
+}
+
+// The memory guard counts an address-space limit (ulimit -v, a batch system's): voxelize's memory check used
+// to read only MemAvailable, so a grid that fit the machine but not the limit aborted on allocation.
+TEST(HostileInputs, TheMemoryGuardCountsAnAddressSpaceLimit) {
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // A limit 1 GiB above what the process has mapped: about 1 GiB is left, far less than the machine has.
+    std::ifstream status("/proc/self/status");
+    std::string line;
+    uint64_t mapped_kib = 0;
+    while (std::getline(status, line))
+      if (line.rfind("VmSize:", 0) == 0) mapped_kib = std::stoull(line.substr(7));
+    const uint64_t gib = uint64_t(1) << 30;
+    struct rlimit limit {};
+    limit.rlim_cur = limit.rlim_max = rlim_t(mapped_kib * 1024 + gib);
+    if (mapped_kib == 0 || ::setrlimit(RLIMIT_AS, &limit) != 0) ::_exit(3);
+    const uint64_t left = available_memory();
+    ::_exit(left <= gib && left > gib / 2 ? 0 : 4);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+}
+
+// A polygon fanned into thin triangles makes every triangle's box overlap every other's: the
+// self-intersection test stops at its budget and says so, instead of examining n^2 / 2 pairs.
+TEST(HostileInputs, TheSelfIntersectionTestStopsAtItsBudget) {
+  TriangleMesh fan;
+  const int n = 3000;
+  for (int i = 0; i < n; ++i)
+    fan.vertices.push_back({std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0});
+  for (int i = 1; i + 1 < n; ++i) fan.triangles.push_back({0, uint32_t(i), uint32_t(i + 1)});
+  const SelfIntersections capped = find_self_intersections(fan, nullptr, 20000);
+  EXPECT_FALSE(capped.complete);
+  EXPECT_EQ(capped.candidates, 20000u);
+  EXPECT_EQ(capped.pairs, 0u);  // a convex fan does not intersect itself
+  const SelfIntersections sphere =
+      find_self_intersections(test::make_icosphere({0, 0, 0}, 1, 3), nullptr, self_intersection_budget(1280));
+  EXPECT_TRUE(sphere.complete);
+  EXPECT_EQ(sphere.pairs, 0u);
+  const MeshCheck c = check_mesh(fan);
+  EXPECT_TRUE(c.self_intersections_complete);  // 4.5 million pairs: within 64 a triangle and 50 million
 }
 
 // OpenVDB's transforms cannot hold a voxel below about 1.45e-5 units: a clear error, not an abort.

@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     double p[3] = {m.origin[0] + 0.5 * m.voxel_size, m.origin[1], m.origin[2]};
     // What opened is sane (issue 20: a checksum proves integrity, not sanity): finite values in range.
     const float a = vs_voxmap_sample_nearest(&m, p), b = vs_voxmap_sample_trilinear(&m, p);
-        // (Within the reader's tolerance: an int16 code may lie one code outside, floats round once.)
+    // (Within the reader's tolerance: an int16 code may lie one code outside, floats round once.)
     const double slack = (m.encoding == VS_ENCODING_I16 ? m.value_scale : 0) +
                          1e-6 * (std::fabs(m.value_min) + std::fabs(m.value_max));
     for (float v : {a, b})
