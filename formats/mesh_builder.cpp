@@ -86,7 +86,7 @@ bool is_delimiter(char c, std::string_view extra) {
 NumberScan scan_double(const char*& p, const char* end, double* out, std::string_view delimiters) {
   const char* b = p;
   if (b < end && *b == '+') ++b;
-  if (b < end && *b == '+') return NumberScan::kNotANumber;  // "++1"
+  if (b != p && b < end && (*b == '+' || *b == '-')) return NumberScan::kNotANumber;  // "++1", "+-1"
   double v = 0;
   auto [q, ec] = std::from_chars(b, end, v, std::chars_format::general);
   if (ec == std::errc::invalid_argument) return NumberScan::kNotANumber;

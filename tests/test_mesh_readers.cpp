@@ -229,6 +229,7 @@ TEST(MeshReaders, ObjDefectsAreRefused) {
   expect_refused("v 0 0 inf\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "obj", "non-finite");
   expect_refused("v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "obj", "the line ends");
   expect_refused("v 0 0 0 red\n", "obj", "'red'");
+  expect_refused("v 0 0 +-1\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "obj", "'+-1'");
   // A face refers to the vertices listed before it: a forward reference is refused, naming the line.
   expect_refused("v 0 0 0\nv 1 0 0\nf 1 2 3\nv 0 1 0\n", "obj", "line 3: a face refers to vertex 3");
 }
